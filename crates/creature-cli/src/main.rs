@@ -1,0 +1,224 @@
+//! `creature`: generate, inspect and batch-export procedural creatures as `.glb` files.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use clap::{Parser, Subcommand};
+use creature::{Creature, Genome, Kind};
+use rayon::prelude::*;
+
+#[derive(Parser)]
+#[command(name = "creature", version, about = "Procedural creatures: generate, inspect and batch-export rigged, skinned .glb files")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Generate one creature and write it as a .glb file.
+    New {
+        /// walking, flying or swimming.
+        #[arg(long, short, default_value = "walking", conflicts_with = "genome")]
+        kind: Kind,
+        /// Seed; the same kind and seed always give the same file. Random when omitted.
+        #[arg(long, short, conflicts_with = "genome")]
+        seed: Option<u64>,
+        /// Build from a genome JSON file (as printed by `creature genome`) instead of a seed.
+        #[arg(long, short)]
+        genome: Option<PathBuf>,
+        /// Output .glb file.
+        #[arg(long, short)]
+        output: PathBuf,
+    },
+    /// Print the genome JSON of a kind and seed.
+    Genome {
+        /// walking, flying or swimming.
+        #[arg(long, short, default_value = "walking")]
+        kind: Kind,
+        /// Seed.
+        #[arg(long, short)]
+        seed: u64,
+    },
+    /// Describe a .glb file: vertices, triangles, joints, sockets, scale, speed, ride height, genome.
+    Inspect {
+        /// The .glb file.
+        file: PathBuf,
+    },
+    /// Generate many creatures in parallel, one file per seed, with an index.json.
+    Batch {
+        /// walking, flying or swimming.
+        #[arg(long, short, default_value = "walking")]
+        kind: Kind,
+        /// How many creatures.
+        #[arg(long, short = 'n')]
+        count: u64,
+        /// First seed; seeds run from here upwards.
+        #[arg(long, default_value_t = 0)]
+        start: u64,
+        /// Output directory (created if missing).
+        #[arg(long, short)]
+        out: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand) {
+                let _ = e.print();
+                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand { ExitCode::from(2) } else { ExitCode::SUCCESS };
+            }
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments").trim_start_matches("error: ");
+            eprintln!("creature: error: {first} (see 'creature --help')");
+            return ExitCode::from(2);
+        }
+    };
+    match run(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            eprintln!("creature: error: {msg}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cmd: Command) -> Result<(), String> {
+    match cmd {
+        Command::New { kind, seed, genome, output } => {
+            let genome = match genome {
+                Some(path) => read_genome(&path)?,
+                None => {
+                    let seed = seed.unwrap_or_else(|| {
+                        let s = random_seed();
+                        eprintln!("creature: no --seed given, using seed {s}");
+                        s
+                    });
+                    Genome::sample(kind, seed)
+                }
+            };
+            let c = creature::try_build(&genome).map_err(|e| e.to_string())?;
+            creature_gltf::write_glb(&c, &output).map_err(|e| e.to_string())?;
+            println!("{}", one_line(&c, &output));
+            Ok(())
+        }
+        Command::Genome { kind, seed } => {
+            println!("{}", Genome::sample(kind, seed).to_json());
+            Ok(())
+        }
+        Command::Inspect { file } => {
+            let bytes = std::fs::read(&file).map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+            let s = creature_gltf::read_summary(&bytes).map_err(|e| format!("{}: {e}", file.display()))?;
+            print!("{}", inspect_text(&file, &s));
+            Ok(())
+        }
+        Command::Batch { kind, count, start, out } => batch(kind, count, start, &out),
+    }
+}
+
+fn random_seed() -> u64 {
+    let t = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos() as u64);
+    // SplitMix64 finaliser: nearby times give unrelated seeds.
+    let mut z = t.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    (z ^ (z >> 31)) % 1_000_000_000
+}
+
+fn read_genome(path: &Path) -> Result<Genome, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read genome file {}: {e}", path.display()))?;
+    Genome::from_json(&text).map_err(|e| format!("genome file {}: {e}", path.display()))
+}
+
+fn one_line(c: &Creature, path: &Path) -> String {
+    format!(
+        "wrote {} ({} {}, {} triangles, {} joints, {} sockets, scale {:.2}, {:.2} m long)",
+        path.display(),
+        c.kind(),
+        c.genome.seed.map_or_else(|| "from genome".to_owned(), |s| format!("seed {s}")),
+        c.mesh.triangles.len(),
+        c.skeleton.len(),
+        c.sockets.len(),
+        c.scale,
+        c.body_length
+    )
+}
+
+fn inspect_text(file: &Path, s: &creature_gltf::Summary) -> String {
+    use std::fmt::Write;
+    let mut o = String::new();
+    let _ = writeln!(o, "file         {}", file.display());
+    if let Some(g) = &s.genome {
+        let _ = writeln!(o, "kind         {}", g.kind);
+        let _ = writeln!(o, "seed         {}", g.seed.map_or_else(|| "none (edited or bred genome)".into(), |s| s.to_string()));
+    }
+    let _ = writeln!(o, "vertices     {}", s.vertices);
+    let _ = writeln!(o, "triangles    {}", s.triangles);
+    let _ = writeln!(o, "joints       {}: {}", s.joints, s.joint_names.join(" "));
+    let _ = writeln!(o, "sockets      {}", s.sockets.len());
+    for (k, v) in &s.figures {
+        let unit = match k.as_str() {
+            "speed" => " m/s",
+            "scale" => "",
+            _ => " m",
+        };
+        let _ = writeln!(o, "{:<12} {v:.3}{unit}", k.replace('_', " "));
+    }
+    let anims = if s.animations.is_empty() { "none".to_owned() } else { s.animations.join(" ") };
+    let _ = writeln!(o, "animations   {anims}");
+    match &s.genome {
+        Some(g) => {
+            let bodies: Vec<String> = g.bodies.iter().zip(g.weights).map(|(b, w)| format!("{} {w:.2}", b.name())).collect();
+            let _ = writeln!(o, "bodies       {}", bodies.join(", "));
+            let _ = writeln!(
+                o,
+                "genome       ride height {:.2}, neck bend {:+.2}, tail bend {:+.2}, head size {:.2}, speed factor {:.2}, stripes {}",
+                g.ride_height, g.neck_bend, g.tail_bend, g.head_size, g.speed_factor, g.stripes
+            );
+        }
+        None => {
+            let _ = writeln!(o, "genome       none (not written by creature)");
+        }
+    }
+    o
+}
+
+fn batch(kind: Kind, count: u64, start: u64, out: &Path) -> Result<(), String> {
+    if count == 0 {
+        return Err("--count must be at least 1".into());
+    }
+    let end = start.checked_add(count).ok_or("--start plus --count overflows")?;
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create directory {}: {e}", out.display()))?;
+    let bar = indicatif::ProgressBar::new(count);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} {wide_bar} {pos}/{len} creatures, {per_sec}, eta {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let done = AtomicUsize::new(0);
+    let results: Vec<Result<(u64, String), String>> = (start..end)
+        .into_par_iter()
+        .map(|seed| {
+            let c = creature::build(&Genome::sample(kind, seed));
+            let name = format!("{kind}_{seed:06}.glb");
+            let r = creature_gltf::write_glb(&c, &out.join(&name)).map_err(|e| e.to_string());
+            done.fetch_add(1, Ordering::Relaxed);
+            bar.inc(1);
+            r.map(|()| (seed, name))
+        })
+        .collect();
+    bar.finish_and_clear();
+    let mut index = Vec::with_capacity(results.len());
+    for r in results {
+        let (seed, file) = r?;
+        index.push(serde_json::json!({ "seed": seed, "kind": kind.name(), "file": file }));
+    }
+    let json = serde_json::to_string_pretty(&serde_json::json!({ "kind": kind.name(), "creatures": index }))
+        .map_err(|e| e.to_string())?;
+    creature_gltf::write_atomic(&out.join("index.json"), json.as_bytes()).map_err(|e| e.to_string())?;
+    println!("wrote {} creatures and index.json to {}", done.load(Ordering::Relaxed), out.display());
+    Ok(())
+}

@@ -1,0 +1,232 @@
+//! The `.glb` writer.
+
+use std::io::Write;
+use std::path::Path;
+
+use creature::Creature;
+use glam::{Mat4, Vec3};
+use serde_json::{Value, json};
+
+/// The key under `asset.extras` that holds the generator's data: `genome` (the genome JSON)
+/// and the derived figures `body_length`, `ride_height`, `scale` and `speed`.
+pub const EXTRAS_KEY: &str = "creature";
+
+/// Why a `.glb` could not be written or read.
+#[derive(Debug, thiserror::Error)]
+pub enum ExportError {
+    /// The file could not be created, written or moved into place.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The file.
+        path: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The bytes are not a glTF file this crate can read.
+    #[error("not a readable glTF file: {0}")]
+    Parse(String),
+    /// The file has no creature data, or data that does not read as a genome.
+    #[error("no creature genome in the file: {0}")]
+    Genome(String),
+}
+
+const ARRAY_BUFFER: u32 = 34962;
+const FLOAT: u32 = 5126;
+const UNSIGNED_SHORT: u32 = 5123;
+
+/// Binary chunk under construction: views appended 4-byte aligned.
+struct Bin {
+    data: Vec<u8>,
+    views: Vec<Value>,
+    accessors: Vec<Value>,
+}
+
+impl Bin {
+    fn view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
+        while !self.data.len().is_multiple_of(4) {
+            self.data.push(0);
+        }
+        let mut v = json!({ "buffer": 0, "byteOffset": self.data.len(), "byteLength": bytes.len() });
+        if let Some(t) = target {
+            v["target"] = t.into();
+        }
+        self.data.extend_from_slice(bytes);
+        self.views.push(v);
+        self.views.len() - 1
+    }
+
+    fn accessor(&mut self, view: usize, component: u32, count: usize, ty: &str, extra: Value) -> usize {
+        let mut a = json!({ "bufferView": view, "componentType": component, "count": count, "type": ty });
+        if let (Value::Object(a), Value::Object(e)) = (&mut a, extra) {
+            a.extend(e);
+        }
+        self.accessors.push(a);
+        self.accessors.len() - 1
+    }
+}
+
+fn f32_bytes(values: impl IntoIterator<Item = f32>) -> Vec<u8> {
+    values.into_iter().flat_map(f32::to_le_bytes).collect()
+}
+
+/// The creature as `.glb` bytes. The same creature always gives the same bytes.
+#[must_use]
+pub fn to_glb(c: &Creature) -> Vec<u8> {
+    let m = &c.mesh;
+    // Unweld: three vertices per triangle, each with the face's normal and colour.
+    let n = m.triangles.len() * 3;
+    let mut pos = Vec::with_capacity(n);
+    let mut nor = Vec::with_capacity(n);
+    let mut col = Vec::with_capacity(n);
+    let mut jnt = Vec::with_capacity(n * 4);
+    let mut wgt = Vec::with_capacity(n * 4);
+    for (t, colour) in m.triangles.iter().zip(&m.face_colors) {
+        let [a, b, cc] = t.map(|i| m.positions[i as usize]);
+        let normal = (b - a).cross(cc - a).try_normalize().unwrap_or(Vec3::Y);
+        for &i in t {
+            let i = i as usize;
+            pos.push(m.positions[i]);
+            nor.push(normal);
+            col.push(*colour);
+            jnt.extend(m.joints[i]);
+            wgt.extend(m.weights[i]);
+        }
+    }
+    let (lo, hi) = pos.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(l, h), p| (l.min(*p), h.max(*p)));
+
+    let mut bin = Bin { data: Vec::new(), views: Vec::new(), accessors: Vec::new() };
+    let v = bin.view(&f32_bytes(pos.iter().flat_map(|p| p.to_array())), Some(ARRAY_BUFFER));
+    let a_pos = bin.accessor(v, FLOAT, n, "VEC3", json!({ "min": lo.to_array(), "max": hi.to_array() }));
+    let v = bin.view(&f32_bytes(nor.iter().flat_map(|p| p.to_array())), Some(ARRAY_BUFFER));
+    let a_nor = bin.accessor(v, FLOAT, n, "VEC3", json!({}));
+    let v = bin.view(&f32_bytes(col.iter().flatten().copied()), Some(ARRAY_BUFFER));
+    let a_col = bin.accessor(v, FLOAT, n, "VEC3", json!({}));
+    let jbytes: Vec<u8> = jnt.iter().flat_map(|j| j.to_le_bytes()).collect();
+    let v = bin.view(&jbytes, Some(ARRAY_BUFFER));
+    let a_jnt = bin.accessor(v, UNSIGNED_SHORT, n, "VEC4", json!({}));
+    let v = bin.view(&f32_bytes(wgt.iter().copied()), Some(ARRAY_BUFFER));
+    let a_wgt = bin.accessor(v, FLOAT, n, "VEC4", json!({}));
+
+    let rest = c.skeleton.rest_model();
+    let ibm = f32_bytes(rest.iter().flat_map(|a| Mat4::from(a.inverse()).to_cols_array()));
+    let v = bin.view(&ibm, None);
+    let a_ibm = bin.accessor(v, FLOAT, rest.len(), "MAT4", json!({}));
+
+    // Nodes: the joints first (same indices as the skeleton), then sockets, then the mesh.
+    let joints = c.skeleton.len();
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); joints];
+    for (i, p) in c.skeleton.parents.iter().enumerate() {
+        if let Some(p) = p {
+            children[*p].push(i);
+        }
+    }
+    for (s, sock) in c.sockets.iter().enumerate() {
+        children[sock.joint].push(joints + s);
+    }
+    let mut nodes: Vec<Value> = (0..joints)
+        .map(|i| {
+            let t = c.skeleton.rest[i];
+            let mut node = json!({ "name": c.skeleton.names[i] });
+            if t.translation != Vec3::ZERO {
+                node["translation"] = json!(t.translation.to_array());
+            }
+            let q = t.rotation.normalize();
+            if q != glam::Quat::IDENTITY {
+                node["rotation"] = json!(q.to_array());
+            }
+            if !children[i].is_empty() {
+                node["children"] = json!(children[i]);
+            }
+            node
+        })
+        .collect();
+    for s in &c.sockets {
+        nodes.push(json!({ "name": s.name, "translation": s.offset.to_array() }));
+    }
+    let mesh_node = nodes.len();
+    nodes.push(json!({ "name": "creature", "mesh": 0, "skin": 0 }));
+
+    let extras = json!({ EXTRAS_KEY: {
+        "genome": serde_json::to_value(&c.genome).expect("a genome always serialises"),
+        "body_length": c.body_length,
+        "ride_height": c.ride_height,
+        "scale": c.scale,
+        "speed": c.speed,
+    }});
+    let root = json!({
+        "asset": {
+            "version": "2.0",
+            "generator": concat!("creature ", env!("CARGO_PKG_VERSION")),
+            "extras": extras,
+        },
+        "scene": 0,
+        "scenes": [{ "name": c.kind().name(), "nodes": [0, mesh_node] }],
+        "nodes": nodes,
+        "meshes": [{ "name": "creature", "primitives": [{
+            "attributes": {
+                "POSITION": a_pos, "NORMAL": a_nor, "COLOR_0": a_col, "JOINTS_0": a_jnt, "WEIGHTS_0": a_wgt,
+            },
+            "material": 0,
+        }]}],
+        "materials": [{
+            "name": "creature",
+            "pbrMetallicRoughness": { "baseColorFactor": [1.0, 1.0, 1.0, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.85 },
+        }],
+        "skins": [{ "name": "skeleton", "inverseBindMatrices": a_ibm, "joints": (0..joints).collect::<Vec<_>>(), "skeleton": 0 }],
+        "accessors": bin.accessors,
+        "bufferViews": bin.views,
+        "buffers": [{ "byteLength": bin.data.len() }],
+    });
+    glb(&serde_json::to_vec(&root).expect("JSON always serialises"), bin.data)
+}
+
+/// Packs JSON and binary chunks into a GLB container.
+fn glb(json: &[u8], mut bin: Vec<u8>) -> Vec<u8> {
+    let mut json = json.to_vec();
+    while !json.len().is_multiple_of(4) {
+        json.push(b' ');
+    }
+    while !bin.len().is_multiple_of(4) {
+        bin.push(0);
+    }
+    let total = 12 + 8 + json.len() + 8 + bin.len();
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&json);
+    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&bin);
+    out
+}
+
+/// Writes `bytes` to `path` atomically: to a temporary file beside it, then renamed into
+/// place, so a failure never leaves a partial file at `path`.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
+    let err = |source| ExportError::Write { path: path.display().to_string(), source };
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    let name = path.file_name().ok_or_else(|| err(std::io::Error::other("the path has no file name")))?;
+    let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(err(e));
+    }
+    Ok(())
+}
+
+/// Writes the creature as a `.glb` file, atomically (see [`to_glb`]).
+pub fn write_glb(c: &Creature, path: &Path) -> Result<(), ExportError> {
+    write_atomic(path, &to_glb(c))
+}

@@ -1,0 +1,23 @@
+//! # creature-gltf
+//!
+//! Writes a [`creature::Creature`] as one binary glTF 2.0 file (`.glb`) that any engine or
+//! tool loads: one skinned, flat-shaded mesh (unwelded triangles, face normals, per-vertex
+//! colour), a skin whose joints are the creature's named bones with their inverse bind
+//! matrices, socket nodes under their bones, and the genome as JSON in `asset.extras`, so the
+//! file can be regenerated and edited.
+//!
+//! ```
+//! use creature::{Genome, Kind};
+//! let c = creature::build(&Genome::sample(Kind::Flying, 7));
+//! let glb = creature_gltf::to_glb(&c);
+//! assert_eq!(&glb[0..4], b"glTF");
+//! let back = creature_gltf::read_summary(&glb).unwrap();
+//! assert_eq!(back.joints, c.skeleton.len());
+//! assert_eq!(back.genome.unwrap(), c.genome);
+//! ```
+
+mod export;
+mod summary;
+
+pub use export::{EXTRAS_KEY, ExportError, to_glb, write_atomic, write_glb};
+pub use summary::{Summary, read_summary};

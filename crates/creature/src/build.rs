@@ -1,0 +1,227 @@
+//! The body pipeline of thesis 4.1, as one pure function of the genome: blend, FFD, auto-rig,
+//! sockets, skinning, spine bend, head, ride height, scale and speed.
+
+use glam::{Affine3A, Quat, Vec3};
+
+use crate::body::base;
+use crate::body::ffd::{self, CREATURE_DEGREE, Lattice};
+use crate::body::head;
+use crate::creature::{Creature, Mesh, Part};
+use crate::genome::{Genome, GenomeError, Kind};
+use crate::rig::autorig::{self, SPINE_INSET};
+use crate::rig::skin::{self, INFLUENCES};
+use crate::rig::Transform;
+
+/// Forward speed of a creature of scale 1 and speed factor 1, metres per second.
+/// A creature's speed is `BASE_SPEED × scale × speed_factor`.
+pub const BASE_SPEED: f32 = 1.0;
+
+/// Largest total bend of the neck or the tail; each bone may bend `2 × MAX_CHAIN_BEND / bones`.
+pub const MAX_CHAIN_BEND_DEG: f32 = 100.0;
+
+/// Skin falloff: distances below this fraction of the body length count as "on the bone".
+const SKIN_FALLOFF: f32 = 0.03;
+
+/// Gap between belly and ground at `ride_height = 0` and `1`, in body lengths.
+#[must_use]
+pub fn clearance_range(kind: Kind) -> (f32, f32) {
+    match kind {
+        Kind::Walking => (0.12, 0.6),
+        Kind::Flying => (0.5, 1.2),
+        Kind::Swimming => (0.3, 0.8),
+    }
+}
+
+/// Builds the creature a genome describes, after checking the genome.
+pub fn try_build(genome: &Genome) -> Result<Creature, GenomeError> {
+    genome.validate()?;
+    Ok(build_valid(genome))
+}
+
+/// Builds the creature a genome describes.
+///
+/// # Panics
+/// If the genome is invalid (see [`Genome::validate`]); use [`try_build`] for genomes that
+/// come from users or files.
+#[must_use]
+pub fn build(genome: &Genome) -> Creature {
+    match try_build(genome) {
+        Ok(c) => c,
+        Err(e) => panic!("invalid genome: {e}"),
+    }
+}
+
+fn build_valid(g: &Genome) -> Creature {
+    let kind = g.kind;
+
+    // 4.1.1: blend three base bodies.
+    let mut p = base::blend(&g.bodies, &g.weights);
+    let tris = base::triangles();
+
+    // 4.1.2: free-form deformation on a 3×3×11 lattice.
+    let mut lattice = Lattice::around(&p, CREATURE_DEGREE);
+    ffd::shape_slices(&mut lattice, &g.ffd_x, &g.ffd_y, &g.ffd_z);
+    for v in &mut p {
+        *v = lattice.deform(*v);
+    }
+
+    // 4.1.3: head and tail vertices, centred body, straight spine.
+    let (head_vertex, tail_vertex) = autorig::head_and_tail(&p);
+    let mid = 0.5 * (p[head_vertex] + p[tail_vertex]);
+    for v in &mut p {
+        *v -= mid;
+    }
+    let (hv, tv) = (p[head_vertex], p[tail_vertex]);
+    let length = hv.distance(tv);
+    let front = hv.lerp(tv, SPINE_INSET);
+    let back = tv.lerp(hv, SPINE_INSET);
+    let n = autorig::bone_count(kind, length);
+    let rig = autorig::rig(kind, front, back, n);
+    let (mut sockets, hip_widths) = autorig::sockets(&rig, &p, &tris);
+
+    let falloff = SKIN_FALLOFF * length;
+    let (mut joints, mut weights): (Vec<[u16; INFLUENCES]>, Vec<[f32; INFLUENCES]>) =
+        p.iter().map(|v| skin::weigh(*v, &rig.bones, falloff)).unzip();
+    let straight_body = p.clone();
+
+    // 4.1.4: bend neck and tail through the rig, then bake the bent pose as the rest pose.
+    let mut skeleton = rig.skeleton.clone();
+    let per_bone = (2.0 * MAX_CHAIN_BEND_DEG / n as f32).to_radians();
+    for &j in &rig.neck {
+        skeleton.rest[j].rotation = Quat::from_rotation_x(-g.neck_bend * per_bone);
+    }
+    for &j in &rig.tail {
+        skeleton.rest[j].rotation = Quat::from_rotation_x(g.tail_bend * per_bone);
+    }
+    let straight = rig.skeleton.rest_model();
+    let bent = skeleton.rest_model();
+    let skin_mats: Vec<Affine3A> = bent.iter().zip(&straight).map(|(b, s)| *b * s.inverse()).collect();
+    for (v, (j, w)) in p.iter_mut().zip(joints.iter().zip(&weights)) {
+        *v = blend_point(&skin_mats, j, w, *v);
+    }
+    for s in &mut sockets {
+        s.position = skin_mats[s.joint].transform_point3(s.position);
+    }
+
+    let mut parts = vec![Part { name: "body".into(), vertices: 0..p.len(), triangles: 0..tris.len() }];
+    let mut triangles = tris;
+
+    // The spherical head at the neck tip, sized from the second neck bone's socket width.
+    if kind.centre_rooted() {
+        let c = n / 2;
+        let tip = *rig.neck.last().expect("centre-rooted rigs have a neck");
+        let tip_pos = skin_mats[tip].transform_point3(rig.points[0]);
+        let dir = skin_mats[tip].transform_vector3((front - back).normalize());
+        let width = if c >= 2 && hip_widths[c - 2] > 0.0 {
+            hip_widths[c - 2]
+        } else {
+            hip_widths.iter().copied().fold(0.0, f32::max)
+        };
+        let radius = 0.5 * width * g.head_size;
+        let centre = tip_pos + dir * (0.35 * radius);
+        let local = bent[tip].inverse().transform_point3(centre);
+        let head_joint = skeleton.push("head", Some(tip), Transform::from_translation(local));
+        let (hp, ht) = head::sphere(centre, dir, radius);
+        let v0 = p.len();
+        let t0 = triangles.len();
+        p.extend_from_slice(&hp);
+        triangles.extend(ht.iter().map(|t| t.map(|i| i + v0 as u32)));
+        joints.extend(std::iter::repeat_n([head_joint as u16, 0, 0, 0], hp.len()));
+        weights.extend(std::iter::repeat_n([1.0, 0.0, 0.0, 0.0], hp.len()));
+        parts.push(Part { name: "head".into(), vertices: v0..p.len(), triangles: t0..triangles.len() });
+    }
+
+    // Ride height: the belly clears the ground by the genome's gap, raised if the bend or the
+    // head would reach below the ground.
+    let bottom = -straight_body.iter().map(|v| v.y).fold(f32::MAX, f32::min);
+    let (lo, hi) = clearance_range(kind);
+    let lowest = p.iter().map(|v| v.y).fold(f32::MAX, f32::min);
+    let ride = (bottom + (lo + (hi - lo) * g.ride_height) * length).max(-lowest + 0.002 * length);
+
+    let face_colors = colour_faces(g, &straight_body, &triangles, &parts);
+
+    // Scale and place on the ground: model = scale × (body + ride height).
+    let s = g.scale;
+    let lift = Vec3::Y * ride;
+    for v in &mut p {
+        *v = s * (*v + lift);
+    }
+    for (i, t) in skeleton.rest.iter_mut().enumerate() {
+        t.translation *= s;
+        if skeleton.parents[i] == Some(0) {
+            t.translation += s * lift;
+        }
+    }
+    for sock in &mut sockets {
+        sock.offset *= s;
+        sock.position = s * (sock.position + lift);
+    }
+
+    Creature {
+        genome: g.clone(),
+        mesh: Mesh { positions: p, triangles, face_colors, joints, weights },
+        parts,
+        skeleton,
+        spine: rig.spine,
+        hip_widths: hip_widths.iter().map(|w| w * s).collect(),
+        sockets,
+        head_vertex,
+        tail_vertex,
+        body_length: length * s,
+        ride_height: ride * s,
+        scale: s,
+        speed: BASE_SPEED * s * g.speed_factor,
+    }
+}
+
+fn blend_point(mats: &[Affine3A], j: &[u16; INFLUENCES], w: &[f32; INFLUENCES], v: Vec3) -> Vec3 {
+    let mut out = Vec3::ZERO;
+    for k in 0..INFLUENCES {
+        if w[k] > 0.0 {
+            out += w[k] * mats[j[k] as usize].transform_point3(v);
+        }
+    }
+    out
+}
+
+fn lerp3(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {
+    std::array::from_fn(|i| a[i] + (b[i] - a[i]) * t)
+}
+
+/// Flat colours: belly colour underneath shading into the back colour, accent stripes across
+/// the back, a little per-face variation for the faceted look, the head tinted with the accent.
+fn colour_faces(g: &Genome, straight: &[Vec3], tris: &[[u32; 3]], parts: &[Part]) -> Vec<[f32; 3]> {
+    let pal = g.palette;
+    let body = &parts[0];
+    let (lo, hi) = ffd::bounds(&straight[body.vertices.clone()]);
+    let size = (hi - lo).max(Vec3::splat(1e-6));
+    tris.iter()
+        .enumerate()
+        .map(|(i, t)| {
+            // A deterministic hash of the face index gives ±4% shade.
+            let h = ((i as u32).wrapping_mul(2_654_435_761) >> 16) as f32 / 65_536.0;
+            let shade = 0.96 + 0.08 * h;
+            let c = if body.triangles.contains(&i) {
+                let cs = (straight[t[0] as usize] + straight[t[1] as usize] + straight[t[2] as usize]) / 3.0;
+                let up = ((cs.y - lo.y) / size.y).clamp(0.0, 1.0);
+                let f = smoothstep(0.2, 0.6, up);
+                let mut c = lerp3(pal.belly, pal.back, f);
+                if g.stripes > 0 && up > 0.55 {
+                    let u = (cs.z - lo.z) / size.z;
+                    if (u * g.stripes as f32 + 0.25).fract() < 0.3 {
+                        c = pal.accent;
+                    }
+                }
+                c
+            } else {
+                lerp3(pal.back, pal.accent, 0.3)
+            };
+            c.map(|x| (x * shade).clamp(0.0, 1.0))
+        })
+        .collect()
+}
+
+fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
+    let t = ((x - a) / (b - a)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}

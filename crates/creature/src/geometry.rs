@@ -1,0 +1,173 @@
+//! Small geometric queries on triangle meshes: ray casts, point–segment and point–triangle
+//! distances, inside tests. Used by the auto-rig (sockets) and by [`crate::quality`].
+
+use glam::Vec3;
+
+/// Distance along `dir` from `origin` to triangle `(a, b, c)` (Möller–Trumbore), if the ray
+/// hits its front or back at a positive distance.
+#[must_use]
+pub fn ray_triangle(origin: Vec3, dir: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Option<f32> {
+    let e1 = b - a;
+    let e2 = c - a;
+    let p = dir.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-12 {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let s = origin - a;
+    let u = s.dot(p) * inv;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
+    let q = s.cross(e1);
+    let v = dir.dot(q) * inv;
+    if v < 0.0 || u + v > 1.0 {
+        return None;
+    }
+    let t = e2.dot(q) * inv;
+    (t > 1e-7).then_some(t)
+}
+
+/// The nearest hit of a ray against a mesh: `(distance, triangle index)`.
+#[must_use]
+pub fn ray_mesh(origin: Vec3, dir: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> Option<(f32, usize)> {
+    let mut best: Option<(f32, usize)> = None;
+    for (i, t) in triangles.iter().enumerate() {
+        let (a, b, c) = (positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]);
+        // Cheap rejection: the ray's line must pass within the triangle's bounds on the two
+        // axes the ray does not move along (exact for axis-aligned rays, conservative otherwise).
+        if dir.x == 0.0 && (origin.x < a.x.min(b.x).min(c.x) || origin.x > a.x.max(b.x).max(c.x)) {
+            continue;
+        }
+        if dir.y == 0.0 && (origin.y < a.y.min(b.y).min(c.y) || origin.y > a.y.max(b.y).max(c.y)) {
+            continue;
+        }
+        if dir.z == 0.0 && (origin.z < a.z.min(b.z).min(c.z) || origin.z > a.z.max(b.z).max(c.z)) {
+            continue;
+        }
+        if let Some(d) = ray_triangle(origin, dir, a, b, c)
+            && best.is_none_or(|(bd, _)| d < bd)
+        {
+            best = Some((d, i));
+        }
+    }
+    best
+}
+
+/// Whether `p` is inside the closed mesh, by the parity of crossings of a ray in a fixed,
+/// slightly skewed direction (so it does not graze the mesh's edges).
+#[must_use]
+pub fn contains(p: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> bool {
+    let dir = Vec3::new(0.8732, 0.3123, 0.3746).normalize();
+    let mut crossings = 0;
+    for t in triangles {
+        let (a, b, c) = (positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]);
+        if ray_triangle(p, dir, a, b, c).is_some() {
+            crossings += 1;
+        }
+    }
+    crossings % 2 == 1
+}
+
+/// Distance from `p` to the segment `[a, b]`.
+#[must_use]
+pub fn point_segment_distance(p: Vec3, a: Vec3, b: Vec3) -> f32 {
+    let ab = b - a;
+    let len2 = ab.length_squared();
+    let t = if len2 > 0.0 { ((p - a).dot(ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    p.distance(a + ab * t)
+}
+
+/// The point of triangle `(a, b, c)` nearest `p` (Ericson, Real-Time Collision Detection 5.1.5).
+#[must_use]
+pub fn closest_point_triangle(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
+    let ab = b - a;
+    let ac = c - a;
+    let ap = p - a;
+    let d1 = ab.dot(ap);
+    let d2 = ac.dot(ap);
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return a;
+    }
+    let bp = p - b;
+    let d3 = ab.dot(bp);
+    let d4 = ac.dot(bp);
+    if d3 >= 0.0 && d4 <= d3 {
+        return b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return a + ab * (d1 / (d1 - d3));
+    }
+    let cp = p - c;
+    let d5 = ab.dot(cp);
+    let d6 = ac.dot(cp);
+    if d6 >= 0.0 && d5 <= d6 {
+        return c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return a + ac * (d2 / (d2 - d6));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    }
+    let denom = 1.0 / (va + vb + vc);
+    a + ab * (vb * denom) + ac * (vc * denom)
+}
+
+/// Distance from `p` to the surface of the mesh.
+#[must_use]
+pub fn distance_to_mesh(p: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> f32 {
+    triangles
+        .iter()
+        .map(|t| {
+            let q = closest_point_triangle(p, positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]);
+            p.distance(q)
+        })
+        .fold(f32::MAX, f32::min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cube() -> (Vec<Vec3>, Vec<[u32; 3]>) {
+        let p = (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32)).collect();
+        let t = vec![
+            [0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], [0, 1, 4], [1, 5, 4],
+            [2, 6, 3], [3, 6, 7], [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5],
+        ];
+        (p, t)
+    }
+
+    #[test]
+    fn inside_outside_and_distance() {
+        let (p, t) = cube();
+        assert!(contains(Vec3::splat(0.5), &p, &t));
+        assert!(contains(Vec3::new(0.1, 0.9, 0.2), &p, &t));
+        assert!(!contains(Vec3::new(1.5, 0.5, 0.5), &p, &t));
+        assert!(!contains(Vec3::new(-0.1, 0.5, 0.5), &p, &t));
+        assert!((distance_to_mesh(Vec3::new(0.5, 0.5, 0.2), &p, &t) - 0.2).abs() < 1e-6);
+        assert!((distance_to_mesh(Vec3::new(2.0, 0.5, 0.5), &p, &t) - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn ray_hits_nearest_face() {
+        let (p, t) = cube();
+        let (d, _) = ray_mesh(Vec3::new(0.5, 0.3, 0.5), Vec3::X, &p, &t).unwrap();
+        assert!((d - 0.5).abs() < 1e-6);
+        let (d, _) = ray_mesh(Vec3::new(0.5, 0.3, 0.5), Vec3::Y, &p, &t).unwrap();
+        assert!((d - 0.7).abs() < 1e-6);
+        assert!(ray_mesh(Vec3::new(0.5, 3.0, 0.5), Vec3::Y, &p, &t).is_none());
+    }
+
+    #[test]
+    fn segment_distance() {
+        assert_eq!(point_segment_distance(Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO, Vec3::X), 1.0);
+        assert_eq!(point_segment_distance(Vec3::new(3.0, 0.0, 0.0), Vec3::ZERO, Vec3::X), 2.0);
+        assert_eq!(point_segment_distance(Vec3::ONE, Vec3::ONE, Vec3::ONE), 0.0);
+    }
+}

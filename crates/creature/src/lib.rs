@@ -1,0 +1,47 @@
+//! # creature
+//!
+//! Procedural creatures for games: a seeded [`Genome`] becomes a [`Creature`] (body mesh,
+//! skeleton, skin weights, sockets, motion figures) in well under a millisecond.
+//!
+//! ## Data flow
+//! ```text
+//! seed (u64) + Kind ──Genome::sample──▶ Genome    (all randomness ends here; serde JSON)
+//! Genome ──build (pure)──▶ Creature               (mesh, skeleton, sockets, motion figures)
+//! ```
+//!
+//! ## Conventions
+//! - Units: metres, seconds, radians.
+//! - Axes: right-handed, `+y` up, the creature faces `+z` (glTF's convention), `+x` is the
+//!   creature's left. The ground is `y = 0`; the `root` joint stands on it under the body centre.
+//! - Joint names use letters, digits and `_` only: `root`, `spine_00`, `neck_00`, `tail_00`,
+//!   `head`; sockets `socket_05_L`, `socket_05_R`, `socket_05_top`, numbered by spine bone from
+//!   the front, parented to that bone.
+//! - Determinism: the same kind, seed and crate version give the same creature, bit for bit.
+//!
+//! ## Example
+//! ```
+//! use creature::{Genome, Kind};
+//!
+//! let genome = Genome::sample(Kind::Walking, 42);
+//! let c = creature::try_build(&genome).expect("sampled genomes are valid");
+//! assert!(c.mesh.positions.iter().all(|p| p.y >= 0.0)); // nothing below the ground
+//! assert_eq!(c.skeleton.names[0], "root");
+//! // Round-trip the genome through JSON and rebuild the same creature.
+//! let again = creature::build(&Genome::from_json(&genome.to_json()).unwrap());
+//! assert_eq!(again, c);
+//! ```
+
+pub mod body;
+pub mod build;
+pub mod creature;
+pub mod genome;
+pub mod geometry;
+pub mod quality;
+pub mod rig;
+
+pub use body::BaseBody;
+pub use build::{build, try_build};
+pub use creature::{Creature, Mesh, Part};
+pub use genome::{Genome, GenomeError, Kind, Palette};
+pub use rig::autorig::{Side, Socket};
+pub use rig::{Skeleton, Transform};
