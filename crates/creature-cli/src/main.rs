@@ -9,7 +9,11 @@ use creature::{Creature, Genome, Kind};
 use rayon::prelude::*;
 
 #[derive(Parser)]
-#[command(name = "creature", version, about = "Procedural creatures: generate, inspect and batch-export rigged, skinned .glb files")]
+#[command(
+    name = "creature",
+    version,
+    about = "Procedural creatures: generate, inspect and batch-export rigged, skinned .glb files"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -68,12 +72,25 @@ fn main() -> ExitCode {
         Ok(c) => c,
         Err(e) => {
             use clap::error::ErrorKind;
-            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand) {
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
                 let _ = e.print();
-                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand { ExitCode::from(2) } else { ExitCode::SUCCESS };
+                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                    ExitCode::from(2)
+                } else {
+                    ExitCode::SUCCESS
+                };
             }
             let text = e.to_string();
-            let first = text.lines().next().unwrap_or("invalid arguments").trim_start_matches("error: ");
+            let first = text
+                .lines()
+                .next()
+                .unwrap_or("invalid arguments")
+                .trim_start_matches("error: ");
             eprintln!("creature: error: {first} (see 'creature --help')");
             return ExitCode::from(2);
         }
@@ -89,7 +106,12 @@ fn main() -> ExitCode {
 
 fn run(cmd: Command) -> Result<(), String> {
     match cmd {
-        Command::New { kind, seed, genome, output } => {
+        Command::New {
+            kind,
+            seed,
+            genome,
+            output,
+        } => {
             let genome = match genome {
                 Some(path) => read_genome(&path)?,
                 None => {
@@ -111,17 +133,26 @@ fn run(cmd: Command) -> Result<(), String> {
             Ok(())
         }
         Command::Inspect { file } => {
-            let bytes = std::fs::read(&file).map_err(|e| format!("cannot read {}: {e}", file.display()))?;
-            let s = creature_gltf::read_summary(&bytes).map_err(|e| format!("{}: {e}", file.display()))?;
+            let bytes =
+                std::fs::read(&file).map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+            let s = creature_gltf::read_summary(&bytes)
+                .map_err(|e| format!("{}: {e}", file.display()))?;
             print!("{}", inspect_text(&file, &s));
             Ok(())
         }
-        Command::Batch { kind, count, start, out } => batch(kind, count, start, &out),
+        Command::Batch {
+            kind,
+            count,
+            start,
+            out,
+        } => batch(kind, count, start, &out),
     }
 }
 
 fn random_seed() -> u64 {
-    let t = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos() as u64);
+    let t = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos() as u64);
     // SplitMix64 finaliser: nearby times give unrelated seeds.
     let mut z = t.wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -130,7 +161,8 @@ fn random_seed() -> u64 {
 }
 
 fn read_genome(path: &Path) -> Result<Genome, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read genome file {}: {e}", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read genome file {}: {e}", path.display()))?;
     Genome::from_json(&text).map_err(|e| format!("genome file {}: {e}", path.display()))
 }
 
@@ -139,7 +171,9 @@ fn one_line(c: &Creature, path: &Path) -> String {
         "wrote {} ({} {}, {} triangles, {} joints, {} sockets, scale {:.2}, {:.2} m long)",
         path.display(),
         c.kind(),
-        c.genome.seed.map_or_else(|| "from genome".to_owned(), |s| format!("seed {s}")),
+        c.genome
+            .seed
+            .map_or_else(|| "from genome".to_owned(), |s| format!("seed {s}")),
         c.mesh.triangles.len(),
         c.skeleton.len(),
         c.sockets.len(),
@@ -154,7 +188,12 @@ fn inspect_text(file: &Path, s: &creature_gltf::Summary) -> String {
     let _ = writeln!(o, "file         {}", file.display());
     if let Some(g) = &s.genome {
         let _ = writeln!(o, "kind         {}", g.kind);
-        let _ = writeln!(o, "seed         {}", g.seed.map_or_else(|| "none (edited or bred genome)".into(), |s| s.to_string()));
+        let _ = writeln!(
+            o,
+            "seed         {}",
+            g.seed
+                .map_or_else(|| "none (edited or bred genome)".into(), |s| s.to_string())
+        );
     }
     let _ = writeln!(o, "vertices     {}", s.vertices);
     let _ = writeln!(o, "triangles    {}", s.triangles);
@@ -168,11 +207,20 @@ fn inspect_text(file: &Path, s: &creature_gltf::Summary) -> String {
         };
         let _ = writeln!(o, "{:<12} {v:.3}{unit}", k.replace('_', " "));
     }
-    let anims = if s.animations.is_empty() { "none".to_owned() } else { s.animations.join(" ") };
+    let anims = if s.animations.is_empty() {
+        "none".to_owned()
+    } else {
+        s.animations.join(" ")
+    };
     let _ = writeln!(o, "animations   {anims}");
     match &s.genome {
         Some(g) => {
-            let bodies: Vec<String> = g.bodies.iter().zip(g.weights).map(|(b, w)| format!("{} {w:.2}", b.name())).collect();
+            let bodies: Vec<String> = g
+                .bodies
+                .iter()
+                .zip(g.weights)
+                .map(|(b, w)| format!("{} {w:.2}", b.name()))
+                .collect();
             let _ = writeln!(o, "bodies       {}", bodies.join(", "));
             let _ = writeln!(
                 o,
@@ -191,12 +239,17 @@ fn batch(kind: Kind, count: u64, start: u64, out: &Path) -> Result<(), String> {
     if count == 0 {
         return Err("--count must be at least 1".into());
     }
-    let end = start.checked_add(count).ok_or("--start plus --count overflows")?;
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create directory {}: {e}", out.display()))?;
+    let end = start
+        .checked_add(count)
+        .ok_or("--start plus --count overflows")?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| format!("cannot create directory {}: {e}", out.display()))?;
     let bar = indicatif::ProgressBar::new(count);
     bar.set_style(
-        indicatif::ProgressStyle::with_template("{spinner} {wide_bar} {pos}/{len} creatures, {per_sec}, eta {eta}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        indicatif::ProgressStyle::with_template(
+            "{spinner} {wide_bar} {pos}/{len} creatures, {per_sec}, eta {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     let done = AtomicUsize::new(0);
     let results: Vec<Result<(u64, String), String>> = (start..end)
@@ -216,9 +269,16 @@ fn batch(kind: Kind, count: u64, start: u64, out: &Path) -> Result<(), String> {
         let (seed, file) = r?;
         index.push(serde_json::json!({ "seed": seed, "kind": kind.name(), "file": file }));
     }
-    let json = serde_json::to_string_pretty(&serde_json::json!({ "kind": kind.name(), "creatures": index }))
+    let json = serde_json::to_string_pretty(
+        &serde_json::json!({ "kind": kind.name(), "creatures": index }),
+    )
+    .map_err(|e| e.to_string())?;
+    creature_gltf::write_atomic(&out.join("index.json"), json.as_bytes())
         .map_err(|e| e.to_string())?;
-    creature_gltf::write_atomic(&out.join("index.json"), json.as_bytes()).map_err(|e| e.to_string())?;
-    println!("wrote {} creatures and index.json to {}", done.load(Ordering::Relaxed), out.display());
+    println!(
+        "wrote {} creatures and index.json to {}",
+        done.load(Ordering::Relaxed),
+        out.display()
+    );
     Ok(())
 }

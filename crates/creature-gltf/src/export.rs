@@ -46,7 +46,8 @@ impl Bin {
         while !self.data.len().is_multiple_of(4) {
             self.data.push(0);
         }
-        let mut v = json!({ "buffer": 0, "byteOffset": self.data.len(), "byteLength": bytes.len() });
+        let mut v =
+            json!({ "buffer": 0, "byteOffset": self.data.len(), "byteLength": bytes.len() });
         if let Some(t) = target {
             v["target"] = t.into();
         }
@@ -55,8 +56,16 @@ impl Bin {
         self.views.len() - 1
     }
 
-    fn accessor(&mut self, view: usize, component: u32, count: usize, ty: &str, extra: Value) -> usize {
-        let mut a = json!({ "bufferView": view, "componentType": component, "count": count, "type": ty });
+    fn accessor(
+        &mut self,
+        view: usize,
+        component: u32,
+        count: usize,
+        ty: &str,
+        extra: Value,
+    ) -> usize {
+        let mut a =
+            json!({ "bufferView": view, "componentType": component, "count": count, "type": ty });
         if let (Value::Object(a), Value::Object(e)) = (&mut a, extra) {
             a.extend(e);
         }
@@ -92,14 +101,36 @@ pub fn to_glb(c: &Creature) -> Vec<u8> {
             wgt.extend(m.weights[i]);
         }
     }
-    let (lo, hi) = pos.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(l, h), p| (l.min(*p), h.max(*p)));
+    let (lo, hi) = pos.iter().fold(
+        (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+        |(l, h), p| (l.min(*p), h.max(*p)),
+    );
 
-    let mut bin = Bin { data: Vec::new(), views: Vec::new(), accessors: Vec::new() };
-    let v = bin.view(&f32_bytes(pos.iter().flat_map(|p| p.to_array())), Some(ARRAY_BUFFER));
-    let a_pos = bin.accessor(v, FLOAT, n, "VEC3", json!({ "min": lo.to_array(), "max": hi.to_array() }));
-    let v = bin.view(&f32_bytes(nor.iter().flat_map(|p| p.to_array())), Some(ARRAY_BUFFER));
+    let mut bin = Bin {
+        data: Vec::new(),
+        views: Vec::new(),
+        accessors: Vec::new(),
+    };
+    let v = bin.view(
+        &f32_bytes(pos.iter().flat_map(|p| p.to_array())),
+        Some(ARRAY_BUFFER),
+    );
+    let a_pos = bin.accessor(
+        v,
+        FLOAT,
+        n,
+        "VEC3",
+        json!({ "min": lo.to_array(), "max": hi.to_array() }),
+    );
+    let v = bin.view(
+        &f32_bytes(nor.iter().flat_map(|p| p.to_array())),
+        Some(ARRAY_BUFFER),
+    );
     let a_nor = bin.accessor(v, FLOAT, n, "VEC3", json!({}));
-    let v = bin.view(&f32_bytes(col.iter().flatten().copied()), Some(ARRAY_BUFFER));
+    let v = bin.view(
+        &f32_bytes(col.iter().flatten().copied()),
+        Some(ARRAY_BUFFER),
+    );
     let a_col = bin.accessor(v, FLOAT, n, "VEC3", json!({}));
     let jbytes: Vec<u8> = jnt.iter().flat_map(|j| j.to_le_bytes()).collect();
     let v = bin.view(&jbytes, Some(ARRAY_BUFFER));
@@ -108,7 +139,10 @@ pub fn to_glb(c: &Creature) -> Vec<u8> {
     let a_wgt = bin.accessor(v, FLOAT, n, "VEC4", json!({}));
 
     let rest = c.skeleton.rest_model();
-    let ibm = f32_bytes(rest.iter().flat_map(|a| Mat4::from(a.inverse()).to_cols_array()));
+    let ibm = f32_bytes(
+        rest.iter()
+            .flat_map(|a| Mat4::from(a.inverse()).to_cols_array()),
+    );
     let v = bin.view(&ibm, None);
     let a_ibm = bin.accessor(v, FLOAT, rest.len(), "MAT4", json!({}));
 
@@ -177,7 +211,10 @@ pub fn to_glb(c: &Creature) -> Vec<u8> {
         "bufferViews": bin.views,
         "buffers": [{ "byteLength": bin.data.len() }],
     });
-    glb(&serde_json::to_vec(&root).expect("JSON always serialises"), bin.data)
+    glb(
+        &serde_json::to_vec(&root).expect("JSON always serialises"),
+        bin.data,
+    )
 }
 
 /// Packs JSON and binary chunks into a GLB container.
@@ -206,13 +243,22 @@ fn glb(json: &[u8], mut bin: Vec<u8>) -> Vec<u8> {
 /// Writes `bytes` to `path` atomically: to a temporary file beside it, then renamed into
 /// place, so a failure never leaves a partial file at `path`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
-    let err = |source| ExportError::Write { path: path.display().to_string(), source };
+    let err = |source| ExportError::Write {
+        path: path.display().to_string(),
+        source,
+    };
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => std::path::PathBuf::from("."),
     };
-    let name = path.file_name().ok_or_else(|| err(std::io::Error::other("the path has no file name")))?;
-    let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
+    let name = path
+        .file_name()
+        .ok_or_else(|| err(std::io::Error::other("the path has no file name")))?;
+    let tmp = dir.join(format!(
+        ".{}.{}.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;

@@ -8,9 +8,9 @@ use crate::body::ffd::{self, CREATURE_DEGREE, Lattice};
 use crate::body::head;
 use crate::creature::{Creature, Mesh, Part};
 use crate::genome::{Genome, GenomeError, Kind};
+use crate::rig::Transform;
 use crate::rig::autorig::{self, SPINE_INSET};
 use crate::rig::skin::{self, INFLUENCES};
-use crate::rig::Transform;
 
 /// Forward speed of a creature of scale 1 and speed factor 1, metres per second.
 /// A creature's speed is `BASE_SPEED × scale × speed_factor`.
@@ -77,11 +77,13 @@ fn build_valid(g: &Genome) -> Creature {
     let back = tv.lerp(hv, SPINE_INSET);
     let n = autorig::bone_count(kind, length);
     let rig = autorig::rig(kind, front, back, n);
-    let (mut sockets, hip_widths) = autorig::sockets(&rig, &p, &tris);
+    let (mut sockets, hip_widths, socket_surface) = autorig::sockets(&rig, &p, &tris);
 
     let falloff = SKIN_FALLOFF * length;
-    let (mut joints, mut weights): (Vec<[u16; INFLUENCES]>, Vec<[f32; INFLUENCES]>) =
-        p.iter().map(|v| skin::weigh(*v, &rig.bones, falloff)).unzip();
+    let (mut joints, mut weights): (Vec<[u16; INFLUENCES]>, Vec<[f32; INFLUENCES]>) = p
+        .iter()
+        .map(|v| skin::weigh(*v, &rig.bones, falloff))
+        .unzip();
     let straight_body = p.clone();
 
     // 4.1.4: bend neck and tail through the rig, then bake the bent pose as the rest pose.
@@ -95,15 +97,25 @@ fn build_valid(g: &Genome) -> Creature {
     }
     let straight = rig.skeleton.rest_model();
     let bent = skeleton.rest_model();
-    let skin_mats: Vec<Affine3A> = bent.iter().zip(&straight).map(|(b, s)| *b * s.inverse()).collect();
+    let skin_mats: Vec<Affine3A> = bent
+        .iter()
+        .zip(&straight)
+        .map(|(b, s)| *b * s.inverse())
+        .collect();
     for (v, (j, w)) in p.iter_mut().zip(joints.iter().zip(&weights)) {
         *v = blend_point(&skin_mats, j, w, *v);
     }
-    for s in &mut sockets {
-        s.position = skin_mats[s.joint].transform_point3(s.position);
+    // Sockets stay on the skin they sit on, and hang from their bone at that offset.
+    for (s, on) in sockets.iter_mut().zip(&socket_surface) {
+        s.position = on.resolve(&p, &tris);
+        s.offset = bent[s.joint].inverse().transform_point3(s.position);
     }
 
-    let mut parts = vec![Part { name: "body".into(), vertices: 0..p.len(), triangles: 0..tris.len() }];
+    let mut parts = vec![Part {
+        name: "body".into(),
+        vertices: 0..p.len(),
+        triangles: 0..tris.len(),
+    }];
     let mut triangles = tris;
 
     // The spherical head at the neck tip, sized from the second neck bone's socket width.
@@ -117,7 +129,7 @@ fn build_valid(g: &Genome) -> Creature {
         } else {
             hip_widths.iter().copied().fold(0.0, f32::max)
         };
-        let radius = 0.5 * width * g.head_size;
+        let radius = 0.42 * width * g.head_size;
         let centre = tip_pos + dir * (0.35 * radius);
         let local = bent[tip].inverse().transform_point3(centre);
         let head_joint = skeleton.push("head", Some(tip), Transform::from_translation(local));
@@ -128,7 +140,11 @@ fn build_valid(g: &Genome) -> Creature {
         triangles.extend(ht.iter().map(|t| t.map(|i| i + v0 as u32)));
         joints.extend(std::iter::repeat_n([head_joint as u16, 0, 0, 0], hp.len()));
         weights.extend(std::iter::repeat_n([1.0, 0.0, 0.0, 0.0], hp.len()));
-        parts.push(Part { name: "head".into(), vertices: v0..p.len(), triangles: t0..triangles.len() });
+        parts.push(Part {
+            name: "head".into(),
+            vertices: v0..p.len(),
+            triangles: t0..triangles.len(),
+        });
     }
 
     // Ride height: the belly clears the ground by the genome's gap, raised if the bend or the
@@ -138,7 +154,7 @@ fn build_valid(g: &Genome) -> Creature {
     let lowest = p.iter().map(|v| v.y).fold(f32::MAX, f32::min);
     let ride = (bottom + (lo + (hi - lo) * g.ride_height) * length).max(-lowest + 0.002 * length);
 
-    let face_colors = colour_faces(g, &straight_body, &triangles, &parts);
+    let face_colors = colour_faces(g, &straight_body, &p, &triangles, &parts);
 
     // Scale and place on the ground: model = scale × (body + ride height).
     let s = g.scale;
@@ -159,7 +175,13 @@ fn build_valid(g: &Genome) -> Creature {
 
     Creature {
         genome: g.clone(),
-        mesh: Mesh { positions: p, triangles, face_colors, joints, weights },
+        mesh: Mesh {
+            positions: p,
+            triangles,
+            face_colors,
+            joints,
+            weights,
+        },
         parts,
         skeleton,
         spine: rig.spine,
@@ -189,32 +211,49 @@ fn lerp3(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {
 }
 
 /// Flat colours: belly colour underneath shading into the back colour, accent stripes across
-/// the back, a little per-face variation for the faceted look, the head tinted with the accent.
-fn colour_faces(g: &Genome, straight: &[Vec3], tris: &[[u32; 3]], parts: &[Part]) -> Vec<[f32; 3]> {
+/// the back, a little per-face variation for the faceted look; the head shades the same way,
+/// tinted towards the accent.
+fn colour_faces(
+    g: &Genome,
+    straight: &[Vec3],
+    bent: &[Vec3],
+    tris: &[[u32; 3]],
+    parts: &[Part],
+) -> Vec<[f32; 3]> {
     let pal = g.palette;
     let body = &parts[0];
     let (lo, hi) = ffd::bounds(&straight[body.vertices.clone()]);
     let size = (hi - lo).max(Vec3::splat(1e-6));
+    let head_bounds = parts.get(1).map(|h| ffd::bounds(&bent[h.vertices.clone()]));
+    let centroid =
+        |p: &[Vec3], t: &[u32; 3]| (p[t[0] as usize] + p[t[1] as usize] + p[t[2] as usize]) / 3.0;
     tris.iter()
         .enumerate()
         .map(|(i, t)| {
             // A deterministic hash of the face index gives ±4% shade.
             let h = ((i as u32).wrapping_mul(2_654_435_761) >> 16) as f32 / 65_536.0;
             let shade = 0.96 + 0.08 * h;
-            let c = if body.triangles.contains(&i) {
-                let cs = (straight[t[0] as usize] + straight[t[1] as usize] + straight[t[2] as usize]) / 3.0;
-                let up = ((cs.y - lo.y) / size.y).clamp(0.0, 1.0);
-                let f = smoothstep(0.2, 0.6, up);
-                let mut c = lerp3(pal.belly, pal.back, f);
-                if g.stripes > 0 && up > 0.55 {
+            let c = match head_bounds {
+                Some((hlo, hhi)) if !body.triangles.contains(&i) => {
+                    let up =
+                        ((centroid(bent, t).y - hlo.y) / (hhi.y - hlo.y).max(1e-6)).clamp(0.0, 1.0);
+                    lerp3(
+                        lerp3(pal.belly, pal.back, smoothstep(0.15, 0.55, up)),
+                        pal.accent,
+                        0.15,
+                    )
+                }
+                _ => {
+                    let cs = centroid(straight, t);
+                    let up = ((cs.y - lo.y) / size.y).clamp(0.0, 1.0);
                     let u = (cs.z - lo.z) / size.z;
-                    if (u * g.stripes as f32 + 0.25).fract() < 0.3 {
-                        c = pal.accent;
+                    if g.stripes > 0 && up > 0.55 && (u * f32::from(g.stripes) + 0.25).fract() < 0.3
+                    {
+                        pal.accent
+                    } else {
+                        lerp3(pal.belly, pal.back, smoothstep(0.2, 0.6, up))
                     }
                 }
-                c
-            } else {
-                lerp3(pal.back, pal.accent, 0.3)
             };
             c.map(|x| (x * shade).clamp(0.0, 1.0))
         })

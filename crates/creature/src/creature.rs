@@ -5,9 +5,9 @@ use std::ops::Range;
 use glam::Vec3;
 
 use crate::genome::{Genome, Kind};
+use crate::rig::Skeleton;
 use crate::rig::autorig::Socket;
 use crate::rig::skin::INFLUENCES;
-use crate::rig::Skeleton;
 
 /// One skinned triangle mesh in model space, at rest. Vertices are shared between triangles
 /// here (so geometry queries see a closed surface); exporters unweld them for flat shading.

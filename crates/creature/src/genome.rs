@@ -213,7 +213,11 @@ fn hsv(h: f32, s: f32, v: f32) -> [f32; 3] {
         _ => (c, 0.0, x),
     };
     let m = v - c;
-    [(r + m).clamp(0.0, 1.0), (g + m).clamp(0.0, 1.0), (b + m).clamp(0.0, 1.0)]
+    [
+        (r + m).clamp(0.0, 1.0),
+        (g + m).clamp(0.0, 1.0),
+        (b + m).clamp(0.0, 1.0),
+    ]
 }
 
 impl Genome {
@@ -245,14 +249,22 @@ impl Genome {
         } else {
             (0.0, 0.0)
         };
-        let head_size = range((0.8, 1.35));
+        let head_size = range((0.75, 1.2));
         let scale = range((0.5, 2.0));
         let speed_factor = range((0.7, 1.5));
 
         let hue = range((0.0, 1.0));
         let back = hsv(hue, range((0.35, 0.8)), range((0.35, 0.8)));
-        let belly = hsv(hue + range((-0.08, 0.08)), range((0.1, 0.35)), range((0.75, 0.95)));
-        let accent_hue = if range((0.0, 1.0)) < 0.5 { hue + 0.5 } else { hue + range((-0.15, 0.15)) };
+        let belly = hsv(
+            hue + range((-0.08, 0.08)),
+            range((0.1, 0.35)),
+            range((0.75, 0.95)),
+        );
+        let accent_hue = if range((0.0, 1.0)) < 0.5 {
+            hue + 0.5
+        } else {
+            hue + range((-0.15, 0.15))
+        };
         let accent = hsv(accent_hue, range((0.5, 0.9)), range((0.2, 0.9)));
         let stripes = rng.random_range(0..=8u8);
 
@@ -271,7 +283,11 @@ impl Genome {
             head_size,
             scale,
             speed_factor,
-            palette: Palette { back, belly, accent },
+            palette: Palette {
+                back,
+                belly,
+                accent,
+            },
             stripes,
         }
     }
@@ -301,7 +317,11 @@ impl Genome {
             });
         }
         let (lo, hi) = FFD_RANGE;
-        for (name, genes) in [("ffd_x", &self.ffd_x[..]), ("ffd_y", &self.ffd_y[..]), ("ffd_z", &self.ffd_z[..])] {
+        for (name, genes) in [
+            ("ffd_x", &self.ffd_x[..]),
+            ("ffd_y", &self.ffd_y[..]),
+            ("ffd_z", &self.ffd_z[..]),
+        ] {
             for (i, g) in genes.iter().enumerate() {
                 check(&format!("{name}[{i}]"), *g, lo, hi)?;
             }
@@ -362,10 +382,14 @@ mod tests {
             for seed in 0..200 {
                 let a = Genome::sample(kind, seed);
                 assert_eq!(a, Genome::sample(kind, seed));
-                a.validate().unwrap_or_else(|e| panic!("{kind} seed {seed}: {e}"));
+                a.validate()
+                    .unwrap_or_else(|e| panic!("{kind} seed {seed}: {e}"));
             }
         }
-        assert_ne!(Genome::sample(Kind::Walking, 1), Genome::sample(Kind::Walking, 2));
+        assert_ne!(
+            Genome::sample(Kind::Walking, 1),
+            Genome::sample(Kind::Walking, 2)
+        );
     }
 
     #[test]
@@ -397,7 +421,10 @@ mod tests {
         let mut g = Genome::sample(Kind::Walking, 3);
         g.ffd_y[4] = 7.5;
         let e = g.validate().unwrap_err().to_string();
-        assert!(e.contains("ffd_y[4]") && e.contains("7.5") && e.contains("[0.3, 2]"), "{e}");
+        assert!(
+            e.contains("ffd_y[4]") && e.contains("7.5") && e.contains("[0.3, 2]"),
+            "{e}"
+        );
 
         let mut g = Genome::sample(Kind::Walking, 3);
         g.scale = f32::NAN;
@@ -419,10 +446,17 @@ mod tests {
     #[test]
     fn bad_json_is_an_error_not_a_panic() {
         assert!(matches!(Genome::from_json("{"), Err(GenomeError::Json(_))));
-        assert!(matches!(Genome::from_json("{\"kind\": \"walking\"}"), Err(GenomeError::Json(_))));
-        let mut v: serde_json::Value = serde_json::from_str(&Genome::sample(Kind::Swimming, 1).to_json()).unwrap();
+        assert!(matches!(
+            Genome::from_json("{\"kind\": \"walking\"}"),
+            Err(GenomeError::Json(_))
+        ));
+        let mut v: serde_json::Value =
+            serde_json::from_str(&Genome::sample(Kind::Swimming, 1).to_json()).unwrap();
         v["kind"] = "crawling".into();
-        assert!(matches!(Genome::from_json(&v.to_string()), Err(GenomeError::Json(_))));
+        assert!(matches!(
+            Genome::from_json(&v.to_string()),
+            Err(GenomeError::Json(_))
+        ));
     }
 
     #[test]

@@ -31,10 +31,19 @@ pub fn ray_triangle(origin: Vec3, dir: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Optio
 
 /// The nearest hit of a ray against a mesh: `(distance, triangle index)`.
 #[must_use]
-pub fn ray_mesh(origin: Vec3, dir: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> Option<(f32, usize)> {
+pub fn ray_mesh(
+    origin: Vec3,
+    dir: Vec3,
+    positions: &[Vec3],
+    triangles: &[[u32; 3]],
+) -> Option<(f32, usize)> {
     let mut best: Option<(f32, usize)> = None;
     for (i, t) in triangles.iter().enumerate() {
-        let (a, b, c) = (positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]);
+        let (a, b, c) = (
+            positions[t[0] as usize],
+            positions[t[1] as usize],
+            positions[t[2] as usize],
+        );
         // Cheap rejection: the ray's line must pass within the triangle's bounds on the two
         // axes the ray does not move along (exact for axis-aligned rays, conservative otherwise).
         if dir.x == 0.0 && (origin.x < a.x.min(b.x).min(c.x) || origin.x > a.x.max(b.x).max(c.x)) {
@@ -62,7 +71,11 @@ pub fn contains(p: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> bool {
     let dir = Vec3::new(0.8732, 0.3123, 0.3746).normalize();
     let mut crossings = 0;
     for t in triangles {
-        let (a, b, c) = (positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]);
+        let (a, b, c) = (
+            positions[t[0] as usize],
+            positions[t[1] as usize],
+            positions[t[2] as usize],
+        );
         if ray_triangle(p, dir, a, b, c).is_some() {
             crossings += 1;
         }
@@ -75,7 +88,11 @@ pub fn contains(p: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> bool {
 pub fn point_segment_distance(p: Vec3, a: Vec3, b: Vec3) -> f32 {
     let ab = b - a;
     let len2 = ab.length_squared();
-    let t = if len2 > 0.0 { ((p - a).dot(ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if len2 > 0.0 {
+        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     p.distance(a + ab * t)
 }
 
@@ -124,7 +141,12 @@ pub fn distance_to_mesh(p: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> 
     triangles
         .iter()
         .map(|t| {
-            let q = closest_point_triangle(p, positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]);
+            let q = closest_point_triangle(
+                p,
+                positions[t[0] as usize],
+                positions[t[1] as usize],
+                positions[t[2] as usize],
+            );
             p.distance(q)
         })
         .fold(f32::MAX, f32::min)
@@ -135,10 +157,22 @@ mod tests {
     use super::*;
 
     fn cube() -> (Vec<Vec3>, Vec<[u32; 3]>) {
-        let p = (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32)).collect();
+        let p = (0..8)
+            .map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32))
+            .collect();
         let t = vec![
-            [0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], [0, 1, 4], [1, 5, 4],
-            [2, 6, 3], [3, 6, 7], [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5],
+            [0, 2, 1],
+            [1, 2, 3],
+            [4, 5, 6],
+            [5, 7, 6],
+            [0, 1, 4],
+            [1, 5, 4],
+            [2, 6, 3],
+            [3, 6, 7],
+            [0, 4, 2],
+            [2, 4, 6],
+            [1, 3, 5],
+            [3, 7, 5],
         ];
         (p, t)
     }
@@ -166,8 +200,14 @@ mod tests {
 
     #[test]
     fn segment_distance() {
-        assert_eq!(point_segment_distance(Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO, Vec3::X), 1.0);
-        assert_eq!(point_segment_distance(Vec3::new(3.0, 0.0, 0.0), Vec3::ZERO, Vec3::X), 2.0);
+        assert_eq!(
+            point_segment_distance(Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO, Vec3::X),
+            1.0
+        );
+        assert_eq!(
+            point_segment_distance(Vec3::new(3.0, 0.0, 0.0), Vec3::ZERO, Vec3::X),
+            2.0
+        );
         assert_eq!(point_segment_distance(Vec3::ONE, Vec3::ONE, Vec3::ONE), 0.0);
     }
 }

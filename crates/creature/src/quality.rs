@@ -9,7 +9,11 @@ use crate::geometry;
 /// The lowest `y` of any mesh vertex (the ground is `y = 0`).
 #[must_use]
 pub fn lowest_point(c: &Creature) -> f32 {
-    c.mesh.positions.iter().map(|p| p.y).fold(f32::MAX, f32::min)
+    c.mesh
+        .positions
+        .iter()
+        .map(|p| p.y)
+        .fold(f32::MAX, f32::min)
 }
 
 /// Whether every number in the mesh, skeleton and sockets is finite.
@@ -19,14 +23,24 @@ pub fn all_finite(c: &Creature) -> bool {
     m.positions.iter().all(|p| p.is_finite())
         && m.weights.iter().flatten().all(|w| w.is_finite())
         && m.face_colors.iter().flatten().all(|x| x.is_finite())
-        && c.skeleton.rest.iter().all(|t| t.translation.is_finite() && t.rotation.is_finite())
-        && c.sockets.iter().all(|s| s.position.is_finite() && s.offset.is_finite())
-        && [c.body_length, c.ride_height, c.scale, c.speed].iter().all(|x| x.is_finite())
+        && c.skeleton
+            .rest
+            .iter()
+            .all(|t| t.translation.is_finite() && t.rotation.is_finite())
+        && c.sockets
+            .iter()
+            .all(|s| s.position.is_finite() && s.offset.is_finite())
+        && [c.body_length, c.ride_height, c.scale, c.speed]
+            .iter()
+            .all(|x| x.is_finite())
 }
 
 fn part_geometry<'a>(c: &'a Creature, part: &Part) -> (&'a [Vec3], Vec<[u32; 3]>) {
     let v0 = part.vertices.start as u32;
-    let tris = c.mesh.triangles[part.triangles.clone()].iter().map(|t| t.map(|i| i - v0)).collect();
+    let tris = c.mesh.triangles[part.triangles.clone()]
+        .iter()
+        .map(|t| t.map(|i| i - v0))
+        .collect();
     (&c.mesh.positions[part.vertices.clone()], tris)
 }
 
@@ -34,7 +48,9 @@ fn part_geometry<'a>(c: &'a Creature, part: &Part) -> (&'a [Vec3], Vec<[u32; 3]>
 /// `(spine index, point)`. Empty when every bone lies inside.
 #[must_use]
 pub fn bones_outside_body(c: &Creature) -> Vec<(usize, Vec3)> {
-    let Some(body) = c.part("body") else { return Vec::new() };
+    let Some(body) = c.part("body") else {
+        return Vec::new();
+    };
     let (pos, tris) = part_geometry(c, body);
     let model = c.skeleton.rest_model();
     let at = |k: usize| Vec3::from(model[c.spine[k]].translation);
@@ -56,7 +72,9 @@ pub fn bones_outside_body(c: &Creature) -> Vec<(usize, Vec3)> {
 /// The largest distance of a socket from the body surface, as a fraction of body length.
 #[must_use]
 pub fn worst_socket_offset(c: &Creature) -> f32 {
-    let Some(body) = c.part("body") else { return 0.0 };
+    let Some(body) = c.part("body") else {
+        return 0.0;
+    };
     let (pos, tris) = part_geometry(c, body);
     c.sockets
         .iter()
@@ -86,7 +104,9 @@ pub fn bad_skin_weight(c: &Creature) -> Option<(usize, String)> {
             }
         }
     }
-    if c.mesh.weights.len() != c.mesh.positions.len() || c.mesh.joints.len() != c.mesh.positions.len() {
+    if c.mesh.weights.len() != c.mesh.positions.len()
+        || c.mesh.joints.len() != c.mesh.positions.len()
+    {
         return Some((0, "weights and vertices differ in count".into()));
     }
     None

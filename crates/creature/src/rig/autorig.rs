@@ -22,7 +22,8 @@ pub const SPINE_INSET: f32 = 0.04;
 
 /// The head and tail vertices: of the vertices within a small threshold of the mesh centre's
 /// `x` and `y`, the two farthest apart; the head is the one further along `+z`. The threshold
-/// starts at 5% of the body's width and height and doubles until two vertices qualify.
+/// starts at 10% of the body's width and height and widens until the pair spans at least half
+/// the body's longest extent (so two neighbours at one end never pass for head and tail).
 ///
 /// # Panics
 /// If `positions` has fewer than two vertices.
@@ -32,30 +33,47 @@ pub fn head_and_tail(positions: &[Vec3]) -> (usize, usize) {
     let centre = positions.iter().copied().sum::<Vec3>() / positions.len() as f32;
     let (lo, hi) = crate::body::ffd::bounds(positions);
     let size = hi - lo;
-    let mut frac = 0.05;
-    let candidates = loop {
+    let farthest = |candidates: &[usize]| {
+        let mut best = (
+            -1.0f32,
+            candidates[0],
+            candidates[candidates.len().min(2) - 1],
+        );
+        for (n, &a) in candidates.iter().enumerate() {
+            for &b in &candidates[n + 1..] {
+                let d = positions[a].distance_squared(positions[b]);
+                if d > best.0 {
+                    best = (d, a, b);
+                }
+            }
+        }
+        best
+    };
+    let mut frac = 0.1;
+    let (_, a, b) = loop {
         let c: Vec<usize> = (0..positions.len())
             .filter(|&i| {
                 let d = positions[i] - centre;
                 d.x.abs() <= frac * size.x && d.y.abs() <= frac * size.y
             })
             .collect();
-        if c.len() >= 2 || frac > 1.0 {
-            break if c.len() >= 2 { c } else { (0..positions.len()).collect() };
-        }
-        frac *= 2.0;
-    };
-    let mut best = (0.0f32, candidates[0], candidates[1]);
-    for (n, &a) in candidates.iter().enumerate() {
-        for &b in &candidates[n + 1..] {
-            let d = positions[a].distance_squared(positions[b]);
-            if d > best.0 {
-                best = (d, a, b);
+        if c.len() >= 2 {
+            let best = farthest(&c);
+            if best.0.sqrt() >= 0.5 * size.max_element() {
+                break best;
             }
         }
+        if frac >= 1.0 {
+            let all: Vec<usize> = (0..positions.len()).collect();
+            break farthest(&all);
+        }
+        frac *= 1.5;
+    };
+    if positions[a].z >= positions[b].z {
+        (a, b)
+    } else {
+        (b, a)
     }
-    let (_, a, b) = best;
-    if positions[a].z >= positions[b].z { (a, b) } else { (b, a) }
 }
 
 /// Spine bone count for a body `length` long: `length / BONE_LENGTH`, clamped, and odd for
@@ -63,7 +81,11 @@ pub fn head_and_tail(positions: &[Vec3]) -> (usize, usize) {
 #[must_use]
 pub fn bone_count(kind: Kind, length: f32) -> usize {
     let n = ((length / BONE_LENGTH).round() as usize).clamp(MIN_BONES, MAX_BONES);
-    if kind.centre_rooted() && n % 2 == 0 { n + 1 } else { n }
+    if kind.centre_rooted() && n.is_multiple_of(2) {
+        n + 1
+    } else {
+        n
+    }
 }
 
 /// Which side of its bone a socket is on.
@@ -142,11 +164,20 @@ pub struct BodyRig {
 /// to the tail.
 #[must_use]
 pub fn rig(kind: Kind, front: Vec3, back: Vec3, n: usize) -> BodyRig {
-    let points: Vec<Vec3> = (0..=n).map(|i| front.lerp(back, i as f32 / n as f32)).collect();
+    let points: Vec<Vec3> = (0..=n)
+        .map(|i| front.lerp(back, i as f32 / n as f32))
+        .collect();
     let mut sk = Skeleton::default();
     let root = sk.push("root", None, Transform::IDENTITY);
     let mut spine = vec![usize::MAX; n];
-    let mut bones = vec![SkinBone { joint: 0, start: Vec3::ZERO, end: Vec3::ZERO }; n];
+    let mut bones = vec![
+        SkinBone {
+            joint: 0,
+            start: Vec3::ZERO,
+            end: Vec3::ZERO
+        };
+        n
+    ];
     let mut neck = Vec::new();
     let mut tail = Vec::new();
     let add = |sk: &mut Skeleton, name: String, parent: usize, at: Vec3| {
@@ -158,13 +189,21 @@ pub fn rig(kind: Kind, front: Vec3, back: Vec3, n: usize) -> BodyRig {
         let centre = 0.5 * (points[c] + points[c + 1]);
         let s = add(&mut sk, "spine_00".into(), root, centre);
         spine[c] = s;
-        bones[c] = SkinBone { joint: s, start: points[c], end: points[c + 1] };
+        bones[c] = SkinBone {
+            joint: s,
+            start: points[c],
+            end: points[c + 1],
+        };
         let mut parent = s;
         for j in 0..c {
             let k = c - 1 - j;
             let joint = add(&mut sk, format!("neck_{j:02}"), parent, points[k + 1]);
             spine[k] = joint;
-            bones[k] = SkinBone { joint, start: points[k + 1], end: points[k] };
+            bones[k] = SkinBone {
+                joint,
+                start: points[k + 1],
+                end: points[k],
+            };
             neck.push(joint);
             parent = joint;
         }
@@ -173,7 +212,11 @@ pub fn rig(kind: Kind, front: Vec3, back: Vec3, n: usize) -> BodyRig {
             let k = c + 1 + j;
             let joint = add(&mut sk, format!("tail_{j:02}"), parent, points[k]);
             spine[k] = joint;
-            bones[k] = SkinBone { joint, start: points[k], end: points[k + 1] };
+            bones[k] = SkinBone {
+                joint,
+                start: points[k],
+                end: points[k + 1],
+            };
             tail.push(joint);
             parent = joint;
         }
@@ -182,11 +225,22 @@ pub fn rig(kind: Kind, front: Vec3, back: Vec3, n: usize) -> BodyRig {
         for k in 0..n {
             let joint = add(&mut sk, format!("spine_{k:02}"), parent, points[k]);
             spine[k] = joint;
-            bones[k] = SkinBone { joint, start: points[k], end: points[k + 1] };
+            bones[k] = SkinBone {
+                joint,
+                start: points[k],
+                end: points[k + 1],
+            };
             parent = joint;
         }
     }
-    BodyRig { skeleton: sk, spine, bones, neck, tail, points }
+    BodyRig {
+        skeleton: sk,
+        spine,
+        bones,
+        neck,
+        tail,
+        points,
+    }
 }
 
 fn model_position(sk: &Skeleton, joint: usize) -> Vec3 {
@@ -202,12 +256,18 @@ fn model_position(sk: &Skeleton, joint: usize) -> Vec3 {
 
 /// Sockets at every spine bone but the first and last: from the middle of the bone, the
 /// nearest surface point to the left, right and top (a ray cast against the body). Also
-/// returns each spine bone's hip width (left–right socket distance; 0 at the ends).
+/// returns each spine bone's hip width (left–right socket distance; 0 at the ends), and for
+/// each socket the triangle it lies on with its barycentric coordinates there.
 #[must_use]
-pub fn sockets(rig: &BodyRig, positions: &[Vec3], triangles: &[[u32; 3]]) -> (Vec<Socket>, Vec<f32>) {
+pub fn sockets(
+    rig: &BodyRig,
+    positions: &[Vec3],
+    triangles: &[[u32; 3]],
+) -> (Vec<Socket>, Vec<f32>, Vec<SurfacePoint>) {
     let n = rig.spine.len();
     let mut out = Vec::with_capacity(3 * n.saturating_sub(2));
     let mut widths = vec![0.0; n];
+    let mut surface = Vec::with_capacity(out.capacity());
     for k in 1..n.saturating_sub(1) {
         let bone = rig.bones[k];
         let from = 0.5 * (bone.start + bone.end);
@@ -215,12 +275,22 @@ pub fn sockets(rig: &BodyRig, positions: &[Vec3], triangles: &[[u32; 3]]) -> (Ve
         let mut lr = [Vec3::ZERO; 2];
         for side in [Side::Left, Side::Right, Side::Top] {
             let dir = side.direction();
-            let hit = match ray_mesh(from, dir, positions, triangles) {
-                Some((d, _)) => from + dir * d,
+            let (hit, on) = match ray_mesh(from, dir, positions, triangles) {
+                Some((d, tri)) => {
+                    let hit = from + dir * d;
+                    let [a, b, c] = triangles[tri].map(|i| positions[i as usize]);
+                    (hit, SurfacePoint::Triangle(tri, barycentric(hit, a, b, c)))
+                }
                 // The bone is inside the body, so the ray always hits; fall back to the
                 // farthest vertex that way should the mesh be open.
-                None => positions.iter().copied().max_by(|a, b| a.dot(dir).total_cmp(&b.dot(dir))).unwrap_or(from),
+                None => {
+                    let v = (0..positions.len())
+                        .max_by(|&a, &b| positions[a].dot(dir).total_cmp(&positions[b].dot(dir)))
+                        .unwrap_or(0);
+                    (positions[v], SurfacePoint::Vertex(v))
+                }
             };
+            surface.push(on);
             match side {
                 Side::Left => lr[0] = hit,
                 Side::Right => lr[1] = hit,
@@ -237,7 +307,44 @@ pub fn sockets(rig: &BodyRig, positions: &[Vec3], triangles: &[[u32; 3]]) -> (Ve
         }
         widths[k] = lr[0].distance(lr[1]);
     }
-    (out, widths)
+    (out, widths, surface)
+}
+
+/// Where on a mesh a point lies: inside a triangle (with barycentric weights of its three
+/// corners) or at a vertex.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SurfacePoint {
+    /// Triangle index and barycentric coordinates.
+    Triangle(usize, Vec3),
+    /// Vertex index.
+    Vertex(usize),
+}
+
+impl SurfacePoint {
+    /// The point on a mesh with these `positions` (for example after the mesh is deformed).
+    #[must_use]
+    pub fn resolve(self, positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec3 {
+        match self {
+            SurfacePoint::Triangle(t, w) => {
+                let [a, b, c] = triangles[t].map(|i| positions[i as usize]);
+                a * w.x + b * w.y + c * w.z
+            }
+            SurfacePoint::Vertex(v) => positions[v],
+        }
+    }
+}
+
+fn barycentric(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
+    let (v0, v1, v2) = (b - a, c - a, p - a);
+    let (d00, d01, d11) = (v0.dot(v0), v0.dot(v1), v1.dot(v1));
+    let (d20, d21) = (v2.dot(v0), v2.dot(v1));
+    let denom = d00 * d11 - d01 * d01;
+    if denom.abs() < 1e-20 {
+        return Vec3::new(1.0, 0.0, 0.0);
+    }
+    let v = (d11 * d20 - d01 * d21) / denom;
+    let w = (d00 * d21 - d01 * d20) / denom;
+    Vec3::new(1.0 - v - w, v, w)
 }
 
 #[cfg(test)]

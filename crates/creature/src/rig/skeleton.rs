@@ -15,12 +15,18 @@ pub struct Transform {
 
 impl Transform {
     /// No translation, no rotation.
-    pub const IDENTITY: Transform = Transform { translation: Vec3::ZERO, rotation: Quat::IDENTITY };
+    pub const IDENTITY: Transform = Transform {
+        translation: Vec3::ZERO,
+        rotation: Quat::IDENTITY,
+    };
 
     /// A pure translation.
     #[must_use]
     pub fn from_translation(translation: Vec3) -> Transform {
-        Transform { translation, rotation: Quat::IDENTITY }
+        Transform {
+            translation,
+            rotation: Quat::IDENTITY,
+        }
     }
 
     /// As an affine matrix.
@@ -64,7 +70,12 @@ impl Skeleton {
     ///
     /// # Panics
     /// If `parent` is not an existing joint.
-    pub fn push(&mut self, name: impl Into<String>, parent: Option<usize>, rest: Transform) -> usize {
+    pub fn push(
+        &mut self,
+        name: impl Into<String>,
+        parent: Option<usize>,
+        rest: Transform,
+    ) -> usize {
         if let Some(p) = parent {
             assert!(p < self.len(), "parent {p} of a new joint does not exist");
         }
@@ -85,7 +96,10 @@ impl Skeleton {
     /// # Panics
     /// If `local` or `out` is not as long as the skeleton.
     pub fn model_from_local(&self, local: &[Transform], out: &mut [Affine3A]) {
-        assert!(local.len() == self.len() && out.len() == self.len(), "pose length differs from the skeleton's");
+        assert!(
+            local.len() == self.len() && out.len() == self.len(),
+            "pose length differs from the skeleton's"
+        );
         for i in 0..self.len() {
             let l = local[i].to_affine();
             out[i] = match self.parents[i] {
@@ -115,7 +129,10 @@ mod tests {
         let a = s.push(
             "a",
             Some(r),
-            Transform { translation: Vec3::Z, rotation: Quat::from_rotation_x(std::f32::consts::FRAC_PI_2) },
+            Transform {
+                translation: Vec3::Z,
+                rotation: Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
+            },
         );
         s.push("b", Some(a), Transform::from_translation(Vec3::Z));
         let m = s.rest_model();

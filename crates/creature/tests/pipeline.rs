@@ -1,0 +1,207 @@
+//! The whole body pipeline over many seeds of each kind: the invariants of thesis 4.1.
+
+use creature::{Genome, Kind, Side, quality};
+
+const SEEDS: u64 = 1000;
+
+fn each_creature(mut f: impl FnMut(Kind, u64, &creature::Creature)) {
+    for kind in Kind::ALL {
+        for seed in 0..SEEDS {
+            let c = creature::try_build(&Genome::sample(kind, seed)).unwrap();
+            f(kind, seed, &c);
+        }
+    }
+}
+
+#[test]
+fn nothing_below_ground_and_no_nan_for_a_thousand_seeds_of_each_kind() {
+    each_creature(|kind, seed, c| {
+        assert!(quality::all_finite(c), "{kind} {seed}: non-finite number");
+        let low = quality::lowest_point(c);
+        assert!(low >= 0.0, "{kind} {seed}: vertex at y = {low}");
+        // The ride height is the body centre's height, above the lowest point.
+        assert!(c.ride_height > low);
+    });
+}
+
+#[test]
+fn head_in_front_of_tail_and_bones_inside_the_body() {
+    each_creature(|kind, seed, c| {
+        // The head/tail rule runs on the straight body, before the bend.
+        let mut g = c.genome.clone();
+        g.neck_bend = 0.0;
+        g.tail_bend = 0.0;
+        let straight = creature::build(&g);
+        let p = &straight.mesh.positions;
+        assert!(
+            p[c.head_vertex].z > p[c.tail_vertex].z,
+            "{kind} {seed}: head behind tail"
+        );
+        assert_eq!(
+            (straight.head_vertex, straight.tail_vertex),
+            (c.head_vertex, c.tail_vertex)
+        );
+        let out = quality::bones_outside_body(c);
+        assert!(
+            out.is_empty(),
+            "{kind} {seed}: bone points outside the body: {out:?}"
+        );
+    });
+}
+
+#[test]
+fn sockets_lie_on_the_surface_and_pair_up() {
+    each_creature(|kind, seed, c| {
+        let worst = quality::worst_socket_offset(c);
+        assert!(
+            worst < 1e-3,
+            "{kind} {seed}: a socket is {worst} body lengths off the surface"
+        );
+        let n = c.spine.len();
+        assert_eq!(c.sockets.len(), 3 * (n - 2), "{kind} {seed}");
+        for s in &c.sockets {
+            assert!((1..n - 1).contains(&s.spine_index));
+            assert_eq!(s.joint, c.spine[s.spine_index]);
+            let dx = s.position.x;
+            match s.side {
+                Side::Left => assert!(dx > 0.0, "{kind} {seed} {}: left socket at x {dx}", s.name),
+                Side::Right => {
+                    assert!(dx < 0.0, "{kind} {seed} {}: right socket at x {dx}", s.name)
+                }
+                Side::Top => {}
+            }
+        }
+        for k in 1..n - 1 {
+            assert!(c.hip_widths[k] > 0.0);
+        }
+    });
+}
+
+#[test]
+fn skin_weights_are_valid() {
+    each_creature(|kind, seed, c| {
+        if let Some((v, why)) = quality::bad_skin_weight(c) {
+            panic!("{kind} {seed}: vertex {v}: {why}");
+        }
+    });
+}
+
+#[test]
+fn skeleton_is_depth_first_and_named_as_designed() {
+    each_creature(|kind, seed, c| {
+        let sk = &c.skeleton;
+        assert_eq!(sk.names[0], "root");
+        for (i, p) in sk.parents.iter().enumerate().skip(1) {
+            assert!(
+                p.is_some_and(|p| p < i),
+                "{kind} {seed}: joint {i} parent {p:?}"
+            );
+        }
+        for n in &sk.names {
+            assert!(
+                n.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_'),
+                "{n}"
+            );
+        }
+        let model = sk.rest_model();
+        assert!(
+            model[0].translation.length() < 1e-6,
+            "root stands at the origin"
+        );
+        if kind.centre_rooted() {
+            assert!(
+                sk.find("head").is_some()
+                    && sk.find("neck_00").is_some()
+                    && sk.find("tail_00").is_some()
+            );
+            assert!(c.part("head").is_some());
+        } else {
+            assert_eq!(sk.parents[sk.find("spine_00").unwrap()], Some(0));
+            // Swimmers are rooted at the head: spine_00 is the front-most bone.
+            assert_eq!(c.spine[0], sk.find("spine_00").unwrap());
+        }
+    });
+}
+
+#[test]
+fn bend_stays_within_its_limit() {
+    for kind in [Kind::Walking, Kind::Flying] {
+        for seed in 0..200 {
+            let c = creature::build(&Genome::sample(kind, seed));
+            let limit =
+                (2.0 * creature::build::MAX_CHAIN_BEND_DEG / c.spine.len() as f32).to_radians();
+            let mut total = 0.0;
+            for (i, name) in c.skeleton.names.iter().enumerate() {
+                if name.starts_with("neck_") || name.starts_with("tail_") {
+                    let a = c.skeleton.rest[i].rotation.to_axis_angle().1;
+                    assert!(a <= limit + 1e-5, "{kind} {seed} {name}: {a} > {limit}");
+                    if name.starts_with("neck_") {
+                        total += a;
+                    }
+                }
+            }
+            assert!(total.to_degrees() < creature::build::MAX_CHAIN_BEND_DEG + 1e-3);
+        }
+    }
+}
+
+#[test]
+fn different_seeds_give_different_bodies_and_scales_vary() {
+    for kind in Kind::ALL {
+        let a = creature::build(&Genome::sample(kind, 10));
+        let b = creature::build(&Genome::sample(kind, 11));
+        assert_ne!(a.mesh.positions, b.mesh.positions);
+        let scales: Vec<f32> = (0..200)
+            .map(|s| creature::build(&Genome::sample(kind, s)).scale)
+            .collect();
+        let lo = scales.iter().copied().fold(f32::MAX, f32::min);
+        let hi = scales.iter().copied().fold(0.0, f32::max);
+        assert!(
+            lo >= 0.5 && hi <= 2.0 && hi - lo > 1.0,
+            "{kind}: scales {lo}..{hi}"
+        );
+    }
+}
+
+#[test]
+fn scale_makes_a_larger_animal_of_the_same_shape() {
+    let mut g = Genome::sample(Kind::Walking, 5);
+    g.scale = 1.0;
+    let one = creature::build(&g);
+    g.scale = 2.0;
+    let two = creature::build(&g);
+    for (a, b) in one.mesh.positions.iter().zip(&two.mesh.positions) {
+        assert!((*a * 2.0 - *b).length() < 1e-4);
+    }
+    assert!((two.ride_height - 2.0 * one.ride_height).abs() < 1e-4);
+    assert!((two.speed - 2.0 * one.speed).abs() < 1e-5);
+}
+
+#[test]
+fn ride_height_is_raised_when_the_bend_would_reach_the_ground() {
+    // A lowered head and tail on the lowest ride height must lift the body, not sink the head.
+    let mut g = Genome::sample(Kind::Walking, 8);
+    g.ride_height = 0.0;
+    g.neck_bend = -1.0;
+    g.tail_bend = -1.0;
+    g.head_size = 1.6;
+    let c = creature::build(&g);
+    assert!(quality::lowest_point(&c) >= 0.0);
+    g.neck_bend = 0.0;
+    g.tail_bend = 0.0;
+    let straight = creature::build(&g);
+    assert!(
+        c.ride_height > straight.ride_height,
+        "{} <= {}",
+        c.ride_height,
+        straight.ride_height
+    );
+}
+
+#[test]
+fn an_invalid_genome_is_an_error_from_try_build() {
+    let mut g = Genome::sample(Kind::Flying, 1);
+    g.ffd_z[2] = 0.0;
+    let e = creature::try_build(&g).unwrap_err().to_string();
+    assert!(e.contains("ffd_z[2]"), "{e}");
+}
