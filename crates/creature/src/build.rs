@@ -3,12 +3,15 @@
 
 use glam::{Affine3A, Quat, Vec3};
 
+use crate::assemble::{self, Assembly, BodyInfo};
+use crate::attach::Station;
 use crate::body::base;
 use crate::body::ffd::{self, CREATURE_DEGREE, Lattice};
 use crate::body::head;
 use crate::creature::{Creature, Mesh, Part};
 use crate::genome::{Genome, GenomeError, Kind};
-use crate::rig::Transform;
+use crate::limb_genes::Limbs;
+use crate::parts::PartMesh;
 use crate::rig::autorig::{self, SPINE_INSET};
 use crate::rig::skin::{self, INFLUENCES};
 
@@ -80,7 +83,7 @@ fn build_valid(g: &Genome) -> Creature {
     let (mut sockets, hip_widths, socket_surface) = autorig::sockets(&rig, &p, &tris);
 
     let falloff = SKIN_FALLOFF * length;
-    let (mut joints, mut weights): (Vec<[u16; INFLUENCES]>, Vec<[f32; INFLUENCES]>) = p
+    let (joints, weights): (Vec<[u16; INFLUENCES]>, Vec<[f32; INFLUENCES]>) = p
         .iter()
         .map(|v| skin::weigh(*v, &rig.bones, falloff))
         .unzip();
@@ -111,12 +114,26 @@ fn build_valid(g: &Genome) -> Creature {
         s.offset = bent[s.joint].inverse().transform_point3(s.position);
     }
 
-    let mut parts = vec![Part {
-        name: "body".into(),
-        vertices: 0..p.len(),
-        triangles: 0..tris.len(),
-    }];
-    let mut triangles = tris;
+    let mut asm = Assembly {
+        skeleton,
+        model: bent.clone(),
+        positions: Vec::new(),
+        triangles: Vec::new(),
+        joints: Vec::new(),
+        weights: Vec::new(),
+        parts: Vec::new(),
+        limbs: Vec::new(),
+    };
+    asm.add_part(
+        "body".into(),
+        PartMesh {
+            positions: p,
+            triangles: tris,
+            joints,
+            weights,
+        },
+        None,
+    );
 
     // The spherical head at the neck tip, sized from the second neck bone's socket width.
     if kind.centre_rooted() {
@@ -131,37 +148,84 @@ fn build_valid(g: &Genome) -> Creature {
         };
         let radius = 0.42 * width * g.head_size;
         let centre = tip_pos + dir * (0.35 * radius);
-        let local = bent[tip].inverse().transform_point3(centre);
-        let head_joint = skeleton.push("head", Some(tip), Transform::from_translation(local));
+        let head_joint = asm.skeleton.push_at(&mut asm.model, "head", tip, centre);
         let (hp, ht) = head::sphere(centre, dir, radius);
-        let v0 = p.len();
-        let t0 = triangles.len();
-        p.extend_from_slice(&hp);
-        triangles.extend(ht.iter().map(|t| t.map(|i| i + v0 as u32)));
-        joints.extend(std::iter::repeat_n([head_joint as u16, 0, 0, 0], hp.len()));
-        weights.extend(std::iter::repeat_n([1.0, 0.0, 0.0, 0.0], hp.len()));
-        parts.push(Part {
-            name: "head".into(),
-            vertices: v0..p.len(),
-            triangles: t0..triangles.len(),
-        });
+        let count = hp.len();
+        let head = PartMesh {
+            positions: hp,
+            triangles: ht,
+            joints: vec![[head_joint as u16, 0, 0, 0]; count],
+            weights: vec![[1.0, 0.0, 0.0, 0.0]; count],
+        };
+        asm.add_part("head".into(), head, Some(tip_pos));
     }
 
     // Ride height: the belly clears the ground by the genome's gap, raised if the bend or the
     // head would reach below the ground.
     let bottom = -straight_body.iter().map(|v| v.y).fold(f32::MAX, f32::min);
     let (lo, hi) = clearance_range(kind);
-    let lowest = p.iter().map(|v| v.y).fold(f32::MAX, f32::min);
-    let ride = (bottom + (lo + (hi - lo) * g.ride_height) * length).max(-lowest + 0.002 * length);
+    let lowest = asm.positions.iter().map(|v| v.y).fold(f32::MAX, f32::min);
+    let mut ride =
+        (bottom + (lo + (hi - lo) * g.ride_height) * length).max(-lowest + 0.002 * length);
 
-    let face_colors = colour_faces(g, &straight_body, &p, &triangles, &parts);
+    // 4.2: limbs, placed from the inner bones' sockets.
+    let centre_spine = if kind.centre_rooted() {
+        n / 2
+    } else {
+        (n - 1) / 2
+    };
+    let stations: Vec<Station> = (1..n - 1)
+        .map(|k| {
+            let left = &sockets[(k - 1) * 3];
+            Station {
+                spine_index: k,
+                z: left.position.z,
+                width: hip_widths[k],
+                height: left.position.y + ride,
+                hip_x: left.position.x,
+            }
+        })
+        .collect();
+    let info = BodyInfo {
+        centre_station: centre_spine - 1,
+        stations,
+        sockets: &sockets,
+        spine: &rig.spine,
+        centre_spine,
+        length,
+        ride,
+        tail_tip: asm.positions[tail_vertex],
+    };
+    let placement = match &g.limbs {
+        Limbs::Walking(w) => Some(assemble::walking(&mut asm, &info, w, g.speed_factor)),
+        Limbs::Flying(f) => {
+            assemble::flying(&mut asm, &info, f);
+            None
+        }
+        Limbs::Swimming(sw) => {
+            assemble::swimming(&mut asm, &info, sw);
+            None
+        }
+    };
+    if !matches!(kind, Kind::Walking) {
+        // Hanging legs and fins may reach lower than the body: lift the creature over them.
+        let lowest = asm.positions.iter().map(|v| v.y).fold(f32::MAX, f32::min);
+        ride = ride.max(-lowest + 0.002 * length);
+    }
+
+    let face_colors = colour_faces(
+        g,
+        &straight_body,
+        &asm.positions,
+        &asm.triangles,
+        &asm.parts,
+    );
 
     // Scale and place on the ground: model = scale × (body + ride height).
     let s = g.scale;
     let lift = Vec3::Y * ride;
-    for v in &mut p {
-        *v = s * (*v + lift);
-    }
+    let place = |v: Vec3| s * (v + lift);
+    let mut skeleton = asm.skeleton;
     for (i, t) in skeleton.rest.iter_mut().enumerate() {
         t.translation *= s;
         if skeleton.parents[i] == Some(0) {
@@ -170,23 +234,48 @@ fn build_valid(g: &Genome) -> Creature {
     }
     for sock in &mut sockets {
         sock.offset *= s;
-        sock.position = s * (sock.position + lift);
+        sock.position = place(sock.position);
     }
+    let mut parts = asm.parts;
+    for part in &mut parts {
+        part.anchor = part.anchor.map(place);
+    }
+    let mut limbs = asm.limbs;
+    for l in &mut limbs {
+        l.root = place(l.root);
+        l.tip = place(l.tip);
+        for x in l.lengths.iter_mut() {
+            *x *= s;
+        }
+        l.radius *= s;
+        l.foot_radius *= s;
+        l.foot_length *= s;
+        l.step *= s;
+        l.half_extent *= s;
+    }
+    let placement = placement.map(|mut p| {
+        for pair in p.legs.iter_mut().chain(p.arms.iter_mut()) {
+            pair.dims = pair.dims.scaled(s);
+        }
+        p
+    });
 
     Creature {
         genome: g.clone(),
         mesh: Mesh {
-            positions: p,
-            triangles,
+            positions: asm.positions.into_iter().map(place).collect(),
+            triangles: asm.triangles,
             face_colors,
-            joints,
-            weights,
+            joints: asm.joints,
+            weights: asm.weights,
         },
         parts,
         skeleton,
         spine: rig.spine,
         hip_widths: hip_widths.iter().map(|w| w * s).collect(),
         sockets,
+        limbs,
+        placement,
         head_vertex,
         tail_vertex,
         body_length: length * s,

@@ -33,15 +33,82 @@ impl Mesh {
     }
 }
 
-/// A named piece of the mesh: the body, the head, later each limb.
+/// A named piece of the mesh: the body, the head, each limb.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Part {
-    /// What the part is, e.g. `body` or `head`.
+    /// What the part is, e.g. `body`, `head`, `leg0_L`, `wing0_R`, `fin_dorsal1`.
     pub name: String,
+    /// Where the part attaches to the body (model space), for limbs.
+    pub anchor: Option<Vec3>,
     /// Its vertices in [`Mesh::positions`].
     pub vertices: Range<usize>,
     /// Its triangles in [`Mesh::triangles`]; they index only the part's own vertices.
     pub triangles: Range<usize>,
+}
+
+/// What a limb is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LimbKind {
+    /// A walking leg: upper, lower, foot; its foot stands on the ground.
+    Leg,
+    /// An arm: upper, lower, hand; its hand hangs free.
+    Arm,
+    /// A flyer's hanging leg: upper, lower, foot.
+    HangingLeg,
+    /// A wing: one rigid bone (buzzing) or four (flapping).
+    Wing,
+    /// A dorsal fin.
+    DorsalFin,
+    /// A pectoral fin.
+    PectoralFin,
+    /// The tail fin.
+    TailFin,
+}
+
+/// One limb and what the animator and the quality checks need of it. Positions are model
+/// space at rest.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Limb {
+    /// What it is.
+    pub kind: LimbKind,
+    /// Name, e.g. `leg0_L` (pair 0 is the front-most).
+    pub name: String,
+    /// Pair (or fin) number, front to back.
+    pub pair: usize,
+    /// Side, for paired limbs.
+    pub side: Option<crate::Side>,
+    /// Spine index of the bone it hangs from.
+    pub spine_index: usize,
+    /// Joints from the root out: for legs and arms `[upper, lower, foot or hand]`.
+    pub joints: Vec<usize>,
+    /// Index in [`Creature::parts`].
+    pub part: usize,
+    /// Root (hip, shoulder, wing or fin root), on the body surface.
+    pub root: Vec3,
+    /// Rest position of the tip joint (foot, hand) or of the far end of a wing or fin.
+    pub tip: Vec3,
+    /// Bone lengths, root to tip.
+    pub lengths: Vec<f32>,
+    /// Thickest radius (legs and arms) or thickness (wings and fins).
+    pub radius: f32,
+    /// Footprint half-width across the body (legs), hand size (arms); 0 otherwise.
+    pub foot_radius: f32,
+    /// Footprint half-length along the body (legs); 0 otherwise.
+    pub foot_length: f32,
+    /// Step length (legs and arms); 0 otherwise.
+    pub step: f32,
+    /// Half of the swept footprint along the body (legs and arms); 0 otherwise.
+    pub half_extent: f32,
+    /// Direction the knee or elbow bends towards (legs and arms).
+    pub pole: Vec3,
+}
+
+impl Limb {
+    /// Full length of the chain.
+    #[must_use]
+    pub fn length(&self) -> f32 {
+        self.lengths.iter().sum()
+    }
 }
 
 /// A generated creature: mesh, skeleton, sockets and motion figures, in metres, at rest,
@@ -63,6 +130,10 @@ pub struct Creature {
     pub hip_widths: Vec<f32>,
     /// Sockets: left, right and top at every spine bone but the first and last.
     pub sockets: Vec<Socket>,
+    /// Limbs, in the order they were attached.
+    pub limbs: Vec<Limb>,
+    /// How limbs were placed: the rule and repairs, for walkers; empty otherwise.
+    pub placement: Option<crate::attach::walking::WalkPlan>,
     /// Index of the head vertex in [`Mesh::positions`].
     pub head_vertex: usize,
     /// Index of the tail vertex in [`Mesh::positions`].

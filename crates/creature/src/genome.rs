@@ -9,6 +9,7 @@ use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
 
 use crate::body::BaseBody;
+use crate::limb_genes::Limbs;
 
 /// The version of the genome format written by this crate. A genome with another version
 /// is rejected by [`Genome::validate`].
@@ -131,6 +132,8 @@ pub struct Genome {
     pub palette: Palette,
     /// Number of accent stripes across the back, in `0..=8`.
     pub stripes: u8,
+    /// The limb plan; its variant must match `kind`.
+    pub limbs: Limbs,
 }
 
 /// A gene out of range, or an input that cannot be read as a genome.
@@ -160,7 +163,7 @@ pub enum GenomeError {
     Json(String),
 }
 
-fn check(field: &str, value: f32, lo: f32, hi: f32) -> Result<(), GenomeError> {
+pub(crate) fn check(field: &str, value: f32, lo: f32, hi: f32) -> Result<(), GenomeError> {
     // `contains` is false for NaN, so NaN is rejected too.
     if (lo..=hi).contains(&value) {
         Ok(())
@@ -267,6 +270,7 @@ impl Genome {
         };
         let accent = hsv(accent_hue, range((0.5, 0.9)), range((0.2, 0.9)));
         let stripes = rng.random_range(0..=8u8);
+        let limbs = Limbs::sample(kind, &mut rng);
 
         Genome {
             version: GENOME_VERSION,
@@ -289,6 +293,7 @@ impl Genome {
                 accent,
             },
             stripes,
+            limbs,
         }
     }
 
@@ -348,7 +353,7 @@ impl Genome {
                 range: "0..=8".into(),
             });
         }
-        Ok(())
+        self.limbs.validate(self.kind)
     }
 
     /// The genome as pretty-printed JSON.

@@ -211,3 +211,200 @@ mod tests {
         assert_eq!(point_segment_distance(Vec3::ONE, Vec3::ONE, Vec3::ONE), 0.0);
     }
 }
+
+/// Convex hull of 2D points (Andrew's monotone chain), counter-clockwise, no repeated point.
+#[must_use]
+pub fn convex_hull(points: &[glam::Vec2]) -> Vec<glam::Vec2> {
+    let mut p: Vec<glam::Vec2> = points.to_vec();
+    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    p.dedup();
+    if p.len() < 3 {
+        return p;
+    }
+    let cross = |o: glam::Vec2, a: glam::Vec2, b: glam::Vec2| (a - o).perp_dot(b - o);
+    let mut hull: Vec<glam::Vec2> = Vec::with_capacity(2 * p.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &glam::Vec2>> = if pass == 0 {
+            Box::new(p.iter())
+        } else {
+            Box::new(p.iter().rev())
+        };
+        for &q in iter {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(q);
+        }
+        hull.pop();
+    }
+    hull
+}
+
+/// Signed distance from `q` to the boundary of the convex polygon `hull` (counter-clockwise):
+/// positive inside, negative outside. A polygon of fewer than three points has no inside.
+#[must_use]
+pub fn inside_distance(hull: &[glam::Vec2], q: glam::Vec2) -> f32 {
+    if hull.len() < 3 {
+        return -hull.iter().map(|p| p.distance(q)).fold(f32::MAX, f32::min);
+    }
+    let mut inside = f32::MAX;
+    let mut outside = false;
+    let mut nearest_edge = f32::MAX;
+    for i in 0..hull.len() {
+        let (a, b) = (hull[i], hull[(i + 1) % hull.len()]);
+        let e = b - a;
+        let n = glam::Vec2::new(e.y, -e.x).normalize_or_zero(); // outward for CCW
+        let d = (q - a).dot(n);
+        if d > 0.0 {
+            outside = true;
+        }
+        inside = inside.min(-d);
+        let t = ((q - a).dot(e) / e.length_squared().max(1e-20)).clamp(0.0, 1.0);
+        nearest_edge = nearest_edge.min(q.distance(a + e * t));
+    }
+    if outside { -nearest_edge } else { inside }
+}
+
+/// Volume and centre of mass of a closed mesh (signed tetrahedra from the origin).
+#[must_use]
+pub fn volume_centroid(positions: &[Vec3], triangles: &[[u32; 3]]) -> (f32, Vec3) {
+    let mut vol = 0.0;
+    let mut c = Vec3::ZERO;
+    for t in triangles {
+        let [a, b, d] = t.map(|i| positions[i as usize]);
+        let v = a.dot(b.cross(d)) / 6.0;
+        vol += v;
+        c += v * (a + b + d) / 4.0;
+    }
+    if vol.abs() > 1e-20 {
+        (vol, c / vol)
+    } else {
+        (0.0, Vec3::ZERO)
+    }
+}
+
+/// Shortest distance between segments `[p1, q1]` and `[p2, q2]` (Ericson 5.1.9).
+#[must_use]
+pub fn segment_distance(p1: Vec3, q1: Vec3, p2: Vec3, q2: Vec3) -> f32 {
+    let d1 = q1 - p1;
+    let d2 = q2 - p2;
+    let r = p1 - p2;
+    let a = d1.length_squared();
+    let e = d2.length_squared();
+    let f = d2.dot(r);
+    let (s, t);
+    if a <= 1e-12 && e <= 1e-12 {
+        return p1.distance(p2);
+    }
+    if a <= 1e-12 {
+        s = 0.0;
+        t = (f / e).clamp(0.0, 1.0);
+    } else {
+        let c = d1.dot(r);
+        if e <= 1e-12 {
+            t = 0.0;
+            s = (-c / a).clamp(0.0, 1.0);
+        } else {
+            let b = d1.dot(d2);
+            let denom = a * e - b * b;
+            let mut s0 = if denom > 1e-12 {
+                ((b * f - c * e) / denom).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let mut t0 = (b * s0 + f) / e;
+            if t0 < 0.0 {
+                t0 = 0.0;
+                s0 = (-c / a).clamp(0.0, 1.0);
+            } else if t0 > 1.0 {
+                t0 = 1.0;
+                s0 = ((b - c) / a).clamp(0.0, 1.0);
+            }
+            s = s0;
+            t = t0;
+        }
+    }
+    (p1 + d1 * s).distance(p2 + d2 * t)
+}
+
+#[cfg(test)]
+mod plane_tests {
+    use super::*;
+    use glam::Vec2;
+
+    #[test]
+    fn hull_and_inside_distance() {
+        let pts = [
+            Vec2::ZERO,
+            Vec2::new(2.0, 0.0),
+            Vec2::new(2.0, 2.0),
+            Vec2::new(0.0, 2.0),
+            Vec2::new(1.0, 1.0),
+        ];
+        let h = convex_hull(&pts);
+        assert_eq!(h.len(), 4);
+        assert!((inside_distance(&h, Vec2::new(1.0, 1.0)) - 1.0).abs() < 1e-6);
+        assert!((inside_distance(&h, Vec2::new(1.0, 0.25)) - 0.25).abs() < 1e-6);
+        assert!((inside_distance(&h, Vec2::new(3.0, 1.0)) + 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn segment_distances() {
+        assert!(
+            (segment_distance(
+                Vec3::ZERO,
+                Vec3::X,
+                Vec3::new(0.5, 1.0, 0.0),
+                Vec3::new(0.5, 2.0, 0.0)
+            ) - 1.0)
+                .abs()
+                < 1e-6
+        );
+        assert!(
+            (segment_distance(
+                Vec3::ZERO,
+                Vec3::X,
+                Vec3::new(0.5, -1.0, 1.0),
+                Vec3::new(0.5, 1.0, 1.0)
+            ) - 1.0)
+                .abs()
+                < 1e-6
+        );
+        assert!(
+            (segment_distance(
+                Vec3::ZERO,
+                Vec3::X,
+                Vec3::new(3.0, 0.0, 0.0),
+                Vec3::new(4.0, 0.0, 0.0)
+            ) - 2.0)
+                .abs()
+                < 1e-6
+        );
+    }
+
+    #[test]
+    fn unit_cube_volume_and_centroid() {
+        let p: Vec<Vec3> = (0..8)
+            .map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32))
+            .collect();
+        let t = vec![
+            [0, 2, 1],
+            [1, 2, 3],
+            [4, 5, 6],
+            [5, 7, 6],
+            [0, 1, 4],
+            [1, 5, 4],
+            [2, 6, 3],
+            [3, 6, 7],
+            [0, 4, 2],
+            [2, 4, 6],
+            [1, 3, 5],
+            [3, 7, 5],
+        ];
+        let (v, c) = volume_centroid(&p, &t);
+        assert!((v - 1.0).abs() < 1e-6 && (c - Vec3::splat(0.5)).length() < 1e-6);
+    }
+}

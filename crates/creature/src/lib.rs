@@ -31,17 +31,23 @@
 //! assert_eq!(again, c);
 //! ```
 
+pub mod anim;
+mod assemble;
+pub mod attach;
 pub mod body;
 pub mod build;
 pub mod creature;
 pub mod genome;
 pub mod geometry;
+pub mod limb_genes;
+pub mod parts;
 pub mod quality;
 pub mod rig;
 
 pub use body::BaseBody;
 pub use build::{build, try_build};
-pub use creature::{Creature, Mesh, Part};
+pub use creature::{Creature, Limb, LimbKind, Mesh, Part};
 pub use genome::{Genome, GenomeError, Kind, Palette};
+pub use limb_genes::{Knee, Limbs, WingStyle};
 pub use rig::autorig::{Side, Socket};
 pub use rig::{Skeleton, Transform};

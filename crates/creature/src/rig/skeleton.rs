@@ -85,6 +85,34 @@ impl Skeleton {
         self.len() - 1
     }
 
+    /// Appends a joint at model-space position `at`, with no rotation in model space, under
+    /// `parent`, keeping `model` (the model-space rest transforms so far) in step.
+    ///
+    /// # Panics
+    /// If `parent` is not an existing joint or `model` is not as long as the skeleton.
+    pub fn push_at(
+        &mut self,
+        model: &mut Vec<Affine3A>,
+        name: impl Into<String>,
+        parent: usize,
+        at: Vec3,
+    ) -> usize {
+        assert_eq!(
+            model.len(),
+            self.len(),
+            "model transforms out of step with the skeleton"
+        );
+        let inv = model[parent].inverse();
+        let (_, rot, _) = inv.to_scale_rotation_translation();
+        let local = Transform {
+            translation: inv.transform_point3(at),
+            rotation: rot.normalize(),
+        };
+        let j = self.push(name, Some(parent), local);
+        model.push(Affine3A::from_translation(at));
+        j
+    }
+
     /// Index of the joint named `name`.
     #[must_use]
     pub fn find(&self, name: &str) -> Option<usize> {

@@ -1,0 +1,69 @@
+//! Analytic two-bone IK by the law of cosines, with a pole (hint) direction that holds the
+//! knee on its chosen side. Bone lengths are kept exactly; an unreachable target straightens
+//! the chain towards it rather than popping.
+
+use glam::Vec3;
+
+/// Solves a two-bone chain from `root` towards `target` with bone lengths `upper` and `lower`;
+/// the knee bends towards `pole`. Returns `(knee, tip)`: `|knee - root| = upper` and
+/// `|tip - knee| = lower` always; `tip = target` whenever the target is reachable.
+#[must_use]
+pub fn solve(root: Vec3, target: Vec3, upper: f32, lower: f32, pole: Vec3) -> (Vec3, Vec3) {
+    let to = target - root;
+    let dist = to.length();
+    let dir = if dist > 1e-9 { to / dist } else { Vec3::NEG_Y };
+    // A bend direction perpendicular to the chain, on the pole's side.
+    let mut bend = pole - dir * pole.dot(dir);
+    if bend.length_squared() < 1e-12 {
+        bend = dir.any_orthonormal_vector();
+    }
+    let bend = bend.normalize();
+    let max = upper + lower;
+    let min = (upper - lower).abs();
+    if dist >= max {
+        let knee = root + dir * upper;
+        return (knee, knee + dir * lower);
+    }
+    let d = dist.max(min + 1e-6 * max).max(1e-9);
+    let cos_a = ((upper * upper + d * d - lower * lower) / (2.0 * upper * d)).clamp(-1.0, 1.0);
+    let sin_a = (1.0 - cos_a * cos_a).max(0.0).sqrt();
+    let knee = root + dir * (upper * cos_a) + bend * (upper * sin_a);
+    let tip_dir = (root + dir * d - knee).normalize_or(dir);
+    (knee, knee + tip_dir * lower)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reaches_reachable_targets_with_exact_lengths_and_knee_on_pole_side() {
+        let root = Vec3::new(0.0, 1.0, 0.0);
+        for (t, pole) in [
+            (Vec3::new(0.0, 0.0, 0.3), Vec3::Z),
+            (Vec3::new(0.2, 0.2, -0.1), Vec3::NEG_Z),
+            (Vec3::new(0.5, 0.4, 0.0), Vec3::X),
+        ] {
+            let (k, tip) = solve(root, t, 0.6, 0.5, pole);
+            assert!((k.distance(root) - 0.6).abs() < 1e-5);
+            assert!((tip.distance(k) - 0.5).abs() < 1e-5);
+            assert!(tip.distance(t) < 1e-4, "{tip} vs {t}");
+            let dir = (t - root).normalize();
+            let side = (k - root - dir * (k - root).dot(dir)).dot(pole);
+            assert!(side > 0.0, "knee on the pole's side");
+        }
+    }
+
+    #[test]
+    fn unreachable_targets_straighten_towards_them() {
+        let (k, tip) = solve(Vec3::ZERO, Vec3::new(0.0, -5.0, 0.0), 1.0, 1.0, Vec3::Z);
+        assert!((k - Vec3::new(0.0, -1.0, 0.0)).length() < 1e-6);
+        assert!((tip - Vec3::new(0.0, -2.0, 0.0)).length() < 1e-6);
+        // Just inside and just outside reach give nearly the same pose: no pop.
+        let (_, a) = solve(Vec3::ZERO, Vec3::new(0.0, -1.9999, 0.0), 1.0, 1.0, Vec3::Z);
+        assert!(a.distance(tip) < 1e-2);
+        // Too close: lengths still hold.
+        let (k, tip) = solve(Vec3::ZERO, Vec3::new(0.0, -0.01, 0.0), 1.0, 0.5, Vec3::Z);
+        assert!((k.length() - 1.0).abs() < 1e-5 && (tip.distance(k) - 0.5).abs() < 1e-5);
+    }
+}

@@ -1,0 +1,136 @@
+//! Fin placement for swimmers (thesis 4.2.2): dorsal fins on the top sockets and pectoral
+//! pairs on the side sockets of free bones, no two of a sort overlapping along the body; the
+//! tail fin on the tail tip.
+
+use super::{Station, overlaps, pick};
+use crate::limb_genes::{DorsalStyle, PectoralStyle, SwimGenes};
+
+/// A planned fin: its station and the range of `z` its chord covers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlannedFin {
+    /// Which fin of the genome's list.
+    pub gene: usize,
+    /// Index into the stations.
+    pub station: usize,
+    /// Chord length.
+    pub chord: f32,
+    /// Span (height or reach) length.
+    pub span: f32,
+    /// Range of `z` it covers.
+    pub z_range: (f32, f32),
+}
+
+/// The outcome of placement.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SwimPlan {
+    /// Dorsal fins placed.
+    pub dorsal: Vec<PlannedFin>,
+    /// Pectoral pairs placed.
+    pub pectoral: Vec<PlannedFin>,
+}
+
+/// Dorsal fin `(span, chord)` per body length, before the genome scale.
+#[must_use]
+pub fn dorsal_size(style: DorsalStyle) -> (f32, f32) {
+    match style {
+        DorsalStyle::Shark => (0.2, 0.22),
+        DorsalStyle::Sail => (0.11, 0.38),
+    }
+}
+
+/// Pectoral fin `(span, chord)` per body length, before the genome scale.
+#[must_use]
+pub fn pectoral_size(style: PectoralStyle) -> (f32, f32) {
+    match style {
+        PectoralStyle::Blade => (0.24, 0.12),
+        PectoralStyle::Paddle => (0.18, 0.16),
+    }
+}
+
+fn place<S: Copy>(
+    stations: &[Station],
+    fins: &[crate::limb_genes::Fin<S>],
+    size: impl Fn(S) -> (f32, f32),
+    body_length: f32,
+) -> Vec<PlannedFin> {
+    let mut out: Vec<PlannedFin> = Vec::new();
+    for (gi, f) in fins.iter().enumerate() {
+        let (span, chord) = size(f.style);
+        let span = span * f.scale[0] * body_length;
+        let chord = chord * f.scale[2] * body_length;
+        // The chord runs from half ahead of the socket to a bit more than half behind it.
+        let range = |i: usize| (stations[i].z - 0.65 * chord, stations[i].z + 0.5 * chord);
+        let free: Vec<usize> = (0..stations.len())
+            .filter(|&i| {
+                stations[i].width > 0.0 && out.iter().all(|o| !overlaps(o.z_range, range(i)))
+            })
+            .collect();
+        if let Some(i) = pick(&free, f.bone) {
+            out.push(PlannedFin {
+                gene: gi,
+                station: i,
+                chord,
+                span,
+                z_range: range(i),
+            });
+        }
+    }
+    out
+}
+
+/// Places dorsal and pectoral fins.
+#[must_use]
+pub fn plan(stations: &[Station], body_length: f32, g: &SwimGenes) -> SwimPlan {
+    SwimPlan {
+        dorsal: place(stations, &g.dorsal, dorsal_size, body_length),
+        pectoral: place(stations, &g.pectoral, pectoral_size, body_length),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::limb_genes::{Fin, TailStyle};
+
+    #[test]
+    fn fins_of_a_sort_never_overlap() {
+        let st: Vec<Station> = (0..9)
+            .map(|i| Station {
+                spine_index: i + 1,
+                z: 0.45 - 0.1 * i as f32,
+                width: 0.1,
+                height: 1.0,
+                hip_x: 0.05,
+            })
+            .collect();
+        let fin = |b: f32| Fin {
+            style: DorsalStyle::Sail,
+            bone: b,
+            scale: [1.0, 1.0, 1.5],
+        };
+        let g = SwimGenes {
+            dorsal: vec![fin(0.0), fin(0.0), fin(0.0)],
+            pectoral: vec![Fin {
+                style: PectoralStyle::Blade,
+                bone: 0.9,
+                scale: [1.0; 3],
+            }],
+            tail: Fin {
+                style: TailStyle::Fan,
+                bone: 0.0,
+                scale: [1.0; 3],
+            },
+        };
+        let p = plan(&st, 1.0, &g);
+        assert!(
+            !p.dorsal.is_empty() && p.dorsal.len() < 3,
+            "long sails cannot all fit: {p:?}"
+        );
+        for (a, f) in p.dorsal.iter().enumerate() {
+            for h in &p.dorsal[a + 1..] {
+                assert!(!overlaps(f.z_range, h.z_range));
+            }
+        }
+        assert_eq!(p.pectoral.len(), 1);
+    }
+}

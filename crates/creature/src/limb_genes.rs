@@ -1,0 +1,340 @@
+//! Limb genes: the part of the [`crate::Genome`] that plans legs, arms, wings and fins
+//! (thesis 4.2). Where a rule picks among candidates that exist only once the body is built
+//! ("a random bone in the front half"), a gene in `[0, 1)` selects among them.
+
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::genome::{GenomeError, Kind};
+
+/// Which way a knee bends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Knee {
+    /// Towards `+z`, like a human knee.
+    Forward,
+    /// Towards `-z`, like a bird's ankle or a dog's hind leg.
+    Backward,
+    /// Outwards, like an insect or a lizard.
+    Sideways,
+}
+
+/// Shape of a two-bone leg or arm.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LegGenes {
+    /// Knee direction, chosen once per creature.
+    pub knee: Knee,
+    /// Rest distance hip to foot as a fraction of the leg's full length, in `[0.6, 0.95]`.
+    pub reach: f32,
+    /// Upper bone's share of the leg length, in `[0.3, 0.7]`.
+    pub upper: f32,
+    /// Thickness relative to the default, in `[0.5, 1.6]`.
+    pub thickness: f32,
+    /// Foot footprint relative to the default, in `[0.5, 1.6]`.
+    pub foot: f32,
+    /// Sideways offset of the foot from under the hip, per unit of hip height, in `[0, 0.5]`.
+    pub splay: f32,
+}
+
+/// Limb plan of a walker.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WalkGenes {
+    /// Legs.
+    pub legs: LegGenes,
+    /// Roll for arms in `[0, 1)`: arms are added when it is below the room-based chance.
+    pub arms: f32,
+    /// Arm length relative to the arm socket's height above the ground, in `[0.3, 1]`.
+    pub arm_length: f32,
+}
+
+/// Wing style of a flyer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WingStyle {
+    /// Buzzing, rigid, broad rounded wings on the back.
+    Butterfly,
+    /// Buzzing, rigid, narrow swept wings on the back.
+    Fly,
+    /// Flapping, four-boned bird wings on the sides of the middle bone.
+    Bird,
+}
+
+impl WingStyle {
+    /// Whether the wings buzz (rigid, fast) rather than flap.
+    #[must_use]
+    pub fn buzzing(self) -> bool {
+        !matches!(self, WingStyle::Bird)
+    }
+}
+
+/// Limb plan of a flyer.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FlyGenes {
+    /// Wing style.
+    pub wing: WingStyle,
+    /// Wing scale along span, thickness and chord, each in `[0.5, 2]`; bird wings use the
+    /// first for a uniform scale.
+    pub wing_scale: [f32; 3],
+    /// Selects the front-half bone whose top socket carries buzzing wings, in `[0, 1)`.
+    pub wing_bone: f32,
+    /// Pairs of hanging legs, `1..=8`.
+    pub leg_pairs: u8,
+    /// Whether legs are packed closely from a front-half bone rather than spread evenly.
+    pub packed: bool,
+    /// Selects the front-half bone where packed legs start, in `[0, 1)`.
+    pub packed_bone: f32,
+    /// Leg size within the range the pair count allows, in `[0, 1]`.
+    pub leg_scale: f32,
+    /// Leg shape.
+    pub legs: LegGenes,
+}
+
+/// Dorsal fin style.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DorsalStyle {
+    /// A tall, swept-back triangle.
+    Shark,
+    /// A long, low, rounded sail.
+    Sail,
+}
+
+/// Pectoral fin style.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PectoralStyle {
+    /// A narrow swept blade.
+    Blade,
+    /// A broad rounded paddle.
+    Paddle,
+}
+
+/// Tail fin style.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TailStyle {
+    /// Two lobes, up and down.
+    Forked,
+    /// One rounded fan.
+    Fan,
+}
+
+/// One fin (or pair of fins).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Fin<S> {
+    /// Style.
+    pub style: S,
+    /// Selects among the free bones, in `[0, 1)` (unused by the tail fin).
+    pub bone: f32,
+    /// Scale along span, thickness and chord, each in `[0.5, 2]`.
+    pub scale: [f32; 3],
+}
+
+/// Limb plan of a swimmer.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SwimGenes {
+    /// Dorsal fins, at most 3.
+    pub dorsal: Vec<Fin<DorsalStyle>>,
+    /// Pectoral fin pairs, at most 3.
+    pub pectoral: Vec<Fin<PectoralStyle>>,
+    /// The tail fin.
+    pub tail: Fin<TailStyle>,
+}
+
+/// The limb plan, one variant per kind.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Limbs {
+    /// Legs and arms.
+    Walking(WalkGenes),
+    /// Wings and hanging legs.
+    Flying(FlyGenes),
+    /// Fins.
+    Swimming(SwimGenes),
+}
+
+/// Most dorsal fins.
+pub const MAX_DORSAL: usize = 3;
+/// Most pectoral fin pairs.
+pub const MAX_PECTORAL: usize = 3;
+
+fn unit(rng: &mut impl Rng) -> f32 {
+    rng.random::<f32>()
+}
+
+fn range(rng: &mut impl Rng, lo: f32, hi: f32) -> f32 {
+    lo + (hi - lo) * rng.random::<f32>()
+}
+
+fn scale3(rng: &mut impl Rng, lo: f32, hi: f32) -> [f32; 3] {
+    [range(rng, lo, hi), range(rng, lo, hi), range(rng, lo, hi)]
+}
+
+fn sample_legs(rng: &mut impl Rng) -> LegGenes {
+    let knee = match rng.random_range(0..3) {
+        0 => Knee::Forward,
+        1 => Knee::Backward,
+        _ => Knee::Sideways,
+    };
+    LegGenes {
+        knee,
+        reach: range(rng, 0.72, 0.92),
+        upper: range(rng, 0.4, 0.6),
+        thickness: range(rng, 0.7, 1.4),
+        foot: range(rng, 0.8, 1.3),
+        splay: range(rng, 0.05, 0.3),
+    }
+}
+
+impl Limbs {
+    /// Draws a limb plan for `kind`.
+    pub fn sample(kind: Kind, rng: &mut impl Rng) -> Limbs {
+        match kind {
+            Kind::Walking => Limbs::Walking(WalkGenes {
+                legs: sample_legs(rng),
+                arms: unit(rng),
+                arm_length: range(rng, 0.45, 0.8),
+            }),
+            Kind::Flying => {
+                let wing = match rng.random_range(0..3) {
+                    0 => WingStyle::Butterfly,
+                    1 => WingStyle::Fly,
+                    _ => WingStyle::Bird,
+                };
+                Limbs::Flying(FlyGenes {
+                    wing,
+                    wing_scale: scale3(rng, 0.75, 1.4),
+                    wing_bone: unit(rng),
+                    leg_pairs: rng.random_range(1..=8),
+                    packed: rng.random::<bool>(),
+                    packed_bone: unit(rng),
+                    leg_scale: unit(rng),
+                    legs: sample_legs(rng),
+                })
+            }
+            Kind::Swimming => {
+                let dorsal = (0..rng.random_range(0..=MAX_DORSAL))
+                    .map(|_| Fin {
+                        style: if rng.random::<bool>() {
+                            DorsalStyle::Shark
+                        } else {
+                            DorsalStyle::Sail
+                        },
+                        bone: unit(rng),
+                        scale: scale3(rng, 0.7, 1.4),
+                    })
+                    .collect();
+                let pectoral = (0..rng.random_range(0..=MAX_PECTORAL))
+                    .map(|_| Fin {
+                        style: if rng.random::<bool>() {
+                            PectoralStyle::Blade
+                        } else {
+                            PectoralStyle::Paddle
+                        },
+                        bone: unit(rng),
+                        scale: scale3(rng, 0.7, 1.4),
+                    })
+                    .collect();
+                let tail = Fin {
+                    style: if rng.random::<bool>() {
+                        TailStyle::Forked
+                    } else {
+                        TailStyle::Fan
+                    },
+                    bone: 0.0,
+                    scale: scale3(rng, 0.7, 1.4),
+                };
+                Limbs::Swimming(SwimGenes {
+                    dorsal,
+                    pectoral,
+                    tail,
+                })
+            }
+        }
+    }
+
+    /// The kind this plan is for.
+    #[must_use]
+    pub fn kind(&self) -> Kind {
+        match self {
+            Limbs::Walking(_) => Kind::Walking,
+            Limbs::Flying(_) => Kind::Flying,
+            Limbs::Swimming(_) => Kind::Swimming,
+        }
+    }
+
+    /// Checks every limb gene's range, naming the field.
+    pub fn validate(&self, kind: Kind) -> Result<(), GenomeError> {
+        if self.kind() != kind {
+            return Err(GenomeError::OutOfRange {
+                field: "limbs".into(),
+                value: format!("a {} plan", self.kind()),
+                range: format!("a {kind} plan, matching `kind`"),
+            });
+        }
+        match self {
+            Limbs::Walking(w) => {
+                check_legs("limbs.walking.legs", &w.legs)?;
+                check("limbs.walking.arms", w.arms, 0.0, 1.0)?;
+                check("limbs.walking.arm_length", w.arm_length, 0.3, 1.0)
+            }
+            Limbs::Flying(f) => {
+                for (i, s) in f.wing_scale.iter().enumerate() {
+                    check(&format!("limbs.flying.wing_scale[{i}]"), *s, 0.5, 2.0)?;
+                }
+                check("limbs.flying.wing_bone", f.wing_bone, 0.0, 1.0)?;
+                if !(1..=8).contains(&f.leg_pairs) {
+                    return Err(GenomeError::OutOfRange {
+                        field: "limbs.flying.leg_pairs".into(),
+                        value: f.leg_pairs.to_string(),
+                        range: "1..=8".into(),
+                    });
+                }
+                check("limbs.flying.packed_bone", f.packed_bone, 0.0, 1.0)?;
+                check("limbs.flying.leg_scale", f.leg_scale, 0.0, 1.0)?;
+                check_legs("limbs.flying.legs", &f.legs)
+            }
+            Limbs::Swimming(s) => {
+                for (name, count, max) in [
+                    ("dorsal", s.dorsal.len(), MAX_DORSAL),
+                    ("pectoral", s.pectoral.len(), MAX_PECTORAL),
+                ] {
+                    if count > max {
+                        return Err(GenomeError::OutOfRange {
+                            field: format!("limbs.swimming.{name}"),
+                            value: format!("{count} fins"),
+                            range: format!("at most {max}"),
+                        });
+                    }
+                }
+                for (i, f) in s.dorsal.iter().enumerate() {
+                    check_fin(&format!("limbs.swimming.dorsal[{i}]"), f.bone, &f.scale)?;
+                }
+                for (i, f) in s.pectoral.iter().enumerate() {
+                    check_fin(&format!("limbs.swimming.pectoral[{i}]"), f.bone, &f.scale)?;
+                }
+                check_fin("limbs.swimming.tail", s.tail.bone, &s.tail.scale)
+            }
+        }
+    }
+}
+
+fn check(field: &str, value: f32, lo: f32, hi: f32) -> Result<(), GenomeError> {
+    crate::genome::check(field, value, lo, hi)
+}
+
+fn check_legs(field: &str, l: &LegGenes) -> Result<(), GenomeError> {
+    check(&format!("{field}.reach"), l.reach, 0.6, 0.95)?;
+    check(&format!("{field}.upper"), l.upper, 0.3, 0.7)?;
+    check(&format!("{field}.thickness"), l.thickness, 0.5, 1.6)?;
+    check(&format!("{field}.foot"), l.foot, 0.5, 1.6)?;
+    check(&format!("{field}.splay"), l.splay, 0.0, 0.5)
+}
+
+fn check_fin(field: &str, bone: f32, scale: &[f32; 3]) -> Result<(), GenomeError> {
+    check(&format!("{field}.bone"), bone, 0.0, 1.0)?;
+    for (i, s) in scale.iter().enumerate() {
+        check(&format!("{field}.scale[{i}]"), *s, 0.5, 2.0)?;
+    }
+    Ok(())
+}

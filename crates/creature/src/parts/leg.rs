@@ -1,0 +1,157 @@
+//! Legs and arms: a two-bone chain (upper, lower) and a foot or hand joint at its tip, with a
+//! tapered prism per bone and a foot pad or a hand.
+
+use glam::{Affine3A, Vec2, Vec3};
+
+use super::PartMesh;
+use crate::anim::ik;
+use crate::rig::Skeleton;
+use crate::rig::autorig::Side;
+
+/// Sides of each bone's prism.
+const SIDES: usize = 6;
+
+/// What ends the chain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Tip {
+    /// A foot pad standing on the ground at height `ground`: an ellipse `foot_radius` wide
+    /// (half-width) and `half_length` long (half-length along `z`).
+    Foot {
+        /// Ground height under the foot.
+        ground: f32,
+        /// Half-length of the pad along `z`.
+        half_length: f32,
+    },
+    /// A hand (or a hanging foot) that touches nothing.
+    Hand,
+}
+
+/// Everything that decides one leg or arm at rest.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LegSpec {
+    /// Name prefix, e.g. `leg0` or `arm1`; joints are `{prefix}_upper_{side}` and so on.
+    pub prefix: String,
+    /// Side of the body.
+    pub side: Side,
+    /// Spine joint it hangs from.
+    pub parent: usize,
+    /// Hip (or shoulder) position: its socket.
+    pub hip: Vec3,
+    /// Rest position of the foot (or hand) joint.
+    pub target: Vec3,
+    /// Upper bone length.
+    pub upper: f32,
+    /// Lower bone length.
+    pub lower: f32,
+    /// Direction the knee bends towards.
+    pub pole: Vec3,
+    /// Radius of the upper bone's prism at the hip.
+    pub radius: f32,
+    /// Footprint radius (the foot pad), or hand size.
+    pub foot_radius: f32,
+    /// What ends the chain.
+    pub tip: Tip,
+}
+
+/// The joints of a built leg.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LegJoints {
+    /// Upper bone (at the hip).
+    pub upper: usize,
+    /// Lower bone (at the knee).
+    pub lower: usize,
+    /// Foot or hand (at the tip).
+    pub tip: usize,
+    /// Knee position at rest.
+    pub knee: Vec3,
+}
+
+/// Adds the leg's joints to the skeleton and its geometry to `mesh`.
+pub fn build(
+    spec: &LegSpec,
+    skeleton: &mut Skeleton,
+    model: &mut Vec<Affine3A>,
+    mesh: &mut PartMesh,
+) -> LegJoints {
+    let (knee, tip) = ik::solve(spec.hip, spec.target, spec.upper, spec.lower, spec.pole);
+    let suffix = spec.side.suffix();
+    let (upper_name, lower_name, tip_name) = match spec.tip {
+        Tip::Foot { .. } => ("upper", "lower", "foot"),
+        Tip::Hand => {
+            if spec.prefix.starts_with("arm") {
+                ("upper", "lower", "hand")
+            } else {
+                ("upper", "lower", "foot")
+            }
+        }
+    };
+    let upper = skeleton.push_at(
+        model,
+        format!("{}_{upper_name}_{suffix}", spec.prefix),
+        spec.parent,
+        spec.hip,
+    );
+    let lower = skeleton.push_at(
+        model,
+        format!("{}_{lower_name}_{suffix}", spec.prefix),
+        upper,
+        knee,
+    );
+    let tip_joint = skeleton.push_at(
+        model,
+        format!("{}_{tip_name}_{suffix}", spec.prefix),
+        lower,
+        tip,
+    );
+
+    let r_upper = spec.radius;
+    let r_lower = 0.7 * spec.radius;
+    // Each prism runs a little past its far joint so the knee shows no gap when it bends.
+    let up_dir = (knee - spec.hip).normalize_or(Vec3::NEG_Y);
+    let low_dir = (tip - knee).normalize_or(Vec3::NEG_Y);
+    mesh.prism(
+        spec.hip - up_dir * (0.5 * r_upper),
+        knee + up_dir * (0.6 * r_lower),
+        r_upper,
+        0.8 * r_upper,
+        SIDES,
+        upper,
+    );
+    mesh.prism(knee, tip, r_lower, 0.75 * r_lower, SIDES, lower);
+    match spec.tip {
+        Tip::Foot {
+            ground,
+            half_length,
+        } => {
+            let height = (tip.y - ground).max(1e-4);
+            let centre = Vec3::new(tip.x, ground + 0.5 * height, tip.z);
+            let pad: Vec<Vec2> = (0..8)
+                .map(|i| {
+                    let (s, c) = (std::f32::consts::TAU * i as f32 / 8.0).sin_cos();
+                    Vec2::new(c, s)
+                })
+                .collect();
+            let (u, v) = (Vec3::X * spec.foot_radius, Vec3::Z * half_length);
+            mesh.slab(centre, u, v, &pad, Vec2::ZERO, height, |_| {
+                super::rigid(tip_joint)
+            });
+        }
+        Tip::Hand => {
+            let reach = low_dir * (1.2 * spec.foot_radius);
+            mesh.prism(
+                tip,
+                tip + reach,
+                spec.foot_radius * 0.8,
+                spec.foot_radius * 0.4,
+                4,
+                tip_joint,
+            );
+        }
+    }
+    LegJoints {
+        upper,
+        lower,
+        tip: tip_joint,
+        knee,
+    }
+}
