@@ -50,6 +50,22 @@ enum Command {
         /// The .glb file.
         file: PathBuf,
     },
+    /// Run the believability checks over many seeds and print pass rates and worst offenders;
+    /// exits non-zero if any check falls short of 100%.
+    Audit {
+        /// walking, flying or swimming.
+        #[arg(long, short, default_value = "walking")]
+        kind: Kind,
+        /// How many seeds.
+        #[arg(long, short = 'n', default_value_t = 1000)]
+        count: u64,
+        /// First seed.
+        #[arg(long, default_value_t = 0)]
+        start: u64,
+        /// Place walkers' legs as the thesis did, without its three fixes, for comparison.
+        #[arg(long)]
+        thesis: bool,
+    },
     /// Generate many creatures in parallel, one file per seed, with an index.json.
     Batch {
         /// walking, flying or swimming.
@@ -146,6 +162,12 @@ fn run(cmd: Command) -> Result<(), String> {
             start,
             out,
         } => batch(kind, count, start, &out),
+        Command::Audit {
+            kind,
+            count,
+            start,
+            thesis,
+        } => audit(kind, count, start, thesis),
     }
 }
 
@@ -281,4 +303,85 @@ fn batch(kind: Kind, count: u64, start: u64, out: &Path) -> Result<(), String> {
         out.display()
     );
     Ok(())
+}
+
+fn progress(count: u64, what: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(count);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(&format!(
+            "{{spinner}} {{wide_bar}} {{pos}}/{{len}} {what}, {{per_sec}}, eta {{eta}}"
+        ))
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+fn audit(kind: Kind, count: u64, start: u64, thesis: bool) -> Result<(), String> {
+    use creature::quality;
+    if count == 0 {
+        return Err("--count must be at least 1".into());
+    }
+    let end = start
+        .checked_add(count)
+        .ok_or("--start plus --count overflows")?;
+    let bar = progress(count, "creatures");
+    let results: Vec<(u64, [quality::Check; 7])> = (start..end)
+        .into_par_iter()
+        .map(|seed| {
+            let fixes = if thesis {
+                creature::attach::walking::Fixes {
+                    balance: false,
+                    low_sockets: false,
+                    sized_overlap: false,
+                }
+            } else {
+                creature::attach::walking::Fixes::default()
+            };
+            let c = creature::build::try_build_with(&Genome::sample(kind, seed), fixes)
+                .expect("sampled genomes are valid");
+            bar.inc(1);
+            (seed, quality::audit(&c))
+        })
+        .collect();
+    bar.finish_and_clear();
+    let mut report = quality::AuditReport::default();
+    for (seed, checks) in &results {
+        report.add(*seed, checks);
+    }
+    let how = if thesis {
+        " (thesis placement, fixes off)"
+    } else {
+        ""
+    };
+    println!("audit: {count} {kind} creatures, seeds {start}..{end}{how}");
+    println!(
+        "{:<16} {:>9}  worst margins (seed: margin, fraction of body length)",
+        "check", "pass rate"
+    );
+    for c in &report.checks {
+        let rate = 100.0 * c.passed as f64 / c.total.max(1) as f64;
+        let worst: Vec<String> = c
+            .worst
+            .iter()
+            .take(3)
+            .map(|(s, m)| format!("{s}: {m:+.4}"))
+            .collect();
+        let worst = if worst.is_empty() {
+            "n/a for this kind".to_owned()
+        } else {
+            worst.join(", ")
+        };
+        println!("{:<16} {:>8.2}%  {worst}", c.name, rate);
+    }
+    if report.all_passed() {
+        Ok(())
+    } else {
+        let failing: Vec<&str> = report
+            .checks
+            .iter()
+            .filter(|c| c.passed < c.total)
+            .map(|c| c.name)
+            .collect();
+        Err(format!("checks below 100%: {}", failing.join(", ")))
+    }
 }

@@ -53,7 +53,7 @@ impl Assembly {
     }
 
     /// The mesh's centre of mass (body and head only, or everything), projected as `(x, z)`.
-    pub fn centre_of_mass(&self) -> Vec2 {
+    pub fn centre_of_mass(&self) -> (f32, Vec2) {
         let mut vol = 0.0;
         let mut c = Vec3::ZERO;
         for part in &self.parts {
@@ -68,7 +68,7 @@ impl Assembly {
             c += v * pc;
         }
         let c = if vol > 0.0 { c / vol } else { Vec3::ZERO };
-        Vec2::new(c.x, c.z)
+        (vol, Vec2::new(c.x, c.z))
     }
 }
 
@@ -133,17 +133,20 @@ pub(crate) fn walking(
     info: &BodyInfo,
     g: &WalkGenes,
     speed_factor: f32,
+    fixes: Fixes,
 ) -> WalkPlan {
+    let (volume, com) = asm.centre_of_mass();
     let input = WalkInput {
         stations: &info.stations,
         centre: info.centre_spine,
         body_length: info.length,
         ride_height: info.ride,
-        com: asm.centre_of_mass(),
+        com,
+        volume,
         genes: g,
         speed_factor,
     };
-    let plan = crate::attach::walking::plan(&input, Fixes::default());
+    let plan = crate::attach::walking::plan(&input, fixes);
     let ground = info.ground();
     for (pair, p) in plan.legs.iter().enumerate() {
         let d = p.dims;
@@ -252,40 +255,40 @@ fn add_leg(
     });
 }
 
-fn chain_limb(
-    asm: &mut Assembly,
+/// A chain limb (wing or fin) before its part and bone lengths are known.
+struct ChainLimb {
     kind: LimbKind,
     name: String,
     pair: usize,
     side: Option<Side>,
     spine_index: usize,
     chain: Vec<usize>,
-    mesh: PartMesh,
     root: Vec3,
     tip: Vec3,
-    radius: f32,
-) {
-    let part = asm.add_part(name.clone(), mesh, Some(root));
-    let mut lengths: Vec<f32> = chain
+    thickness: f32,
+}
+
+fn chain_limb(asm: &mut Assembly, c: ChainLimb, mesh: PartMesh) {
+    let part = asm.add_part(c.name.clone(), mesh, Some(c.root));
+    let last = *c.chain.last().expect("chains have a joint");
+    let mut lengths: Vec<f32> = c
+        .chain
         .windows(2)
         .map(|w| asm.position(w[0]).distance(asm.position(w[1])))
         .collect();
-    lengths.push(
-        asm.position(*chain.last().expect("chains have a joint"))
-            .distance(tip),
-    );
+    lengths.push(asm.position(last).distance(c.tip));
     asm.limbs.push(Limb {
-        kind,
-        name,
-        pair,
-        side,
-        spine_index,
-        joints: chain,
+        kind: c.kind,
+        name: c.name,
+        pair: c.pair,
+        side: c.side,
+        spine_index: c.spine_index,
+        joints: c.chain,
         part,
-        root,
-        tip,
+        root: c.root,
+        tip: c.tip,
         lengths,
-        radius,
+        radius: c.thickness,
         foot_radius: 0.0,
         foot_length: 0.0,
         step: 0.0,
@@ -338,19 +341,18 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
                 0.0,
             );
         let spine_index = info.stations[plan.wing_station].spine_index;
-        chain_limb(
-            asm,
-            LimbKind::Wing,
-            format!("wing0_{}", side.suffix()),
-            0,
-            Some(side),
+        let limb = ChainLimb {
+            kind: LimbKind::Wing,
+            name: format!("wing0_{}", side.suffix()),
+            pair: 0,
+            side: Some(side),
             spine_index,
             chain,
-            mesh,
-            spec.root,
+            root: spec.root,
             tip,
-            thick,
-        );
+            thickness: thick,
+        };
+        chain_limb(asm, limb, mesh);
     }
     for (pair, h) in plan.legs.iter().enumerate() {
         for side in SIDES {
@@ -461,17 +463,16 @@ fn add_fin(
     let mut mesh = PartMesh::default();
     let chain = fin::build(spec, &mut asm.skeleton, &mut asm.model, &mut mesh);
     let name = format!("{}{}", spec.prefix, spec.suffix);
-    chain_limb(
-        asm,
+    let limb = ChainLimb {
         kind,
         name,
         pair,
         side,
         spine_index,
         chain,
-        mesh,
-        spec.root,
-        spec.root + spec.span,
-        spec.thickness,
-    );
+        root: spec.root,
+        tip: spec.root + spec.span,
+        thickness: spec.thickness,
+    };
+    chain_limb(asm, limb, mesh);
 }

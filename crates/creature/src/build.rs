@@ -5,6 +5,7 @@ use glam::{Affine3A, Quat, Vec3};
 
 use crate::assemble::{self, Assembly, BodyInfo};
 use crate::attach::Station;
+use crate::attach::walking::Fixes;
 use crate::body::base;
 use crate::body::ffd::{self, CREATURE_DEGREE, Lattice};
 use crate::body::head;
@@ -38,7 +39,7 @@ pub fn clearance_range(kind: Kind) -> (f32, f32) {
 /// Builds the creature a genome describes, after checking the genome.
 pub fn try_build(genome: &Genome) -> Result<Creature, GenomeError> {
     genome.validate()?;
-    Ok(build_valid(genome))
+    Ok(build_valid(genome, Fixes::default()))
 }
 
 /// Builds the creature a genome describes.
@@ -54,7 +55,14 @@ pub fn build(genome: &Genome) -> Creature {
     }
 }
 
-fn build_valid(g: &Genome) -> Creature {
+/// Builds with some of the fixes to the thesis' limb placement turned off, to reproduce its
+/// failures (for regression tests and comparisons). [`build`] applies them all.
+pub fn try_build_with(genome: &Genome, fixes: Fixes) -> Result<Creature, GenomeError> {
+    genome.validate()?;
+    Ok(build_valid(genome, fixes))
+}
+
+fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     let kind = g.kind;
 
     // 4.1.1: blend three base bodies.
@@ -197,7 +205,7 @@ fn build_valid(g: &Genome) -> Creature {
         tail_tip: asm.positions[tail_vertex],
     };
     let placement = match &g.limbs {
-        Limbs::Walking(w) => Some(assemble::walking(&mut asm, &info, w, g.speed_factor)),
+        Limbs::Walking(w) => Some(assemble::walking(&mut asm, &info, w, g.speed_factor, fixes)),
         Limbs::Flying(f) => {
             assemble::flying(&mut asm, &info, f);
             None
@@ -257,6 +265,7 @@ fn build_valid(g: &Genome) -> Creature {
         for pair in p.legs.iter_mut().chain(p.arms.iter_mut()) {
             pair.dims = pair.dims.scaled(s);
         }
+        p.com *= s;
         p
     });
 

@@ -111,3 +111,252 @@ pub fn bad_skin_weight(c: &Creature) -> Option<(usize, String)> {
     }
     None
 }
+
+/// One measured check of one creature: its name, whether it passed, and the measured margin
+/// (larger is better; the check passes when it is at least zero).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Check {
+    /// Name, as the audit prints it.
+    pub name: &'static str,
+    /// The margin: how far inside its limit the creature is (negative: by how much it fails).
+    pub margin: f32,
+}
+
+impl Check {
+    /// Whether the check passed.
+    #[must_use]
+    pub fn passed(&self) -> bool {
+        self.margin >= 0.0
+    }
+}
+
+/// Names of the checks [`audit`] runs, in its order.
+pub const CHECKS: [&str; 7] = [
+    "finite",
+    "ground",
+    "part_roots",
+    "balance",
+    "stride_overlap",
+    "limb_clearance",
+    "reach",
+];
+
+/// Centre of mass of the whole mesh, from the volume of each closed part.
+#[must_use]
+pub fn centre_of_mass(c: &Creature) -> Vec3 {
+    let mut vol = 0.0;
+    let mut sum = Vec3::ZERO;
+    for part in &c.parts {
+        let (pos, tris) = part_geometry(c, part);
+        let (v, pc) = geometry::volume_centroid(pos, &tris);
+        vol += v;
+        sum += v * pc;
+    }
+    if vol > 0.0 { sum / vol } else { Vec3::ZERO }
+}
+
+fn legs(c: &Creature) -> impl Iterator<Item = &crate::Limb> {
+    c.limbs.iter().filter(|l| l.kind == crate::LimbKind::Leg)
+}
+
+/// Balance margin of a walker, as a fraction of body length: how far the rest centre of mass,
+/// projected on the ground, lies inside the support polygon (the convex hull of the feet's
+/// footprints). The audit asks for at least [`crate::attach::walking::BALANCE_MARGIN`].
+#[must_use]
+pub fn balance_margin(c: &Creature) -> f32 {
+    let com = centre_of_mass(c);
+    let hull = crate::attach::walking::support_polygon(legs(c).map(|l| {
+        (
+            glam::Vec2::new(l.tip.x, l.tip.z),
+            l.foot_radius,
+            l.foot_length,
+        )
+    }));
+    geometry::inside_distance(&hull, glam::Vec2::new(com.x, com.z)) / c.body_length
+}
+
+/// The smallest gap between two same-side legs' (and arms') swept footprints along the body,
+/// minus the footprints, as a fraction of body length (negative: they overlap).
+#[must_use]
+pub fn stride_gap(c: &Creature) -> f32 {
+    let walkers: Vec<&crate::Limb> = c
+        .limbs
+        .iter()
+        .filter(|l| matches!(l.kind, crate::LimbKind::Leg | crate::LimbKind::Arm))
+        .collect();
+    let mut worst = f32::MAX;
+    for (i, a) in walkers.iter().enumerate() {
+        for b in &walkers[i + 1..] {
+            if a.side == b.side {
+                let gap = (a.root.z - b.root.z).abs() - a.half_extent - b.half_extent;
+                worst = worst.min(gap / c.body_length);
+            }
+        }
+    }
+    worst
+}
+
+/// The smallest clearance between the bones of two different legs or arms at rest (capsules
+/// of their bone radii), as a fraction of body length (negative: they intersect).
+#[must_use]
+pub fn limb_clearance(c: &Creature) -> f32 {
+    let model = c.skeleton.rest_model();
+    let at = |j: usize| Vec3::from(model[j].translation);
+    let capsules: Vec<(usize, Vec3, Vec3, f32)> = c
+        .limbs
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| {
+            matches!(
+                l.kind,
+                crate::LimbKind::Leg | crate::LimbKind::Arm | crate::LimbKind::HangingLeg
+            )
+        })
+        .flat_map(|(i, l)| {
+            let (h, k, f) = (at(l.joints[0]), at(l.joints[1]), at(l.joints[2]));
+            [(i, h, k, l.radius), (i, k, f, 0.7 * l.radius)]
+        })
+        .collect();
+    let mut worst = f32::MAX;
+    for (n, a) in capsules.iter().enumerate() {
+        for b in &capsules[n + 1..] {
+            if a.0 != b.0 {
+                let d = geometry::segment_distance(a.1, a.2, b.1, b.2) - a.3 - b.3;
+                worst = worst.min(d / c.body_length);
+            }
+        }
+    }
+    worst
+}
+
+/// The worst resting reach of a leg: how far inside `[0.5, 0.98]` of its full length each
+/// foot lies from its hip (negative: outside).
+#[must_use]
+pub fn reach_margin(c: &Creature) -> f32 {
+    let model = c.skeleton.rest_model();
+    legs(c)
+        .map(|l| {
+            let d = Vec3::from(model[l.joints[0]].translation)
+                .distance(Vec3::from(model[l.joints[2]].translation));
+            let r = d / l.length();
+            (r - 0.5).min(0.98 - r)
+        })
+        .fold(f32::MAX, f32::min)
+}
+
+/// The farthest a limb's root lies from the body surface, as a fraction of body length.
+#[must_use]
+pub fn worst_root_offset(c: &Creature) -> f32 {
+    let Some(body) = c.part("body") else {
+        return 0.0;
+    };
+    let (pos, tris) = part_geometry(c, body);
+    c.limbs
+        .iter()
+        .map(|l| geometry::distance_to_mesh(l.root, pos, &tris) / c.body_length)
+        .fold(0.0, f32::max)
+}
+
+/// Every believability check of one creature at rest. Checks that do not apply to its kind
+/// (balance for a fish) pass with an infinite margin.
+#[must_use]
+pub fn audit(c: &Creature) -> [Check; 7] {
+    let walker = c.kind() == crate::Kind::Walking;
+    let na = f32::INFINITY;
+    let finite = if all_finite(c) { na } else { -1.0 };
+    let or_na = |x: f32| if x == f32::MAX { na } else { x };
+    [
+        Check {
+            name: CHECKS[0],
+            margin: finite,
+        },
+        Check {
+            name: CHECKS[1],
+            margin: lowest_point(c) / c.body_length,
+        },
+        Check {
+            name: CHECKS[2],
+            margin: 0.02 - worst_root_offset(c),
+        },
+        Check {
+            name: CHECKS[3],
+            margin: if walker {
+                balance_margin(c) - crate::attach::walking::BALANCE_MARGIN
+            } else {
+                na
+            },
+        },
+        Check {
+            name: CHECKS[4],
+            margin: or_na(stride_gap(c)),
+        },
+        Check {
+            name: CHECKS[5],
+            margin: or_na(limb_clearance(c)),
+        },
+        Check {
+            name: CHECKS[6],
+            margin: if walker { or_na(reach_margin(c)) } else { na },
+        },
+    ]
+}
+
+/// Pass counts and worst offenders of one check over many seeds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CheckStats {
+    /// Check name.
+    pub name: &'static str,
+    /// Creatures that passed.
+    pub passed: u64,
+    /// Creatures checked.
+    pub total: u64,
+    /// The smallest margins seen, `(seed, margin)`, smallest first (at most five).
+    pub worst: Vec<(u64, f32)>,
+}
+
+/// Aggregates [`audit`] results over seeds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AuditReport {
+    /// One entry per check, in [`CHECKS`] order.
+    pub checks: Vec<CheckStats>,
+}
+
+impl Default for AuditReport {
+    fn default() -> Self {
+        AuditReport {
+            checks: CHECKS
+                .iter()
+                .map(|n| CheckStats {
+                    name: n,
+                    passed: 0,
+                    total: 0,
+                    worst: Vec::new(),
+                })
+                .collect(),
+        }
+    }
+}
+
+impl AuditReport {
+    /// Adds one creature's checks.
+    pub fn add(&mut self, seed: u64, checks: &[Check]) {
+        for (s, c) in self.checks.iter_mut().zip(checks) {
+            s.total += 1;
+            if c.passed() {
+                s.passed += 1;
+            }
+            if c.margin.is_finite() || c.margin.is_nan() {
+                s.worst.push((seed, c.margin));
+                s.worst
+                    .sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+                s.worst.truncate(5);
+            }
+        }
+    }
+
+    /// Whether every check passed for every creature.
+    #[must_use]
+    pub fn all_passed(&self) -> bool {
+        self.checks.iter().all(|c| c.passed == c.total)
+    }
+}

@@ -122,28 +122,28 @@ pub fn plan(stations: &[Station], centre: usize, body_length: f32, g: &FlyGenes)
     };
 
     let mut legs: Vec<HangingPair> = Vec::new();
-    if g.packed {
+    let wanted: Vec<usize> = if g.packed {
+        // From the chosen bone towards the tail, then, if room ran out, towards the head.
         let start = pick(&front_half, g.packed_bone).unwrap_or(0);
-        for i in start..n {
-            if legs.len() == pairs {
-                break;
-            }
-            if free(i, &legs) {
-                legs.push(hang(i));
-            }
-        }
+        (start..n).chain((0..start).rev()).collect()
+    } else if pairs == 1 {
+        vec![centre.min(n - 1)]
     } else {
-        let wanted: Vec<usize> = if pairs == 1 {
-            vec![centre.min(n - 1)]
-        } else {
-            (0..pairs)
-                .map(|p| ((p * (n - 1)) as f32 / (pairs - 1) as f32).round() as usize)
-                .collect()
-        };
-        for i in wanted {
-            if free(i, &legs) {
-                legs.push(hang(i));
-            }
+        (0..pairs)
+            .map(|p| ((p * (n - 1)) as f32 / (pairs - 1) as f32).round() as usize)
+            .collect()
+    };
+    for i in wanted {
+        if legs.len() < pairs && free(i, &legs) {
+            legs.push(hang(i));
+        }
+    }
+    if legs.is_empty() {
+        // Every flyer keeps at least one pair: the free bone nearest the middle.
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by_key(|&i| (i.abs_diff(centre), i));
+        if let Some(i) = order.into_iter().find(|&i| free(i, &legs)) {
+            legs.push(hang(i));
         }
     }
     legs.sort_by_key(|l| l.station);

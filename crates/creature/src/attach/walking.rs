@@ -26,6 +26,9 @@ pub const BALANCE_MARGIN: f32 = 0.05;
 pub const PLAN_MARGIN: f32 = 0.065;
 /// Sockets lower than this fraction of the centre bone's socket height take no legs (fix 2).
 pub const MIN_SOCKET_HEIGHT: f32 = 0.6;
+/// Extra clearance between two legs' footprints, a fraction of body length, so that float
+/// noise between the left and right sockets never makes them touch.
+pub const GAP_SLACK: f32 = 1e-3;
 /// Widths within this fraction of the widest count as "a second wide point" or "a tube".
 pub const WIDE_RATIO: f32 = 0.75;
 
@@ -64,6 +67,8 @@ pub struct WalkInput<'a> {
     pub ride_height: f32,
     /// Centre of mass of body and head, projected on the ground as `(x, z)`.
     pub com: Vec2,
+    /// Volume of body and head (their mass, at unit density).
+    pub volume: f32,
     /// Limb genes.
     pub genes: &'a WalkGenes,
     /// The genome's speed factor (steps lengthen above 1).
@@ -93,6 +98,10 @@ pub struct LegDims {
     pub step: f32,
     /// Half the swept footprint along the body: no other leg on this side may come closer.
     pub half_extent: f32,
+    /// Volume of one leg (bones and pad), for the centre of mass.
+    pub volume: f32,
+    /// Offset along `z` of one leg's centre of mass from its hip (the knee's side).
+    pub com_dz: f32,
 }
 
 impl LegDims {
@@ -110,6 +119,8 @@ impl LegDims {
             foot_x: self.foot_x * s,
             step: self.step * s,
             half_extent: self.half_extent * s,
+            volume: self.volume * s * s * s,
+            com_dz: self.com_dz * s,
         }
     }
 }
@@ -139,15 +150,22 @@ pub fn leg_dims(st: &Station, g: &LegGenes, speed_factor: f32, body_length: f32)
             .max(0.5 * r_lower);
         let foot_length = 1.3 * foot_radius;
         let step = STEP_FACTOR * length * speed_factor.max(1.0);
-        // How far the knee swings along the body, off the hip–foot line.
-        let knee_reach = match g.knee {
-            Knee::Forward | Knee::Backward => {
-                let a = (upper * upper - lower * lower + d * d) / (2.0 * d);
-                (upper * upper - a * a).max(0.0).sqrt() + radius
-            }
-            Knee::Sideways => radius,
+        // How far the knee swings off the hip–foot line, and to which side along the body.
+        let a = (upper * upper - lower * lower + d * d) / (2.0 * d);
+        let knee_off = (upper * upper - a * a).max(0.0).sqrt();
+        let (knee_reach, knee_sign) = match g.knee {
+            Knee::Forward => (knee_off + radius, 1.0),
+            Knee::Backward => (knee_off + radius, -1.0),
+            Knee::Sideways => (radius, 0.0),
         };
         let half_extent = (0.5 * step + foot_length).max(knee_reach);
+        // Hexagonal prisms tapering to 0.8 and 0.75 of their radius, and an elliptic pad.
+        let hex = 1.5 * 3f32.sqrt();
+        let v_upper = hex * radius * radius * 0.82 * (upper + 0.5 * radius);
+        let v_lower = hex * r_lower * r_lower * 0.78 * lower;
+        let v_pad = std::f32::consts::PI * foot_radius * foot_length * pad;
+        let volume = v_upper + v_lower + v_pad;
+        let com_dz = knee_sign * 0.5 * knee_off * (v_upper + v_lower) / volume;
         dims = Some(LegDims {
             length,
             upper,
@@ -159,6 +177,8 @@ pub fn leg_dims(st: &Station, g: &LegGenes, speed_factor: f32, body_length: f32)
             foot_x,
             step,
             half_extent,
+            volume,
+            com_dz,
         });
     }
     dims.expect("two passes ran")
@@ -214,6 +234,8 @@ pub struct WalkPlan {
     /// Balance margin of the plan: how far the centre of mass lies inside the support
     /// polygon, as a fraction of body length (negative: outside).
     pub margin: f32,
+    /// The centre of mass the plan balanced, `(x, z)`.
+    pub com: Vec2,
 }
 
 /// The support polygon of leg pairs: the convex hull of both feet's footprints, as `(x, z)`.
@@ -238,11 +260,25 @@ fn pair_feet(stations: &[Station], p: &PlannedPair) -> [(Vec2, f32, f32); 2] {
     ]
 }
 
-/// Balance margin of some pairs, as a fraction of body length.
+/// Centre of mass `(x, z)` of the body with these pairs' legs added.
+#[must_use]
+pub fn com_with(inp: &WalkInput, pairs: &[PlannedPair]) -> Vec2 {
+    let mut mass = inp.volume;
+    let mut sum = inp.com * inp.volume;
+    for p in pairs {
+        let m = 2.0 * p.dims.volume;
+        mass += m;
+        sum += m * Vec2::new(0.0, inp.stations[p.station].z + p.dims.com_dz);
+    }
+    if mass > 0.0 { sum / mass } else { inp.com }
+}
+
+/// Balance margin of some pairs, as a fraction of body length: the centre of mass of body
+/// and legs against the legs' support polygon.
 #[must_use]
 pub fn margin_of(inp: &WalkInput, pairs: &[PlannedPair]) -> f32 {
     let hull = support_polygon(pairs.iter().flat_map(|p| pair_feet(inp.stations, p)));
-    crate::geometry::inside_distance(&hull, inp.com) / inp.body_length
+    crate::geometry::inside_distance(&hull, com_with(inp, pairs)) / inp.body_length
 }
 
 /// Places legs and arms.
@@ -285,9 +321,10 @@ pub fn plan(inp: &WalkInput, fixes: Fixes) -> WalkPlan {
         .collect();
     let fits = |i: usize, chosen: &[usize]| {
         usable[i]
-            && chosen
-                .iter()
-                .all(|&j| j != i && (st[i].z - st[j].z).abs() > half(i) + half(j))
+            && chosen.iter().all(|&j| {
+                j != i
+                    && (st[i].z - st[j].z).abs() > half(i) + half(j) + GAP_SLACK * inp.body_length
+            })
     };
     let pair = |i: usize| PlannedPair {
         station: i,
@@ -304,6 +341,7 @@ pub fn plan(inp: &WalkInput, fixes: Fixes) -> WalkPlan {
             rule: Rule::Legless,
             repairs,
             margin: f32::NEG_INFINITY,
+            com: inp.com,
         };
     }
     let by_width = |a: &usize, b: &usize| st[*b].width.total_cmp(&st[*a].width).then(a.cmp(b));
@@ -385,7 +423,8 @@ pub fn plan(inp: &WalkInput, fixes: Fixes) -> WalkPlan {
                 .expect("candidates are not empty");
             let mut p = pair(i);
             let need = (PLAN_MARGIN + 0.01) * inp.body_length;
-            p.dims.foot_length = p.dims.foot_length.max((st[i].z - inp.com.y).abs() + need);
+            let com = com_with(inp, &[p]);
+            p.dims.foot_length = p.dims.foot_length.max((st[i].z - com.y).abs() + need);
             p.dims.half_extent = p
                 .dims
                 .half_extent
@@ -416,23 +455,35 @@ pub fn plan(inp: &WalkInput, fixes: Fixes) -> WalkPlan {
     if room >= 1 && inp.genes.arms < chance {
         let i = room / 2;
         let a = arm_dims(&st[i], inp.genes, inp.speed_factor, inp.body_length);
-        let clear = legs
+        let clear = legs.iter().all(|p| {
+            (st[i].z - st[p.station].z).abs()
+                > a.half_extent + p.dims.half_extent + GAP_SLACK * inp.body_length
+        });
+        let with_arms: Vec<PlannedPair> = legs
             .iter()
-            .all(|p| (st[i].z - st[p.station].z).abs() > a.half_extent + p.dims.half_extent);
-        if clear {
-            arms = Some(PlannedPair {
+            .copied()
+            .chain([PlannedPair {
                 station: i,
                 spine_index: st[i].spine_index,
                 dims: a,
-            });
+            }])
+            .collect();
+        let hull = support_polygon(legs.iter().flat_map(|p| pair_feet(st, p)));
+        let balanced = crate::geometry::inside_distance(&hull, com_with(inp, &with_arms))
+            >= PLAN_MARGIN * inp.body_length;
+        if clear && (balanced || !fixes.balance) {
+            arms = with_arms.last().copied();
         }
     }
+    let all: Vec<PlannedPair> = legs.iter().copied().chain(arms).collect();
+    let com = com_with(inp, &all);
     WalkPlan {
         legs,
         arms,
         rule,
         repairs,
         margin,
+        com,
     }
 }
 
@@ -446,6 +497,7 @@ pub fn arm_dims(st: &Station, g: &WalkGenes, speed_factor: f32, body_length: f32
         .max(0.003 * body_length);
     let hand = 1.2 * radius;
     let step = STEP_FACTOR * length * speed_factor.max(1.0);
+    let volume = 1.5 * 3f32.sqrt() * radius * radius * 0.7 * length;
     LegDims {
         length,
         upper,
@@ -457,6 +509,8 @@ pub fn arm_dims(st: &Station, g: &WalkGenes, speed_factor: f32, body_length: f32
         foot_x: st.hip_x + 0.15 * length,
         step,
         half_extent: 0.5 * step + hand,
+        volume,
+        com_dz: 0.15 * length,
     }
 }
 
@@ -503,6 +557,7 @@ mod tests {
             body_length: 1.0,
             ride_height: ride,
             com: Vec2::new(0.0, com_z),
+            volume: 0.05,
             genes: g,
             speed_factor: 1.0,
         }

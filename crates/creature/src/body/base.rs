@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 /// Rings of vertices between the two poles.
 pub const RINGS: usize = 20;
 /// Vertices around each ring.
-pub const SEGMENTS: usize = 10;
+pub const SEGMENTS: usize = 12;
 /// Vertices of one base body.
 pub const VERTEX_COUNT: usize = RINGS * SEGMENTS + 2;
 /// Triangles of one base body.
@@ -235,7 +235,10 @@ fn sample(p: &Profile, t: f32) -> Knot {
     }
 }
 
-/// The shared triangle list, wound counter-clockwise seen from outside.
+/// The shared triangle list, wound counter-clockwise seen from outside. Quads are split so
+/// that the surface is exactly mirror-symmetric in `x`: the quad between segments `q` and
+/// `q + 1` mirrors onto quad `SEGMENTS/2 - 1 - q`, which takes the other diagonal (with 12
+/// segments no quad is its own mirror).
 #[must_use]
 pub fn triangles() -> Vec<[u32; 3]> {
     let mut tris = Vec::with_capacity(TRIANGLE_COUNT);
@@ -253,8 +256,13 @@ pub fn triangles() -> Vec<[u32; 3]> {
                 ring(r + 1, s),
                 ring(r + 1, s + 1),
             );
-            tris.push([a, b, d]);
-            tris.push([a, d, c]);
+            if s % (SEGMENTS / 2) < SEGMENTS / 4 {
+                tris.push([a, b, d]);
+                tris.push([a, d, c]);
+            } else {
+                tris.push([a, b, c]);
+                tris.push([b, d, c]);
+            }
         }
     }
     for s in 0..SEGMENTS {
@@ -333,6 +341,41 @@ mod tests {
             );
         }
         assert_eq!(distinct.len(), 9, "the nine profiles must differ");
+    }
+
+    #[test]
+    fn surface_is_mirror_symmetric() {
+        let p = BaseBody::Boar.positions();
+        let mirror_of = |i: usize| -> usize {
+            match ring_of(i) {
+                Some(r) => {
+                    let s = (i - 1) % SEGMENTS;
+                    1 + r * SEGMENTS + (SEGMENTS + SEGMENTS / 2 - s) % SEGMENTS
+                }
+                None => i,
+            }
+        };
+        for (i, v) in p.iter().enumerate() {
+            let m = p[mirror_of(i)];
+            assert!(
+                (m - Vec3::new(-v.x, v.y, v.z)).length() < 1e-6,
+                "vertex {i}"
+            );
+        }
+        let tris: std::collections::HashSet<[u32; 3]> = triangles()
+            .into_iter()
+            .map(|t| {
+                let mut k = t;
+                k.sort();
+                k
+            })
+            .collect();
+        for t in &tris {
+            // A mirrored triangle (reversed winding, so compare as sets).
+            let mut m = t.map(|i| mirror_of(i as usize) as u32);
+            m.sort();
+            assert!(tris.contains(&m), "triangle {t:?} has no mirror");
+        }
     }
 
     #[test]

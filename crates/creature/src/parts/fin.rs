@@ -3,22 +3,13 @@
 
 use glam::{Affine3A, Vec2, Vec3};
 
-use super::{PartMesh, along_chain};
+use super::{Outline, PartMesh, along_chain};
 use crate::rig::Skeleton;
 
 /// Bones of a dorsal or pectoral fin.
 pub const FIN_BONES: usize = 3;
 /// Bones of a tail fin.
 pub const TAIL_FIN_BONES: usize = 4;
-
-/// A fin outline in (span, chord) units, with its fan hub.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Outline {
-    /// Points, star-shaped around `hub`.
-    pub points: Vec<Vec2>,
-    /// Fan hub.
-    pub hub: Vec2,
-}
 
 fn p(u: f32, v: f32) -> Vec2 {
     Vec2::new(u, v)
@@ -167,8 +158,7 @@ pub fn build(
         spec.root,
         spec.span,
         spec.chord,
-        &spec.outline.points,
-        spec.outline.hub,
+        &spec.outline,
         spec.thickness,
         |q| along_chain(&chain, q.x),
     );

@@ -132,9 +132,17 @@ pub fn build(
                 })
                 .collect();
             let (u, v) = (Vec3::X * spec.foot_radius, Vec3::Z * half_length);
-            mesh.slab(centre, u, v, &pad, Vec2::ZERO, height, |_| {
-                super::rigid(tip_joint)
-            });
+            mesh.slab(
+                centre,
+                u,
+                v,
+                &super::Outline {
+                    points: pad,
+                    hub: Vec2::ZERO,
+                },
+                height,
+                |_| super::rigid(tip_joint),
+            );
         }
         Tip::Hand => {
             let reach = low_dir * (1.2 * spec.foot_radius);

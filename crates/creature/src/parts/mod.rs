@@ -10,6 +10,15 @@ use glam::{Vec2, Vec3};
 
 use crate::rig::skin::INFLUENCES;
 
+/// A slab outline in (u, v) units, with its fan hub.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outline {
+    /// Points, star-shaped around `hub`.
+    pub points: Vec<Vec2>,
+    /// Fan hub.
+    pub hub: Vec2,
+}
+
 /// Geometry and skin of one part, before it is appended to the creature's mesh.
 #[derive(Clone, Debug, Default)]
 pub struct PartMesh {
@@ -111,13 +120,13 @@ impl PartMesh {
         origin: Vec3,
         u: Vec3,
         v: Vec3,
-        outline: &[Vec2],
-        hub: Vec2,
+        outline: &Outline,
         thickness: f32,
         skin: impl Fn(Vec2) -> ([u16; INFLUENCES], [f32; INFLUENCES]),
     ) {
         let n = u.cross(v).normalize_or(Vec3::Y) * (0.5 * thickness);
         // Orient the outline counter-clockwise in (u, v).
+        let (outline, hub) = (&outline.points, outline.hub);
         let area: f32 = (0..outline.len())
             .map(|i| {
                 let (a, b) = (outline[i], outline[(i + 1) % outline.len()]);
@@ -193,8 +202,10 @@ mod tests {
             Vec3::ONE,
             Vec3::X,
             Vec3::NEG_Z,
-            &outline,
-            Vec2::new(0.2, 0.0),
+            &Outline {
+                points: outline.to_vec(),
+                hub: Vec2::new(0.2, 0.0),
+            },
             0.02,
             |_| rigid(1),
         );
@@ -205,8 +216,10 @@ mod tests {
             Vec3::ONE,
             Vec3::Y,
             Vec3::Z,
-            &rev,
-            Vec2::new(0.2, 0.0),
+            &Outline {
+                points: rev,
+                hub: Vec2::new(0.2, 0.0),
+            },
             0.02,
             |_| rigid(1),
         );

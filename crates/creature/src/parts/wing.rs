@@ -107,13 +107,14 @@ pub fn build(
         chain.push(j);
         parent = j;
     }
-    let (pts, hub) = outline(spec.style);
+    let (points, hub) = outline(spec.style);
+    let outline = super::Outline { points, hub };
     if spec.style.buzzing() {
-        mesh.slab(spec.root, u, v, &pts, hub, spec.thickness, |_| {
+        mesh.slab(spec.root, u, v, &outline, spec.thickness, |_| {
             rigid(chain[0])
         });
     } else {
-        mesh.slab(spec.root, u, v, &pts, hub, spec.thickness, |q| {
+        mesh.slab(spec.root, u, v, &outline, spec.thickness, |q| {
             along_chain(&chain, q.x)
         });
     }
