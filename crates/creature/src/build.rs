@@ -30,7 +30,7 @@ const SKIN_FALLOFF: f32 = 0.03;
 #[must_use]
 pub fn clearance_range(kind: Kind) -> (f32, f32) {
     match kind {
-        Kind::Walking => (0.12, 0.6),
+        Kind::Walking => (0.08, 0.45),
         Kind::Flying => (0.5, 1.2),
         Kind::Swimming => (0.3, 0.8),
     }
@@ -78,11 +78,13 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
 
     // 4.1.3: head and tail vertices, centred body, straight spine.
     let (head_vertex, tail_vertex) = autorig::head_and_tail(&p);
-    let mid = 0.5 * (p[head_vertex] + p[tail_vertex]);
+    // The body is mirror-symmetric about x = 0, so the spine runs in that plane even when the
+    // chosen vertices sit just off it.
+    let mid = (0.5 * (p[head_vertex] + p[tail_vertex])).with_x(0.0);
     for v in &mut p {
         *v -= mid;
     }
-    let (hv, tv) = (p[head_vertex], p[tail_vertex]);
+    let (hv, tv) = (p[head_vertex].with_x(0.0), p[tail_vertex].with_x(0.0));
     let length = hv.distance(tv);
     let front = hv.lerp(tv, SPINE_INSET);
     let back = tv.lerp(hv, SPINE_INSET);

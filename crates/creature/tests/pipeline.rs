@@ -73,6 +73,14 @@ fn sockets_lie_on_the_surface_and_pair_up() {
         }
         for k in 1..n - 1 {
             assert!(c.hip_widths[k] > 0.0);
+            // Mirror images: the body is symmetric, and so are its sockets.
+            let l = c.socket(&format!("socket_{k:02}_L")).unwrap().position;
+            let r = c.socket(&format!("socket_{k:02}_R")).unwrap().position;
+            let asym = (l - glam::Vec3::new(-r.x, r.y, r.z)).length() / c.body_length;
+            assert!(
+                asym < 1e-4,
+                "{kind} {seed} socket {k}: left and right differ by {asym}"
+            );
         }
     });
 }

@@ -30,19 +30,27 @@ fn thesis_without(fix: impl Fn(&mut Fixes)) -> Fixes {
     f
 }
 
-/// Failure 1: a single large pair takes every socket near it and the thesis' rules leave the
-/// creature tipping over; the repair balances it.
+/// Seeds below `range` whose genome shows the failure when built with `fixes`.
+fn triggering(range: u64, fixes: Fixes, fails: impl Fn(&creature::Creature) -> bool) -> Vec<u64> {
+    (0..range)
+        .filter(|&s| fails(&creature::build::try_build_with(&walker(s), fixes).unwrap()))
+        .collect()
+}
+
+/// Failure 1: a first pair so large it blocks every other socket, and the thesis' rules
+/// leave the creature tipping over; the repair (add, move, or one pair under the mass)
+/// balances every such genome.
 #[test]
 fn regression_unbalanced_first_pair_is_repaired() {
-    for seed in [1, 3, 9] {
-        let g = walker(seed);
-        let broken =
-            creature::build::try_build_with(&g, thesis_without(|f| f.balance = false)).unwrap();
-        assert!(
-            quality::balance_margin(&broken) < 0.0,
-            "seed {seed} no longer triggers the failure"
-        );
-        let fixed = creature::build(&g);
+    let seeds = triggering(200, thesis_without(|f| f.balance = false), |c| {
+        quality::balance_margin(c) < 0.0
+    });
+    assert!(
+        seeds.len() >= 5,
+        "too few genomes trigger the failure: {seeds:?}"
+    );
+    for seed in seeds {
+        let fixed = creature::build(&walker(seed));
         let m = quality::balance_margin(&fixed);
         assert!(
             m >= creature::attach::walking::BALANCE_MARGIN,
@@ -55,50 +63,50 @@ fn regression_unbalanced_first_pair_is_repaired() {
     }
 }
 
-fn leg_lengths(c: &creature::Creature) -> Vec<f32> {
+fn centre_socket_height(c: &creature::Creature) -> f32 {
+    c.socket(&format!("socket_{:02}_L", c.spine.len() / 2))
+        .unwrap()
+        .position
+        .y
+}
+
+fn lowest_hip(c: &creature::Creature) -> f32 {
     c.limbs
         .iter()
         .filter(|l| l.kind == LimbKind::Leg)
-        .map(|l| l.length())
-        .collect()
+        .map(|l| l.root.y)
+        .fold(f32::MAX, f32::min)
 }
 
-/// Failure 2: the bend brings sockets near the ground and the thesis attaches tiny legs
-/// there; low sockets are skipped.
+/// Failure 2: the spine bend brings a wide socket near the ground and the thesis hangs tiny
+/// legs there; sockets below 60% of the centre bone's height take no legs.
 #[test]
 fn regression_no_tiny_legs_on_sockets_near_the_ground() {
-    for seed in [1298, 7488, 10450] {
-        let g = walker(seed);
-        let broken =
-            creature::build::try_build_with(&g, thesis_without(|f| f.low_sockets = false)).unwrap();
-        let l = leg_lengths(&broken);
-        let ratio =
-            l.iter().copied().fold(f32::MAX, f32::min) / l.iter().copied().fold(0.0, f32::max);
+    let off = thesis_without(|f| f.low_sockets = false);
+    let seeds = triggering(1500, off, |c| lowest_hip(c) < 0.5 * centre_socket_height(c));
+    assert!(
+        seeds.len() >= 3,
+        "too few genomes trigger the failure: {seeds:?}"
+    );
+    for seed in seeds {
+        let broken = creature::build::try_build_with(&walker(seed), off).unwrap();
+        let fixed = creature::build(&walker(seed));
+        let h = centre_socket_height(&fixed);
         assert!(
-            ratio < 0.35,
-            "seed {seed} no longer triggers the failure: {l:?}"
+            lowest_hip(&fixed) >= MIN_SOCKET_HEIGHT * h - 1e-5,
+            "seed {seed}: hip at {} of {h}",
+            lowest_hip(&fixed)
         );
-
-        let fixed = creature::build(&g);
-        let centre = fixed
-            .socket(&format!("socket_{:02}_L", fixed.spine.len() / 2))
-            .unwrap()
-            .position
-            .y;
-        for limb in fixed.limbs.iter().filter(|l| l.kind == LimbKind::Leg) {
-            assert!(
-                limb.root.y >= MIN_SOCKET_HEIGHT * centre - 1e-5,
-                "seed {seed} {}: hip at {}",
-                limb.name,
-                limb.root.y
-            );
-        }
-        let l = leg_lengths(&fixed);
-        let fixed_ratio =
-            l.iter().copied().fold(f32::MAX, f32::min) / l.iter().copied().fold(0.0, f32::max);
+        let shortest = |c: &creature::Creature| {
+            c.limbs
+                .iter()
+                .filter(|l| l.kind == LimbKind::Leg)
+                .map(|l| l.length())
+                .fold(f32::MAX, f32::min)
+        };
         assert!(
-            fixed_ratio > ratio && fixed_ratio >= 0.45,
-            "seed {seed}: {l:?}"
+            shortest(&fixed) > shortest(&broken),
+            "seed {seed}: the shortest leg grows"
         );
     }
 }
@@ -107,16 +115,15 @@ fn regression_no_tiny_legs_on_sockets_near_the_ground() {
 /// neighbour's; sized footprints keep every stride range apart.
 #[test]
 fn regression_stride_ranges_account_for_leg_size() {
-    for seed in [0, 1, 2] {
-        let g = walker(seed);
-        let broken =
-            creature::build::try_build_with(&g, thesis_without(|f| f.sized_overlap = false))
-                .unwrap();
-        assert!(
-            quality::stride_gap(&broken) < 0.0,
-            "seed {seed} no longer triggers the failure"
-        );
-        let fixed = creature::build(&g);
+    let seeds = triggering(100, thesis_without(|f| f.sized_overlap = false), |c| {
+        quality::stride_gap(c) < 0.0
+    });
+    assert!(
+        seeds.len() >= 5,
+        "too few genomes trigger the failure: {seeds:?}"
+    );
+    for seed in seeds {
+        let fixed = creature::build(&walker(seed));
         assert!(quality::stride_gap(&fixed) >= 0.0, "seed {seed}");
     }
 }

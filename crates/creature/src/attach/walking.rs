@@ -17,7 +17,7 @@ use super::Station;
 use crate::limb_genes::{Knee, LegGenes, WalkGenes};
 
 /// Step length per unit of leg length (multiplied by the speed factor above 1).
-pub const STEP_FACTOR: f32 = 0.55;
+pub const STEP_FACTOR: f32 = 0.45;
 /// Balance margin the audit requires: the centre of mass lies this far (fraction of body
 /// length) inside the support polygon.
 pub const BALANCE_MARGIN: f32 = 0.05;
@@ -204,6 +204,9 @@ pub enum Rule {
 pub enum Repair {
     /// Added a pair at this spine index.
     AddedPair(usize),
+    /// Moved the legs to the two spine indices that balance best without overlapping (the
+    /// first pair blocked every socket that could have balanced it).
+    MovedPairs(usize, usize),
     /// Replaced the legs with one pair at this spine index, under the centre of mass, with
     /// lengthened feet.
     SinglePairUnderMass(usize),
@@ -410,6 +413,28 @@ pub fn plan(inp: &WalkInput, fixes: Fixes) -> WalkPlan {
             }
         }
         if margin < PLAN_MARGIN {
+            // Move: the two non-overlapping pairs that balance best.
+            let mut best: Option<(f32, usize, usize)> = None;
+            for (a, &i) in candidates.iter().enumerate() {
+                for &j in &candidates[a + 1..] {
+                    if !fits(j, &[i]) {
+                        continue;
+                    }
+                    let m = margin_of(inp, &[pair(i), pair(j)]);
+                    if best.is_none_or(|(bm, _, _)| m > bm) {
+                        best = Some((m, i, j));
+                    }
+                }
+            }
+            if let Some((m, i, j)) = best
+                && m >= PLAN_MARGIN
+            {
+                legs = vec![pair(i), pair(j)];
+                margin = m;
+                repairs.push(Repair::MovedPairs(st[i].spine_index, st[j].spine_index));
+            }
+        }
+        if margin < PLAN_MARGIN {
             // Last resort: one pair under the centre of mass, feet long and wide enough to
             // stand on with the margin to spare.
             let i = candidates
@@ -450,7 +475,7 @@ pub fn plan(inp: &WalkInput, fixes: Fixes) -> WalkPlan {
                 .any(|p| (st[i].z - st[p.station].z).abs() <= p.dims.half_extent)
     };
     let room = (0..n).take_while(|&i| !claimed(i)).count();
-    let chance = (room as f32 / 4.0).min(0.85);
+    let chance = (room as f32 / 2.0).min(0.9);
     let mut arms = None;
     if room >= 1 && inp.genes.arms < chance {
         let i = room / 2;
