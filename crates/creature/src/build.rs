@@ -311,8 +311,9 @@ fn lerp3(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {
 }
 
 /// Flat colours: belly colour underneath shading into the back colour, accent stripes across
-/// the back, a little per-face variation for the faceted look; the head shades the same way,
-/// tinted towards the accent.
+/// the back, a little per-face variation for the faceted look. The head shades the same way,
+/// tinted towards the accent; legs and arms are a darker back colour, wings a pale accent,
+/// fins the accent.
 fn colour_faces(
     g: &Genome,
     straight: &[Vec3],
@@ -321,29 +322,20 @@ fn colour_faces(
     parts: &[Part],
 ) -> Vec<[f32; 3]> {
     let pal = g.palette;
-    let body = &parts[0];
-    let (lo, hi) = ffd::bounds(&straight[body.vertices.clone()]);
-    let size = (hi - lo).max(Vec3::splat(1e-6));
-    let head_bounds = parts.get(1).map(|h| ffd::bounds(&bent[h.vertices.clone()]));
     let centroid =
         |p: &[Vec3], t: &[u32; 3]| (p[t[0] as usize] + p[t[1] as usize] + p[t[2] as usize]) / 3.0;
-    tris.iter()
-        .enumerate()
-        .map(|(i, t)| {
-            // A deterministic hash of the face index gives ±4% shade.
-            let h = ((i as u32).wrapping_mul(2_654_435_761) >> 16) as f32 / 65_536.0;
-            let shade = 0.96 + 0.08 * h;
-            let c = match head_bounds {
-                Some((hlo, hhi)) if !body.triangles.contains(&i) => {
-                    let up =
-                        ((centroid(bent, t).y - hlo.y) / (hhi.y - hlo.y).max(1e-6)).clamp(0.0, 1.0);
-                    lerp3(
-                        lerp3(pal.belly, pal.back, smoothstep(0.15, 0.55, up)),
-                        pal.accent,
-                        0.15,
-                    )
-                }
-                _ => {
+    let mut out = vec![[0.0; 3]; tris.len()];
+    for part in parts {
+        let (lo, hi) = if part.name == "body" {
+            ffd::bounds(&straight[part.vertices.clone()])
+        } else {
+            ffd::bounds(&bent[part.vertices.clone()])
+        };
+        let size = (hi - lo).max(Vec3::splat(1e-6));
+        for i in part.triangles.clone() {
+            let t = &tris[i];
+            let c = match part.name.as_str() {
+                "body" => {
                     let cs = centroid(straight, t);
                     let up = ((cs.y - lo.y) / size.y).clamp(0.0, 1.0);
                     let u = (cs.z - lo.z) / size.z;
@@ -354,10 +346,28 @@ fn colour_faces(
                         lerp3(pal.belly, pal.back, smoothstep(0.2, 0.6, up))
                     }
                 }
+                "head" => {
+                    let up = ((centroid(bent, t).y - lo.y) / size.y).clamp(0.0, 1.0);
+                    lerp3(
+                        lerp3(pal.belly, pal.back, smoothstep(0.15, 0.55, up)),
+                        pal.accent,
+                        0.15,
+                    )
+                }
+                name if name.starts_with("leg") || name.starts_with("arm") => {
+                    let up = ((centroid(bent, t).y - lo.y) / size.y).clamp(0.0, 1.0);
+                    pal.back.map(|x| x * (0.55 + 0.25 * up))
+                }
+                name if name.starts_with("wing") => lerp3(pal.accent, pal.belly, 0.45),
+                _ => lerp3(pal.accent, pal.back, 0.25),
             };
-            c.map(|x| (x * shade).clamp(0.0, 1.0))
-        })
-        .collect()
+            // A deterministic hash of the face index gives ±4% shade.
+            let h = ((i as u32).wrapping_mul(2_654_435_761) >> 16) as f32 / 65_536.0;
+            let shade = 0.96 + 0.08 * h;
+            out[i] = c.map(|x| (x * shade).clamp(0.0, 1.0));
+        }
+    }
+    out
 }
 
 fn smoothstep(a: f32, b: f32, x: f32) -> f32 {

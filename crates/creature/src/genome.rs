@@ -248,7 +248,7 @@ impl Genome {
         let ffd_z = std::array::from_fn(|_| range(r.ffd_z));
         let ride_height = range((0.0, 1.0));
         let (neck_bend, tail_bend) = if kind.centre_rooted() {
-            (range((-0.6, 1.0)), range((-1.0, 1.0)))
+            (range((-0.35, 1.0)), range((-1.0, 1.0)))
         } else {
             (0.0, 0.0)
         };

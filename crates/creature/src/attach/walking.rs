@@ -413,22 +413,25 @@ pub fn plan(inp: &WalkInput, fixes: Fixes) -> WalkPlan {
             }
         }
         if margin < PLAN_MARGIN {
-            // Move: the two non-overlapping pairs that balance best.
-            let mut best: Option<(f32, usize, usize)> = None;
+            // Move: of the non-overlapping two-pair layouts that balance, the one on the widest
+            // sockets (where a real body would carry its legs).
+            let mut best: Option<(f32, f32, usize, usize)> = None;
             for (a, &i) in candidates.iter().enumerate() {
                 for &j in &candidates[a + 1..] {
                     if !fits(j, &[i]) {
                         continue;
                     }
                     let m = margin_of(inp, &[pair(i), pair(j)]);
-                    if best.is_none_or(|(bm, _, _)| m > bm) {
-                        best = Some((m, i, j));
+                    if m < PLAN_MARGIN {
+                        continue;
+                    }
+                    let w = st[i].width + st[j].width;
+                    if best.is_none_or(|(bw, bm, _, _)| w > bw || (w == bw && m > bm)) {
+                        best = Some((w, m, i, j));
                     }
                 }
             }
-            if let Some((m, i, j)) = best
-                && m >= PLAN_MARGIN
-            {
+            if let Some((_, m, i, j)) = best {
                 legs = vec![pair(i), pair(j)];
                 margin = m;
                 repairs.push(Repair::MovedPairs(st[i].spine_index, st[j].spine_index));
