@@ -46,8 +46,7 @@ impl Bin {
         while !self.data.len().is_multiple_of(4) {
             self.data.push(0);
         }
-        let mut v =
-            json!({ "buffer": 0, "byteOffset": self.data.len(), "byteLength": bytes.len() });
+        let mut v = json!({ "buffer": 0, "byteOffset": self.data.len(), "byteLength": bytes.len() });
         if let Some(t) = target {
             v["target"] = t.into();
         }
@@ -56,16 +55,8 @@ impl Bin {
         self.views.len() - 1
     }
 
-    fn accessor(
-        &mut self,
-        view: usize,
-        component: u32,
-        count: usize,
-        ty: &str,
-        extra: Value,
-    ) -> usize {
-        let mut a =
-            json!({ "bufferView": view, "componentType": component, "count": count, "type": ty });
+    fn accessor(&mut self, view: usize, component: u32, count: usize, ty: &str, extra: Value) -> usize {
+        let mut a = json!({ "bufferView": view, "componentType": component, "count": count, "type": ty });
         if let (Value::Object(a), Value::Object(e)) = (&mut a, extra) {
             a.extend(e);
         }
@@ -78,9 +69,30 @@ fn f32_bytes(values: impl IntoIterator<Item = f32>) -> Vec<u8> {
     values.into_iter().flat_map(f32::to_le_bytes).collect()
 }
 
-/// The creature as `.glb` bytes. The same creature always gives the same bytes.
+/// What to write besides the rigged mesh.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ExportOptions {
+    /// Bake and write the kind's clips (idle, move, turn left, turn right). The default is
+    /// `true`.
+    pub clips: bool,
+}
+
+impl Default for ExportOptions {
+    fn default() -> Self {
+        ExportOptions { clips: true }
+    }
+}
+
+/// The creature as `.glb` bytes, with its baked clips. The same creature always gives the
+/// same bytes.
 #[must_use]
 pub fn to_glb(c: &Creature) -> Vec<u8> {
+    to_glb_with(c, ExportOptions::default())
+}
+
+/// The creature as `.glb` bytes, with the given options.
+#[must_use]
+pub fn to_glb_with(c: &Creature, options: ExportOptions) -> Vec<u8> {
     let m = &c.mesh;
     // Unweld: three vertices per triangle, each with the face's normal and colour.
     let n = m.triangles.len() * 3;
@@ -101,36 +113,14 @@ pub fn to_glb(c: &Creature) -> Vec<u8> {
             wgt.extend(m.weights[i]);
         }
     }
-    let (lo, hi) = pos.iter().fold(
-        (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-        |(l, h), p| (l.min(*p), h.max(*p)),
-    );
+    let (lo, hi) = pos.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(l, h), p| (l.min(*p), h.max(*p)));
 
-    let mut bin = Bin {
-        data: Vec::new(),
-        views: Vec::new(),
-        accessors: Vec::new(),
-    };
-    let v = bin.view(
-        &f32_bytes(pos.iter().flat_map(|p| p.to_array())),
-        Some(ARRAY_BUFFER),
-    );
-    let a_pos = bin.accessor(
-        v,
-        FLOAT,
-        n,
-        "VEC3",
-        json!({ "min": lo.to_array(), "max": hi.to_array() }),
-    );
-    let v = bin.view(
-        &f32_bytes(nor.iter().flat_map(|p| p.to_array())),
-        Some(ARRAY_BUFFER),
-    );
+    let mut bin = Bin { data: Vec::new(), views: Vec::new(), accessors: Vec::new() };
+    let v = bin.view(&f32_bytes(pos.iter().flat_map(|p| p.to_array())), Some(ARRAY_BUFFER));
+    let a_pos = bin.accessor(v, FLOAT, n, "VEC3", json!({ "min": lo.to_array(), "max": hi.to_array() }));
+    let v = bin.view(&f32_bytes(nor.iter().flat_map(|p| p.to_array())), Some(ARRAY_BUFFER));
     let a_nor = bin.accessor(v, FLOAT, n, "VEC3", json!({}));
-    let v = bin.view(
-        &f32_bytes(col.iter().flatten().copied()),
-        Some(ARRAY_BUFFER),
-    );
+    let v = bin.view(&f32_bytes(col.iter().flatten().copied()), Some(ARRAY_BUFFER));
     let a_col = bin.accessor(v, FLOAT, n, "VEC3", json!({}));
     let jbytes: Vec<u8> = jnt.iter().flat_map(|j| j.to_le_bytes()).collect();
     let v = bin.view(&jbytes, Some(ARRAY_BUFFER));
@@ -139,10 +129,7 @@ pub fn to_glb(c: &Creature) -> Vec<u8> {
     let a_wgt = bin.accessor(v, FLOAT, n, "VEC4", json!({}));
 
     let rest = c.skeleton.rest_model();
-    let ibm = f32_bytes(
-        rest.iter()
-            .flat_map(|a| Mat4::from(a.inverse()).to_cols_array()),
-    );
+    let ibm = f32_bytes(rest.iter().flat_map(|a| Mat4::from(a.inverse()).to_cols_array()));
     let v = bin.view(&ibm, None);
     let a_ibm = bin.accessor(v, FLOAT, rest.len(), "MAT4", json!({}));
 
@@ -180,6 +167,9 @@ pub fn to_glb(c: &Creature) -> Vec<u8> {
     let mesh_node = nodes.len();
     nodes.push(json!({ "name": "creature", "mesh": 0, "skin": 0 }));
 
+    let clips = if options.clips { crate::bake::bake(c) } else { Vec::new() };
+    let animations: Vec<Value> = clips.iter().map(|clip| animation(&mut bin, clip)).collect();
+
     let extras = json!({ EXTRAS_KEY: {
         "genome": serde_json::to_value(&c.genome).expect("a genome always serialises"),
         "body_length": c.body_length,
@@ -207,14 +197,43 @@ pub fn to_glb(c: &Creature) -> Vec<u8> {
             "pbrMetallicRoughness": { "baseColorFactor": [1.0, 1.0, 1.0, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.85 },
         }],
         "skins": [{ "name": "skeleton", "inverseBindMatrices": a_ibm, "joints": (0..joints).collect::<Vec<_>>(), "skeleton": 0 }],
+        "animations": animations,
         "accessors": bin.accessors,
         "bufferViews": bin.views,
         "buffers": [{ "byteLength": bin.data.len() }],
     });
-    glb(
-        &serde_json::to_vec(&root).expect("JSON always serialises"),
-        bin.data,
-    )
+    glb(&serde_json::to_vec(&root).expect("JSON always serialises"), bin.data)
+}
+
+/// Writes one clip's keys and returns its glTF animation: a rotation channel for every joint
+/// that moves, and the root's translation (root motion).
+fn animation(bin: &mut Bin, clip: &crate::bake::Clip) -> Value {
+    let keys = clip.times.len();
+    let v = bin.view(&f32_bytes(clip.times.iter().copied()), None);
+    let t_max = clip.times.last().copied().unwrap_or(0.0);
+    let input = bin.accessor(v, FLOAT, keys, "SCALAR", json!({ "min": [0.0], "max": [t_max] }));
+    let mut samplers = Vec::new();
+    let mut channels = Vec::new();
+    for (joint, rot) in clip.rotations.iter().enumerate() {
+        let still = rot.iter().all(|q| q.angle_between(rot[0]) < 1e-5);
+        if still && joint != 0 {
+            continue;
+        }
+        let v = bin.view(&f32_bytes(rot.iter().flat_map(|q| q.normalize().to_array())), None);
+        let out = bin.accessor(v, FLOAT, keys, "VEC4", json!({}));
+        samplers.push(json!({ "input": input, "output": out, "interpolation": "LINEAR" }));
+        channels.push(json!({ "sampler": samplers.len() - 1, "target": { "node": joint, "path": "rotation" } }));
+    }
+    let v = bin.view(&f32_bytes(clip.root_translation.iter().flat_map(|p| p.to_array())), None);
+    let out = bin.accessor(v, FLOAT, keys, "VEC3", json!({}));
+    samplers.push(json!({ "input": input, "output": out, "interpolation": "LINEAR" }));
+    channels.push(json!({ "sampler": samplers.len() - 1, "target": { "node": 0, "path": "translation" } }));
+    json!({
+        "name": clip.name,
+        "samplers": samplers,
+        "channels": channels,
+        "extras": { "seam_deg": clip.seam_deg, "loop": true },
+    })
 }
 
 /// Packs JSON and binary chunks into a GLB container.
@@ -243,22 +262,13 @@ fn glb(json: &[u8], mut bin: Vec<u8>) -> Vec<u8> {
 /// Writes `bytes` to `path` atomically: to a temporary file beside it, then renamed into
 /// place, so a failure never leaves a partial file at `path`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
-    let err = |source| ExportError::Write {
-        path: path.display().to_string(),
-        source,
-    };
+    let err = |source| ExportError::Write { path: path.display().to_string(), source };
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => std::path::PathBuf::from("."),
     };
-    let name = path
-        .file_name()
-        .ok_or_else(|| err(std::io::Error::other("the path has no file name")))?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
+    let name = path.file_name().ok_or_else(|| err(std::io::Error::other("the path has no file name")))?;
+    let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;

@@ -16,8 +16,9 @@
 //! assert_eq!(back.genome.unwrap(), c.genome);
 //! ```
 
+pub mod bake;
 mod export;
 mod summary;
 
-pub use export::{EXTRAS_KEY, ExportError, to_glb, write_atomic, write_glb};
+pub use export::{EXTRAS_KEY, ExportError, ExportOptions, to_glb, to_glb_with, write_atomic, write_glb};
 pub use summary::{Summary, read_summary};

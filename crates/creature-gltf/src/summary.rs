@@ -34,46 +34,25 @@ pub fn read_summary(bytes: &[u8]) -> Result<Summary, ExportError> {
     let mut triangles = 0;
     for mesh in doc.meshes() {
         for prim in mesh.primitives() {
-            let count = prim
-                .get(&gltf::Semantic::Positions)
-                .map_or(0, |a| a.count());
+            let count = prim.get(&gltf::Semantic::Positions).map_or(0, |a| a.count());
             vertices += count;
             triangles += prim.indices().map_or(count, |a| a.count()) / 3;
         }
     }
-    let joint_names: Vec<String> = doc
-        .skins()
-        .next()
-        .map(|s| {
-            s.joints()
-                .map(|j| j.name().unwrap_or("").to_owned())
-                .collect()
-        })
-        .unwrap_or_default();
-    let sockets = doc
-        .nodes()
-        .filter_map(|n| n.name())
-        .filter(|n| n.starts_with("socket_"))
-        .map(str::to_owned)
-        .collect();
-    let animations = doc
-        .animations()
-        .map(|a| a.name().unwrap_or("").to_owned())
-        .collect();
+    let joint_names: Vec<String> =
+        doc.skins().next().map(|s| s.joints().map(|j| j.name().unwrap_or("").to_owned()).collect()).unwrap_or_default();
+    let sockets =
+        doc.nodes().filter_map(|n| n.name()).filter(|n| n.starts_with("socket_")).map(str::to_owned).collect();
+    let animations = doc.animations().map(|a| a.name().unwrap_or("").to_owned()).collect();
     let mut genome = None;
     let mut figures = Vec::new();
     if let Some(extras) = &doc.as_json().asset.extras {
         let v: serde_json::Value =
             serde_json::from_str(extras.get()).map_err(|e| ExportError::Genome(e.to_string()))?;
         if let Some(data) = v.get(EXTRAS_KEY) {
-            let gv = data
-                .get("genome")
-                .ok_or_else(|| ExportError::Genome("`genome` is missing".into()))?;
-            let parsed: Genome = serde_json::from_value(gv.clone())
-                .map_err(|e| ExportError::Genome(e.to_string()))?;
-            parsed
-                .validate()
-                .map_err(|e| ExportError::Genome(e.to_string()))?;
+            let gv = data.get("genome").ok_or_else(|| ExportError::Genome("`genome` is missing".into()))?;
+            let parsed: Genome = serde_json::from_value(gv.clone()).map_err(|e| ExportError::Genome(e.to_string()))?;
+            parsed.validate().map_err(|e| ExportError::Genome(e.to_string()))?;
             genome = Some(parsed);
             for key in ["body_length", "ride_height", "scale", "speed"] {
                 if let Some(x) = data.get(key).and_then(serde_json::Value::as_f64) {
@@ -82,14 +61,5 @@ pub fn read_summary(bytes: &[u8]) -> Result<Summary, ExportError> {
             }
         }
     }
-    Ok(Summary {
-        vertices,
-        triangles,
-        joints: joint_names.len(),
-        joint_names,
-        sockets,
-        animations,
-        genome,
-        figures,
-    })
+    Ok(Summary { vertices, triangles, joints: joint_names.len(), joint_names, sockets, animations, genome, figures })
 }

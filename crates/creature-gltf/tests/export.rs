@@ -20,9 +20,7 @@ fn same_seed_same_bytes_different_seed_different_bytes() {
 }
 
 fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3)
-    })
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3))
 }
 
 /// Golden hashes of a few files: a change to the generator's output must be deliberate.
@@ -41,12 +39,8 @@ fn golden_hashes() {
         std::fs::write(path, &now).unwrap();
         return;
     }
-    let want =
-        std::fs::read_to_string(path).expect("golden file missing: run with CREATURE_BLESS=1 once");
-    assert_eq!(
-        now, want,
-        "output changed; if on purpose, regenerate with CREATURE_BLESS=1"
-    );
+    let want = std::fs::read_to_string(path).expect("golden file missing: run with CREATURE_BLESS=1 once");
+    assert_eq!(now, want, "output changed; if on purpose, regenerate with CREATURE_BLESS=1");
 }
 
 fn node_matrix(n: &gltf::Node) -> Mat4 {
@@ -65,14 +59,7 @@ fn skin_matches_the_skeleton_and_inverse_binds_invert_the_rest_pose() {
             let skin = doc.skins().next().unwrap();
             let joints: Vec<gltf::Node> = skin.joints().collect();
             let names: Vec<&str> = joints.iter().map(|j| j.name().unwrap()).collect();
-            assert_eq!(
-                names,
-                c.skeleton
-                    .names
-                    .iter()
-                    .map(String::as_str)
-                    .collect::<Vec<_>>()
-            );
+            assert_eq!(names, c.skeleton.names.iter().map(String::as_str).collect::<Vec<_>>());
 
             // World matrices from the file's own node hierarchy.
             let mut parent = vec![None; doc.nodes().len()];
@@ -91,35 +78,21 @@ fn skin_matches_the_skeleton_and_inverse_binds_invert_the_rest_pose() {
                 m
             };
             let reader = skin.reader(|_| Some(blob));
-            let ibm: Vec<Mat4> = reader
-                .read_inverse_bind_matrices()
-                .unwrap()
-                .map(|m| Mat4::from_cols_array_2d(&m))
-                .collect();
+            let ibm: Vec<Mat4> =
+                reader.read_inverse_bind_matrices().unwrap().map(|m| Mat4::from_cols_array_2d(&m)).collect();
             assert_eq!(ibm.len(), joints.len());
             for (j, inv) in joints.iter().zip(&ibm) {
                 let id = world(j.index()) * *inv;
-                assert!(
-                    id.abs_diff_eq(Mat4::IDENTITY, 1e-4),
-                    "{kind} {seed} {}: {id}",
-                    j.name().unwrap()
-                );
+                assert!(id.abs_diff_eq(Mat4::IDENTITY, 1e-4), "{kind} {seed} {}: {id}", j.name().unwrap());
             }
 
             // The skinned mesh node sits at the scene root (no NODE_SKINNED_MESH_NON_ROOT).
             let scene = doc.default_scene().unwrap();
-            assert!(
-                scene
-                    .nodes()
-                    .any(|n| n.skin().is_some() && n.mesh().is_some())
-            );
+            assert!(scene.nodes().any(|n| n.skin().is_some() && n.mesh().is_some()));
 
             // Sockets: named nodes under their bone, at the socket's rest position.
             for s in &c.sockets {
-                let n = doc
-                    .nodes()
-                    .find(|n| n.name() == Some(s.name.as_str()))
-                    .unwrap();
+                let n = doc.nodes().find(|n| n.name() == Some(s.name.as_str())).unwrap();
                 assert_eq!(parent[n.index()], Some(s.joint));
                 let p = world(n.index()).transform_point3(Vec3::ZERO);
                 assert!(p.distance(s.position) < 1e-4, "{kind} {seed} {}", s.name);
@@ -134,14 +107,7 @@ fn mesh_is_flat_shaded_with_valid_attributes() {
         let (c, bytes) = glb(kind, 5);
         let g = gltf::Gltf::from_slice(&bytes).unwrap();
         let blob = g.blob.as_deref().unwrap();
-        let prim = g
-            .document
-            .meshes()
-            .next()
-            .unwrap()
-            .primitives()
-            .next()
-            .unwrap();
+        let prim = g.document.meshes().next().unwrap().primitives().next().unwrap();
         assert!(prim.indices().is_none(), "unwelded: no index buffer");
         let r = prim.reader(|_| Some(blob));
         let pos: Vec<Vec3> = r.read_positions().unwrap().map(Vec3::from).collect();
@@ -199,18 +165,14 @@ fn broken_files_are_errors() {
 #[test]
 fn write_is_atomic_and_reports_the_path() {
     let c = creature::build(&Genome::sample(Kind::Swimming, 2));
-    let e =
-        creature_gltf::write_glb(&c, std::path::Path::new("/nonexistent-dir/x.glb")).unwrap_err();
+    let e = creature_gltf::write_glb(&c, std::path::Path::new("/nonexistent-dir/x.glb")).unwrap_err();
     assert!(e.to_string().contains("/nonexistent-dir/x.glb"), "{e}");
     let dir = std::env::temp_dir().join(format!("creature-gltf-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("fish.glb");
     creature_gltf::write_glb(&c, &out).unwrap();
     assert_eq!(std::fs::read(&out).unwrap(), creature_gltf::to_glb(&c));
-    let leftovers: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
+    let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(leftovers.len(), 1, "no temporary file left: {leftovers:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -6,10 +6,7 @@ use creature::attach::walking::Repair;
 use creature::{Genome, Kind};
 
 fn main() {
-    let n: u64 = std::env::args()
-        .nth(1)
-        .and_then(|a| a.parse().ok())
-        .unwrap_or(1000);
+    let n: u64 = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(1000);
     let mut rules: BTreeMap<String, u64> = BTreeMap::new();
     let mut pairs: BTreeMap<usize, u64> = BTreeMap::new();
     let (mut added, mut single, mut arms, mut moved) = (0, 0, 0, 0);
@@ -21,18 +18,11 @@ fn main() {
         if p.repairs.iter().any(|r| matches!(r, Repair::AddedPair(_))) {
             added += 1;
         }
-        if p.repairs
-            .iter()
-            .any(|r| matches!(r, Repair::SinglePairUnderMass(_)))
-        {
+        if p.repairs.iter().any(|r| matches!(r, Repair::SinglePairUnderMass(_))) {
             single += 1;
         }
         arms += u64::from(p.arms.is_some());
-        moved += u64::from(
-            p.repairs
-                .iter()
-                .any(|r| matches!(r, Repair::MovedPairs(..))),
-        );
+        moved += u64::from(p.repairs.iter().any(|r| matches!(r, Repair::MovedPairs(..))));
     }
     let pct = |x: u64| 100.0 * x as f64 / n as f64;
     println!("{n} walkers");

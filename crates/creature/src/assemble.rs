@@ -6,9 +6,7 @@ use glam::{Affine3A, Vec2, Vec3};
 use crate::attach::walking::{Fixes, WalkInput, WalkPlan};
 use crate::attach::{Station, flying, swimming};
 use crate::creature::{Limb, LimbKind, Part};
-use crate::limb_genes::{
-    DorsalStyle, FlyGenes, Knee, PectoralStyle, SwimGenes, TailStyle, WalkGenes,
-};
+use crate::limb_genes::{DorsalStyle, FlyGenes, Knee, PectoralStyle, SwimGenes, TailStyle, WalkGenes};
 use crate::parts::leg::{self, LegSpec, Tip};
 use crate::parts::wing::{self, WingSpec};
 use crate::parts::{PartMesh, fin};
@@ -35,16 +33,10 @@ impl Assembly {
         let v0 = self.positions.len();
         let t0 = self.triangles.len();
         self.positions.extend_from_slice(&mesh.positions);
-        self.triangles
-            .extend(mesh.triangles.iter().map(|t| t.map(|i| i + v0 as u32)));
+        self.triangles.extend(mesh.triangles.iter().map(|t| t.map(|i| i + v0 as u32)));
         self.joints.extend_from_slice(&mesh.joints);
         self.weights.extend_from_slice(&mesh.weights);
-        self.parts.push(Part {
-            name,
-            anchor,
-            vertices: v0..self.positions.len(),
-            triangles: t0..self.triangles.len(),
-        });
+        self.parts.push(Part { name, anchor, vertices: v0..self.positions.len(), triangles: t0..self.triangles.len() });
         self.parts.len() - 1
     }
 
@@ -58,12 +50,9 @@ impl Assembly {
         let mut c = Vec3::ZERO;
         for part in &self.parts {
             let v0 = part.vertices.start as u32;
-            let tris: Vec<[u32; 3]> = self.triangles[part.triangles.clone()]
-                .iter()
-                .map(|t| t.map(|i| i - v0))
-                .collect();
-            let (v, pc) =
-                crate::geometry::volume_centroid(&self.positions[part.vertices.clone()], &tris);
+            let tris: Vec<[u32; 3]> =
+                self.triangles[part.triangles.clone()].iter().map(|t| t.map(|i| i - v0)).collect();
+            let (v, pc) = crate::geometry::volume_centroid(&self.positions[part.vertices.clone()], &tris);
             vol += v;
             c += v * pc;
         }
@@ -109,11 +98,7 @@ impl BodyInfo<'_> {
 }
 
 fn mirror(v: Vec3, side: Side) -> Vec3 {
-    if side == Side::Right {
-        Vec3::new(-v.x, v.y, v.z)
-    } else {
-        v
-    }
+    if side == Side::Right { Vec3::new(-v.x, v.y, v.z) } else { v }
 }
 
 fn knee_pole(knee: Knee, side: Side) -> Vec3 {
@@ -128,13 +113,7 @@ fn knee_pole(knee: Knee, side: Side) -> Vec3 {
 const SIDES: [Side; 2] = [Side::Left, Side::Right];
 
 /// Legs and arms of a walker.
-pub(crate) fn walking(
-    asm: &mut Assembly,
-    info: &BodyInfo,
-    g: &WalkGenes,
-    speed_factor: f32,
-    fixes: Fixes,
-) -> WalkPlan {
+pub(crate) fn walking(asm: &mut Assembly, info: &BodyInfo, g: &WalkGenes, speed_factor: f32, fixes: Fixes) -> WalkPlan {
     let (volume, com) = asm.centre_of_mass();
     let input = WalkInput {
         stations: &info.stations,
@@ -165,21 +144,9 @@ pub(crate) fn walking(
                 pole: knee_pole(g.legs.knee, side),
                 radius: d.radius,
                 foot_radius: d.foot_radius,
-                tip: Tip::Foot {
-                    ground,
-                    half_length: d.foot_length,
-                },
+                tip: Tip::Foot { ground, half_length: d.foot_length },
             };
-            add_leg(
-                asm,
-                &spec,
-                LimbKind::Leg,
-                pair,
-                p.spine_index,
-                d.step,
-                d.half_extent,
-                d.foot_length,
-            );
+            add_leg(asm, &spec, LimbKind::Leg, pair, p.spine_index, d.step, d.half_extent, d.foot_length);
         }
     }
     if let Some(a) = plan.arms {
@@ -188,9 +155,7 @@ pub(crate) fn walking(
             let hip = info.socket(a.station, side).position;
             let dir = mirror(Vec3::new(0.15, -0.7, 0.35).normalize(), side);
             let mut target = hip + dir * (g.legs.reach * d.length);
-            target.y = target
-                .y
-                .max(ground + 0.1 * info.stations[a.station].height + d.foot_radius);
+            target.y = target.y.max(ground + 0.1 * info.stations[a.station].height + d.foot_radius);
             let spec = LegSpec {
                 prefix: "arm0".into(),
                 side,
@@ -204,16 +169,7 @@ pub(crate) fn walking(
                 foot_radius: d.foot_radius,
                 tip: Tip::Hand,
             };
-            add_leg(
-                asm,
-                &spec,
-                LimbKind::Arm,
-                0,
-                a.spine_index,
-                d.step,
-                d.half_extent,
-                d.foot_radius,
-            );
+            add_leg(asm, &spec, LimbKind::Arm, 0, a.spine_index, d.step, d.half_extent, d.foot_radius);
         }
     }
     plan
@@ -271,11 +227,7 @@ struct ChainLimb {
 fn chain_limb(asm: &mut Assembly, c: ChainLimb, mesh: PartMesh) {
     let part = asm.add_part(c.name.clone(), mesh, Some(c.root));
     let last = *c.chain.last().expect("chains have a joint");
-    let mut lengths: Vec<f32> = c
-        .chain
-        .windows(2)
-        .map(|w| asm.position(w[0]).distance(asm.position(w[1])))
-        .collect();
+    let mut lengths: Vec<f32> = c.chain.windows(2).map(|w| asm.position(w[0]).distance(asm.position(w[1]))).collect();
     lengths.push(asm.position(last).distance(c.tip));
     asm.limbs.push(Limb {
         kind: c.kind,
@@ -303,17 +255,9 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
     let l = info.length;
     let ws = g.wing_scale;
     let (span, chord, thick) = if g.wing.buzzing() {
-        (
-            flying::BUZZ_SPAN * l * ws[0],
-            flying::chord(g.wing) * l * ws[2],
-            0.012 * l * ws[1],
-        )
+        (flying::BUZZ_SPAN * l * ws[0], flying::chord(g.wing) * l * ws[2], 0.012 * l * ws[1])
     } else {
-        (
-            flying::BIRD_SPAN * l * ws[0],
-            flying::chord(g.wing) * l * ws[0],
-            0.015 * l * ws[0],
-        )
+        (flying::BIRD_SPAN * l * ws[0], flying::chord(g.wing) * l * ws[0], 0.015 * l * ws[0])
     };
     for side in SIDES {
         let socket = if g.wing.buzzing() {
@@ -334,12 +278,7 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
         let mut mesh = PartMesh::default();
         let chain = wing::build(&spec, &mut asm.skeleton, &mut asm.model, &mut mesh);
         let sx = if side == Side::Right { -1.0 } else { 1.0 };
-        let tip = spec.root
-            + Vec3::new(
-                sx * span * 12f32.to_radians().cos(),
-                span * 12f32.to_radians().sin(),
-                0.0,
-            );
+        let tip = spec.root + Vec3::new(sx * span * 12f32.to_radians().cos(), span * 12f32.to_radians().sin(), 0.0);
         let spine_index = info.stations[plan.wing_station].spine_index;
         let limb = ChainLimb {
             kind: LimbKind::Wing,
@@ -370,16 +309,7 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
                 foot_radius: 1.1 * h.radius,
                 tip: Tip::Hand,
             };
-            add_leg(
-                asm,
-                &spec,
-                LimbKind::HangingLeg,
-                pair,
-                info.stations[h.station].spine_index,
-                0.0,
-                0.0,
-                0.0,
-            );
+            add_leg(asm, &spec, LimbKind::HangingLeg, pair, info.stations[h.station].spine_index, 0.0, 0.0, 0.0);
         }
     }
 }
@@ -402,14 +332,7 @@ pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
             outline: fin::dorsal(gene.style == DorsalStyle::Shark),
             bones: fin::FIN_BONES,
         };
-        add_fin(
-            asm,
-            &spec,
-            LimbKind::DorsalFin,
-            i,
-            None,
-            info.stations[f.station].spine_index,
-        );
+        add_fin(asm, &spec, LimbKind::DorsalFin, i, None, info.stations[f.station].spine_index);
     }
     for (i, f) in plan.pectoral.iter().enumerate() {
         let gene = &g.pectoral[f.gene];
@@ -426,14 +349,7 @@ pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
                 outline: fin::pectoral(gene.style == PectoralStyle::Blade),
                 bones: fin::FIN_BONES,
             };
-            add_fin(
-                asm,
-                &spec,
-                LimbKind::PectoralFin,
-                i,
-                Some(side),
-                info.stations[f.station].spine_index,
-            );
+            add_fin(asm, &spec, LimbKind::PectoralFin, i, Some(side), info.stations[f.station].spine_index);
         }
     }
     let t = &g.tail;

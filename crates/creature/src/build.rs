@@ -9,7 +9,7 @@ use crate::attach::walking::Fixes;
 use crate::body::base;
 use crate::body::ffd::{self, CREATURE_DEGREE, Lattice};
 use crate::body::head;
-use crate::creature::{Creature, Mesh, Part};
+use crate::creature::{Creature, LimbKind, Mesh, Part};
 use crate::genome::{Genome, GenomeError, Kind};
 use crate::limb_genes::Limbs;
 use crate::parts::PartMesh;
@@ -17,8 +17,12 @@ use crate::rig::autorig::{self, SPINE_INSET};
 use crate::rig::skin::{self, INFLUENCES};
 
 /// Forward speed of a creature of scale 1 and speed factor 1, metres per second.
-/// A creature's speed is `BASE_SPEED × scale × speed_factor`.
+/// A creature's speed is `BASE_SPEED × scale × speed_factor`, for walkers at most
+/// [`GAIT_RATE`] strides of their shortest step a second.
 pub const BASE_SPEED: f32 = 1.0;
+
+/// Most strides per second a walker takes; caps its speed by its legs (see [`build`]).
+pub const GAIT_RATE: f32 = 2.5;
 
 /// Largest total bend of the neck or the tail; each bone may bend `2 × MAX_CHAIN_BEND / bones`.
 pub const MAX_CHAIN_BEND_DEG: f32 = 100.0;
@@ -93,10 +97,8 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     let (mut sockets, hip_widths, socket_surface) = autorig::sockets(&rig, &p, &tris);
 
     let falloff = SKIN_FALLOFF * length;
-    let (joints, weights): (Vec<[u16; INFLUENCES]>, Vec<[f32; INFLUENCES]>) = p
-        .iter()
-        .map(|v| skin::weigh(*v, &rig.bones, falloff))
-        .unzip();
+    let (joints, weights): (Vec<[u16; INFLUENCES]>, Vec<[f32; INFLUENCES]>) =
+        p.iter().map(|v| skin::weigh(*v, &rig.bones, falloff)).unzip();
     let straight_body = p.clone();
 
     // 4.1.4: bend neck and tail through the rig, then bake the bent pose as the rest pose.
@@ -110,11 +112,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     }
     let straight = rig.skeleton.rest_model();
     let bent = skeleton.rest_model();
-    let skin_mats: Vec<Affine3A> = bent
-        .iter()
-        .zip(&straight)
-        .map(|(b, s)| *b * s.inverse())
-        .collect();
+    let skin_mats: Vec<Affine3A> = bent.iter().zip(&straight).map(|(b, s)| *b * s.inverse()).collect();
     for (v, (j, w)) in p.iter_mut().zip(joints.iter().zip(&weights)) {
         *v = blend_point(&skin_mats, j, w, *v);
     }
@@ -134,16 +132,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         parts: Vec::new(),
         limbs: Vec::new(),
     };
-    asm.add_part(
-        "body".into(),
-        PartMesh {
-            positions: p,
-            triangles: tris,
-            joints,
-            weights,
-        },
-        None,
-    );
+    asm.add_part("body".into(), PartMesh { positions: p, triangles: tris, joints, weights }, None);
 
     // The spherical head at the neck tip, sized from the second neck bone's socket width.
     if kind.centre_rooted() {
@@ -175,15 +164,13 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     let bottom = -straight_body.iter().map(|v| v.y).fold(f32::MAX, f32::min);
     let (lo, hi) = clearance_range(kind);
     let lowest = asm.positions.iter().map(|v| v.y).fold(f32::MAX, f32::min);
-    let mut ride =
-        (bottom + (lo + (hi - lo) * g.ride_height) * length).max(-lowest + 0.002 * length);
+    // Walkers keep a little more: a bent tail or head resting on the ground would dip into it
+    // as the body breathes and rolls.
+    let floor = if kind == Kind::Walking { 0.04 } else { 0.002 };
+    let mut ride = (bottom + (lo + (hi - lo) * g.ride_height) * length).max(-lowest + floor * length);
 
     // 4.2: limbs, placed from the inner bones' sockets.
-    let centre_spine = if kind.centre_rooted() {
-        n / 2
-    } else {
-        (n - 1) / 2
-    };
+    let centre_spine = if kind.centre_rooted() { n / 2 } else { (n - 1) / 2 };
     let stations: Vec<Station> = (1..n - 1)
         .map(|k| {
             let left = &sockets[(k - 1) * 3];
@@ -223,13 +210,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         ride = ride.max(-lowest + 0.002 * length);
     }
 
-    let face_colors = colour_faces(
-        g,
-        &straight_body,
-        &asm.positions,
-        &asm.triangles,
-        &asm.parts,
-    );
+    let face_colors = colour_faces(g, &straight_body, &asm.positions, &asm.triangles, &asm.parts);
 
     // Scale and place on the ground: model = scale × (body + ride height).
     let s = g.scale;
@@ -271,6 +252,13 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         p
     });
 
+    // A walker cannot outrun its legs: at most GAIT_RATE full strides a second of its
+    // shortest leg's step.
+    let mut speed = BASE_SPEED * s * g.speed_factor;
+    if let Some(step) = limbs.iter().filter(|l| l.kind == LimbKind::Leg).map(|l| l.step).min_by(f32::total_cmp) {
+        speed = speed.min(GAIT_RATE * step);
+    }
+
     Creature {
         genome: g.clone(),
         mesh: Mesh {
@@ -292,7 +280,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         body_length: length * s,
         ride_height: ride * s,
         scale: s,
-        speed: BASE_SPEED * s * g.speed_factor,
+        speed,
     }
 }
 
@@ -314,16 +302,9 @@ fn lerp3(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {
 /// the back, a little per-face variation for the faceted look. The head shades the same way,
 /// tinted towards the accent; legs and arms are a darker back colour, wings a pale accent,
 /// fins the accent.
-fn colour_faces(
-    g: &Genome,
-    straight: &[Vec3],
-    bent: &[Vec3],
-    tris: &[[u32; 3]],
-    parts: &[Part],
-) -> Vec<[f32; 3]> {
+fn colour_faces(g: &Genome, straight: &[Vec3], bent: &[Vec3], tris: &[[u32; 3]], parts: &[Part]) -> Vec<[f32; 3]> {
     let pal = g.palette;
-    let centroid =
-        |p: &[Vec3], t: &[u32; 3]| (p[t[0] as usize] + p[t[1] as usize] + p[t[2] as usize]) / 3.0;
+    let centroid = |p: &[Vec3], t: &[u32; 3]| (p[t[0] as usize] + p[t[1] as usize] + p[t[2] as usize]) / 3.0;
     let mut out = vec![[0.0; 3]; tris.len()];
     for part in parts {
         let (lo, hi) = if part.name == "body" {
@@ -339,8 +320,7 @@ fn colour_faces(
                     let cs = centroid(straight, t);
                     let up = ((cs.y - lo.y) / size.y).clamp(0.0, 1.0);
                     let u = (cs.z - lo.z) / size.z;
-                    if g.stripes > 0 && up > 0.55 && (u * f32::from(g.stripes) + 0.25).fract() < 0.3
-                    {
+                    if g.stripes > 0 && up > 0.55 && (u * f32::from(g.stripes) + 0.25).fract() < 0.3 {
                         pal.accent
                     } else {
                         lerp3(pal.belly, pal.back, smoothstep(0.2, 0.6, up))
@@ -348,11 +328,7 @@ fn colour_faces(
                 }
                 "head" => {
                     let up = ((centroid(bent, t).y - lo.y) / size.y).clamp(0.0, 1.0);
-                    lerp3(
-                        lerp3(pal.belly, pal.back, smoothstep(0.15, 0.55, up)),
-                        pal.accent,
-                        0.15,
-                    )
+                    lerp3(lerp3(pal.belly, pal.back, smoothstep(0.15, 0.55, up)), pal.accent, 0.15)
                 }
                 name if name.starts_with("leg") || name.starts_with("arm") => {
                     let up = ((centroid(bent, t).y - lo.y) / size.y).clamp(0.0, 1.0);

@@ -188,18 +188,10 @@ struct SampleRanges {
 
 fn sample_ranges(kind: Kind) -> SampleRanges {
     match kind {
-        Kind::Walking | Kind::Flying => SampleRanges {
-            ffd_x: (0.65, 1.45),
-            ffd_y: (0.65, 1.45),
-            ffd_z: (0.7, 1.45),
-        },
+        Kind::Walking | Kind::Flying => SampleRanges { ffd_x: (0.65, 1.45), ffd_y: (0.65, 1.45), ffd_z: (0.7, 1.45) },
         // Fish are flatter and taller than land animals (thesis 4.1.2): narrower x, taller y,
         // shorter z ranges.
-        Kind::Swimming => SampleRanges {
-            ffd_x: (0.45, 0.9),
-            ffd_y: (0.95, 1.75),
-            ffd_z: (0.65, 1.2),
-        },
+        Kind::Swimming => SampleRanges { ffd_x: (0.45, 0.9), ffd_y: (0.95, 1.75), ffd_z: (0.65, 1.2) },
     }
 }
 
@@ -216,11 +208,7 @@ fn hsv(h: f32, s: f32, v: f32) -> [f32; 3] {
         _ => (c, 0.0, x),
     };
     let m = v - c;
-    [
-        (r + m).clamp(0.0, 1.0),
-        (g + m).clamp(0.0, 1.0),
-        (b + m).clamp(0.0, 1.0),
-    ]
+    [(r + m).clamp(0.0, 1.0), (g + m).clamp(0.0, 1.0), (b + m).clamp(0.0, 1.0)]
 }
 
 impl Genome {
@@ -247,27 +235,16 @@ impl Genome {
         let ffd_y = std::array::from_fn(|_| range(r.ffd_y));
         let ffd_z = std::array::from_fn(|_| range(r.ffd_z));
         let ride_height = range((0.0, 1.0));
-        let (neck_bend, tail_bend) = if kind.centre_rooted() {
-            (range((-0.35, 1.0)), range((-1.0, 1.0)))
-        } else {
-            (0.0, 0.0)
-        };
+        let (neck_bend, tail_bend) =
+            if kind.centre_rooted() { (range((-0.35, 1.0)), range((-1.0, 1.0))) } else { (0.0, 0.0) };
         let head_size = range((0.75, 1.2));
         let scale = range((0.5, 2.0));
         let speed_factor = range((0.7, 1.5));
 
         let hue = range((0.0, 1.0));
         let back = hsv(hue, range((0.35, 0.8)), range((0.35, 0.8)));
-        let belly = hsv(
-            hue + range((-0.08, 0.08)),
-            range((0.1, 0.35)),
-            range((0.75, 0.95)),
-        );
-        let accent_hue = if range((0.0, 1.0)) < 0.5 {
-            hue + 0.5
-        } else {
-            hue + range((-0.15, 0.15))
-        };
+        let belly = hsv(hue + range((-0.08, 0.08)), range((0.1, 0.35)), range((0.75, 0.95)));
+        let accent_hue = if range((0.0, 1.0)) < 0.5 { hue + 0.5 } else { hue + range((-0.15, 0.15)) };
         let accent = hsv(accent_hue, range((0.5, 0.9)), range((0.2, 0.9)));
         let stripes = rng.random_range(0..=8u8);
         let limbs = Limbs::sample(kind, &mut rng);
@@ -287,11 +264,7 @@ impl Genome {
             head_size,
             scale,
             speed_factor,
-            palette: Palette {
-                back,
-                belly,
-                accent,
-            },
+            palette: Palette { back, belly, accent },
             stripes,
             limbs,
         }
@@ -322,11 +295,7 @@ impl Genome {
             });
         }
         let (lo, hi) = FFD_RANGE;
-        for (name, genes) in [
-            ("ffd_x", &self.ffd_x[..]),
-            ("ffd_y", &self.ffd_y[..]),
-            ("ffd_z", &self.ffd_z[..]),
-        ] {
+        for (name, genes) in [("ffd_x", &self.ffd_x[..]), ("ffd_y", &self.ffd_y[..]), ("ffd_z", &self.ffd_z[..])] {
             for (i, g) in genes.iter().enumerate() {
                 check(&format!("{name}[{i}]"), *g, lo, hi)?;
             }
@@ -387,14 +356,10 @@ mod tests {
             for seed in 0..200 {
                 let a = Genome::sample(kind, seed);
                 assert_eq!(a, Genome::sample(kind, seed));
-                a.validate()
-                    .unwrap_or_else(|e| panic!("{kind} seed {seed}: {e}"));
+                a.validate().unwrap_or_else(|e| panic!("{kind} seed {seed}: {e}"));
             }
         }
-        assert_ne!(
-            Genome::sample(Kind::Walking, 1),
-            Genome::sample(Kind::Walking, 2)
-        );
+        assert_ne!(Genome::sample(Kind::Walking, 1), Genome::sample(Kind::Walking, 2));
     }
 
     #[test]
@@ -426,10 +391,7 @@ mod tests {
         let mut g = Genome::sample(Kind::Walking, 3);
         g.ffd_y[4] = 7.5;
         let e = g.validate().unwrap_err().to_string();
-        assert!(
-            e.contains("ffd_y[4]") && e.contains("7.5") && e.contains("[0.3, 2]"),
-            "{e}"
-        );
+        assert!(e.contains("ffd_y[4]") && e.contains("7.5") && e.contains("[0.3, 2]"), "{e}");
 
         let mut g = Genome::sample(Kind::Walking, 3);
         g.scale = f32::NAN;
@@ -451,17 +413,10 @@ mod tests {
     #[test]
     fn bad_json_is_an_error_not_a_panic() {
         assert!(matches!(Genome::from_json("{"), Err(GenomeError::Json(_))));
-        assert!(matches!(
-            Genome::from_json("{\"kind\": \"walking\"}"),
-            Err(GenomeError::Json(_))
-        ));
-        let mut v: serde_json::Value =
-            serde_json::from_str(&Genome::sample(Kind::Swimming, 1).to_json()).unwrap();
+        assert!(matches!(Genome::from_json("{\"kind\": \"walking\"}"), Err(GenomeError::Json(_))));
+        let mut v: serde_json::Value = serde_json::from_str(&Genome::sample(Kind::Swimming, 1).to_json()).unwrap();
         v["kind"] = "crawling".into();
-        assert!(matches!(
-            Genome::from_json(&v.to_string()),
-            Err(GenomeError::Json(_))
-        ));
+        assert!(matches!(Genome::from_json(&v.to_string()), Err(GenomeError::Json(_))));
     }
 
     #[test]

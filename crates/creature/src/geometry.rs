@@ -31,19 +31,10 @@ pub fn ray_triangle(origin: Vec3, dir: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Optio
 
 /// The nearest hit of a ray against a mesh: `(distance, triangle index)`.
 #[must_use]
-pub fn ray_mesh(
-    origin: Vec3,
-    dir: Vec3,
-    positions: &[Vec3],
-    triangles: &[[u32; 3]],
-) -> Option<(f32, usize)> {
+pub fn ray_mesh(origin: Vec3, dir: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> Option<(f32, usize)> {
     let mut best: Option<(f32, usize)> = None;
     for (i, t) in triangles.iter().enumerate() {
-        let (a, b, c) = (
-            positions[t[0] as usize],
-            positions[t[1] as usize],
-            positions[t[2] as usize],
-        );
+        let (a, b, c) = (positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]);
         // Cheap rejection: the ray's line must pass within the triangle's bounds on the two
         // axes the ray does not move along (exact for axis-aligned rays, conservative otherwise).
         if dir.x == 0.0 && (origin.x < a.x.min(b.x).min(c.x) || origin.x > a.x.max(b.x).max(c.x)) {
@@ -71,11 +62,7 @@ pub fn contains(p: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> bool {
     let dir = Vec3::new(0.8732, 0.3123, 0.3746).normalize();
     let mut crossings = 0;
     for t in triangles {
-        let (a, b, c) = (
-            positions[t[0] as usize],
-            positions[t[1] as usize],
-            positions[t[2] as usize],
-        );
+        let (a, b, c) = (positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]);
         if ray_triangle(p, dir, a, b, c).is_some() {
             crossings += 1;
         }
@@ -88,11 +75,7 @@ pub fn contains(p: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> bool {
 pub fn point_segment_distance(p: Vec3, a: Vec3, b: Vec3) -> f32 {
     let ab = b - a;
     let len2 = ab.length_squared();
-    let t = if len2 > 0.0 {
-        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
+    let t = if len2 > 0.0 { ((p - a).dot(ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
     p.distance(a + ab * t)
 }
 
@@ -141,12 +124,8 @@ pub fn distance_to_mesh(p: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> 
     triangles
         .iter()
         .map(|t| {
-            let q = closest_point_triangle(
-                p,
-                positions[t[0] as usize],
-                positions[t[1] as usize],
-                positions[t[2] as usize],
-            );
+            let q =
+                closest_point_triangle(p, positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]);
             p.distance(q)
         })
         .fold(f32::MAX, f32::min)
@@ -157,9 +136,7 @@ mod tests {
     use super::*;
 
     fn cube() -> (Vec<Vec3>, Vec<[u32; 3]>) {
-        let p = (0..8)
-            .map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32))
-            .collect();
+        let p = (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32)).collect();
         let t = vec![
             [0, 2, 1],
             [1, 2, 3],
@@ -200,14 +177,8 @@ mod tests {
 
     #[test]
     fn segment_distance() {
-        assert_eq!(
-            point_segment_distance(Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO, Vec3::X),
-            1.0
-        );
-        assert_eq!(
-            point_segment_distance(Vec3::new(3.0, 0.0, 0.0), Vec3::ZERO, Vec3::X),
-            2.0
-        );
+        assert_eq!(point_segment_distance(Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO, Vec3::X), 1.0);
+        assert_eq!(point_segment_distance(Vec3::new(3.0, 0.0, 0.0), Vec3::ZERO, Vec3::X), 2.0);
         assert_eq!(point_segment_distance(Vec3::ONE, Vec3::ONE, Vec3::ONE), 0.0);
     }
 }
@@ -225,15 +196,10 @@ pub fn convex_hull(points: &[glam::Vec2]) -> Vec<glam::Vec2> {
     let mut hull: Vec<glam::Vec2> = Vec::with_capacity(2 * p.len());
     for pass in 0..2 {
         let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &glam::Vec2>> = if pass == 0 {
-            Box::new(p.iter())
-        } else {
-            Box::new(p.iter().rev())
-        };
+        let iter: Box<dyn Iterator<Item = &glam::Vec2>> =
+            if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
         for &q in iter {
-            while hull.len() >= start + 2
-                && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0
-            {
+            while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0 {
                 hull.pop();
             }
             hull.push(q);
@@ -279,11 +245,7 @@ pub fn volume_centroid(positions: &[Vec3], triangles: &[[u32; 3]]) -> (f32, Vec3
         vol += v;
         c += v * (a + b + d) / 4.0;
     }
-    if vol.abs() > 1e-20 {
-        (vol, c / vol)
-    } else {
-        (0.0, Vec3::ZERO)
-    }
+    if vol.abs() > 1e-20 { (vol, c / vol) } else { (0.0, Vec3::ZERO) }
 }
 
 /// Shortest distance between segments `[p1, q1]` and `[p2, q2]` (Ericson 5.1.9).
@@ -310,11 +272,7 @@ pub fn segment_distance(p1: Vec3, q1: Vec3, p2: Vec3, q2: Vec3) -> f32 {
         } else {
             let b = d1.dot(d2);
             let denom = a * e - b * b;
-            let mut s0 = if denom > 1e-12 {
-                ((b * f - c * e) / denom).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
+            let mut s0 = if denom > 1e-12 { ((b * f - c * e) / denom).clamp(0.0, 1.0) } else { 0.0 };
             let mut t0 = (b * s0 + f) / e;
             if t0 < 0.0 {
                 t0 = 0.0;
@@ -337,13 +295,7 @@ mod plane_tests {
 
     #[test]
     fn hull_and_inside_distance() {
-        let pts = [
-            Vec2::ZERO,
-            Vec2::new(2.0, 0.0),
-            Vec2::new(2.0, 2.0),
-            Vec2::new(0.0, 2.0),
-            Vec2::new(1.0, 1.0),
-        ];
+        let pts = [Vec2::ZERO, Vec2::new(2.0, 0.0), Vec2::new(2.0, 2.0), Vec2::new(0.0, 2.0), Vec2::new(1.0, 1.0)];
         let h = convex_hull(&pts);
         assert_eq!(h.len(), 4);
         assert!((inside_distance(&h, Vec2::new(1.0, 1.0)) - 1.0).abs() < 1e-6);
@@ -354,42 +306,23 @@ mod plane_tests {
     #[test]
     fn segment_distances() {
         assert!(
-            (segment_distance(
-                Vec3::ZERO,
-                Vec3::X,
-                Vec3::new(0.5, 1.0, 0.0),
-                Vec3::new(0.5, 2.0, 0.0)
-            ) - 1.0)
-                .abs()
+            (segment_distance(Vec3::ZERO, Vec3::X, Vec3::new(0.5, 1.0, 0.0), Vec3::new(0.5, 2.0, 0.0)) - 1.0).abs()
                 < 1e-6
         );
         assert!(
-            (segment_distance(
-                Vec3::ZERO,
-                Vec3::X,
-                Vec3::new(0.5, -1.0, 1.0),
-                Vec3::new(0.5, 1.0, 1.0)
-            ) - 1.0)
-                .abs()
+            (segment_distance(Vec3::ZERO, Vec3::X, Vec3::new(0.5, -1.0, 1.0), Vec3::new(0.5, 1.0, 1.0)) - 1.0).abs()
                 < 1e-6
         );
         assert!(
-            (segment_distance(
-                Vec3::ZERO,
-                Vec3::X,
-                Vec3::new(3.0, 0.0, 0.0),
-                Vec3::new(4.0, 0.0, 0.0)
-            ) - 2.0)
-                .abs()
+            (segment_distance(Vec3::ZERO, Vec3::X, Vec3::new(3.0, 0.0, 0.0), Vec3::new(4.0, 0.0, 0.0)) - 2.0).abs()
                 < 1e-6
         );
     }
 
     #[test]
     fn unit_cube_volume_and_centroid() {
-        let p: Vec<Vec3> = (0..8)
-            .map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32))
-            .collect();
+        let p: Vec<Vec3> =
+            (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32)).collect();
         let t = vec![
             [0, 2, 1],
             [1, 2, 3],

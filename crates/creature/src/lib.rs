@@ -39,15 +39,18 @@ pub mod build;
 pub mod creature;
 pub mod genome;
 pub mod geometry;
+pub mod ground;
 pub mod limb_genes;
 pub mod parts;
 pub mod quality;
 pub mod rig;
 
+pub use anim::{Animator, Control, Pose};
 pub use body::BaseBody;
 pub use build::{build, try_build};
 pub use creature::{Creature, Limb, LimbKind, Mesh, Part};
 pub use genome::{Genome, GenomeError, Kind, Palette};
+pub use ground::{Flat, Ground, HeightField};
 pub use limb_genes::{Knee, Limbs, WingStyle};
 pub use rig::autorig::{Side, Socket};
 pub use rig::{Skeleton, Transform};

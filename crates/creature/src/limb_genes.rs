@@ -190,11 +190,9 @@ impl Limbs {
     /// Draws a limb plan for `kind`.
     pub fn sample(kind: Kind, rng: &mut impl Rng) -> Limbs {
         match kind {
-            Kind::Walking => Limbs::Walking(WalkGenes {
-                legs: sample_legs(rng),
-                arms: unit(rng),
-                arm_length: range(rng, 0.45, 0.8),
-            }),
+            Kind::Walking => {
+                Limbs::Walking(WalkGenes { legs: sample_legs(rng), arms: unit(rng), arm_length: range(rng, 0.45, 0.8) })
+            }
             Kind::Flying => {
                 let wing = match rng.random_range(0..3) {
                     0 => WingStyle::Butterfly,
@@ -215,40 +213,24 @@ impl Limbs {
             Kind::Swimming => {
                 let dorsal = (0..rng.random_range(0..=MAX_DORSAL))
                     .map(|_| Fin {
-                        style: if rng.random::<bool>() {
-                            DorsalStyle::Shark
-                        } else {
-                            DorsalStyle::Sail
-                        },
+                        style: if rng.random::<bool>() { DorsalStyle::Shark } else { DorsalStyle::Sail },
                         bone: unit(rng),
                         scale: scale3(rng, 0.7, 1.4),
                     })
                     .collect();
                 let pectoral = (0..rng.random_range(0..=MAX_PECTORAL))
                     .map(|_| Fin {
-                        style: if rng.random::<bool>() {
-                            PectoralStyle::Blade
-                        } else {
-                            PectoralStyle::Paddle
-                        },
+                        style: if rng.random::<bool>() { PectoralStyle::Blade } else { PectoralStyle::Paddle },
                         bone: unit(rng),
                         scale: scale3(rng, 0.7, 1.4),
                     })
                     .collect();
                 let tail = Fin {
-                    style: if rng.random::<bool>() {
-                        TailStyle::Forked
-                    } else {
-                        TailStyle::Fan
-                    },
+                    style: if rng.random::<bool>() { TailStyle::Forked } else { TailStyle::Fan },
                     bone: 0.0,
                     scale: scale3(rng, 0.7, 1.4),
                 };
-                Limbs::Swimming(SwimGenes {
-                    dorsal,
-                    pectoral,
-                    tail,
-                })
+                Limbs::Swimming(SwimGenes { dorsal, pectoral, tail })
             }
         }
     }
@@ -295,10 +277,9 @@ impl Limbs {
                 check_legs("limbs.flying.legs", &f.legs)
             }
             Limbs::Swimming(s) => {
-                for (name, count, max) in [
-                    ("dorsal", s.dorsal.len(), MAX_DORSAL),
-                    ("pectoral", s.pectoral.len(), MAX_PECTORAL),
-                ] {
+                for (name, count, max) in
+                    [("dorsal", s.dorsal.len(), MAX_DORSAL), ("pectoral", s.pectoral.len(), MAX_PECTORAL)]
+                {
                     if count > max {
                         return Err(GenomeError::OutOfRange {
                             field: format!("limbs.swimming.{name}"),

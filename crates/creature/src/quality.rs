@@ -9,11 +9,7 @@ use crate::geometry;
 /// The lowest `y` of any mesh vertex (the ground is `y = 0`).
 #[must_use]
 pub fn lowest_point(c: &Creature) -> f32 {
-    c.mesh
-        .positions
-        .iter()
-        .map(|p| p.y)
-        .fold(f32::MAX, f32::min)
+    c.mesh.positions.iter().map(|p| p.y).fold(f32::MAX, f32::min)
 }
 
 /// Whether every number in the mesh, skeleton and sockets is finite.
@@ -23,24 +19,14 @@ pub fn all_finite(c: &Creature) -> bool {
     m.positions.iter().all(|p| p.is_finite())
         && m.weights.iter().flatten().all(|w| w.is_finite())
         && m.face_colors.iter().flatten().all(|x| x.is_finite())
-        && c.skeleton
-            .rest
-            .iter()
-            .all(|t| t.translation.is_finite() && t.rotation.is_finite())
-        && c.sockets
-            .iter()
-            .all(|s| s.position.is_finite() && s.offset.is_finite())
-        && [c.body_length, c.ride_height, c.scale, c.speed]
-            .iter()
-            .all(|x| x.is_finite())
+        && c.skeleton.rest.iter().all(|t| t.translation.is_finite() && t.rotation.is_finite())
+        && c.sockets.iter().all(|s| s.position.is_finite() && s.offset.is_finite())
+        && [c.body_length, c.ride_height, c.scale, c.speed].iter().all(|x| x.is_finite())
 }
 
 fn part_geometry<'a>(c: &'a Creature, part: &Part) -> (&'a [Vec3], Vec<[u32; 3]>) {
     let v0 = part.vertices.start as u32;
-    let tris = c.mesh.triangles[part.triangles.clone()]
-        .iter()
-        .map(|t| t.map(|i| i - v0))
-        .collect();
+    let tris = c.mesh.triangles[part.triangles.clone()].iter().map(|t| t.map(|i| i - v0)).collect();
     (&c.mesh.positions[part.vertices.clone()], tris)
 }
 
@@ -76,10 +62,7 @@ pub fn worst_socket_offset(c: &Creature) -> f32 {
         return 0.0;
     };
     let (pos, tris) = part_geometry(c, body);
-    c.sockets
-        .iter()
-        .map(|s| geometry::distance_to_mesh(s.position, pos, &tris) / c.body_length)
-        .fold(0.0, f32::max)
+    c.sockets.iter().map(|s| geometry::distance_to_mesh(s.position, pos, &tris) / c.body_length).fold(0.0, f32::max)
 }
 
 /// The first vertex whose skin weights break the rules (negative, more than four, not
@@ -104,9 +87,7 @@ pub fn bad_skin_weight(c: &Creature) -> Option<(usize, String)> {
             }
         }
     }
-    if c.mesh.weights.len() != c.mesh.positions.len()
-        || c.mesh.joints.len() != c.mesh.positions.len()
-    {
+    if c.mesh.weights.len() != c.mesh.positions.len() || c.mesh.joints.len() != c.mesh.positions.len() {
         return Some((0, "weights and vertices differ in count".into()));
     }
     None
@@ -131,15 +112,8 @@ impl Check {
 }
 
 /// Names of the checks [`audit`] runs, in its order.
-pub const CHECKS: [&str; 7] = [
-    "finite",
-    "ground",
-    "part_roots",
-    "balance",
-    "stride_overlap",
-    "limb_clearance",
-    "reach",
-];
+pub const CHECKS: [&str; 7] =
+    ["finite", "ground", "part_roots", "balance", "stride_overlap", "limb_clearance", "reach"];
 
 /// Centre of mass of the whole mesh, from the volume of each closed part.
 #[must_use]
@@ -165,13 +139,9 @@ fn legs(c: &Creature) -> impl Iterator<Item = &crate::Limb> {
 #[must_use]
 pub fn balance_margin(c: &Creature) -> f32 {
     let com = centre_of_mass(c);
-    let hull = crate::attach::walking::support_polygon(legs(c).map(|l| {
-        (
-            glam::Vec2::new(l.tip.x, l.tip.z),
-            l.foot_radius,
-            l.foot_length,
-        )
-    }));
+    let hull = crate::attach::walking::support_polygon(
+        legs(c).map(|l| (glam::Vec2::new(l.tip.x, l.tip.z), l.foot_radius, l.foot_length)),
+    );
     geometry::inside_distance(&hull, glam::Vec2::new(com.x, com.z)) / c.body_length
 }
 
@@ -179,11 +149,8 @@ pub fn balance_margin(c: &Creature) -> f32 {
 /// minus the footprints, as a fraction of body length (negative: they overlap).
 #[must_use]
 pub fn stride_gap(c: &Creature) -> f32 {
-    let walkers: Vec<&crate::Limb> = c
-        .limbs
-        .iter()
-        .filter(|l| matches!(l.kind, crate::LimbKind::Leg | crate::LimbKind::Arm))
-        .collect();
+    let walkers: Vec<&crate::Limb> =
+        c.limbs.iter().filter(|l| matches!(l.kind, crate::LimbKind::Leg | crate::LimbKind::Arm)).collect();
     let mut worst = f32::MAX;
     for (i, a) in walkers.iter().enumerate() {
         for b in &walkers[i + 1..] {
@@ -206,12 +173,7 @@ pub fn limb_clearance(c: &Creature) -> f32 {
         .limbs
         .iter()
         .enumerate()
-        .filter(|(_, l)| {
-            matches!(
-                l.kind,
-                crate::LimbKind::Leg | crate::LimbKind::Arm | crate::LimbKind::HangingLeg
-            )
-        })
+        .filter(|(_, l)| matches!(l.kind, crate::LimbKind::Leg | crate::LimbKind::Arm | crate::LimbKind::HangingLeg))
         .flat_map(|(i, l)| {
             let (h, k, f) = (at(l.joints[0]), at(l.joints[1]), at(l.joints[2]));
             [(i, h, k, l.radius), (i, k, f, 0.7 * l.radius)]
@@ -236,8 +198,7 @@ pub fn reach_margin(c: &Creature) -> f32 {
     let model = c.skeleton.rest_model();
     legs(c)
         .map(|l| {
-            let d = Vec3::from(model[l.joints[0]].translation)
-                .distance(Vec3::from(model[l.joints[2]].translation));
+            let d = Vec3::from(model[l.joints[0]].translation).distance(Vec3::from(model[l.joints[2]].translation));
             let r = d / l.length();
             (r - 0.5).min(0.98 - r)
         })
@@ -251,10 +212,7 @@ pub fn worst_root_offset(c: &Creature) -> f32 {
         return 0.0;
     };
     let (pos, tris) = part_geometry(c, body);
-    c.limbs
-        .iter()
-        .map(|l| geometry::distance_to_mesh(l.root, pos, &tris) / c.body_length)
-        .fold(0.0, f32::max)
+    c.limbs.iter().map(|l| geometry::distance_to_mesh(l.root, pos, &tris) / c.body_length).fold(0.0, f32::max)
 }
 
 /// Every believability check of one creature at rest. Checks that do not apply to its kind
@@ -266,38 +224,16 @@ pub fn audit(c: &Creature) -> [Check; 7] {
     let finite = if all_finite(c) { na } else { -1.0 };
     let or_na = |x: f32| if x == f32::MAX { na } else { x };
     [
-        Check {
-            name: CHECKS[0],
-            margin: finite,
-        },
-        Check {
-            name: CHECKS[1],
-            margin: lowest_point(c) / c.body_length,
-        },
-        Check {
-            name: CHECKS[2],
-            margin: 0.02 - worst_root_offset(c),
-        },
+        Check { name: CHECKS[0], margin: finite },
+        Check { name: CHECKS[1], margin: lowest_point(c) / c.body_length },
+        Check { name: CHECKS[2], margin: 0.02 - worst_root_offset(c) },
         Check {
             name: CHECKS[3],
-            margin: if walker {
-                balance_margin(c) - crate::attach::walking::BALANCE_MARGIN
-            } else {
-                na
-            },
+            margin: if walker { balance_margin(c) - crate::attach::walking::BALANCE_MARGIN } else { na },
         },
-        Check {
-            name: CHECKS[4],
-            margin: or_na(stride_gap(c)),
-        },
-        Check {
-            name: CHECKS[5],
-            margin: or_na(limb_clearance(c)),
-        },
-        Check {
-            name: CHECKS[6],
-            margin: if walker { or_na(reach_margin(c)) } else { na },
-        },
+        Check { name: CHECKS[4], margin: or_na(stride_gap(c)) },
+        Check { name: CHECKS[5], margin: or_na(limb_clearance(c)) },
+        Check { name: CHECKS[6], margin: if walker { or_na(reach_margin(c)) } else { na } },
     ]
 }
 
@@ -322,22 +258,21 @@ pub struct AuditReport {
 }
 
 impl Default for AuditReport {
+    /// A report of the rest checks, [`CHECKS`].
     fn default() -> Self {
-        AuditReport {
-            checks: CHECKS
-                .iter()
-                .map(|n| CheckStats {
-                    name: n,
-                    passed: 0,
-                    total: 0,
-                    worst: Vec::new(),
-                })
-                .collect(),
-        }
+        AuditReport::new(&CHECKS)
     }
 }
 
 impl AuditReport {
+    /// An empty report of the checks named `names`, in that order.
+    #[must_use]
+    pub fn new(names: &[&'static str]) -> AuditReport {
+        AuditReport {
+            checks: names.iter().map(|n| CheckStats { name: n, passed: 0, total: 0, worst: Vec::new() }).collect(),
+        }
+    }
+
     /// Adds one creature's checks.
     pub fn add(&mut self, seed: u64, checks: &[Check]) {
         for (s, c) in self.checks.iter_mut().zip(checks) {
@@ -347,8 +282,7 @@ impl AuditReport {
             }
             if c.margin.is_finite() || c.margin.is_nan() {
                 s.worst.push((seed, c.margin));
-                s.worst
-                    .sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+                s.worst.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
                 s.worst.truncate(5);
             }
         }
@@ -359,4 +293,114 @@ impl AuditReport {
     pub fn all_passed(&self) -> bool {
         self.checks.iter().all(|c| c.passed == c.total)
     }
+}
+
+/// The rough ground of the motion audit for `c`: rolling bumps a quarter of its ride height
+/// high, cells a tenth of its body length, 60 body lengths across.
+#[must_use]
+pub fn rough_ground(c: &Creature) -> crate::HeightField {
+    let l = c.body_length;
+    crate::HeightField::rolling(60.0 * l.max(0.5), 0.1 * l, 0.25 * c.ride_height)
+}
+
+/// Names of the checks [`motion`] runs, in its order.
+pub const MOTION_CHECKS: [&str; 5] = ["motion_finite", "foot_slide", "pair_swing", "body_above_ground", "foot_reach"];
+
+/// The control schedule of the motion audit at time `t` (20 s): walk, turn left, turn right
+/// while walking, slow down, stop and turn on the spot.
+#[must_use]
+pub fn audit_control(c: &Creature, t: f32) -> crate::anim::Control {
+    let v = c.speed;
+    let (forward, turn) = match t {
+        t if t < 6.0 => (v, 0.0),
+        t if t < 10.0 => (v, 0.7),
+        t if t < 14.0 => (v, -0.7),
+        t if t < 16.0 => (0.5 * v, 0.0),
+        t if t < 18.0 => (0.0, 0.0),
+        _ => (0.0, 0.8),
+    };
+    crate::anim::Control { forward, turn }
+}
+
+/// Runs a creature for `seconds` of the [`audit_control`] schedule on `ground` and measures
+/// its motion: no NaN; planted feet slide at most 2% of the distance the body travels (margin
+/// `0.02 - slide / travel`); a pair's two feet never swing together; no body vertex below the
+/// ground (checked every 6th tick); no foot farther from its hip than its leg is long.
+#[must_use]
+pub fn motion<G: crate::Ground + ?Sized>(c: &Creature, ground: &G, seconds: f32) -> [Check; 5] {
+    use crate::anim::{Animator, Pose};
+    let mut anim = Animator::new(c, ground);
+    let mut pose = Pose::rest(c);
+    let ib = c.inverse_binds();
+    let mut skin = vec![glam::Affine3A::IDENTITY; c.skeleton.len()];
+    let feet: Vec<usize> = (0..c.limbs.len()).filter(|&i| c.limbs[i].kind == crate::LimbKind::Leg).collect();
+    let mut last_tip: Vec<Option<Vec3>> = vec![None; feet.len()];
+    let mut slide = vec![0.0f32; feet.len()];
+    let mut travel = 0.0f32;
+    let mut finite = true;
+    let mut both_swing = 0u32;
+    let mut below = f32::MAX;
+    let mut reach = f32::MAX;
+    let body = c.part("body").cloned();
+    let ticks = (seconds / anim.step).round() as u32;
+    let mut last_pos = anim.position;
+    for k in 0..ticks {
+        let control = audit_control(c, anim.time() as f32);
+        anim.tick(c, ground, control, &mut pose);
+        travel += anim.position.distance(last_pos);
+        last_pos = anim.position;
+        if !pose.world.iter().all(|m| m.is_finite()) {
+            finite = false;
+            break;
+        }
+        for (n, &li) in feet.iter().enumerate() {
+            let l = &c.limbs[li];
+            let tip = Vec3::from(pose.world[l.joints[2]].translation);
+            let hip = Vec3::from(pose.world[l.joints[0]].translation);
+            reach = reach.min((l.length() - hip.distance(tip)) / c.body_length + 1e-4);
+            let stepping = anim.foot_stepping(c, li).unwrap_or(false);
+            if stepping {
+                last_tip[n] = None;
+            } else {
+                if let Some(p) = last_tip[n] {
+                    slide[n] += (tip - p).with_y(0.0).length();
+                }
+                last_tip[n] = Some(tip);
+            }
+            // The partner is the next limb for a left foot.
+            if l.side == Some(crate::Side::Left)
+                && let Some(&r) = feet.get(n + 1)
+                && stepping
+                && anim.foot_stepping(c, r).unwrap_or(false)
+            {
+                both_swing += 1;
+            }
+        }
+        if k % 6 == 0
+            && let Some(b) = &body
+        {
+            pose.skinning(&ib, &mut skin);
+            for v in b.vertices.clone() {
+                let (j, w) = (c.mesh.joints[v], c.mesh.weights[v]);
+                let p = c.mesh.positions[v];
+                let mut q = Vec3::ZERO;
+                for i in 0..4 {
+                    if w[i] > 0.0 {
+                        q += w[i] * skin[j[i] as usize].transform_point3(p);
+                    }
+                }
+                let g = ground.height_or(q.x, q.z, f32::MIN);
+                below = below.min((q.y - g) / c.body_length);
+            }
+        }
+    }
+    let worst_slide = slide.iter().copied().fold(0.0, f32::max);
+    let slide_margin = if travel > 1e-3 { 0.02 - worst_slide / travel } else { f32::INFINITY };
+    [
+        Check { name: MOTION_CHECKS[0], margin: if finite { f32::INFINITY } else { -1.0 } },
+        Check { name: MOTION_CHECKS[1], margin: if feet.is_empty() { f32::INFINITY } else { slide_margin } },
+        Check { name: MOTION_CHECKS[2], margin: if both_swing == 0 { f32::INFINITY } else { -(both_swing as f32) } },
+        Check { name: MOTION_CHECKS[3], margin: if below == f32::MAX { f32::INFINITY } else { below + 1e-4 } },
+        Check { name: MOTION_CHECKS[4], margin: if reach == f32::MAX { f32::INFINITY } else { reach } },
+    ]
 }

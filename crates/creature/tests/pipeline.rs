@@ -33,19 +33,10 @@ fn head_in_front_of_tail_and_bones_inside_the_body() {
         g.tail_bend = 0.0;
         let straight = creature::build(&g);
         let p = &straight.mesh.positions;
-        assert!(
-            p[c.head_vertex].z > p[c.tail_vertex].z,
-            "{kind} {seed}: head behind tail"
-        );
-        assert_eq!(
-            (straight.head_vertex, straight.tail_vertex),
-            (c.head_vertex, c.tail_vertex)
-        );
+        assert!(p[c.head_vertex].z > p[c.tail_vertex].z, "{kind} {seed}: head behind tail");
+        assert_eq!((straight.head_vertex, straight.tail_vertex), (c.head_vertex, c.tail_vertex));
         let out = quality::bones_outside_body(c);
-        assert!(
-            out.is_empty(),
-            "{kind} {seed}: bone points outside the body: {out:?}"
-        );
+        assert!(out.is_empty(), "{kind} {seed}: bone points outside the body: {out:?}");
     });
 }
 
@@ -53,10 +44,7 @@ fn head_in_front_of_tail_and_bones_inside_the_body() {
 fn sockets_lie_on_the_surface_and_pair_up() {
     each_creature(|kind, seed, c| {
         let worst = quality::worst_socket_offset(c);
-        assert!(
-            worst < 1e-3,
-            "{kind} {seed}: a socket is {worst} body lengths off the surface"
-        );
+        assert!(worst < 1e-3, "{kind} {seed}: a socket is {worst} body lengths off the surface");
         let n = c.spine.len();
         assert_eq!(c.sockets.len(), 3 * (n - 2), "{kind} {seed}");
         for s in &c.sockets {
@@ -77,10 +65,7 @@ fn sockets_lie_on_the_surface_and_pair_up() {
             let l = c.socket(&format!("socket_{k:02}_L")).unwrap().position;
             let r = c.socket(&format!("socket_{k:02}_R")).unwrap().position;
             let asym = (l - glam::Vec3::new(-r.x, r.y, r.z)).length() / c.body_length;
-            assert!(
-                asym < 1e-4,
-                "{kind} {seed} socket {k}: left and right differ by {asym}"
-            );
+            assert!(asym < 1e-4, "{kind} {seed} socket {k}: left and right differ by {asym}");
         }
     });
 }
@@ -100,28 +85,15 @@ fn skeleton_is_depth_first_and_named_as_designed() {
         let sk = &c.skeleton;
         assert_eq!(sk.names[0], "root");
         for (i, p) in sk.parents.iter().enumerate().skip(1) {
-            assert!(
-                p.is_some_and(|p| p < i),
-                "{kind} {seed}: joint {i} parent {p:?}"
-            );
+            assert!(p.is_some_and(|p| p < i), "{kind} {seed}: joint {i} parent {p:?}");
         }
         for n in &sk.names {
-            assert!(
-                n.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_'),
-                "{n}"
-            );
+            assert!(n.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_'), "{n}");
         }
         let model = sk.rest_model();
-        assert!(
-            model[0].translation.length() < 1e-6,
-            "root stands at the origin"
-        );
+        assert!(model[0].translation.length() < 1e-6, "root stands at the origin");
         if kind.centre_rooted() {
-            assert!(
-                sk.find("head").is_some()
-                    && sk.find("neck_00").is_some()
-                    && sk.find("tail_00").is_some()
-            );
+            assert!(sk.find("head").is_some() && sk.find("neck_00").is_some() && sk.find("tail_00").is_some());
             assert!(c.part("head").is_some());
         } else {
             assert_eq!(sk.parents[sk.find("spine_00").unwrap()], Some(0));
@@ -136,8 +108,7 @@ fn bend_stays_within_its_limit() {
     for kind in [Kind::Walking, Kind::Flying] {
         for seed in 0..200 {
             let c = creature::build(&Genome::sample(kind, seed));
-            let limit =
-                (2.0 * creature::build::MAX_CHAIN_BEND_DEG / c.spine.len() as f32).to_radians();
+            let limit = (2.0 * creature::build::MAX_CHAIN_BEND_DEG / c.spine.len() as f32).to_radians();
             let mut total = 0.0;
             for (i, name) in c.skeleton.names.iter().enumerate() {
                 if name.starts_with("neck_") || name.starts_with("tail_") {
@@ -159,15 +130,10 @@ fn different_seeds_give_different_bodies_and_scales_vary() {
         let a = creature::build(&Genome::sample(kind, 10));
         let b = creature::build(&Genome::sample(kind, 11));
         assert_ne!(a.mesh.positions, b.mesh.positions);
-        let scales: Vec<f32> = (0..200)
-            .map(|s| creature::build(&Genome::sample(kind, s)).scale)
-            .collect();
+        let scales: Vec<f32> = (0..200).map(|s| creature::build(&Genome::sample(kind, s)).scale).collect();
         let lo = scales.iter().copied().fold(f32::MAX, f32::min);
         let hi = scales.iter().copied().fold(0.0, f32::max);
-        assert!(
-            lo >= 0.5 && hi <= 2.0 && hi - lo > 1.0,
-            "{kind}: scales {lo}..{hi}"
-        );
+        assert!(lo >= 0.5 && hi <= 2.0 && hi - lo > 1.0, "{kind}: scales {lo}..{hi}");
     }
 }
 
@@ -198,12 +164,7 @@ fn ride_height_is_raised_when_the_bend_would_reach_the_ground() {
     g.neck_bend = 0.0;
     g.tail_bend = 0.0;
     let straight = creature::build(&g);
-    assert!(
-        c.ride_height > straight.ride_height,
-        "{} <= {}",
-        c.ride_height,
-        straight.ride_height
-    );
+    assert!(c.ride_height > straight.ride_height, "{} <= {}", c.ride_height, straight.ride_height);
 }
 
 #[test]

@@ -32,9 +32,7 @@ fn thesis_without(fix: impl Fn(&mut Fixes)) -> Fixes {
 
 /// Seeds below `range` whose genome shows the failure when built with `fixes`.
 fn triggering(range: u64, fixes: Fixes, fails: impl Fn(&creature::Creature) -> bool) -> Vec<u64> {
-    (0..range)
-        .filter(|&s| fails(&creature::build::try_build_with(&walker(s), fixes).unwrap()))
-        .collect()
+    (0..range).filter(|&s| fails(&creature::build::try_build_with(&walker(s), fixes).unwrap())).collect()
 }
 
 /// Failure 1: a first pair so large it blocks every other socket, and the thesis' rules
@@ -42,40 +40,22 @@ fn triggering(range: u64, fixes: Fixes, fails: impl Fn(&creature::Creature) -> b
 /// balances every such genome.
 #[test]
 fn regression_unbalanced_first_pair_is_repaired() {
-    let seeds = triggering(200, thesis_without(|f| f.balance = false), |c| {
-        quality::balance_margin(c) < 0.0
-    });
-    assert!(
-        seeds.len() >= 5,
-        "too few genomes trigger the failure: {seeds:?}"
-    );
+    let seeds = triggering(200, thesis_without(|f| f.balance = false), |c| quality::balance_margin(c) < 0.0);
+    assert!(seeds.len() >= 5, "too few genomes trigger the failure: {seeds:?}");
     for seed in seeds {
         let fixed = creature::build(&walker(seed));
         let m = quality::balance_margin(&fixed);
-        assert!(
-            m >= creature::attach::walking::BALANCE_MARGIN,
-            "seed {seed}: margin {m}"
-        );
-        assert!(
-            !fixed.placement.as_ref().unwrap().repairs.is_empty(),
-            "seed {seed}: balanced by a repair"
-        );
+        assert!(m >= creature::attach::walking::BALANCE_MARGIN, "seed {seed}: margin {m}");
+        assert!(!fixed.placement.as_ref().unwrap().repairs.is_empty(), "seed {seed}: balanced by a repair");
     }
 }
 
 fn centre_socket_height(c: &creature::Creature) -> f32 {
-    c.socket(&format!("socket_{:02}_L", c.spine.len() / 2))
-        .unwrap()
-        .position
-        .y
+    c.socket(&format!("socket_{:02}_L", c.spine.len() / 2)).unwrap().position.y
 }
 
 fn lowest_hip(c: &creature::Creature) -> f32 {
-    c.limbs
-        .iter()
-        .filter(|l| l.kind == LimbKind::Leg)
-        .map(|l| l.root.y)
-        .fold(f32::MAX, f32::min)
+    c.limbs.iter().filter(|l| l.kind == LimbKind::Leg).map(|l| l.root.y).fold(f32::MAX, f32::min)
 }
 
 /// Failure 2: the spine bend brings a wide socket near the ground and the thesis hangs tiny
@@ -83,11 +63,8 @@ fn lowest_hip(c: &creature::Creature) -> f32 {
 #[test]
 fn regression_no_tiny_legs_on_sockets_near_the_ground() {
     let off = thesis_without(|f| f.low_sockets = false);
-    let seeds = triggering(1500, off, |c| lowest_hip(c) < 0.5 * centre_socket_height(c));
-    assert!(
-        seeds.len() >= 3,
-        "too few genomes trigger the failure: {seeds:?}"
-    );
+    let seeds = triggering(2000, off, |c| lowest_hip(c) < MIN_SOCKET_HEIGHT * centre_socket_height(c));
+    assert!(seeds.len() >= 3, "too few genomes trigger the failure: {seeds:?}");
     for seed in seeds {
         let broken = creature::build::try_build_with(&walker(seed), off).unwrap();
         let fixed = creature::build(&walker(seed));
@@ -98,16 +75,9 @@ fn regression_no_tiny_legs_on_sockets_near_the_ground() {
             lowest_hip(&fixed)
         );
         let shortest = |c: &creature::Creature| {
-            c.limbs
-                .iter()
-                .filter(|l| l.kind == LimbKind::Leg)
-                .map(|l| l.length())
-                .fold(f32::MAX, f32::min)
+            c.limbs.iter().filter(|l| l.kind == LimbKind::Leg).map(|l| l.length()).fold(f32::MAX, f32::min)
         };
-        assert!(
-            shortest(&fixed) > shortest(&broken),
-            "seed {seed}: the shortest leg grows"
-        );
+        assert!(shortest(&fixed) > shortest(&broken), "seed {seed}: the shortest leg grows");
     }
 }
 
@@ -115,13 +85,8 @@ fn regression_no_tiny_legs_on_sockets_near_the_ground() {
 /// neighbour's; sized footprints keep every stride range apart.
 #[test]
 fn regression_stride_ranges_account_for_leg_size() {
-    let seeds = triggering(100, thesis_without(|f| f.sized_overlap = false), |c| {
-        quality::stride_gap(c) < 0.0
-    });
-    assert!(
-        seeds.len() >= 5,
-        "too few genomes trigger the failure: {seeds:?}"
-    );
+    let seeds = triggering(100, thesis_without(|f| f.sized_overlap = false), |c| quality::stride_gap(c) < 0.0);
+    assert!(seeds.len() >= 5, "too few genomes trigger the failure: {seeds:?}");
     for seed in seeds {
         let fixed = creature::build(&walker(seed));
         assert!(quality::stride_gap(&fixed) >= 0.0, "seed {seed}");
@@ -135,21 +100,15 @@ fn limbs_are_named_as_designed_and_parented_to_their_bone() {
             let c = creature::build(&Genome::sample(kind, seed));
             for l in &c.limbs {
                 let root = l.joints[0];
-                assert_eq!(
-                    c.skeleton.parents[root],
-                    Some(c.spine[l.spine_index]),
-                    "{kind} {seed} {}",
-                    l.name
-                );
+                assert_eq!(c.skeleton.parents[root], Some(c.spine[l.spine_index]), "{kind} {seed} {}", l.name);
                 let first = &c.skeleton.names[root];
                 match l.kind {
                     LimbKind::Leg | LimbKind::HangingLeg => {
                         assert!(first.starts_with("leg") && first.contains("_upper_"))
                     }
-                    LimbKind::Arm => assert!(
-                        first.starts_with("arm")
-                            && c.skeleton.names[l.joints[2]].contains("_hand_")
-                    ),
+                    LimbKind::Arm => {
+                        assert!(first.starts_with("arm") && c.skeleton.names[l.joints[2]].contains("_hand_"))
+                    }
                     LimbKind::Wing => assert!(first.starts_with("wing0_00_")),
                     LimbKind::DorsalFin => {
                         assert!(first.starts_with("fin_dorsal") && first.ends_with("_00"))
@@ -164,25 +123,11 @@ fn limbs_are_named_as_designed_and_parented_to_their_bone() {
             match kind {
                 Kind::Walking => assert!(c.limbs.iter().any(|l| l.kind == LimbKind::Leg)),
                 Kind::Flying => {
-                    assert_eq!(
-                        c.limbs.iter().filter(|l| l.kind == LimbKind::Wing).count(),
-                        2
-                    );
-                    let pairs = c
-                        .limbs
-                        .iter()
-                        .filter(|l| l.kind == LimbKind::HangingLeg)
-                        .count()
-                        / 2;
+                    assert_eq!(c.limbs.iter().filter(|l| l.kind == LimbKind::Wing).count(), 2);
+                    let pairs = c.limbs.iter().filter(|l| l.kind == LimbKind::HangingLeg).count() / 2;
                     assert!((1..=8).contains(&pairs), "{seed}: {pairs} pairs");
                 }
-                Kind::Swimming => assert_eq!(
-                    c.limbs
-                        .iter()
-                        .filter(|l| l.kind == LimbKind::TailFin)
-                        .count(),
-                    1
-                ),
+                Kind::Swimming => assert_eq!(c.limbs.iter().filter(|l| l.kind == LimbKind::TailFin).count(), 1),
             }
         }
     }

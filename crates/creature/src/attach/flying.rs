@@ -69,11 +69,7 @@ pub fn chord(style: WingStyle) -> f32 {
 pub fn plan(stations: &[Station], centre: usize, body_length: f32, g: &FlyGenes) -> FlyPlan {
     let n = stations.len();
     let front_half: Vec<usize> = (0..=centre.min(n.saturating_sub(1))).collect();
-    let wing_station = if g.wing.buzzing() {
-        pick(&front_half, g.wing_bone).unwrap_or(0)
-    } else {
-        centre
-    };
+    let wing_station = if g.wing.buzzing() { pick(&front_half, g.wing_bone).unwrap_or(0) } else { centre };
 
     // Flapping wings fill their chord behind the middle bone's side sockets: no legs there.
     let blocked = |i: usize| {
@@ -92,9 +88,7 @@ pub fn plan(stations: &[Station], centre: usize, body_length: f32, g: &FlyGenes)
     let hang = |i: usize| {
         let s = &stations[i];
         let upper = g.legs.upper * length;
-        let radius = (g.legs.thickness * 0.06 * length)
-            .min(0.3 * s.width)
-            .max(0.003 * body_length);
+        let radius = (g.legs.thickness * 0.06 * length).min(0.3 * s.width).max(0.003 * body_length);
         let dir = Vec3::new(g.legs.splay, -0.85, -0.4).normalize();
         let foot = dir * (g.legs.reach * length);
         let p = pole(g.legs.knee);
@@ -103,22 +97,12 @@ pub fn plan(stations: &[Station], centre: usize, body_length: f32, g: &FlyGenes)
         let pad = radius * 1.5;
         let lo = zs.iter().copied().fold(f32::MAX, f32::min) - pad;
         let hi = zs.iter().copied().fold(f32::MIN, f32::max) + pad;
-        HangingPair {
-            station: i,
-            length,
-            upper,
-            radius,
-            foot,
-            pole: p,
-            z_range: (lo, hi),
-        }
+        HangingPair { station: i, length, upper, radius, foot, pole: p, z_range: (lo, hi) }
     };
     let free = |i: usize, legs: &[HangingPair]| {
         !blocked(i)
             && stations[i].width > 0.0
-            && legs
-                .iter()
-                .all(|l| l.station != i && !overlaps(l.z_range, hang(i).z_range))
+            && legs.iter().all(|l| l.station != i && !overlaps(l.z_range, hang(i).z_range))
     };
 
     let mut legs: Vec<HangingPair> = Vec::new();
@@ -129,9 +113,7 @@ pub fn plan(stations: &[Station], centre: usize, body_length: f32, g: &FlyGenes)
     } else if pairs == 1 {
         vec![centre.min(n - 1)]
     } else {
-        (0..pairs)
-            .map(|p| ((p * (n - 1)) as f32 / (pairs - 1) as f32).round() as usize)
-            .collect()
+        (0..pairs).map(|p| ((p * (n - 1)) as f32 / (pairs - 1) as f32).round() as usize).collect()
     };
     for i in wanted {
         if legs.len() < pairs && free(i, &legs) {
@@ -164,26 +146,13 @@ mod tests {
             packed,
             packed_bone: 0.3,
             leg_scale: 0.5,
-            legs: LegGenes {
-                knee: Knee::Forward,
-                reach: 0.8,
-                upper: 0.5,
-                thickness: 1.0,
-                foot: 1.0,
-                splay: 0.2,
-            },
+            legs: LegGenes { knee: Knee::Forward, reach: 0.8, upper: 0.5, thickness: 1.0, foot: 1.0, splay: 0.2 },
         }
     }
 
     fn stations() -> Vec<Station> {
         (0..11)
-            .map(|i| Station {
-                spine_index: i + 1,
-                z: 0.5 - 0.1 * i as f32,
-                width: 0.2,
-                height: 1.0,
-                hip_x: 0.1,
-            })
+            .map(|i| Station { spine_index: i + 1, z: 0.5 - 0.1 * i as f32, width: 0.2, height: 1.0, hip_x: 0.1 })
             .collect()
     }
 

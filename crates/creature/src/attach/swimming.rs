@@ -61,18 +61,10 @@ fn place<S: Copy>(
         // The chord runs from half ahead of the socket to a bit more than half behind it.
         let range = |i: usize| (stations[i].z - 0.65 * chord, stations[i].z + 0.5 * chord);
         let free: Vec<usize> = (0..stations.len())
-            .filter(|&i| {
-                stations[i].width > 0.0 && out.iter().all(|o| !overlaps(o.z_range, range(i)))
-            })
+            .filter(|&i| stations[i].width > 0.0 && out.iter().all(|o| !overlaps(o.z_range, range(i))))
             .collect();
         if let Some(i) = pick(&free, f.bone) {
-            out.push(PlannedFin {
-                gene: gi,
-                station: i,
-                chord,
-                span,
-                z_range: range(i),
-            });
+            out.push(PlannedFin { gene: gi, station: i, chord, span, z_range: range(i) });
         }
     }
     out
@@ -95,37 +87,16 @@ mod tests {
     #[test]
     fn fins_of_a_sort_never_overlap() {
         let st: Vec<Station> = (0..9)
-            .map(|i| Station {
-                spine_index: i + 1,
-                z: 0.45 - 0.1 * i as f32,
-                width: 0.1,
-                height: 1.0,
-                hip_x: 0.05,
-            })
+            .map(|i| Station { spine_index: i + 1, z: 0.45 - 0.1 * i as f32, width: 0.1, height: 1.0, hip_x: 0.05 })
             .collect();
-        let fin = |b: f32| Fin {
-            style: DorsalStyle::Sail,
-            bone: b,
-            scale: [1.0, 1.0, 1.5],
-        };
+        let fin = |b: f32| Fin { style: DorsalStyle::Sail, bone: b, scale: [1.0, 1.0, 1.5] };
         let g = SwimGenes {
             dorsal: vec![fin(0.0), fin(0.0), fin(0.0)],
-            pectoral: vec![Fin {
-                style: PectoralStyle::Blade,
-                bone: 0.9,
-                scale: [1.0; 3],
-            }],
-            tail: Fin {
-                style: TailStyle::Fan,
-                bone: 0.0,
-                scale: [1.0; 3],
-            },
+            pectoral: vec![Fin { style: PectoralStyle::Blade, bone: 0.9, scale: [1.0; 3] }],
+            tail: Fin { style: TailStyle::Fan, bone: 0.0, scale: [1.0; 3] },
         };
         let p = plan(&st, 1.0, &g);
-        assert!(
-            !p.dorsal.is_empty() && p.dorsal.len() < 3,
-            "long sails cannot all fit: {p:?}"
-        );
+        assert!(!p.dorsal.is_empty() && p.dorsal.len() < 3, "long sails cannot all fit: {p:?}");
         for (a, f) in p.dorsal.iter().enumerate() {
             for h in &p.dorsal[a + 1..] {
                 assert!(!overlaps(f.z_range, h.z_range));

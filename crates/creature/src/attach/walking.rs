@@ -46,11 +46,7 @@ pub struct Fixes {
 
 impl Default for Fixes {
     fn default() -> Self {
-        Fixes {
-            balance: true,
-            low_sockets: true,
-            sized_overlap: true,
-        }
+        Fixes { balance: true, low_sockets: true, sized_overlap: true }
     }
 }
 
@@ -139,15 +135,11 @@ pub fn leg_dims(st: &Station, g: &LegGenes, speed_factor: f32, body_length: f32)
         let length = d / g.reach;
         let upper = g.upper * length;
         let lower = length - upper;
-        let radius = (g.thickness * 0.09 * length)
-            .min(0.3 * st.width)
-            .max(0.004 * body_length);
+        let radius = (g.thickness * 0.09 * length).min(0.3 * st.width).max(0.004 * body_length);
         let r_lower = 0.7 * radius;
         pad = 0.8 * r_lower;
         let foot_x = st.hip_x + splay;
-        let foot_radius = (g.foot * (r_lower + 0.035 * length))
-            .min(0.8 * foot_x)
-            .max(0.5 * r_lower);
+        let foot_radius = (g.foot * (r_lower + 0.035 * length)).min(0.8 * foot_x).max(0.5 * r_lower);
         let foot_length = 1.3 * foot_radius;
         let step = STEP_FACTOR * length * speed_factor.max(1.0);
         // How far the knee swings off the hip–foot line, and to which side along the body.
@@ -257,10 +249,7 @@ pub fn support_polygon(feet: impl IntoIterator<Item = (Vec2, f32, f32)>) -> Vec<
 fn pair_feet(stations: &[Station], p: &PlannedPair) -> [(Vec2, f32, f32); 2] {
     let z = stations[p.station].z;
     let d = p.dims;
-    [
-        (Vec2::new(d.foot_x, z), d.foot_radius, d.foot_length),
-        (Vec2::new(-d.foot_x, z), d.foot_radius, d.foot_length),
-    ]
+    [(Vec2::new(d.foot_x, z), d.foot_radius, d.foot_length), (Vec2::new(-d.foot_x, z), d.foot_radius, d.foot_length)]
 }
 
 /// Centre of mass `(x, z)` of the body with these pairs' legs added.
@@ -290,50 +279,28 @@ pub fn plan(inp: &WalkInput, fixes: Fixes) -> WalkPlan {
     let st = inp.stations;
     let n = st.len();
     let genes = &inp.genes.legs;
-    let dims: Vec<LegDims> = st
-        .iter()
-        .map(|s| leg_dims(s, genes, inp.speed_factor, inp.body_length))
-        .collect();
-    let spacing = if n > 1 {
-        (st[0].z - st[n - 1].z).abs() / (n - 1) as f32
-    } else {
-        inp.body_length
-    };
+    let dims: Vec<LegDims> = st.iter().map(|s| leg_dims(s, genes, inp.speed_factor, inp.body_length)).collect();
+    let spacing = if n > 1 { (st[0].z - st[n - 1].z).abs() / (n - 1) as f32 } else { inp.body_length };
     let half = |i: usize| {
-        if fixes.sized_overlap {
-            dims[i].half_extent
-        } else {
-            1.5 * spacing
-        }
+        if fixes.sized_overlap { dims[i].half_extent } else { 1.5 * spacing }
     };
     let centre_height = st
         .iter()
-        .min_by(|a, b| {
-            a.spine_index
-                .abs_diff(inp.centre)
-                .cmp(&b.spine_index.abs_diff(inp.centre))
-        })
+        .min_by(|a, b| a.spine_index.abs_diff(inp.centre).cmp(&b.spine_index.abs_diff(inp.centre)))
         .map_or(0.0, |s| s.height);
     let usable: Vec<bool> = st
         .iter()
         .map(|s| {
-            s.width > 0.0
-                && s.height > 0.0
-                && (!fixes.low_sockets || s.height >= MIN_SOCKET_HEIGHT * centre_height)
+            s.width > 0.0 && s.height > 0.0 && (!fixes.low_sockets || s.height >= MIN_SOCKET_HEIGHT * centre_height)
         })
         .collect();
     let fits = |i: usize, chosen: &[usize]| {
         usable[i]
-            && chosen.iter().all(|&j| {
-                j != i
-                    && (st[i].z - st[j].z).abs() > half(i) + half(j) + GAP_SLACK * inp.body_length
-            })
+            && chosen
+                .iter()
+                .all(|&j| j != i && (st[i].z - st[j].z).abs() > half(i) + half(j) + GAP_SLACK * inp.body_length)
     };
-    let pair = |i: usize| PlannedPair {
-        station: i,
-        spine_index: st[i].spine_index,
-        dims: dims[i],
-    };
+    let pair = |i: usize| PlannedPair { station: i, spine_index: st[i].spine_index, dims: dims[i] };
 
     let candidates: Vec<usize> = (0..n).filter(|&i| usable[i]).collect();
     let mut repairs = Vec::new();
@@ -354,9 +321,7 @@ pub fn plan(inp: &WalkInput, fixes: Fixes) -> WalkPlan {
     let narrowest = *sorted.last().expect("candidates are not empty");
 
     let mut chosen = vec![widest];
-    let rule = if inp.body_length > 3.0 * inp.ride_height
-        || st[narrowest].width >= WIDE_RATIO * st[widest].width
-    {
+    let rule = if inp.body_length > 3.0 * inp.ride_height || st[narrowest].width >= WIDE_RATIO * st[widest].width {
         for &i in &sorted[1..] {
             if fits(i, &chosen) {
                 chosen.push(i);
@@ -443,23 +408,15 @@ pub fn plan(inp: &WalkInput, fixes: Fixes) -> WalkPlan {
             let i = candidates
                 .iter()
                 .copied()
-                .min_by(|&a, &b| {
-                    (st[a].z - inp.com.y)
-                        .abs()
-                        .total_cmp(&(st[b].z - inp.com.y).abs())
-                })
+                .min_by(|&a, &b| (st[a].z - inp.com.y).abs().total_cmp(&(st[b].z - inp.com.y).abs()))
                 .expect("candidates are not empty");
             let mut p = pair(i);
             let need = (PLAN_MARGIN + 0.01) * inp.body_length;
             let com = com_with(inp, &[p]);
             p.dims.foot_length = p.dims.foot_length.max((st[i].z - com.y).abs() + need);
-            p.dims.half_extent = p
-                .dims
-                .half_extent
-                .max(0.5 * p.dims.step + p.dims.foot_length);
+            p.dims.half_extent = p.dims.half_extent.max(0.5 * p.dims.step + p.dims.foot_length);
             if p.dims.foot_x + p.dims.foot_radius - inp.com.x.abs() < need {
-                p.dims.foot_radius =
-                    (need + inp.com.x.abs() - p.dims.foot_x).max(p.dims.foot_radius);
+                p.dims.foot_radius = (need + inp.com.x.abs() - p.dims.foot_x).max(p.dims.foot_radius);
                 p.dims.foot_x = p.dims.foot_x.max(1.25 * p.dims.foot_radius);
             }
             legs = vec![p];
@@ -471,12 +428,7 @@ pub fn plan(inp: &WalkInput, fixes: Fixes) -> WalkPlan {
 
     // Arms: halfway between the head and the first socket a leg claims, more likely the
     // more room there is.
-    let claimed = |i: usize| {
-        !usable[i]
-            || legs
-                .iter()
-                .any(|p| (st[i].z - st[p.station].z).abs() <= p.dims.half_extent)
-    };
+    let claimed = |i: usize| !usable[i] || legs.iter().any(|p| (st[i].z - st[p.station].z).abs() <= p.dims.half_extent);
     let room = (0..n).take_while(|&i| !claimed(i)).count();
     let chance = (room as f32 / 2.0).min(0.9);
     let mut arms = None;
@@ -484,35 +436,20 @@ pub fn plan(inp: &WalkInput, fixes: Fixes) -> WalkPlan {
         let i = room / 2;
         let a = arm_dims(&st[i], inp.genes, inp.speed_factor, inp.body_length);
         let clear = legs.iter().all(|p| {
-            (st[i].z - st[p.station].z).abs()
-                > a.half_extent + p.dims.half_extent + GAP_SLACK * inp.body_length
+            (st[i].z - st[p.station].z).abs() > a.half_extent + p.dims.half_extent + GAP_SLACK * inp.body_length
         });
-        let with_arms: Vec<PlannedPair> = legs
-            .iter()
-            .copied()
-            .chain([PlannedPair {
-                station: i,
-                spine_index: st[i].spine_index,
-                dims: a,
-            }])
-            .collect();
+        let with_arms: Vec<PlannedPair> =
+            legs.iter().copied().chain([PlannedPair { station: i, spine_index: st[i].spine_index, dims: a }]).collect();
         let hull = support_polygon(legs.iter().flat_map(|p| pair_feet(st, p)));
-        let balanced = crate::geometry::inside_distance(&hull, com_with(inp, &with_arms))
-            >= PLAN_MARGIN * inp.body_length;
+        let balanced =
+            crate::geometry::inside_distance(&hull, com_with(inp, &with_arms)) >= PLAN_MARGIN * inp.body_length;
         if clear && (balanced || !fixes.balance) {
             arms = with_arms.last().copied();
         }
     }
     let all: Vec<PlannedPair> = legs.iter().copied().chain(arms).collect();
     let com = com_with(inp, &all);
-    WalkPlan {
-        legs,
-        arms,
-        rule,
-        repairs,
-        margin,
-        com,
-    }
+    WalkPlan { legs, arms, rule, repairs, margin, com }
 }
 
 /// Arm sizes at a socket: as long as the genome's share of the socket height.
@@ -520,9 +457,7 @@ pub fn plan(inp: &WalkInput, fixes: Fixes) -> WalkPlan {
 pub fn arm_dims(st: &Station, g: &WalkGenes, speed_factor: f32, body_length: f32) -> LegDims {
     let length = g.arm_length * st.height;
     let upper = g.legs.upper * length;
-    let radius = (0.6 * g.legs.thickness * 0.075 * length)
-        .min(0.25 * st.width)
-        .max(0.003 * body_length);
+    let radius = (0.6 * g.legs.thickness * 0.075 * length).min(0.25 * st.width).max(0.003 * body_length);
     let hand = 1.2 * radius;
     let step = STEP_FACTOR * length * speed_factor.max(1.0);
     let volume = 1.5 * 3f32.sqrt() * radius * radius * 0.7 * length;
@@ -549,14 +484,7 @@ mod tests {
 
     fn genes() -> WalkGenes {
         WalkGenes {
-            legs: LegGenes {
-                knee: Knee::Backward,
-                reach: 0.85,
-                upper: 0.5,
-                thickness: 1.0,
-                foot: 1.0,
-                splay: 0.15,
-            },
+            legs: LegGenes { knee: Knee::Backward, reach: 0.85, upper: 0.5, thickness: 1.0, foot: 1.0, splay: 0.15 },
             arms: 0.99,
             arm_length: 0.6,
         }
@@ -595,10 +523,7 @@ mod tests {
         for (a, p) in plan.legs.iter().enumerate() {
             for q in &plan.legs[a + 1..] {
                 let gap = (st[p.station].z - st[q.station].z).abs();
-                assert!(
-                    gap > p.dims.half_extent + q.dims.half_extent,
-                    "stride ranges overlap: {plan:?}"
-                );
+                assert!(gap > p.dims.half_extent + q.dims.half_extent, "stride ranges overlap: {plan:?}");
             }
         }
     }
@@ -633,10 +558,7 @@ mod tests {
         assert_eq!(p.rule, Rule::BalancingPair);
         assert_eq!(p.legs.len(), 2);
         assert_eq!(p.legs[0].spine_index, 2, "the widest point");
-        assert!(
-            p.legs[1].spine_index > 5,
-            "the balancing pair is behind the centre: {p:?}"
-        );
+        assert!(p.legs[1].spine_index > 5, "the balancing pair is behind the centre: {p:?}");
         assert!(p.margin >= PLAN_MARGIN);
     }
 
@@ -670,16 +592,11 @@ mod tests {
         let st = stations(&[0.1, 0.12, 0.15, 0.2, 0.2, 0.4, 0.2, 0.2, 0.36], 0.3);
         let p = plan(&input(&st, &g, 0.5, -0.25), Fixes::default());
         assert_eq!(p.rule, Rule::TwoWidePoints);
-        let arms = p
-            .arms
-            .unwrap_or_else(|| panic!("room in front and a zero roll give arms: {p:#?}"));
+        let arms = p.arms.unwrap_or_else(|| panic!("room in front and a zero roll give arms: {p:#?}"));
         let first_leg = p.legs.iter().map(|l| l.station).min().unwrap();
         assert!(arms.station < first_leg);
         for l in &p.legs {
-            assert!(
-                (st[arms.station].z - st[l.station].z).abs()
-                    > arms.dims.half_extent + l.dims.half_extent
-            );
+            assert!((st[arms.station].z - st[l.station].z).abs() > arms.dims.half_extent + l.dims.half_extent);
         }
     }
 
@@ -687,24 +604,8 @@ mod tests {
     fn leg_length_follows_socket_height_and_feet_land_within_reach() {
         let g = genes();
         let st = stations(&[0.3; 9], 0.3);
-        let lo = leg_dims(
-            &Station {
-                height: 0.2,
-                ..st[0]
-            },
-            &g.legs,
-            1.0,
-            1.0,
-        );
-        let hi = leg_dims(
-            &Station {
-                height: 0.6,
-                ..st[0]
-            },
-            &g.legs,
-            1.0,
-            1.0,
-        );
+        let lo = leg_dims(&Station { height: 0.2, ..st[0] }, &g.legs, 1.0, 1.0);
+        let hi = leg_dims(&Station { height: 0.6, ..st[0] }, &g.legs, 1.0, 1.0);
         assert!(hi.length > 2.5 * lo.length);
         for d in [lo, hi] {
             assert!((d.upper + d.lower - d.length).abs() < 1e-6);

@@ -213,19 +213,11 @@ fn sample(p: &Profile, t: f32) -> Knot {
     let i = (x.floor() as usize).min(4);
     let f = x - i as f32;
     let at = |j: isize| p[j.clamp(0, 5) as usize];
-    let (a, b, c, d) = (
-        at(i as isize - 1),
-        at(i as isize),
-        at(i as isize + 1),
-        at(i as isize + 2),
-    );
+    let (a, b, c, d) = (at(i as isize - 1), at(i as isize), at(i as isize + 1), at(i as isize + 2));
     let cr = |a: f32, b: f32, c: f32, d: f32| {
         let f2 = f * f;
         let f3 = f2 * f;
-        0.5 * (2.0 * b
-            + (c - a) * f
-            + (2.0 * a - 5.0 * b + 4.0 * c - d) * f2
-            + (3.0 * b - a - 3.0 * c + d) * f3)
+        0.5 * (2.0 * b + (c - a) * f + (2.0 * a - 5.0 * b + 4.0 * c - d) * f2 + (3.0 * b - a - 3.0 * c + d) * f3)
     };
     Knot {
         w: cr(a.w, b.w, c.w, d.w).max(0.005),
@@ -250,12 +242,7 @@ pub fn triangles() -> Vec<[u32; 3]> {
     }
     for r in 0..RINGS - 1 {
         for s in 0..SEGMENTS {
-            let (a, b, c, d) = (
-                ring(r, s),
-                ring(r, s + 1),
-                ring(r + 1, s),
-                ring(r + 1, s + 1),
-            );
+            let (a, b, c, d) = (ring(r, s), ring(r, s + 1), ring(r + 1, s), ring(r + 1, s + 1));
             if s % (SEGMENTS / 2) < SEGMENTS / 4 {
                 tris.push([a, b, d]);
                 tris.push([a, d, c]);
@@ -274,9 +261,7 @@ pub fn triangles() -> Vec<[u32; 3]> {
 /// Which ring a vertex lies on: `None` for the poles.
 #[must_use]
 pub fn ring_of(vertex: usize) -> Option<usize> {
-    (1..VERTEX_COUNT - 1)
-        .contains(&vertex)
-        .then(|| (vertex - 1) / SEGMENTS)
+    (1..VERTEX_COUNT - 1).contains(&vertex).then(|| (vertex - 1) / SEGMENTS)
 }
 
 /// Blends base bodies with the given weights: `Σ wᵢ · bodyᵢ`, vertex by vertex.
@@ -296,9 +281,7 @@ mod tests {
     use super::*;
 
     fn signed_volume(p: &[Vec3], tris: &[[u32; 3]]) -> f32 {
-        tris.iter()
-            .map(|t| p[t[0] as usize].dot(p[t[1] as usize].cross(p[t[2] as usize])) / 6.0)
-            .sum()
+        tris.iter().map(|t| p[t[0] as usize].dot(p[t[1] as usize].cross(p[t[2] as usize])) / 6.0).sum()
     }
 
     #[test]
@@ -320,11 +303,7 @@ mod tests {
         for body in BaseBody::ALL {
             let p = body.positions();
             assert_eq!(p.len(), VERTEX_COUNT, "{}", body.name());
-            assert!(
-                signed_volume(&p, &tris) > 0.0,
-                "{} is inside out",
-                body.name()
-            );
+            assert!(signed_volume(&p, &tris) > 0.0, "{} is inside out", body.name());
             // Ring order is shared: z depends on the ring only, the same for every body.
             for (i, v) in p.iter().enumerate() {
                 let z = match ring_of(i) {
@@ -334,11 +313,7 @@ mod tests {
                 };
                 assert_eq!(v.z, z);
             }
-            distinct.insert(
-                p.iter()
-                    .map(|v| (v.x.to_bits(), v.y.to_bits()))
-                    .collect::<Vec<_>>(),
-            );
+            distinct.insert(p.iter().map(|v| (v.x.to_bits(), v.y.to_bits())).collect::<Vec<_>>());
         }
         assert_eq!(distinct.len(), 9, "the nine profiles must differ");
     }
@@ -357,10 +332,7 @@ mod tests {
         };
         for (i, v) in p.iter().enumerate() {
             let m = p[mirror_of(i)];
-            assert!(
-                (m - Vec3::new(-v.x, v.y, v.z)).length() < 1e-6,
-                "vertex {i}"
-            );
+            assert!((m - Vec3::new(-v.x, v.y, v.z)).length() < 1e-6, "vertex {i}");
         }
         let tris: std::collections::HashSet<[u32; 3]> = triangles()
             .into_iter()
@@ -389,11 +361,7 @@ mod tests {
         let bodies = [BaseBody::Hound, BaseBody::Shark, BaseBody::Beetle];
         let w = [0.2, 0.3, 0.5];
         let p = blend(&bodies, &w);
-        let (a, b, c) = (
-            bodies[0].positions(),
-            bodies[1].positions(),
-            bodies[2].positions(),
-        );
+        let (a, b, c) = (bodies[0].positions(), bodies[1].positions(), bodies[2].positions());
         for i in 0..VERTEX_COUNT {
             let want = 0.2 * a[i] + 0.3 * b[i] + 0.5 * c[i];
             assert!((p[i] - want).length() < 1e-6);

@@ -38,12 +38,7 @@ impl Lattice {
                 }
             }
         }
-        Lattice {
-            origin,
-            axes,
-            degree,
-            points,
-        }
+        Lattice { origin, axes, degree, points }
     }
 
     /// An axis-aligned lattice around the bounding box of `points`.
@@ -51,11 +46,7 @@ impl Lattice {
     pub fn around(points: &[Vec3], degree: [usize; 3]) -> Lattice {
         let (lo, hi) = bounds(points);
         let size = (hi - lo).max(Vec3::splat(1e-6));
-        Lattice::new(
-            lo,
-            [Vec3::X * size.x, Vec3::Y * size.y, Vec3::Z * size.z],
-            degree,
-        )
+        Lattice::new(lo, [Vec3::X * size.x, Vec3::Y * size.y, Vec3::Z * size.z], degree)
     }
 
     /// Control point `(i, j, k)`.
@@ -84,11 +75,7 @@ impl Lattice {
         let tu = t.cross(u);
         let us = u.cross(s);
         let st = s.cross(t);
-        Vec3::new(
-            tu.dot(d) / tu.dot(s),
-            us.dot(d) / us.dot(t),
-            st.dot(d) / st.dot(u),
-        )
+        Vec3::new(tu.dot(d) / tu.dot(s), us.dot(d) / us.dot(t), st.dot(d) / st.dot(u))
     }
 
     /// The deformed position of `p`: `Σᵢ Σⱼ Σₖ Bᵢˡ(s) Bⱼᵐ(t) Bₖⁿ(u) Pᵢⱼₖ`.
@@ -147,10 +134,7 @@ pub fn bernstein(n: usize, x: f32, out: &mut [f32; MAX_DEGREE + 1]) {
 /// Axis-aligned bounds `(min, max)` of `points`.
 #[must_use]
 pub fn bounds(points: &[Vec3]) -> (Vec3, Vec3) {
-    points.iter().fold(
-        (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
-    )
+    points.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
 }
 
 /// The creature lattice's degrees: 3×3×11 control points.
@@ -187,9 +171,7 @@ pub fn shape_slices(lattice: &mut Lattice, sx: &[f32], sy: &[f32], dz: &[f32]) {
 /// Slice `z` positions of a lattice, `k = 0..=n`.
 #[must_use]
 pub fn slice_z(lattice: &Lattice) -> Vec<f32> {
-    (0..=lattice.degree[2])
-        .map(|k| lattice.point(0, 0, k).z)
-        .collect()
+    (0..=lattice.degree[2]).map(|k| lattice.point(0, 0, k).z).collect()
 }
 
 #[cfg(test)]
@@ -227,29 +209,17 @@ mod tests {
         // A skewed, non-axis-aligned lattice too.
         let lat = Lattice::new(
             Vec3::new(-1.0, -2.0, 0.5),
-            [
-                Vec3::new(2.0, 0.3, 0.0),
-                Vec3::new(0.1, 3.0, 0.2),
-                Vec3::new(0.0, -0.4, 4.0),
-            ],
+            [Vec3::new(2.0, 0.3, 0.0), Vec3::new(0.1, 3.0, 0.2), Vec3::new(0.0, -0.4, 4.0)],
             [3, 2, 5],
         );
-        for v in [
-            Vec3::new(0.0, 0.0, 2.0),
-            Vec3::new(0.7, -0.5, 1.1),
-            Vec3::new(-0.3, 0.9, 3.9),
-        ] {
+        for v in [Vec3::new(0.0, 0.0, 2.0), Vec3::new(0.7, -0.5, 1.1), Vec3::new(-0.3, 0.9, 3.9)] {
             assert!((lat.deform(v) - v).length() < 1e-5);
         }
     }
 
     #[test]
     fn local_coordinates_invert_the_parametrisation() {
-        let lat = Lattice::new(
-            Vec3::ONE,
-            [Vec3::new(2.0, 0.5, 0.0), Vec3::Y, Vec3::new(0.0, 0.3, 3.0)],
-            [2, 2, 10],
-        );
+        let lat = Lattice::new(Vec3::ONE, [Vec3::new(2.0, 0.5, 0.0), Vec3::Y, Vec3::new(0.0, 0.3, 3.0)], [2, 2, 10]);
         let stu = Vec3::new(0.25, 0.5, 0.75);
         let p = lat.origin + lat.axes[0] * stu.x + lat.axes[1] * stu.y + lat.axes[2] * stu.z;
         assert!((lat.local(p) - stu).length() < 1e-5);

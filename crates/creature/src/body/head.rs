@@ -19,8 +19,7 @@ pub fn sphere(centre: Vec3, axis: Vec3, radius: f32) -> (Vec<Vec3>, Vec<[u32; 3]
         let (s, c) = phi.sin_cos();
         for seg in 0..HEAD_SEGMENTS {
             // Half a segment's twist on odd rings gives the faceted, low-poly look.
-            let th =
-                std::f32::consts::TAU * (seg as f32 + 0.5 * (r % 2) as f32) / HEAD_SEGMENTS as f32;
+            let th = std::f32::consts::TAU * (seg as f32 + 0.5 * (r % 2) as f32) / HEAD_SEGMENTS as f32;
             let (st, ct) = th.sin_cos();
             p.push(centre + rot * (radius * Vec3::new(s * ct, s * st, -c)));
         }
@@ -65,9 +64,7 @@ mod tests {
         }
         let vol: f32 = t
             .iter()
-            .map(|f| {
-                (p[f[0] as usize] - c).dot((p[f[1] as usize] - c).cross(p[f[2] as usize] - c)) / 6.0
-            })
+            .map(|f| (p[f[0] as usize] - c).dot((p[f[1] as usize] - c).cross(p[f[2] as usize] - c)) / 6.0)
             .sum();
         assert!(vol > 0.0, "inside out: {vol}");
         let mut edges = std::collections::HashSet::new();

@@ -20,14 +20,7 @@ fn p(u: f32, v: f32) -> Vec2 {
 pub fn dorsal(shark: bool) -> Outline {
     if shark {
         Outline {
-            points: vec![
-                p(-0.15, -0.5),
-                p(0.5, -0.05),
-                p(1.0, 0.55),
-                p(0.85, 0.62),
-                p(0.4, 0.45),
-                p(-0.15, 0.5),
-            ],
+            points: vec![p(-0.15, -0.5), p(0.5, -0.05), p(1.0, 0.55), p(0.85, 0.62), p(0.4, 0.45), p(-0.15, 0.5)],
             hub: p(0.2, 0.1),
         }
     } else {
@@ -51,14 +44,7 @@ pub fn dorsal(shark: bool) -> Outline {
 pub fn pectoral(blade: bool) -> Outline {
     if blade {
         Outline {
-            points: vec![
-                p(-0.1, -0.3),
-                p(0.6, 0.1),
-                p(1.0, 0.55),
-                p(0.9, 0.7),
-                p(0.4, 0.55),
-                p(-0.1, 0.35),
-            ],
+            points: vec![p(-0.1, -0.3), p(0.6, 0.1), p(1.0, 0.55), p(0.9, 0.7), p(0.4, 0.55), p(-0.1, 0.35)],
             hub: p(0.3, 0.2),
         }
     } else {
@@ -135,32 +121,15 @@ pub struct FinSpec {
 }
 
 /// Adds a fin's joints and geometry; returns its joints, root first.
-pub fn build(
-    spec: &FinSpec,
-    skeleton: &mut Skeleton,
-    model: &mut Vec<Affine3A>,
-    mesh: &mut PartMesh,
-) -> Vec<usize> {
+pub fn build(spec: &FinSpec, skeleton: &mut Skeleton, model: &mut Vec<Affine3A>, mesh: &mut PartMesh) -> Vec<usize> {
     let mut chain = Vec::with_capacity(spec.bones);
     let mut parent = spec.parent;
     for b in 0..spec.bones {
         let at = spec.root + spec.span * (b as f32 / spec.bones as f32);
-        let j = skeleton.push_at(
-            model,
-            format!("{}_{b:02}{}", spec.prefix, spec.suffix),
-            parent,
-            at,
-        );
+        let j = skeleton.push_at(model, format!("{}_{b:02}{}", spec.prefix, spec.suffix), parent, at);
         chain.push(j);
         parent = j;
     }
-    mesh.slab(
-        spec.root,
-        spec.span,
-        spec.chord,
-        &spec.outline,
-        spec.thickness,
-        |q| along_chain(&chain, q.x),
-    );
+    mesh.slab(spec.root, spec.span, spec.chord, &spec.outline, spec.thickness, |q| along_chain(&chain, q.x));
     chain
 }

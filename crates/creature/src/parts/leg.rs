@@ -67,12 +67,7 @@ pub struct LegJoints {
 }
 
 /// Adds the leg's joints to the skeleton and its geometry to `mesh`.
-pub fn build(
-    spec: &LegSpec,
-    skeleton: &mut Skeleton,
-    model: &mut Vec<Affine3A>,
-    mesh: &mut PartMesh,
-) -> LegJoints {
+pub fn build(spec: &LegSpec, skeleton: &mut Skeleton, model: &mut Vec<Affine3A>, mesh: &mut PartMesh) -> LegJoints {
     let (knee, tip) = ik::solve(spec.hip, spec.target, spec.upper, spec.lower, spec.pole);
     let suffix = spec.side.suffix();
     let (upper_name, lower_name, tip_name) = match spec.tip {
@@ -85,24 +80,9 @@ pub fn build(
             }
         }
     };
-    let upper = skeleton.push_at(
-        model,
-        format!("{}_{upper_name}_{suffix}", spec.prefix),
-        spec.parent,
-        spec.hip,
-    );
-    let lower = skeleton.push_at(
-        model,
-        format!("{}_{lower_name}_{suffix}", spec.prefix),
-        upper,
-        knee,
-    );
-    let tip_joint = skeleton.push_at(
-        model,
-        format!("{}_{tip_name}_{suffix}", spec.prefix),
-        lower,
-        tip,
-    );
+    let upper = skeleton.push_at(model, format!("{}_{upper_name}_{suffix}", spec.prefix), spec.parent, spec.hip);
+    let lower = skeleton.push_at(model, format!("{}_{lower_name}_{suffix}", spec.prefix), upper, knee);
+    let tip_joint = skeleton.push_at(model, format!("{}_{tip_name}_{suffix}", spec.prefix), lower, tip);
 
     let r_upper = spec.radius;
     let r_lower = 0.7 * spec.radius;
@@ -119,10 +99,7 @@ pub fn build(
     );
     mesh.prism(knee, tip, r_lower, 0.75 * r_lower, SIDES, lower);
     match spec.tip {
-        Tip::Foot {
-            ground,
-            half_length,
-        } => {
+        Tip::Foot { ground, half_length } => {
             let height = (tip.y - ground).max(1e-4);
             let centre = Vec3::new(tip.x, ground + 0.5 * height, tip.z);
             let pad: Vec<Vec2> = (0..8)
@@ -132,34 +109,14 @@ pub fn build(
                 })
                 .collect();
             let (u, v) = (Vec3::X * spec.foot_radius, Vec3::Z * half_length);
-            mesh.slab(
-                centre,
-                u,
-                v,
-                &super::Outline {
-                    points: pad,
-                    hub: Vec2::ZERO,
-                },
-                height,
-                |_| super::rigid(tip_joint),
-            );
+            mesh.slab(centre, u, v, &super::Outline { points: pad, hub: Vec2::ZERO }, height, |_| {
+                super::rigid(tip_joint)
+            });
         }
         Tip::Hand => {
             let reach = low_dir * (1.2 * spec.foot_radius);
-            mesh.prism(
-                tip,
-                tip + reach,
-                spec.foot_radius * 0.8,
-                spec.foot_radius * 0.4,
-                4,
-                tip_joint,
-            );
+            mesh.prism(tip, tip + reach, spec.foot_radius * 0.8, spec.foot_radius * 0.4, 4, tip_joint);
         }
     }
-    LegJoints {
-        upper,
-        lower,
-        tip: tip_joint,
-        knee,
-    }
+    LegJoints { upper, lower, tip: tip_joint, knee }
 }

@@ -55,19 +55,13 @@ pub fn along_chain(chain: &[usize], s: f32) -> ([u16; INFLUENCES], [f32; INFLUEN
         match prev {
             Some(p) if f < 0.25 => {
                 let w = 0.5 + 2.0 * f;
-                (
-                    [chain[i] as u16, chain[p] as u16, 0, 0],
-                    [w, 1.0 - w, 0.0, 0.0],
-                )
+                ([chain[i] as u16, chain[p] as u16, 0, 0], [w, 1.0 - w, 0.0, 0.0])
             }
             _ => rigid(chain[i]),
         }
     } else if f > 0.75 {
         let w = 0.5 + 2.0 * (1.0 - f);
-        (
-            [chain[i] as u16, chain[i + 1] as u16, 0, 0],
-            [w, 1.0 - w, 0.0, 0.0],
-        )
+        ([chain[i] as u16, chain[i + 1] as u16, 0, 0], [w, 1.0 - w, 0.0, 0.0])
     } else {
         rigid(chain[i])
     }
@@ -133,22 +127,12 @@ impl PartMesh {
                 a.x * b.y - b.x * a.y
             })
             .sum();
-        let pts: Vec<Vec2> = if area >= 0.0 {
-            outline.to_vec()
-        } else {
-            outline.iter().rev().copied().collect()
-        };
+        let pts: Vec<Vec2> = if area >= 0.0 { outline.to_vec() } else { outline.iter().rev().copied().collect() };
         let at = |q: Vec2| origin + u * q.x + v * q.y;
         let top_hub = self.push(at(hub) + n, skin(hub));
         let bot_hub = self.push(at(hub) - n, skin(hub));
-        let top: Vec<u32> = pts
-            .iter()
-            .map(|q| self.push(at(*q) + n, skin(*q)))
-            .collect();
-        let bot: Vec<u32> = pts
-            .iter()
-            .map(|q| self.push(at(*q) - n, skin(*q)))
-            .collect();
+        let top: Vec<u32> = pts.iter().map(|q| self.push(at(*q) + n, skin(*q))).collect();
+        let bot: Vec<u32> = pts.iter().map(|q| self.push(at(*q) - n, skin(*q))).collect();
         let m = pts.len();
         for i in 0..m {
             let j = (i + 1) % m;
@@ -192,37 +176,19 @@ mod tests {
         m.prism(Vec3::ZERO, Vec3::new(0.1, -1.0, 0.2), 0.1, 0.05, 6, 3);
         closed_and_outward(&m);
         let mut s = PartMesh::default();
-        let outline = [
-            Vec2::new(0.0, -0.5),
-            Vec2::new(1.0, 0.0),
-            Vec2::new(0.0, 0.5),
-            Vec2::new(-0.2, 0.0),
-        ];
+        let outline = [Vec2::new(0.0, -0.5), Vec2::new(1.0, 0.0), Vec2::new(0.0, 0.5), Vec2::new(-0.2, 0.0)];
         s.slab(
             Vec3::ONE,
             Vec3::X,
             Vec3::NEG_Z,
-            &Outline {
-                points: outline.to_vec(),
-                hub: Vec2::new(0.2, 0.0),
-            },
+            &Outline { points: outline.to_vec(), hub: Vec2::new(0.2, 0.0) },
             0.02,
             |_| rigid(1),
         );
         closed_and_outward(&s);
         let rev: Vec<Vec2> = outline.iter().rev().copied().collect();
         let mut r = PartMesh::default();
-        r.slab(
-            Vec3::ONE,
-            Vec3::Y,
-            Vec3::Z,
-            &Outline {
-                points: rev,
-                hub: Vec2::new(0.2, 0.0),
-            },
-            0.02,
-            |_| rigid(1),
-        );
+        r.slab(Vec3::ONE, Vec3::Y, Vec3::Z, &Outline { points: rev, hub: Vec2::new(0.2, 0.0) }, 0.02, |_| rigid(1));
         closed_and_outward(&r);
     }
 

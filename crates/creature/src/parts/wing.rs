@@ -81,12 +81,7 @@ pub struct WingSpec {
 }
 
 /// Adds a wing's joints and geometry; returns its joints, root first.
-pub fn build(
-    spec: &WingSpec,
-    skeleton: &mut Skeleton,
-    model: &mut Vec<Affine3A>,
-    mesh: &mut PartMesh,
-) -> Vec<usize> {
+pub fn build(spec: &WingSpec, skeleton: &mut Skeleton, model: &mut Vec<Affine3A>, mesh: &mut PartMesh) -> Vec<usize> {
     let sx = if spec.side == Side::Right { -1.0 } else { 1.0 };
     // Span out to the side, raised 12° (dihedral); chord towards the tail.
     let dihedral = 12f32.to_radians();
@@ -98,25 +93,16 @@ pub fn build(
     let mut parent = spec.parent;
     for b in 0..bones {
         let at = spec.root + u * (b as f32 / bones as f32);
-        let j = skeleton.push_at(
-            model,
-            format!("{}_{b:02}_{suffix}", spec.prefix),
-            parent,
-            at,
-        );
+        let j = skeleton.push_at(model, format!("{}_{b:02}_{suffix}", spec.prefix), parent, at);
         chain.push(j);
         parent = j;
     }
     let (points, hub) = outline(spec.style);
     let outline = super::Outline { points, hub };
     if spec.style.buzzing() {
-        mesh.slab(spec.root, u, v, &outline, spec.thickness, |_| {
-            rigid(chain[0])
-        });
+        mesh.slab(spec.root, u, v, &outline, spec.thickness, |_| rigid(chain[0]));
     } else {
-        mesh.slab(spec.root, u, v, &outline, spec.thickness, |q| {
-            along_chain(&chain, q.x)
-        });
+        mesh.slab(spec.root, u, v, &outline, spec.thickness, |q| along_chain(&chain, q.x));
     }
     chain
 }

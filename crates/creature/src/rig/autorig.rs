@@ -34,11 +34,7 @@ pub fn head_and_tail(positions: &[Vec3]) -> (usize, usize) {
     let (lo, hi) = crate::body::ffd::bounds(positions);
     let size = hi - lo;
     let farthest = |candidates: &[usize]| {
-        let mut best = (
-            -1.0f32,
-            candidates[0],
-            candidates[candidates.len().min(2) - 1],
-        );
+        let mut best = (-1.0f32, candidates[0], candidates[candidates.len().min(2) - 1]);
         for (n, &a) in candidates.iter().enumerate() {
             for &b in &candidates[n + 1..] {
                 let d = positions[a].distance_squared(positions[b]);
@@ -69,11 +65,7 @@ pub fn head_and_tail(positions: &[Vec3]) -> (usize, usize) {
         }
         frac *= 1.5;
     };
-    if positions[a].z >= positions[b].z {
-        (a, b)
-    } else {
-        (b, a)
-    }
+    if positions[a].z >= positions[b].z { (a, b) } else { (b, a) }
 }
 
 /// Spine bone count for a body `length` long: `length / BONE_LENGTH`, clamped, and odd for
@@ -81,11 +73,7 @@ pub fn head_and_tail(positions: &[Vec3]) -> (usize, usize) {
 #[must_use]
 pub fn bone_count(kind: Kind, length: f32) -> usize {
     let n = ((length / BONE_LENGTH).round() as usize).clamp(MIN_BONES, MAX_BONES);
-    if kind.centre_rooted() && n.is_multiple_of(2) {
-        n + 1
-    } else {
-        n
-    }
+    if kind.centre_rooted() && n.is_multiple_of(2) { n + 1 } else { n }
 }
 
 /// Which side of its bone a socket is on.
@@ -164,20 +152,11 @@ pub struct BodyRig {
 /// to the tail.
 #[must_use]
 pub fn rig(kind: Kind, front: Vec3, back: Vec3, n: usize) -> BodyRig {
-    let points: Vec<Vec3> = (0..=n)
-        .map(|i| front.lerp(back, i as f32 / n as f32))
-        .collect();
+    let points: Vec<Vec3> = (0..=n).map(|i| front.lerp(back, i as f32 / n as f32)).collect();
     let mut sk = Skeleton::default();
     let root = sk.push("root", None, Transform::IDENTITY);
     let mut spine = vec![usize::MAX; n];
-    let mut bones = vec![
-        SkinBone {
-            joint: 0,
-            start: Vec3::ZERO,
-            end: Vec3::ZERO
-        };
-        n
-    ];
+    let mut bones = vec![SkinBone { joint: 0, start: Vec3::ZERO, end: Vec3::ZERO }; n];
     let mut neck = Vec::new();
     let mut tail = Vec::new();
     let add = |sk: &mut Skeleton, name: String, parent: usize, at: Vec3| {
@@ -189,21 +168,13 @@ pub fn rig(kind: Kind, front: Vec3, back: Vec3, n: usize) -> BodyRig {
         let centre = 0.5 * (points[c] + points[c + 1]);
         let s = add(&mut sk, "spine_00".into(), root, centre);
         spine[c] = s;
-        bones[c] = SkinBone {
-            joint: s,
-            start: points[c],
-            end: points[c + 1],
-        };
+        bones[c] = SkinBone { joint: s, start: points[c], end: points[c + 1] };
         let mut parent = s;
         for j in 0..c {
             let k = c - 1 - j;
             let joint = add(&mut sk, format!("neck_{j:02}"), parent, points[k + 1]);
             spine[k] = joint;
-            bones[k] = SkinBone {
-                joint,
-                start: points[k + 1],
-                end: points[k],
-            };
+            bones[k] = SkinBone { joint, start: points[k + 1], end: points[k] };
             neck.push(joint);
             parent = joint;
         }
@@ -212,11 +183,7 @@ pub fn rig(kind: Kind, front: Vec3, back: Vec3, n: usize) -> BodyRig {
             let k = c + 1 + j;
             let joint = add(&mut sk, format!("tail_{j:02}"), parent, points[k]);
             spine[k] = joint;
-            bones[k] = SkinBone {
-                joint,
-                start: points[k],
-                end: points[k + 1],
-            };
+            bones[k] = SkinBone { joint, start: points[k], end: points[k + 1] };
             tail.push(joint);
             parent = joint;
         }
@@ -225,22 +192,11 @@ pub fn rig(kind: Kind, front: Vec3, back: Vec3, n: usize) -> BodyRig {
         for k in 0..n {
             let joint = add(&mut sk, format!("spine_{k:02}"), parent, points[k]);
             spine[k] = joint;
-            bones[k] = SkinBone {
-                joint,
-                start: points[k],
-                end: points[k + 1],
-            };
+            bones[k] = SkinBone { joint, start: points[k], end: points[k + 1] };
             parent = joint;
         }
     }
-    BodyRig {
-        skeleton: sk,
-        spine,
-        bones,
-        neck,
-        tail,
-        points,
-    }
+    BodyRig { skeleton: sk, spine, bones, neck, tail, points }
 }
 
 fn model_position(sk: &Skeleton, joint: usize) -> Vec3 {

@@ -15,18 +15,12 @@ pub struct Transform {
 
 impl Transform {
     /// No translation, no rotation.
-    pub const IDENTITY: Transform = Transform {
-        translation: Vec3::ZERO,
-        rotation: Quat::IDENTITY,
-    };
+    pub const IDENTITY: Transform = Transform { translation: Vec3::ZERO, rotation: Quat::IDENTITY };
 
     /// A pure translation.
     #[must_use]
     pub fn from_translation(translation: Vec3) -> Transform {
-        Transform {
-            translation,
-            rotation: Quat::IDENTITY,
-        }
+        Transform { translation, rotation: Quat::IDENTITY }
     }
 
     /// As an affine matrix.
@@ -70,12 +64,7 @@ impl Skeleton {
     ///
     /// # Panics
     /// If `parent` is not an existing joint.
-    pub fn push(
-        &mut self,
-        name: impl Into<String>,
-        parent: Option<usize>,
-        rest: Transform,
-    ) -> usize {
+    pub fn push(&mut self, name: impl Into<String>, parent: Option<usize>, rest: Transform) -> usize {
         if let Some(p) = parent {
             assert!(p < self.len(), "parent {p} of a new joint does not exist");
         }
@@ -90,24 +79,11 @@ impl Skeleton {
     ///
     /// # Panics
     /// If `parent` is not an existing joint or `model` is not as long as the skeleton.
-    pub fn push_at(
-        &mut self,
-        model: &mut Vec<Affine3A>,
-        name: impl Into<String>,
-        parent: usize,
-        at: Vec3,
-    ) -> usize {
-        assert_eq!(
-            model.len(),
-            self.len(),
-            "model transforms out of step with the skeleton"
-        );
+    pub fn push_at(&mut self, model: &mut Vec<Affine3A>, name: impl Into<String>, parent: usize, at: Vec3) -> usize {
+        assert_eq!(model.len(), self.len(), "model transforms out of step with the skeleton");
         let inv = model[parent].inverse();
         let (_, rot, _) = inv.to_scale_rotation_translation();
-        let local = Transform {
-            translation: inv.transform_point3(at),
-            rotation: rot.normalize(),
-        };
+        let local = Transform { translation: inv.transform_point3(at), rotation: rot.normalize() };
         let j = self.push(name, Some(parent), local);
         model.push(Affine3A::from_translation(at));
         j
@@ -124,10 +100,7 @@ impl Skeleton {
     /// # Panics
     /// If `local` or `out` is not as long as the skeleton.
     pub fn model_from_local(&self, local: &[Transform], out: &mut [Affine3A]) {
-        assert!(
-            local.len() == self.len() && out.len() == self.len(),
-            "pose length differs from the skeleton's"
-        );
+        assert!(local.len() == self.len() && out.len() == self.len(), "pose length differs from the skeleton's");
         for i in 0..self.len() {
             let l = local[i].to_affine();
             out[i] = match self.parents[i] {
@@ -157,10 +130,7 @@ mod tests {
         let a = s.push(
             "a",
             Some(r),
-            Transform {
-                translation: Vec3::Z,
-                rotation: Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
-            },
+            Transform { translation: Vec3::Z, rotation: Quat::from_rotation_x(std::f32::consts::FRAC_PI_2) },
         );
         s.push("b", Some(a), Transform::from_translation(Vec3::Z));
         let m = s.rest_model();

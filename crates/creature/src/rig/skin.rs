@@ -66,11 +66,7 @@ mod tests {
     #[test]
     fn nearest_bone_dominates_and_weights_sum_to_one() {
         let bones: Vec<SkinBone> = (0..6)
-            .map(|i| SkinBone {
-                joint: i + 1,
-                start: Vec3::Z * i as f32,
-                end: Vec3::Z * (i + 1) as f32,
-            })
+            .map(|i| SkinBone { joint: i + 1, start: Vec3::Z * i as f32, end: Vec3::Z * (i + 1) as f32 })
             .collect();
         let (j, w) = weigh(Vec3::new(0.1, 0.0, 2.5), &bones, 0.05);
         assert_eq!(j[0], 3);
@@ -82,11 +78,7 @@ mod tests {
 
     #[test]
     fn fewer_bones_than_slots_leaves_zero_slots_on_joint_zero() {
-        let bones = [SkinBone {
-            joint: 5,
-            start: Vec3::ZERO,
-            end: Vec3::Z,
-        }];
+        let bones = [SkinBone { joint: 5, start: Vec3::ZERO, end: Vec3::Z }];
         let (j, w) = weigh(Vec3::X, &bones, 0.1);
         assert_eq!(j, [5, 0, 0, 0]);
         assert_eq!(w, [1.0, 0.0, 0.0, 0.0]);

@@ -1,0 +1,589 @@
+//! The runtime: [`Animator`] advances a creature's root motion and writes its [`Pose`] on a
+//! fixed time step, for any [`Ground`] and [`Control`] input. It allocates nothing per tick.
+
+use glam::{Affine3A, Quat, Vec3};
+
+use super::damped;
+use super::gait::{self, Foot, STATIONARY_RATE};
+use super::ik;
+use crate::creature::{Creature, LimbKind};
+use crate::ground::Ground;
+use crate::limb_genes::Limbs;
+use crate::rig::Transform;
+
+/// The default fixed time step: 60 Hz.
+pub const DEFAULT_STEP: f32 = 1.0 / 60.0;
+
+/// What the creature is asked to do: the only input.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Control {
+    /// Forward speed in metres per second (negative is treated as 0).
+    pub forward: f32,
+    /// Turn rate in radians per second, positive to the left (counter-clockwise from above).
+    pub turn: f32,
+}
+
+/// Joint transforms of one moment: local (parent-relative) and world (model space of the
+/// scene, root motion included). Kept by the caller and rewritten in place.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pose {
+    /// Parent-relative transforms, as glTF nodes or Bevy `Transform`s take them.
+    pub local: Vec<Transform>,
+    /// World transforms.
+    pub world: Vec<Affine3A>,
+}
+
+impl Pose {
+    /// The creature's rest pose, at the origin.
+    #[must_use]
+    pub fn rest(c: &Creature) -> Pose {
+        Pose { local: c.skeleton.rest.clone(), world: c.skeleton.rest_model() }
+    }
+
+    /// Skinning matrices (`world × inverse bind`) into `out`, which must be as long as the
+    /// skeleton; `inverse_binds` from [`Creature::inverse_binds`].
+    ///
+    /// # Panics
+    /// If the lengths differ.
+    pub fn skinning(&self, inverse_binds: &[Affine3A], out: &mut [Affine3A]) {
+        assert!(inverse_binds.len() == self.world.len() && out.len() == self.world.len(), "skeleton length differs");
+        for ((o, w), ib) in out.iter_mut().zip(&self.world).zip(inverse_binds) {
+            *o = *w * *ib;
+        }
+    }
+}
+
+impl Creature {
+    /// Inverse bind matrices: the inverse of each joint's rest transform in model space.
+    #[must_use]
+    pub fn inverse_binds(&self) -> Vec<Affine3A> {
+        self.skeleton.rest_model().iter().map(|m| m.inverse()).collect()
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Mode {
+    Rigid,
+    Damped { slot: usize, tau: f32, max_lag: f32 },
+}
+
+#[derive(Clone, Copy, Debug)]
+struct LegRig {
+    kind: LimbKind,
+    upper: usize,
+    lower: usize,
+    tip: usize,
+    parent: usize,
+    l1: f32,
+    l2: f32,
+    pole: Vec3,
+    /// Rest position of the tip joint, model space (ground at 0).
+    rest_tip: Vec3,
+    step: f32,
+    lift: f32,
+    /// Index of its foot state, for legs and arms.
+    foot: usize,
+    /// Feet it waits on before stepping.
+    waits: (usize, Option<usize>),
+}
+
+/// Per-creature runtime state: root motion, foot plants and steps, damped-chain state.
+#[derive(Clone, Debug)]
+pub struct Animator {
+    /// The fixed time step in seconds.
+    pub step: f32,
+    /// Real time not yet simulated, in ticks.
+    accumulator: f64,
+    ticks: u64,
+    /// Root position on the ground plane (its `y` follows the ground).
+    pub position: Vec3,
+    /// Heading: rotation about `+y`, 0 facing `+z`.
+    pub yaw: f32,
+    body_y: f32,
+    speed: f32,
+    turn: f32,
+    roll: f32,
+    modes: Vec<Mode>,
+    damp: Vec<Quat>,
+    /// Scratch: world rotation of each joint this tick (transforms are rigid, so this saves
+    /// decomposing matrices).
+    rot: Vec<Quat>,
+    legs: Vec<LegRig>,
+    feet: Vec<Foot>,
+    /// Hanging legs' damped foot targets (world).
+    hang: Vec<Vec3>,
+    /// Each leg's rest point on the previous tick, for its velocity.
+    rest_prev: Vec<Vec3>,
+    /// Whether each foot was near full stretch on the previous tick (its partner hurries).
+    strained: Vec<bool>,
+    spine0: usize,
+    /// Rest height of the lowest body vertex, and model-space `(x, z)` of points under the
+    /// body where the ground is checked so bumps do not pierce the belly.
+    belly: f32,
+    belly_probes: [Vec3; 3],
+    neck: Vec<usize>,
+    tail: Vec<usize>,
+    wings: Vec<(usize, f32)>,
+    buzzing: bool,
+    kind: crate::Kind,
+    body_length: f32,
+    top_speed: f32,
+}
+
+fn yaw_dir(yaw: f32) -> Vec3 {
+    Vec3::new(yaw.sin(), 0.0, yaw.cos())
+}
+
+impl Animator {
+    /// A new animator for `c`, standing at the origin facing `+z` on `ground`.
+    #[must_use]
+    pub fn new<G: Ground + ?Sized>(c: &Creature, ground: &G) -> Animator {
+        let sk = &c.skeleton;
+        let n = sk.len();
+        let find = |name: &str| sk.find(name);
+        let spine0 = find("spine_00").unwrap_or(0);
+        let names_with = |p: &str| -> Vec<usize> { (0..n).filter(|&i| sk.names[i].starts_with(p)).collect() };
+        let neck = names_with("neck_");
+        let tail = names_with("tail_");
+        let rest = sk.rest_model();
+        let pos = |j: usize| Vec3::from(rest[j].translation);
+
+        let mut modes = vec![Mode::Rigid; n];
+        let mut slots = 0;
+        let mut damp_joint = |j: usize, tau: f32, max_lag: f32, modes: &mut Vec<Mode>| {
+            modes[j] = Mode::Damped { slot: slots, tau, max_lag };
+            slots += 1;
+        };
+        let mut wings = Vec::new();
+        let mut buzzing = false;
+        match &c.genome.limbs {
+            Limbs::Flying(f) => {
+                buzzing = f.wing.buzzing();
+                // Damped transforms on every other bone from the middle to the tail tip.
+                for (k, &j) in tail.iter().enumerate() {
+                    if k % 2 == 1 || k + 1 == tail.len() {
+                        damp_joint(j, 0.12, 0.5, &mut modes);
+                    }
+                }
+            }
+            Limbs::Swimming(_) => {
+                for &j in c.spine.iter().skip(1) {
+                    damp_joint(j, 0.09, 0.6, &mut modes);
+                }
+            }
+            Limbs::Walking(_) => {}
+        }
+        let mut legs = Vec::new();
+        let mut feet = Vec::new();
+        let mut hang = Vec::new();
+        let leg_lengths: Vec<f32> = {
+            let mut v: Vec<f32> = c
+                .limbs
+                .iter()
+                .filter(|l| l.kind == LimbKind::Leg && l.side == Some(crate::Side::Left))
+                .map(|l| l.length())
+                .collect();
+            if v.is_empty() {
+                v.push(1.0);
+            }
+            v
+        };
+        for l in &c.limbs {
+            match l.kind {
+                LimbKind::Leg | LimbKind::Arm | LimbKind::HangingLeg => {
+                    let left = l.side == Some(crate::Side::Left);
+                    let foot = match l.kind {
+                        LimbKind::HangingLeg => {
+                            hang.push(pos(l.joints[2]));
+                            hang.len() - 1
+                        }
+                        _ => {
+                            feet.push(Foot::planted_at(pos(l.joints[2])));
+                            feet.len() - 1
+                        }
+                    };
+                    let waits = if l.kind == LimbKind::Leg {
+                        gait::waits_on(l.pair, left, &leg_lengths)
+                    } else {
+                        // Arms alternate with their partner only.
+                        (if left { foot + 1 } else { foot - 1 }, None)
+                    };
+                    let lift = 0.22 * l.length() * c.genome.speed_factor.max(1.0);
+                    legs.push(LegRig {
+                        kind: l.kind,
+                        upper: l.joints[0],
+                        lower: l.joints[1],
+                        tip: l.joints[2],
+                        parent: sk.parents[l.joints[0]].unwrap_or(0),
+                        l1: l.lengths[0],
+                        l2: l.lengths[1],
+                        pole: l.pole,
+                        rest_tip: pos(l.joints[2]),
+                        step: l.step,
+                        lift: if l.kind == LimbKind::Arm { 0.5 * lift } else { lift },
+                        foot,
+                        waits,
+                    });
+                }
+                LimbKind::Wing => {
+                    let sign = if l.side == Some(crate::Side::Right) { -1.0 } else { 1.0 };
+                    wings.push((l.joints[0], sign));
+                    for &j in &l.joints[1..] {
+                        damp_joint(j, 0.06, 0.5, &mut modes);
+                    }
+                }
+                LimbKind::DorsalFin | LimbKind::PectoralFin | LimbKind::TailFin => {
+                    for &j in &l.joints[1..] {
+                        damp_joint(j, 0.07, 0.6, &mut modes);
+                    }
+                }
+            }
+        }
+        let damp = vec![Quat::IDENTITY; slots];
+        let (belly, belly_probes) = match c.part("body") {
+            Some(b) => {
+                let verts = &c.mesh.positions[b.vertices.clone()];
+                let low = verts.iter().map(|p| p.y).fold(f32::MAX, f32::min);
+                let front = pos(c.spine[0]);
+                let back = pos(*c.spine.last().unwrap_or(&0));
+                (low, [front, 0.5 * (front + back), back])
+            }
+            None => (0.0, [Vec3::ZERO; 3]),
+        };
+        let rest_prev = vec![Vec3::ZERO; legs.len()];
+        let strained = vec![false; feet.len()];
+        let body_y = ground.height_or(0.0, 0.0, 0.0);
+        let mut a = Animator {
+            step: DEFAULT_STEP,
+            accumulator: 0.0,
+            ticks: 0,
+            position: Vec3::ZERO,
+            yaw: 0.0,
+            body_y,
+            speed: 0.0,
+            turn: 0.0,
+            roll: 0.0,
+            rot: vec![Quat::IDENTITY; n],
+            modes,
+            damp,
+            legs,
+            feet,
+            hang,
+            rest_prev,
+            strained,
+            spine0,
+            belly,
+            belly_probes,
+            neck,
+            tail,
+            wings,
+            buzzing,
+            kind: c.kind(),
+            body_length: c.body_length,
+            top_speed: c.speed.max(1e-3),
+        };
+        a.reset(c, ground);
+        a
+    }
+
+    /// Puts the creature back at rest at its current position and heading, feet planted.
+    pub fn reset<G: Ground + ?Sized>(&mut self, c: &Creature, ground: &G) {
+        let rot = Quat::from_rotation_y(self.yaw);
+        self.body_y = ground.height_or(self.position.x, self.position.z, 0.0);
+        for (k, leg) in self.legs.iter().enumerate() {
+            let p = self.rest_target(leg, rot, ground);
+            self.rest_prev[k] = p;
+            match leg.kind {
+                LimbKind::HangingLeg => self.hang[leg.foot] = p,
+                _ => self.feet[leg.foot] = Foot::planted_at(p),
+            }
+        }
+        // Damped bones start at their rest world rotation.
+        let rest = c.skeleton.rest_model();
+        for (j, m) in self.modes.iter().enumerate() {
+            if let Mode::Damped { slot, .. } = m {
+                let (_, r, _) = rest[j].to_scale_rotation_translation();
+                self.damp[*slot] = rot * r;
+            }
+        }
+        self.speed = 0.0;
+        self.turn = 0.0;
+        self.roll = 0.0;
+    }
+
+    /// Fixed ticks run so far.
+    #[must_use]
+    pub fn ticks(&self) -> u64 {
+        self.ticks
+    }
+
+    /// Simulated time so far, seconds.
+    #[must_use]
+    pub fn time(&self) -> f64 {
+        self.ticks as f64 * f64::from(self.step)
+    }
+
+    /// Advances by `dt` seconds of real time: runs as many fixed ticks as fit (an
+    /// accumulator), so the motion is the same at any frame rate. Returns the ticks run.
+    pub fn advance<G: Ground + ?Sized>(
+        &mut self,
+        c: &Creature,
+        ground: &G,
+        control: Control,
+        dt: f32,
+        pose: &mut Pose,
+    ) -> u32 {
+        // Counted in ticks, with a tolerance of a ten-thousandth of a tick, so that 1/30 s is
+        // exactly two ticks of 1/60 s whatever the rounding of either.
+        self.accumulator += f64::from(dt.max(0.0)) / f64::from(self.step);
+        let mut n = 0;
+        while self.accumulator >= 1.0 - 1e-4 {
+            self.accumulator -= 1.0;
+            self.tick(c, ground, control, pose);
+            n += 1;
+        }
+        n
+    }
+
+    fn rest_target<G: Ground + ?Sized>(&self, leg: &LegRig, rot: Quat, ground: &G) -> Vec3 {
+        let base = self.position.with_y(0.0) + rot * leg.rest_tip.with_y(0.0);
+        match leg.kind {
+            LimbKind::Leg => {
+                let g = ground.height_or(base.x, base.z, self.body_y);
+                base.with_y(g + leg.rest_tip.y)
+            }
+            _ => base.with_y(self.body_y + leg.rest_tip.y),
+        }
+    }
+
+    /// One fixed step of `self.step` seconds; writes the pose.
+    ///
+    /// # Panics
+    /// If `pose` was not made for this creature.
+    pub fn tick<G: Ground + ?Sized>(&mut self, c: &Creature, ground: &G, control: Control, pose: &mut Pose) {
+        let h = self.step;
+        let sk = &c.skeleton;
+        assert!(pose.local.len() == sk.len() && pose.world.len() == sk.len(), "pose made for another creature");
+        self.ticks += 1;
+        let t = self.time() as f32;
+        let len = self.body_length;
+
+        // Root motion, with the control smoothed so starts and stops ease in.
+        let want = control.forward.max(0.0);
+        self.speed += (want - self.speed) * damped::follow_factor(h, 0.25);
+        self.turn += (control.turn - self.turn) * damped::follow_factor(h, 0.2);
+        self.yaw += self.turn * h;
+        let dir = yaw_dir(self.yaw);
+        self.position += dir * (self.speed * h);
+        let rot = Quat::from_rotation_y(self.yaw);
+        let pace = (self.speed / self.top_speed).min(2.0);
+
+        // Body height follows the ground: under the feet for walkers, under the body otherwise.
+        let ground_y = if self.kind == crate::Kind::Walking && !self.feet.is_empty() {
+            let mut sum = 0.0;
+            let mut k = 0.0;
+            for leg in self.legs.iter().filter(|l| l.kind == LimbKind::Leg) {
+                let b = self.position.with_y(0.0) + rot * leg.rest_tip.with_y(0.0);
+                sum += ground.height_or(b.x, b.z, self.body_y);
+                k += 1.0;
+            }
+            let feet = if k > 0.0 { sum / k } else { self.body_y };
+            // Never let a bump under the body come closer than half the rest clearance.
+            let mut bump = f32::MIN;
+            for p in self.belly_probes {
+                let b = self.position.with_y(0.0) + rot * p.with_y(0.0);
+                bump = bump.max(ground.height_or(b.x, b.z, feet));
+            }
+            feet.max(bump - 0.5 * self.belly)
+        } else {
+            ground.height_or(self.position.x, self.position.z, self.body_y)
+        };
+        self.body_y += (ground_y - self.body_y) * damped::follow_factor(h, 0.08);
+
+        pose.local.copy_from_slice(&sk.rest);
+        let mut bob = 0.0;
+        let size = c.scale;
+
+        match self.kind {
+            crate::Kind::Walking => {
+                // Breathing: a slow bob of the body, larger for larger creatures.
+                let breath = 0.006 * len * (std::f32::consts::TAU * 0.35 * t).sin();
+                pose.local[self.spine0].translation.y += breath;
+                pose.local[self.spine0].rotation *= Quat::from_rotation_z(self.roll);
+            }
+            crate::Kind::Flying => {
+                let (freq, amp) = if self.buzzing { (12.0, 0.6) } else { (2.2 / size.sqrt(), 0.75) };
+                let phase = std::f32::consts::TAU * freq * t;
+                let flap = amp * phase.sin();
+                for &(j, sign) in &self.wings {
+                    pose.local[j].rotation *= Quat::from_rotation_z(sign * flap);
+                }
+                bob = if self.buzzing {
+                    // Buzzing flyers hover in place and hold still when they move forward.
+                    0.04 * len * (std::f32::consts::TAU * 0.9 * t).sin() * (1.0 - pace.min(1.0))
+                } else {
+                    // Flapping flyers rise on each down-stroke.
+                    -0.035 * len * phase.cos()
+                };
+            }
+            crate::Kind::Swimming => {
+                let freq = 0.45 + 1.1 * pace;
+                let amp = 0.06 + 0.22 * pace.min(1.2);
+                let sway = amp * (std::f32::consts::TAU * freq * t).sin();
+                pose.local[self.spine0].rotation *= Quat::from_rotation_y(sway);
+            }
+        }
+        // Turning bends neck and tail towards the turn, more for longer spines.
+        let bend = self.turn.clamp(-1.5, 1.5) * 0.07;
+        for &j in self.neck.iter().chain(&self.tail) {
+            pose.local[j].rotation *= Quat::from_rotation_y(bend);
+        }
+        if self.kind == crate::Kind::Swimming {
+            for &j in c.spine.iter().skip(1) {
+                pose.local[j].rotation *= Quat::from_rotation_y(-0.5 * bend);
+            }
+        }
+        pose.local[0] =
+            Transform { translation: Vec3::new(self.position.x, self.body_y + bob, self.position.z), rotation: rot };
+
+        // Forward pass; damped bones follow their parents with lag.
+        for i in 0..sk.len() {
+            let parent = sk.parents[i];
+            if let (Mode::Damped { slot, tau, max_lag }, Some(p)) = (self.modes[i], parent) {
+                let prot = self.rot[p];
+                let target = prot * pose.local[i].rotation;
+                let s = damped::follow(self.damp[slot], target, h, tau, max_lag);
+                self.damp[slot] = s;
+                pose.local[i].rotation = (prot.inverse() * s).normalize();
+            }
+            let l = pose.local[i].to_affine();
+            match parent {
+                Some(p) => {
+                    pose.world[i] = pose.world[p] * l;
+                    self.rot[i] = self.rot[p] * pose.local[i].rotation;
+                }
+                None => {
+                    pose.world[i] = l;
+                    self.rot[i] = pose.local[i].rotation;
+                }
+            }
+        }
+
+        // Feet: step, then solve each chain.
+        let mut roll_sum = 0.0;
+        let mut roll_n = 0.0;
+        for k in 0..self.legs.len() {
+            let leg = self.legs[k];
+            let hip = Vec3::from(pose.world[leg.upper].translation);
+            let rest = self.rest_target(&leg, rot, ground);
+            let rest_prev = self.rest_prev[k];
+            self.rest_prev[k] = rest;
+            let target = match leg.kind {
+                LimbKind::HangingLeg => {
+                    let p = self.hang[leg.foot];
+                    let next = p + (rest - p) * damped::follow_factor(h, 0.15);
+                    self.hang[leg.foot] = next;
+                    next
+                }
+                LimbKind::Leg | LimbKind::Arm => {
+                    let partner_planted = !self.feet[leg.waits.0].stepping;
+                    // A foot near full stretch stops waiting on its diagonal (never on its
+                    // partner: a pair's two feet do not swing together).
+                    let diagonal_planted =
+                        leg.waits.1.is_none_or(|d| !self.feet[d].stepping) || self.strained[leg.foot];
+                    let foot = self.feet[leg.foot];
+                    // Moving, a foot's stance runs from up to three quarter steps ahead of its
+                    // rest point to a quarter step behind it: a window of half a step around a
+                    // point a quarter step ahead (`lead`, along the rest point's own path, so
+                    // turns swing outer feet wider). Outside it, the foot steps three leads
+                    // ahead; the swing is quick, so pairs alternate.
+                    let quarter = 0.25 * leg.step;
+                    // Each foot goes by its own rest point's speed: turning on the spot moves
+                    // the outer feet while the body stands.
+                    let velocity = ((rest - rest_prev) / h).with_y(0.0);
+                    let u = velocity.length();
+                    let moving = u > 0.03 * self.top_speed;
+                    let lead = if moving { velocity * (quarter / u) } else { Vec3::ZERO };
+                    let threshold = if moving { 2.0 * lead.length() } else { 0.12 * leg.step };
+                    let off = (foot.planted - (rest + lead)).with_y(0.0).length();
+                    // The body's reference for this foot; the step is done when it reaches
+                    // the target.
+                    let body = (rest + lead).with_y(0.0);
+                    let mut f = foot;
+                    if !f.stepping && off > threshold && partner_planted && diagonal_planted {
+                        let mut to = rest + 3.0 * lead;
+                        if leg.kind == LimbKind::Leg {
+                            to.y = ground.height_or(to.x, to.z, self.body_y) + leg.rest_tip.y;
+                        }
+                        f.start(to, body);
+                    }
+                    // A swing takes at most two thirds of a stance at this speed.
+                    let mut min_rate = 3.0 * u / leg.step.max(1e-6);
+                    if self.strained[leg.waits.0] {
+                        // The partner is near full stretch: land sooner.
+                        min_rate = min_rate.max(STATIONARY_RATE) * 3.0;
+                    }
+                    f.advance(body, moving, min_rate, h);
+                    if leg.kind == LimbKind::Arm {
+                        // Arms ignore the ground: they swing at their resting height.
+                        f.planted.y = rest.y;
+                        f.target.y = rest.y;
+                    }
+                    self.feet[leg.foot] = f;
+                    let mut p = f.position(leg.lift);
+                    if leg.kind == LimbKind::Arm && !moving {
+                        p.y += 0.04 * leg.l1 * (std::f32::consts::TAU * 0.5 * t + k as f32).sin();
+                    }
+                    p
+                }
+                _ => rest,
+            };
+            let pole = rot * leg.pole;
+            let (knee, tip) = ik::solve(hip, target, leg.l1, leg.l2, pole);
+            if matches!(leg.kind, LimbKind::Leg | LimbKind::Arm) {
+                self.strained[leg.foot] = hip.distance(target) > 0.95 * (leg.l1 + leg.l2);
+            }
+            self.aim(sk, pose, leg, knee, tip, rot);
+            if leg.kind == LimbKind::Leg {
+                let sign = if leg.foot.is_multiple_of(2) { 1.0 } else { -1.0 };
+                roll_sum += sign * (tip.y - rest.y);
+                roll_n += 1.0;
+            }
+        }
+        if roll_n > 0.0 {
+            // Hip roll: the body dips towards the planted side, rises over a lifted foot.
+            let width = self.body_length * 0.25;
+            let want = (roll_sum / roll_n / width).atan().clamp(-0.2, 0.2) * 0.5;
+            self.roll += (want - self.roll) * damped::follow_factor(h, 0.1);
+        }
+    }
+
+    /// Rotates a two-bone chain so its knee and tip land where IK put them, and keeps the
+    /// foot (or hand) level with the body's heading.
+    fn aim(&self, sk: &crate::Skeleton, pose: &mut Pose, leg: LegRig, knee: Vec3, tip: Vec3, heading: Quat) {
+        let parent = pose.world[leg.parent];
+        let prot = self.rot[leg.parent];
+        let w_upper_rest = prot * pose.local[leg.upper].rotation;
+        let hip = Vec3::from(pose.world[leg.upper].translation);
+        let d_rest = (w_upper_rest * sk.rest[leg.lower].translation).normalize_or(Vec3::NEG_Y);
+        let q_upper = (Quat::from_rotation_arc(d_rest, (knee - hip).normalize_or(d_rest)) * w_upper_rest).normalize();
+        pose.local[leg.upper].rotation = (prot.inverse() * q_upper).normalize();
+        pose.world[leg.upper] = parent * pose.local[leg.upper].to_affine();
+
+        let w_lower_rest = q_upper * pose.local[leg.lower].rotation;
+        let d_rest = (w_lower_rest * sk.rest[leg.tip].translation).normalize_or(Vec3::NEG_Y);
+        let q_lower = (Quat::from_rotation_arc(d_rest, (tip - knee).normalize_or(d_rest)) * w_lower_rest).normalize();
+        pose.local[leg.lower].rotation = (q_upper.inverse() * q_lower).normalize();
+        pose.world[leg.lower] = pose.world[leg.upper] * pose.local[leg.lower].to_affine();
+
+        pose.local[leg.tip].rotation = (q_lower.inverse() * heading).normalize();
+        pose.world[leg.tip] = pose.world[leg.lower] * pose.local[leg.tip].to_affine();
+    }
+
+    /// Whether the foot of leg limb `limb` (an index into [`Creature::limbs`]) is in the air.
+    #[must_use]
+    pub fn foot_stepping(&self, c: &Creature, limb: usize) -> Option<bool> {
+        let idx = c.limbs.iter().take(limb).filter(|l| matches!(l.kind, LimbKind::Leg | LimbKind::Arm)).count();
+        matches!(c.limbs.get(limb)?.kind, LimbKind::Leg | LimbKind::Arm).then(|| self.feet[idx].stepping)
+    }
+}
