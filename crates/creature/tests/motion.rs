@@ -91,3 +91,22 @@ fn motion_audit_over_seeds() {
         }
     }
 }
+
+#[test]
+fn a_legless_walker_slithers() {
+    let mut c = creature::build(&Genome::sample(Kind::Walking, 5));
+    c.limbs.retain(|l| l.kind != LimbKind::Leg && l.kind != LimbKind::Arm);
+    let g = Flat::default();
+    let mut a = Animator::new(&c, &g);
+    let mut pose = Pose::rest(&c);
+    let mid = c.spine[c.spine.len() / 2];
+    let mut yaws = Vec::new();
+    for _ in 0..240 {
+        a.tick(&c, &g, Control { forward: c.speed, turn: 0.0 }, &mut pose);
+        let q = pose.local[mid].rotation * c.skeleton.rest[mid].rotation.inverse();
+        yaws.push(q.to_euler(glam::EulerRot::YXZ).0);
+    }
+    let (lo, hi) = yaws.iter().fold((f32::MAX, f32::MIN), |(l, h), y| (l.min(*y), h.max(*y)));
+    assert!(lo < -0.05 && hi > 0.05, "the spine bends both ways: {lo}..{hi}");
+    assert!(a.position.z > 1.0 * c.speed);
+}

@@ -64,7 +64,13 @@ impl Creature {
 #[derive(Clone, Copy, Debug)]
 enum Mode {
     Rigid,
-    Damped { slot: usize, tau: f32, max_lag: f32 },
+    Damped {
+        slot: usize,
+        tau: f32,
+        max_lag: f32,
+    },
+    /// Set by IK after the forward pass (legs, arms): skipped there.
+    Ik,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -125,6 +131,10 @@ pub struct Animator {
     tail: Vec<usize>,
     wings: Vec<(usize, f32)>,
     buzzing: bool,
+    /// A walker with no legs slithers: a wave of side-to-side bends runs down its spine.
+    slither: bool,
+    /// Spine joints, front to back.
+    spine: Vec<usize>,
     kind: crate::Kind,
     body_length: f32,
     top_speed: f32,
@@ -239,6 +249,11 @@ impl Animator {
                 }
             }
         }
+        for leg in &legs {
+            modes[leg.upper] = Mode::Ik;
+            modes[leg.lower] = Mode::Ik;
+            modes[leg.tip] = Mode::Ik;
+        }
         let damp = vec![Quat::IDENTITY; slots];
         let (belly, belly_probes) = match c.part("body") {
             Some(b) => {
@@ -278,6 +293,8 @@ impl Animator {
             tail,
             wings,
             buzzing,
+            slither: c.kind() == crate::Kind::Walking && !c.limbs.iter().any(|l| l.kind == LimbKind::Leg),
+            spine: c.spine.clone(),
             kind: c.kind(),
             body_length: c.body_length,
             top_speed: c.speed.max(1e-3),
@@ -410,6 +427,15 @@ impl Animator {
                 let breath = 0.006 * len * (std::f32::consts::TAU * 0.35 * t).sin();
                 pose.local[self.spine0].translation.y += breath;
                 pose.local[self.spine0].rotation *= Quat::from_rotation_z(self.roll);
+                if self.slither {
+                    // Lateral undulation: a travelling wave, faster and wider with speed.
+                    let freq = 0.6 + 1.4 * pace;
+                    let amp = 0.05 + 0.2 * pace.min(1.0);
+                    for (i, &j) in self.spine.iter().enumerate() {
+                        let phase = std::f32::consts::TAU * freq * t - 0.9 * i as f32;
+                        pose.local[j].rotation *= Quat::from_rotation_y(amp * phase.sin());
+                    }
+                }
             }
             crate::Kind::Flying => {
                 let (freq, amp) = if self.buzzing { (12.0, 0.6) } else { (2.2 / size.sqrt(), 0.75) };
@@ -456,6 +482,9 @@ impl Animator {
                 self.damp[slot] = s;
                 pose.local[i].rotation = (prot.inverse() * s).normalize();
             }
+            if matches!(self.modes[i], Mode::Ik) {
+                continue;
+            }
             let l = pose.local[i].to_affine();
             match parent {
                 Some(p) => {
@@ -474,7 +503,7 @@ impl Animator {
         let mut roll_n = 0.0;
         for k in 0..self.legs.len() {
             let leg = self.legs[k];
-            let hip = Vec3::from(pose.world[leg.upper].translation);
+            let hip = pose.world[leg.parent].transform_point3(pose.local[leg.upper].translation);
             let rest = self.rest_target(&leg, rot, ground);
             let rest_prev = self.rest_prev[k];
             self.rest_prev[k] = rest;
@@ -564,7 +593,7 @@ impl Animator {
         let parent = pose.world[leg.parent];
         let prot = self.rot[leg.parent];
         let w_upper_rest = prot * pose.local[leg.upper].rotation;
-        let hip = Vec3::from(pose.world[leg.upper].translation);
+        let hip = parent.transform_point3(pose.local[leg.upper].translation);
         let d_rest = (w_upper_rest * sk.rest[leg.lower].translation).normalize_or(Vec3::NEG_Y);
         let q_upper = (Quat::from_rotation_arc(d_rest, (knee - hip).normalize_or(d_rest)) * w_upper_rest).normalize();
         pose.local[leg.upper].rotation = (prot.inverse() * q_upper).normalize();
