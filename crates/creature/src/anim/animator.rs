@@ -120,6 +120,8 @@ pub struct Animator {
     hang: Vec<Vec3>,
     /// Each leg's rest point on the previous tick, for its velocity.
     rest_prev: Vec<Vec3>,
+    /// Scratch: each leg's rest point this tick.
+    rest_now: Vec<Vec3>,
     /// Whether each foot was near full stretch on the previous tick (its partner hurries).
     strained: Vec<bool>,
     spine0: usize,
@@ -284,6 +286,7 @@ impl Animator {
             legs,
             feet,
             hang,
+            rest_now: rest_prev.clone(),
             rest_prev,
             strained,
             spine0,
@@ -396,19 +399,27 @@ impl Animator {
         let pace = (self.speed / self.top_speed).min(2.0);
 
         // Body height follows the ground: under the feet for walkers, under the body otherwise.
-        let ground_y = if self.kind == crate::Kind::Walking && !self.feet.is_empty() {
-            let mut sum = 0.0;
-            let mut k = 0.0;
-            for leg in self.legs.iter().filter(|l| l.kind == LimbKind::Leg) {
-                let b = self.position.with_y(0.0) + rot * leg.rest_tip.with_y(0.0);
-                sum += ground.height_or(b.x, b.z, self.body_y);
+        // Rest points of the feet (one ground query each, reused below).
+        let base = self.position.with_y(0.0);
+        let mut sum = 0.0;
+        let mut k = 0.0;
+        for (i, leg) in self.legs.iter().enumerate() {
+            let b = base + rot * leg.rest_tip.with_y(0.0);
+            self.rest_now[i] = if leg.kind == LimbKind::Leg {
+                let g = ground.height_or(b.x, b.z, self.body_y);
+                sum += g;
                 k += 1.0;
-            }
-            let feet = if k > 0.0 { sum / k } else { self.body_y };
+                b.with_y(g + leg.rest_tip.y)
+            } else {
+                b
+            };
+        }
+        let ground_y = if self.kind == crate::Kind::Walking && k > 0.0 {
+            let feet = sum / k;
             // Never let a bump under the body come closer than half the rest clearance.
             let mut bump = f32::MIN;
             for p in self.belly_probes {
-                let b = self.position.with_y(0.0) + rot * p.with_y(0.0);
+                let b = base + rot * p.with_y(0.0);
                 bump = bump.max(ground.height_or(b.x, b.z, feet));
             }
             feet.max(bump - 0.5 * self.belly)
@@ -485,17 +496,14 @@ impl Animator {
             if matches!(self.modes[i], Mode::Ik) {
                 continue;
             }
-            let l = pose.local[i].to_affine();
-            match parent {
-                Some(p) => {
-                    pose.world[i] = pose.world[p] * l;
-                    self.rot[i] = self.rot[p] * pose.local[i].rotation;
-                }
-                None => {
-                    pose.world[i] = l;
-                    self.rot[i] = pose.local[i].rotation;
-                }
-            }
+            // Rigid transforms compose as rotation and translation; one matrix per joint.
+            let local = pose.local[i];
+            let (r, t) = match parent {
+                Some(p) => (self.rot[p] * local.rotation, pose.world[p].transform_point3(local.translation)),
+                None => (local.rotation, local.translation),
+            };
+            self.rot[i] = r;
+            pose.world[i] = Affine3A::from_rotation_translation(r, t);
         }
 
         // Feet: step, then solve each chain.
@@ -504,7 +512,10 @@ impl Animator {
         for k in 0..self.legs.len() {
             let leg = self.legs[k];
             let hip = pose.world[leg.parent].transform_point3(pose.local[leg.upper].translation);
-            let rest = self.rest_target(&leg, rot, ground);
+            let mut rest = self.rest_now[k];
+            if leg.kind != LimbKind::Leg {
+                rest.y = self.body_y + leg.rest_tip.y;
+            }
             let rest_prev = self.rest_prev[k];
             self.rest_prev[k] = rest;
             let target = match leg.kind {
