@@ -155,8 +155,19 @@ impl Animator {
         let find = |name: &str| sk.find(name);
         let spine0 = find("spine_00").unwrap_or(0);
         let names_with = |p: &str| -> Vec<usize> { (0..n).filter(|&i| sk.names[i].starts_with(p)).collect() };
-        let neck = names_with("neck_");
-        let tail = names_with("tail_");
+        // Turns bend the neck and tail; for walkers only beyond the legs, so that hips stay
+        // put over planted feet.
+        let legs_on: Vec<usize> = c.limbs.iter().filter(|l| l.kind == LimbKind::Leg).map(|l| l.spine_index).collect();
+        let (front_leg, back_leg) = (legs_on.iter().copied().min(), legs_on.iter().copied().max());
+        let spine_index = |j: usize| c.spine.iter().position(|&s| s == j);
+        let neck: Vec<usize> = names_with("neck_")
+            .into_iter()
+            .filter(|&j| front_leg.is_none_or(|f| spine_index(j).is_some_and(|k| k < f)))
+            .collect();
+        let tail: Vec<usize> = names_with("tail_")
+            .into_iter()
+            .filter(|&j| back_leg.is_none_or(|b| spine_index(j).is_some_and(|k| k > b)))
+            .collect();
         let rest = sk.rest_model();
         let pos = |j: usize| Vec3::from(rest[j].translation);
 
@@ -536,7 +547,7 @@ impl Animator {
                     // rest point to a quarter step behind it: a window of half a step around a
                     // point a quarter step ahead (`lead`, along the rest point's own path, so
                     // turns swing outer feet wider). Outside it, the foot steps three leads
-                    // ahead; the swing is quick, so pairs alternate.
+                    // ahead; swing and stance take about as long, so pairs alternate.
                     let quarter = 0.25 * leg.step;
                     // Each foot goes by its own rest point's speed: turning on the spot moves
                     // the outer feet while the body stands.
@@ -557,8 +568,9 @@ impl Animator {
                         }
                         f.start(to, body);
                     }
-                    // A swing takes at most two thirds of a stance at this speed.
-                    let mut min_rate = 3.0 * u / leg.step.max(1e-6);
+                    // Progress never stalls: a swing lasts at most 1.25 stances at this speed, so
+                    // a turn or a stop, which slow the approach, still land the foot.
+                    let mut min_rate = 1.6 * u / leg.step.max(1e-6);
                     if self.strained[leg.waits.0] {
                         // The partner is near full stretch: land sooner.
                         min_rate = min_rate.max(STATIONARY_RATE) * 3.0;
