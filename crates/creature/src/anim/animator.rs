@@ -483,12 +483,16 @@ impl Animator {
         }
         // Turning bends neck and tail towards the turn, more for longer spines.
         let bend = self.turn.clamp(-1.5, 1.5) * 0.07;
-        for &j in self.neck.iter().chain(&self.tail) {
-            pose.local[j].rotation *= Quat::from_rotation_y(bend);
-        }
-        if self.kind == crate::Kind::Swimming {
-            for &j in c.spine.iter().skip(1) {
-                pose.local[j].rotation *= Quat::from_rotation_y(-0.5 * bend);
+        if bend != 0.0 {
+            let q = Quat::from_rotation_y(bend);
+            for &j in self.neck.iter().chain(&self.tail) {
+                pose.local[j].rotation *= q;
+            }
+            if self.kind == crate::Kind::Swimming {
+                let q = Quat::from_rotation_y(-0.5 * bend);
+                for &j in c.spine.iter().skip(1) {
+                    pose.local[j].rotation *= q;
+                }
             }
         }
         pose.local[0] =
@@ -613,23 +617,26 @@ impl Animator {
     /// Rotates a two-bone chain so its knee and tip land where IK put them, and keeps the
     /// foot (or hand) level with the body's heading.
     fn aim(&self, sk: &crate::Skeleton, pose: &mut Pose, leg: LegRig, knee: Vec3, tip: Vec3, heading: Quat) {
+        // World rotations and positions are known here, so each joint's world matrix is built
+        // directly rather than composed from its parent's (unit quaternions multiplied a few
+        // times per tick, from rest each tick, need no renormalising).
         let parent = pose.world[leg.parent];
         let prot = self.rot[leg.parent];
-        let w_upper_rest = prot * pose.local[leg.upper].rotation;
         let hip = parent.transform_point3(pose.local[leg.upper].translation);
+        let w_upper_rest = prot * pose.local[leg.upper].rotation;
         let d_rest = (w_upper_rest * sk.rest[leg.lower].translation).normalize_or(Vec3::NEG_Y);
-        let q_upper = (Quat::from_rotation_arc(d_rest, (knee - hip).normalize_or(d_rest)) * w_upper_rest).normalize();
-        pose.local[leg.upper].rotation = (prot.inverse() * q_upper).normalize();
-        pose.world[leg.upper] = parent * pose.local[leg.upper].to_affine();
+        let q_upper = Quat::from_rotation_arc(d_rest, (knee - hip).normalize_or(d_rest)) * w_upper_rest;
+        pose.local[leg.upper].rotation = prot.inverse() * q_upper;
+        pose.world[leg.upper] = Affine3A::from_rotation_translation(q_upper, hip);
 
         let w_lower_rest = q_upper * pose.local[leg.lower].rotation;
         let d_rest = (w_lower_rest * sk.rest[leg.tip].translation).normalize_or(Vec3::NEG_Y);
-        let q_lower = (Quat::from_rotation_arc(d_rest, (tip - knee).normalize_or(d_rest)) * w_lower_rest).normalize();
-        pose.local[leg.lower].rotation = (q_upper.inverse() * q_lower).normalize();
-        pose.world[leg.lower] = pose.world[leg.upper] * pose.local[leg.lower].to_affine();
+        let q_lower = Quat::from_rotation_arc(d_rest, (tip - knee).normalize_or(d_rest)) * w_lower_rest;
+        pose.local[leg.lower].rotation = q_upper.inverse() * q_lower;
+        pose.world[leg.lower] = Affine3A::from_rotation_translation(q_lower, knee);
 
-        pose.local[leg.tip].rotation = (q_lower.inverse() * heading).normalize();
-        pose.world[leg.tip] = pose.world[leg.lower] * pose.local[leg.tip].to_affine();
+        pose.local[leg.tip].rotation = q_lower.inverse() * heading;
+        pose.world[leg.tip] = Affine3A::from_rotation_translation(heading, tip);
     }
 
     /// Whether the foot of leg limb `limb` (an index into [`Creature::limbs`]) is in the air.
