@@ -131,58 +131,6 @@ pub fn distance_to_mesh(p: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> 
         .fold(f32::MAX, f32::min)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn cube() -> (Vec<Vec3>, Vec<[u32; 3]>) {
-        let p = (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32)).collect();
-        let t = vec![
-            [0, 2, 1],
-            [1, 2, 3],
-            [4, 5, 6],
-            [5, 7, 6],
-            [0, 1, 4],
-            [1, 5, 4],
-            [2, 6, 3],
-            [3, 6, 7],
-            [0, 4, 2],
-            [2, 4, 6],
-            [1, 3, 5],
-            [3, 7, 5],
-        ];
-        (p, t)
-    }
-
-    #[test]
-    fn inside_outside_and_distance() {
-        let (p, t) = cube();
-        assert!(contains(Vec3::splat(0.5), &p, &t));
-        assert!(contains(Vec3::new(0.1, 0.9, 0.2), &p, &t));
-        assert!(!contains(Vec3::new(1.5, 0.5, 0.5), &p, &t));
-        assert!(!contains(Vec3::new(-0.1, 0.5, 0.5), &p, &t));
-        assert!((distance_to_mesh(Vec3::new(0.5, 0.5, 0.2), &p, &t) - 0.2).abs() < 1e-6);
-        assert!((distance_to_mesh(Vec3::new(2.0, 0.5, 0.5), &p, &t) - 1.0).abs() < 1e-6);
-    }
-
-    #[test]
-    fn ray_hits_nearest_face() {
-        let (p, t) = cube();
-        let (d, _) = ray_mesh(Vec3::new(0.5, 0.3, 0.5), Vec3::X, &p, &t).unwrap();
-        assert!((d - 0.5).abs() < 1e-6);
-        let (d, _) = ray_mesh(Vec3::new(0.5, 0.3, 0.5), Vec3::Y, &p, &t).unwrap();
-        assert!((d - 0.7).abs() < 1e-6);
-        assert!(ray_mesh(Vec3::new(0.5, 3.0, 0.5), Vec3::Y, &p, &t).is_none());
-    }
-
-    #[test]
-    fn segment_distance() {
-        assert_eq!(point_segment_distance(Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO, Vec3::X), 1.0);
-        assert_eq!(point_segment_distance(Vec3::new(3.0, 0.0, 0.0), Vec3::ZERO, Vec3::X), 2.0);
-        assert_eq!(point_segment_distance(Vec3::ONE, Vec3::ONE, Vec3::ONE), 0.0);
-    }
-}
-
 /// Convex hull of 2D points (Andrew's monotone chain), counter-clockwise, no repeated point.
 #[must_use]
 pub fn convex_hull(points: &[glam::Vec2]) -> Vec<glam::Vec2> {
@@ -289,9 +237,56 @@ pub fn segment_distance(p1: Vec3, q1: Vec3, p2: Vec3, q2: Vec3) -> f32 {
 }
 
 #[cfg(test)]
-mod plane_tests {
+mod tests {
     use super::*;
     use glam::Vec2;
+
+    fn cube() -> (Vec<Vec3>, Vec<[u32; 3]>) {
+        let p = (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32)).collect();
+        let t = vec![
+            [0, 2, 1],
+            [1, 2, 3],
+            [4, 5, 6],
+            [5, 7, 6],
+            [0, 1, 4],
+            [1, 5, 4],
+            [2, 6, 3],
+            [3, 6, 7],
+            [0, 4, 2],
+            [2, 4, 6],
+            [1, 3, 5],
+            [3, 7, 5],
+        ];
+        (p, t)
+    }
+
+    #[test]
+    fn inside_outside_and_distance() {
+        let (p, t) = cube();
+        assert!(contains(Vec3::splat(0.5), &p, &t));
+        assert!(contains(Vec3::new(0.1, 0.9, 0.2), &p, &t));
+        assert!(!contains(Vec3::new(1.5, 0.5, 0.5), &p, &t));
+        assert!(!contains(Vec3::new(-0.1, 0.5, 0.5), &p, &t));
+        assert!((distance_to_mesh(Vec3::new(0.5, 0.5, 0.2), &p, &t) - 0.2).abs() < 1e-6);
+        assert!((distance_to_mesh(Vec3::new(2.0, 0.5, 0.5), &p, &t) - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn ray_hits_nearest_face() {
+        let (p, t) = cube();
+        let (d, _) = ray_mesh(Vec3::new(0.5, 0.3, 0.5), Vec3::X, &p, &t).unwrap();
+        assert!((d - 0.5).abs() < 1e-6);
+        let (d, _) = ray_mesh(Vec3::new(0.5, 0.3, 0.5), Vec3::Y, &p, &t).unwrap();
+        assert!((d - 0.7).abs() < 1e-6);
+        assert!(ray_mesh(Vec3::new(0.5, 3.0, 0.5), Vec3::Y, &p, &t).is_none());
+    }
+
+    #[test]
+    fn point_to_segment_distances() {
+        assert_eq!(point_segment_distance(Vec3::new(0.0, 1.0, 0.0), Vec3::ZERO, Vec3::X), 1.0);
+        assert_eq!(point_segment_distance(Vec3::new(3.0, 0.0, 0.0), Vec3::ZERO, Vec3::X), 2.0);
+        assert_eq!(point_segment_distance(Vec3::ONE, Vec3::ONE, Vec3::ONE), 0.0);
+    }
 
     #[test]
     fn hull_and_inside_distance() {
@@ -321,22 +316,7 @@ mod plane_tests {
 
     #[test]
     fn unit_cube_volume_and_centroid() {
-        let p: Vec<Vec3> =
-            (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32)).collect();
-        let t = vec![
-            [0, 2, 1],
-            [1, 2, 3],
-            [4, 5, 6],
-            [5, 7, 6],
-            [0, 1, 4],
-            [1, 5, 4],
-            [2, 6, 3],
-            [3, 6, 7],
-            [0, 4, 2],
-            [2, 4, 6],
-            [1, 3, 5],
-            [3, 7, 5],
-        ];
+        let (p, t) = cube();
         let (v, c) = volume_centroid(&p, &t);
         assert!((v - 1.0).abs() < 1e-6 && (c - Vec3::splat(0.5)).length() < 1e-6);
     }

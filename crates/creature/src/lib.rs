@@ -1,12 +1,14 @@
 //! # creature
 //!
 //! Procedural creatures for games: a seeded [`Genome`] becomes a [`Creature`] (body mesh,
-//! skeleton, skin weights, sockets, motion figures) in well under a millisecond.
+//! skeleton, skin weights, sockets, limbs, motion figures) in well under a millisecond, and an
+//! [`Animator`] walks, flies or swims it procedurally on any [`Ground`].
 //!
 //! ## Data flow
 //! ```text
 //! seed (u64) + Kind ──Genome::sample──▶ Genome    (all randomness ends here; serde JSON)
-//! Genome ──build (pure)──▶ Creature               (mesh, skeleton, sockets, motion figures)
+//! Genome ──build (pure)──▶ Creature               (mesh, skeleton, sockets, limbs, motion figures)
+//! Creature + Ground + Control ──Animator::tick──▶ Pose   (fixed step; caller-owned buffer)
 //! ```
 //!
 //! ## Conventions
@@ -29,6 +31,16 @@
 //! // Round-trip the genome through JSON and rebuild the same creature.
 //! let again = creature::build(&Genome::from_json(&genome.to_json()).unwrap());
 //! assert_eq!(again, c);
+//!
+//! // Walk it forward for a second on flat ground, at any frame rate.
+//! let ground = creature::Flat::default();
+//! let mut anim = creature::Animator::new(&c, &ground);
+//! let mut pose = creature::Pose::rest(&c);
+//! for _ in 0..30 {
+//!     anim.advance(&c, &ground, creature::Control { forward: c.speed, turn: 0.0 }, 1.0 / 30.0, &mut pose);
+//! }
+//! assert_eq!(anim.ticks(), 60);
+//! assert!(anim.position.z > 0.0);
 //! ```
 
 pub mod anim;
