@@ -143,9 +143,9 @@ pub fn bake(c: &Creature) -> Vec<Clip> {
     };
     let clips: [(&str, Control, f32, f32); 4] = [
         ("idle", Control::default(), 3.0, 3.2),
-        (moving, Control { forward: v, turn: 0.0 }, 4.0, 4.0),
-        ("turn_left", Control { forward: 0.5 * v, turn: 0.9 }, 4.0, 4.0),
-        ("turn_right", Control { forward: 0.5 * v, turn: -0.9 }, 4.0, 4.0),
+        (moving, Control { forward: v, turn: 0.0 }, 4.0, 6.0),
+        ("turn_left", Control { forward: 0.5 * v, turn: 0.9 }, 4.0, 6.0),
+        ("turn_right", Control { forward: 0.5 * v, turn: -0.9 }, 4.0, 6.0),
     ];
     clips
         .iter()
