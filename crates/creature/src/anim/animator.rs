@@ -100,6 +100,9 @@ pub struct Animator {
     pub step: f32,
     /// Real time not yet simulated, in ticks.
     accumulator: f64,
+    /// Smoothing factors for the current step, recomputed when `step` changes:
+    /// speed, turn, body height, hanging feet, hip roll.
+    factors: (f32, [f32; 5]),
     ticks: u64,
     /// Root position on the ground plane (its `y` follows the ground).
     pub position: Vec3,
@@ -111,6 +114,8 @@ pub struct Animator {
     roll: f32,
     modes: Vec<Mode>,
     damp: Vec<Quat>,
+    /// Follow factor of each damped slot for the current step.
+    damp_factor: Vec<f32>,
     /// Scratch: world rotation of each joint this tick (transforms are rigid, so this saves
     /// decomposing matrices).
     rot: Vec<Quat>,
@@ -284,6 +289,7 @@ impl Animator {
         let mut a = Animator {
             step: DEFAULT_STEP,
             accumulator: 0.0,
+            factors: (0.0, [0.0; 5]),
             ticks: 0,
             position: Vec3::ZERO,
             yaw: 0.0,
@@ -292,6 +298,7 @@ impl Animator {
             turn: 0.0,
             roll: 0.0,
             rot: vec![Quat::IDENTITY; n],
+            damp_factor: vec![0.0; slots],
             modes,
             damp,
             legs,
@@ -401,8 +408,17 @@ impl Animator {
 
         // Root motion, with the control smoothed so starts and stops ease in.
         let want = control.forward.max(0.0);
-        self.speed += (want - self.speed) * damped::follow_factor(h, 0.25);
-        self.turn += (control.turn - self.turn) * damped::follow_factor(h, 0.2);
+        if self.factors.0 != h {
+            self.factors = (h, [0.25, 0.2, 0.08, 0.15, 0.1].map(|tau| damped::follow_factor(h, tau)));
+            for m in &self.modes {
+                if let Mode::Damped { slot, tau, .. } = *m {
+                    self.damp_factor[slot] = damped::follow_factor(h, tau);
+                }
+            }
+        }
+        let [f_speed, f_turn, f_body, f_hang, f_roll] = self.factors.1;
+        self.speed += (want - self.speed) * f_speed;
+        self.turn += (control.turn - self.turn) * f_turn;
         self.yaw += self.turn * h;
         let dir = yaw_dir(self.yaw);
         self.position += dir * (self.speed * h);
@@ -437,7 +453,7 @@ impl Animator {
         } else {
             ground.height_or(self.position.x, self.position.z, self.body_y)
         };
-        self.body_y += (ground_y - self.body_y) * damped::follow_factor(h, 0.08);
+        self.body_y += (ground_y - self.body_y) * f_body;
 
         pose.local.copy_from_slice(&sk.rest);
         let mut bob = 0.0;
@@ -501,10 +517,10 @@ impl Animator {
         // Forward pass; damped bones follow their parents with lag.
         for i in 0..sk.len() {
             let parent = sk.parents[i];
-            if let (Mode::Damped { slot, tau, max_lag }, Some(p)) = (self.modes[i], parent) {
+            if let (Mode::Damped { slot, max_lag, .. }, Some(p)) = (self.modes[i], parent) {
                 let prot = self.rot[p];
                 let target = prot * pose.local[i].rotation;
-                let s = damped::follow(self.damp[slot], target, h, tau, max_lag);
+                let s = damped::follow_by(self.damp[slot], target, self.damp_factor[slot], max_lag);
                 self.damp[slot] = s;
                 pose.local[i].rotation = (prot.inverse() * s).normalize();
             }
@@ -536,7 +552,7 @@ impl Animator {
             let target = match leg.kind {
                 LimbKind::HangingLeg => {
                     let p = self.hang[leg.foot];
-                    let next = p + (rest - p) * damped::follow_factor(h, 0.15);
+                    let next = p + (rest - p) * f_hang;
                     self.hang[leg.foot] = next;
                     next
                 }
@@ -610,7 +626,7 @@ impl Animator {
             // Hip roll: the body dips towards the planted side, rises over a lifted foot.
             let width = self.body_length * 0.25;
             let want = (roll_sum / roll_n / width).atan().clamp(-0.2, 0.2) * 0.5;
-            self.roll += (want - self.roll) * damped::follow_factor(h, 0.1);
+            self.roll += (want - self.roll) * f_roll;
         }
     }
 

@@ -17,11 +17,17 @@ pub fn follow_factor(dt: f32, tau: f32) -> f32 {
 /// it were rigid), but never more than `max_lag` radians behind it.
 #[must_use]
 pub fn follow(state: Quat, target: Quat, dt: f32, tau: f32, max_lag: f32) -> Quat {
+    follow_by(state, target, follow_factor(dt, tau), max_lag)
+}
+
+/// [`follow`] with the factor precomputed (`follow_factor(dt, tau)`), for fixed steps.
+#[must_use]
+pub fn follow_by(state: Quat, target: Quat, factor: f32, max_lag: f32) -> Quat {
     let mut s = state;
     if s.dot(target) < 0.0 {
         s = -s;
     }
-    let next = s.slerp(target, follow_factor(dt, tau)).normalize();
+    let next = s.slerp(target, factor).normalize();
     let lag = next.angle_between(target);
     if lag > max_lag && lag > 0.0 { target.slerp(next, max_lag / lag).normalize() } else { next }
 }
