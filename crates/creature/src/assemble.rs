@@ -44,19 +44,10 @@ impl Assembly {
         Vec3::from(self.model[joint].translation)
     }
 
-    /// The mesh's centre of mass (body and head only, or everything), projected as `(x, z)`.
+    /// Volume and centre of mass, projected as `(x, z)`, of the parts added so far.
     pub fn centre_of_mass(&self) -> (f32, Vec2) {
-        let mut vol = 0.0;
-        let mut c = Vec3::ZERO;
-        for part in &self.parts {
-            let v0 = part.vertices.start as u32;
-            let tris: Vec<[u32; 3]> =
-                self.triangles[part.triangles.clone()].iter().map(|t| t.map(|i| i - v0)).collect();
-            let (v, pc) = crate::geometry::volume_centroid(&self.positions[part.vertices.clone()], &tris);
-            vol += v;
-            c += v * pc;
-        }
-        let c = if vol > 0.0 { c / vol } else { Vec3::ZERO };
+        // Signed tetrahedra add up over closed parts, so the whole mesh is one sum.
+        let (vol, c) = crate::geometry::volume_centroid(&self.positions, &self.triangles);
         (vol, Vec2::new(c.x, c.z))
     }
 }

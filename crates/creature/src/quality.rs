@@ -115,18 +115,10 @@ impl Check {
 pub const CHECKS: [&str; 7] =
     ["finite", "ground", "part_roots", "balance", "stride_overlap", "limb_clearance", "reach"];
 
-/// Centre of mass of the whole mesh, from the volume of each closed part.
+/// Centre of mass of the whole mesh, from the volume of its closed parts.
 #[must_use]
 pub fn centre_of_mass(c: &Creature) -> Vec3 {
-    let mut vol = 0.0;
-    let mut sum = Vec3::ZERO;
-    for part in &c.parts {
-        let (pos, tris) = part_geometry(c, part);
-        let (v, pc) = geometry::volume_centroid(pos, &tris);
-        vol += v;
-        sum += v * pc;
-    }
-    if vol > 0.0 { sum / vol } else { Vec3::ZERO }
+    geometry::volume_centroid(&c.mesh.positions, &c.mesh.triangles).1
 }
 
 fn legs(c: &Creature) -> impl Iterator<Item = &crate::Limb> {
