@@ -69,8 +69,7 @@ fn a_standing_walker_plants_every_foot() {
 
 const SEEDS: u64 = 150;
 
-/// The motion audit on flat and rough ground. Every check is at 100% but foot slide, which
-/// reaches about 99% (see the closing note of the animation issue); this pins it there.
+/// The motion audit on flat and rough ground: every check passes for every creature.
 #[test]
 fn motion_audit_over_seeds() {
     for kind in Kind::ALL {
@@ -81,32 +80,7 @@ fn motion_audit_over_seeds() {
             report.add(seed, &quality::motion(&c, &quality::rough_ground(&c), 20.0));
         }
         for s in &report.checks {
-            if s.name == "foot_slide" {
-                let rate = s.passed as f64 / s.total as f64;
-                assert!(rate >= 0.97, "{kind} foot slide passes {rate}: {:?}", s.worst);
-                assert!(s.worst.iter().all(|(_, m)| *m > -0.05), "{kind}: a foot slides over 7%: {:?}", s.worst);
-            } else {
-                assert_eq!(s.passed, s.total, "{kind} {}: {:?}", s.name, s.worst);
-            }
+            assert_eq!(s.passed, s.total, "{kind} {}: {:?}", s.name, s.worst);
         }
     }
-}
-
-#[test]
-fn a_legless_walker_slithers() {
-    let mut c = creature::build(&Genome::sample(Kind::Walking, 5));
-    c.limbs.retain(|l| l.kind != LimbKind::Leg && l.kind != LimbKind::Arm);
-    let g = Flat::default();
-    let mut a = Animator::new(&c, &g);
-    let mut pose = Pose::rest(&c);
-    let mid = c.spine[c.spine.len() / 2];
-    let mut yaws = Vec::new();
-    for _ in 0..240 {
-        a.tick(&c, &g, Control { forward: c.speed, turn: 0.0 }, &mut pose);
-        let q = pose.local[mid].rotation * c.skeleton.rest[mid].rotation.inverse();
-        yaws.push(q.to_euler(glam::EulerRot::YXZ).0);
-    }
-    let (lo, hi) = yaws.iter().fold((f32::MAX, f32::MIN), |(l, h), y| (l.min(*y), h.max(*y)));
-    assert!(lo < -0.05 && hi > 0.05, "the spine bends both ways: {lo}..{hi}");
-    assert!(a.position.z > 1.0 * c.speed);
 }

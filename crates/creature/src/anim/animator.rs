@@ -130,10 +130,9 @@ pub struct Animator {
     /// Whether each foot was near full stretch on the previous tick (its partner hurries).
     strained: Vec<bool>,
     spine0: usize,
-    /// Rest height of the lowest body vertex, and model-space `(x, z)` of points under the
-    /// body where the ground is checked so bumps do not pierce the belly.
-    belly: f32,
-    belly_probes: [Vec3; 3],
+    /// The lowest body vertex in each of six slices along the body, at rest (model space):
+    /// the ground is checked under them so bumps do not pierce the belly.
+    belly_probes: [Vec3; 6],
     neck: Vec<usize>,
     tail: Vec<usize>,
     wings: Vec<(usize, f32)>,
@@ -273,16 +272,23 @@ impl Animator {
             modes[leg.tip] = Mode::Ik;
         }
         let damp = vec![Quat::IDENTITY; slots];
-        let (belly, belly_probes) = match c.part("body") {
-            Some(b) => {
-                let verts = &c.mesh.positions[b.vertices.clone()];
-                let low = verts.iter().map(|p| p.y).fold(f32::MAX, f32::min);
-                let front = pos(c.spine[0]);
-                let back = pos(*c.spine.last().unwrap_or(&0));
-                (low, [front, 0.5 * (front + back), back])
+        let mut belly_probes = [Vec3::new(0.0, f32::MAX, 0.0); 6];
+        if let Some(b) = c.part("body") {
+            let verts = &c.mesh.positions[b.vertices.clone()];
+            let (lo, hi) = verts.iter().fold((f32::MAX, f32::MIN), |(l, h), p| (l.min(p.z), h.max(p.z)));
+            for p in verts {
+                let k = (((p.z - lo) / (hi - lo).max(1e-6)) * 6.0) as usize;
+                let slot = &mut belly_probes[k.min(5)];
+                if p.y < slot.y {
+                    *slot = *p;
+                }
             }
-            None => (0.0, [Vec3::ZERO; 3]),
-        };
+        }
+        for p in &mut belly_probes {
+            if p.y == f32::MAX {
+                p.y = 0.0;
+            }
+        }
         let rest_prev = vec![Vec3::ZERO; legs.len()];
         let strained = vec![false; feet.len()];
         let body_y = ground.height_or(0.0, 0.0, 0.0);
@@ -308,7 +314,6 @@ impl Animator {
             rest_prev,
             strained,
             spine0,
-            belly,
             belly_probes,
             neck,
             tail,
@@ -443,13 +448,14 @@ impl Animator {
         }
         let ground_y = if self.kind == crate::Kind::Walking && k > 0.0 {
             let feet = sum / k;
-            // Never let a bump under the body come closer than half the rest clearance.
+            // Never let a bump bring the belly closer to the ground than 30% of its rest
+            // clearance.
             let mut bump = f32::MIN;
             for p in self.belly_probes {
                 let b = base + rot * p.with_y(0.0);
-                bump = bump.max(ground.height_or(b.x, b.z, feet));
+                bump = bump.max(ground.height_or(b.x, b.z, feet) - 0.7 * p.y);
             }
-            feet.max(bump - 0.5 * self.belly)
+            feet.max(bump)
         } else {
             ground.height_or(self.position.x, self.position.z, self.body_y)
         };
@@ -568,7 +574,7 @@ impl Animator {
                     // point a quarter step ahead (`lead`, along the rest point's own path, so
                     // turns swing outer feet wider). Outside it, the foot steps three leads
                     // ahead; swing and stance take about as long, so pairs alternate.
-                    let quarter = 0.25 * leg.step;
+                    let quarter = 0.2 * leg.step;
                     // Each foot goes by its own rest point's speed: turning on the spot moves
                     // the outer feet while the body stands.
                     let velocity = ((rest - rest_prev) / h).with_y(0.0);
