@@ -83,6 +83,9 @@ struct LegRig {
     l1: f32,
     l2: f32,
     pole: Vec3,
+    /// Unit directions of the upper and lower bones in their own joints' frames.
+    dir_upper: Vec3,
+    dir_lower: Vec3,
     /// Rest position of the tip joint, model space (ground at 0).
     rest_tip: Vec3,
     step: f32,
@@ -245,6 +248,8 @@ impl Animator {
                         l1: l.lengths[0],
                         l2: l.lengths[1],
                         pole: l.pole,
+                        dir_upper: sk.rest[l.joints[1]].translation.normalize_or(Vec3::NEG_Y),
+                        dir_lower: sk.rest[l.joints[2]].translation.normalize_or(Vec3::NEG_Y),
                         rest_tip: pos(l.joints[2]),
                         step: l.step,
                         lift: if l.kind == LimbKind::Arm { 0.5 * lift } else { lift },
@@ -581,13 +586,14 @@ impl Animator {
                     let u = velocity.length();
                     let moving = u > 0.03 * self.top_speed;
                     let lead = if moving { velocity * (quarter / u) } else { Vec3::ZERO };
-                    let threshold = if moving { 2.0 * lead.length() } else { 0.12 * leg.step };
-                    let off = (foot.planted - (rest + lead)).with_y(0.0).length();
+                    // |lead| is a quarter window while moving; compared squared.
+                    let threshold = if moving { 2.0 * quarter } else { 0.12 * leg.step };
+                    let off2 = (foot.planted - (rest + lead)).with_y(0.0).length_squared();
                     // The body's reference for this foot; the step is done when it reaches
                     // the target.
                     let body = (rest + lead).with_y(0.0);
                     let mut f = foot;
-                    if !f.stepping && off > threshold && partner_planted && diagonal_planted {
+                    if !f.stepping && off2 > threshold * threshold && partner_planted && diagonal_planted {
                         let mut to = rest + 3.0 * lead;
                         if leg.kind == LimbKind::Leg {
                             to.y = ground.height_or(to.x, to.z, self.body_y) + leg.rest_tip.y;
@@ -619,9 +625,10 @@ impl Animator {
             let pole = rot * leg.pole;
             let (knee, tip) = ik::solve(hip, target, leg.l1, leg.l2, pole);
             if matches!(leg.kind, LimbKind::Leg | LimbKind::Arm) {
-                self.strained[leg.foot] = hip.distance(target) > 0.95 * (leg.l1 + leg.l2);
+                let reach = 0.95 * (leg.l1 + leg.l2);
+                self.strained[leg.foot] = hip.distance_squared(target) > reach * reach;
             }
-            self.aim(sk, pose, leg, knee, tip, rot);
+            self.aim(pose, leg, knee, tip, rot);
             if leg.kind == LimbKind::Leg {
                 let sign = if leg.foot.is_multiple_of(2) { 1.0 } else { -1.0 };
                 roll_sum += sign * (tip.y - rest.y);
@@ -638,7 +645,7 @@ impl Animator {
 
     /// Rotates a two-bone chain so its knee and tip land where IK put them, and keeps the
     /// foot (or hand) level with the body's heading.
-    fn aim(&self, sk: &crate::Skeleton, pose: &mut Pose, leg: LegRig, knee: Vec3, tip: Vec3, heading: Quat) {
+    fn aim(&self, pose: &mut Pose, leg: LegRig, knee: Vec3, tip: Vec3, heading: Quat) {
         // World rotations and positions are known here, so each joint's world matrix is built
         // directly rather than composed from its parent's (unit quaternions multiplied a few
         // times per tick, from rest each tick, need no renormalising).
@@ -646,14 +653,15 @@ impl Animator {
         let prot = self.rot[leg.parent];
         let hip = parent.transform_point3(pose.local[leg.upper].translation);
         let w_upper_rest = prot * pose.local[leg.upper].rotation;
-        let d_rest = (w_upper_rest * sk.rest[leg.lower].translation).normalize_or(Vec3::NEG_Y);
-        let q_upper = Quat::from_rotation_arc(d_rest, (knee - hip).normalize_or(d_rest)) * w_upper_rest;
+        // IK keeps bone lengths exactly, so dividing by them normalises.
+        let d_rest = w_upper_rest * leg.dir_upper;
+        let q_upper = Quat::from_rotation_arc(d_rest, (knee - hip) / leg.l1) * w_upper_rest;
         pose.local[leg.upper].rotation = prot.inverse() * q_upper;
         pose.world[leg.upper] = Affine3A::from_rotation_translation(q_upper, hip);
 
         let w_lower_rest = q_upper * pose.local[leg.lower].rotation;
-        let d_rest = (w_lower_rest * sk.rest[leg.tip].translation).normalize_or(Vec3::NEG_Y);
-        let q_lower = Quat::from_rotation_arc(d_rest, (tip - knee).normalize_or(d_rest)) * w_lower_rest;
+        let d_rest = w_lower_rest * leg.dir_lower;
+        let q_lower = Quat::from_rotation_arc(d_rest, (tip - knee) / leg.l2) * w_lower_rest;
         pose.local[leg.lower].rotation = q_upper.inverse() * q_lower;
         pose.world[leg.lower] = Affine3A::from_rotation_translation(q_lower, knee);
 
