@@ -239,11 +239,7 @@ fn batch(kind: Kind, count: u64, start: u64, out: &Path) -> Result<(), String> {
     }
     let end = start.checked_add(count).ok_or("--start plus --count overflows")?;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create directory {}: {e}", out.display()))?;
-    let bar = indicatif::ProgressBar::new(count);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{spinner} {wide_bar} {pos}/{len} creatures, {per_sec}, eta {eta}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    let bar = progress(count, "creatures");
     let done = AtomicUsize::new(0);
     let results: Vec<Result<(u64, String), String>> = (start..end)
         .into_par_iter()

@@ -55,14 +55,19 @@ pub fn bones_outside_body(c: &Creature) -> Vec<(usize, Vec3)> {
     out
 }
 
-/// The largest distance of a socket from the body surface, as a fraction of body length.
-#[must_use]
-pub fn worst_socket_offset(c: &Creature) -> f32 {
+/// The farthest any of `points` lies from the body surface, as a fraction of body length.
+fn worst_surface_offset(c: &Creature, points: impl Iterator<Item = Vec3>) -> f32 {
     let Some(body) = c.part("body") else {
         return 0.0;
     };
     let (pos, tris) = part_geometry(c, body);
-    c.sockets.iter().map(|s| geometry::distance_to_mesh(s.position, pos, &tris) / c.body_length).fold(0.0, f32::max)
+    points.map(|p| geometry::distance_to_mesh(p, pos, &tris) / c.body_length).fold(0.0, f32::max)
+}
+
+/// The largest distance of a socket from the body surface, as a fraction of body length.
+#[must_use]
+pub fn worst_socket_offset(c: &Creature) -> f32 {
+    worst_surface_offset(c, c.sockets.iter().map(|s| s.position))
 }
 
 /// The first vertex whose skin weights break the rules (negative, more than four, not
@@ -200,11 +205,7 @@ pub fn reach_margin(c: &Creature) -> f32 {
 /// The farthest a limb's root lies from the body surface, as a fraction of body length.
 #[must_use]
 pub fn worst_root_offset(c: &Creature) -> f32 {
-    let Some(body) = c.part("body") else {
-        return 0.0;
-    };
-    let (pos, tris) = part_geometry(c, body);
-    c.limbs.iter().map(|l| geometry::distance_to_mesh(l.root, pos, &tris) / c.body_length).fold(0.0, f32::max)
+    worst_surface_offset(c, c.limbs.iter().map(|l| l.root))
 }
 
 /// Every believability check of one creature at rest. Checks that do not apply to its kind
