@@ -669,6 +669,21 @@ impl Animator {
         pose.world[leg.tip] = Affine3A::from_rotation_translation(heading, tip);
     }
 
+    /// Height of the ground the body follows (under the feet for walkers, under the body
+    /// otherwise), as of the last tick.
+    #[must_use]
+    pub fn ground_height(&self) -> f32 {
+        self.body_y
+    }
+
+    /// Foot states of the walking limbs: one per [`LimbKind::Leg`] or [`LimbKind::Arm`] limb,
+    /// in [`Creature::limbs`] order (world space). For debug drawing and game logic such as
+    /// footstep sounds (a foot lands when `stepping` turns false).
+    #[must_use]
+    pub fn feet(&self) -> &[Foot] {
+        &self.feet
+    }
+
     /// Whether the foot of leg limb `limb` (an index into [`Creature::limbs`]) is in the air.
     #[must_use]
     pub fn foot_stepping(&self, c: &Creature, limb: usize) -> Option<bool> {

@@ -1,0 +1,71 @@
+//! A creature's skin as a Bevy [`Mesh`]: low poly, one skinned mesh per creature.
+
+use bevy::asset::RenderAssetUsages;
+use bevy::math::{Mat4, Vec3};
+use bevy::mesh::skinning::SkinnedMeshInverseBindposes;
+use bevy::mesh::{Indices, Mesh, PrimitiveTopology, VertexAttributeValues};
+use creature::Creature;
+
+/// The creature's skin, flat shaded: three vertices a triangle (unwelded) with the face's
+/// normal and palette colour (`ATTRIBUTE_COLOR`, linear RGB, alpha 1), and four joint
+/// influences a vertex (`ATTRIBUTE_JOINT_INDEX`, `ATTRIBUTE_JOINT_WEIGHT`) indexing the
+/// creature's skeleton. Positions are in model space at rest.
+#[must_use]
+pub fn creature_mesh(c: &Creature) -> Mesh {
+    let m = &c.mesh;
+    let n = m.triangles.len() * 3;
+    let mut positions = Vec::with_capacity(n);
+    let mut normals = Vec::with_capacity(n);
+    let mut colours = Vec::with_capacity(n);
+    let mut joints = Vec::with_capacity(n);
+    let mut weights = Vec::with_capacity(n);
+    for (t, colour) in m.triangles.iter().zip(&m.face_colors) {
+        let [a, b, cc] = t.map(|i| m.positions[i as usize]);
+        let normal = (b - a).cross(cc - a).try_normalize().unwrap_or(Vec3::Y).to_array();
+        for &i in t {
+            let i = i as usize;
+            positions.push(m.positions[i].to_array());
+            normals.push(normal);
+            colours.push([colour[0], colour[1], colour[2], 1.0]);
+            joints.push(m.joints[i]);
+            weights.push(m.weights[i]);
+        }
+    }
+    Mesh::new(PrimitiveTopology::TriangleList, RenderAssetUsages::default())
+        .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
+        .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, normals)
+        .with_inserted_attribute(Mesh::ATTRIBUTE_COLOR, colours)
+        .with_inserted_attribute(Mesh::ATTRIBUTE_JOINT_INDEX, VertexAttributeValues::Uint16x4(joints))
+        .with_inserted_attribute(Mesh::ATTRIBUTE_JOINT_WEIGHT, weights)
+        .with_inserted_indices(Indices::U32((0..n as u32).collect()))
+}
+
+/// The skeleton's inverse bind matrices (model space at rest), in joint order.
+#[must_use]
+pub fn inverse_bindposes(c: &Creature) -> SkinnedMeshInverseBindposes {
+    SkinnedMeshInverseBindposes::from(c.inverse_binds().into_iter().map(Mat4::from).collect::<Vec<_>>())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use creature::{Genome, Kind, build};
+
+    #[test]
+    fn one_vertex_per_corner_with_valid_influences() {
+        for kind in [Kind::Walking, Kind::Flying, Kind::Swimming] {
+            let c = build(&Genome::sample(kind, 7));
+            let mesh = creature_mesh(&c);
+            assert_eq!(mesh.count_vertices(), c.mesh.triangles.len() * 3);
+            let Some(VertexAttributeValues::Uint16x4(j)) = mesh.attribute(Mesh::ATTRIBUTE_JOINT_INDEX) else {
+                panic!("joint indices missing");
+            };
+            assert!(j.iter().flatten().all(|&i| (i as usize) < c.skeleton.len()));
+            let Some(VertexAttributeValues::Float32x4(w)) = mesh.attribute(Mesh::ATTRIBUTE_JOINT_WEIGHT) else {
+                panic!("joint weights missing");
+            };
+            assert!(w.iter().all(|w| (w.iter().sum::<f32>() - 1.0).abs() < 1e-4));
+            assert_eq!(inverse_bindposes(&c).len(), c.skeleton.len());
+        }
+    }
+}
