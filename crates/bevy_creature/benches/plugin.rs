@@ -11,13 +11,12 @@ use std::hint::black_box;
 use std::sync::Arc;
 use std::time::Duration;
 
-use bevy::app::TaskPoolPlugin;
-use bevy::ecs::schedule::ExecutorKind;
+use bevy::app::{TaskPoolOptions, TaskPoolPlugin};
+use bevy::ecs::schedule::SingleThreadedExecutor;
 use bevy::prelude::*;
-use bevy::tasks::TaskPoolOptions;
 use bevy_creature::creature::{self, Animator, Control, Creature, Flat, Genome, Kind, Pose};
 use bevy_creature::prelude::*;
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_main};
 
 const COUNT: u64 = 1000;
 const WARM: usize = 120;
@@ -47,7 +46,7 @@ fn app(threads: Option<usize>, creatures: &[Arc<Creature>]) -> App {
     app.add_plugins(MinimalPlugins.set(pool)).add_plugins((TransformPlugin, CreaturePlugin::default()));
     if threads == Some(1) {
         app.edit_schedule(FixedUpdate, |s| {
-            s.set_executor_kind(ExecutorKind::SingleThreaded);
+            s.set_executor(SingleThreadedExecutor::new());
         });
     }
     // Every run of `FixedUpdate` below is one fixed step of 1/60 s.
@@ -109,5 +108,9 @@ fn thousand_walkers(cr: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, thousand_walkers);
-criterion_main!(benches);
+mod group {
+    #![allow(missing_docs)]
+    criterion::criterion_group!(benches, super::thousand_walkers);
+}
+
+criterion_main!(group::benches);

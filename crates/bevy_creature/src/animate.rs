@@ -102,7 +102,7 @@ impl CreatureAnimator {
     /// One fixed step of `step` seconds: ticks the animator and writes the entity's root motion
     /// into `transform`.
     pub fn tick<G: Ground + ?Sized>(&mut self, ground: &G, control: Control, step: f32, transform: &mut Transform) {
-        if !(step > 0.0) {
+        if step.is_nan() || step <= 0.0 {
             return;
         }
         self.animator.step = step;

@@ -91,6 +91,24 @@ pub fn spawn_subject(app: &mut App, kind: Kind, seed: u64, index: usize, at: Vec
         .id()
 }
 
+/// A line of text in the top-left corner of `camera`'s viewport.
+pub fn label(app: &mut App, camera: Entity, text: String, size: f32) {
+    app.world_mut().spawn((
+        Text::new(text),
+        TextFont::from_font_size(size),
+        TextColor(Color::srgb(0.05, 0.08, 0.12)),
+        Node { position_type: PositionType::Absolute, top: px(6.0), left: px(8.0), ..default() },
+        bevy::ui::UiTargetCamera(camera),
+    ));
+}
+
+/// The on-screen line of the creature `subject` (built as it was spawned).
+pub fn describe(app: &mut App, subject: Entity) -> String {
+    app.world_mut().flush();
+    let seed = app.world().get::<Subject>(subject).map_or(0, |s| s.seed);
+    app.world().get::<CreatureRig>(subject).map_or_else(String::new, |r| scene::describe(&r.creature, seed))
+}
+
 #[derive(Resource, Default)]
 struct Captured(Option<Image>);
 
@@ -195,8 +213,16 @@ pub fn save_png(image: Image, path: &Path) -> Result<(), String> {
 }
 
 /// `--screenshot`: one creature on the lab's terrain, three-quarter view, mid-motion.
-pub fn screenshot(kind: Kind, seed: u64, frames: u32, size: (u32, u32), path: &Path) -> Result<(), String> {
+pub fn screenshot(
+    kind: Kind,
+    seed: u64,
+    frames: u32,
+    size: (u32, u32),
+    debug: bool,
+    path: &Path,
+) -> Result<(), String> {
     let mut app = app();
+    app.world_mut().resource_mut::<CreatureDebug>().enabled = debug;
     let ground = scene::terrain();
     app.insert_resource(CreatureGround::new(ground.clone()));
     app.add_systems(
@@ -210,8 +236,10 @@ pub fn screenshot(kind: Kind, seed: u64, frames: u32, size: (u32, u32), path: &P
     app.add_systems(FixedUpdate, scene::walk_on(0.8).before(bevy_creature::CreatureSystems::Tick));
     ready(&mut app);
     let target = target(&mut app, size.0, size.1);
-    spawn_camera(&mut app, &target, (0, 0, size.0, size.1), 0);
-    spawn_subject(&mut app, kind, seed, 0, Vec3::ZERO);
+    let camera = spawn_camera(&mut app, &target, (0, 0, size.0, size.1), 0);
+    let subject = spawn_subject(&mut app, kind, seed, 0, Vec3::ZERO);
+    let line = describe(&mut app, subject);
+    label(&mut app, camera, line, (size.1 as f32 / 36.0).clamp(8.0, 24.0));
     let image = shoot(&mut app, &target, frames)?;
     save_png(image, path)
 }
@@ -219,11 +247,20 @@ pub fn screenshot(kind: Kind, seed: u64, frames: u32, size: (u32, u32), path: &P
 /// `--sheet`: `count` creatures of `kind` (seeds `seed`, `seed + 1`, …) in a grid of
 /// `tile`-pixel tiles, each after `frames` steps of motion, all in one picture: the
 /// creatures stand 40 m apart on flat ground and one camera frames each into its tile.
-pub fn sheet(kind: Kind, seed: u64, count: usize, frames: u32, tile: u32, path: &Path) -> Result<(), String> {
+pub fn sheet(
+    kind: Kind,
+    seed: u64,
+    count: usize,
+    frames: u32,
+    tile: u32,
+    debug: bool,
+    path: &Path,
+) -> Result<(), String> {
     let cols = (count as f32).sqrt().ceil().max(1.0) as u32;
     let cols = cols.max(if count >= 6 { 4 } else { cols });
     let rows = (count as u32).div_ceil(cols);
     let mut app = app();
+    app.world_mut().resource_mut::<CreatureDebug>().enabled = debug;
     app.add_systems(
         Startup,
         |mut commands: Commands, mut meshes: ResMut<Assets<Mesh>>, mut materials: ResMut<Assets<StandardMaterial>>| {
@@ -245,8 +282,9 @@ pub fn sheet(kind: Kind, seed: u64, count: usize, frames: u32, tile: u32, path: 
     let target = target(&mut app, cols * tile, rows * tile);
     for i in 0..count {
         let (c, r) = (i as u32 % cols, i as u32 / cols);
-        spawn_camera(&mut app, &target, (c * tile, r * tile, tile, tile), i);
+        let camera = spawn_camera(&mut app, &target, (c * tile, r * tile, tile, tile), i);
         spawn_subject(&mut app, kind, seed + i as u64, i, Vec3::new(40.0 * i as f32, 0.0, 0.0));
+        label(&mut app, camera, format!("{kind} · seed {}", seed + i as u64), (tile as f32 / 22.0).clamp(8.0, 20.0));
     }
     let image = shoot(&mut app, &target, frames)?;
     save_png(image, path)

@@ -56,6 +56,10 @@ struct Args {
     /// Picture height for `--screenshot`, pixels.
     #[arg(long, default_value_t = 540, value_parser = clap::value_parser!(u32).range(16..=4096))]
     height: u32,
+    /// Draw the debug gizmos (bones, sockets, feet, support polygon, centre of mass) in
+    /// `--screenshot` and `--sheet` pictures.
+    #[arg(long)]
+    debug: bool,
     /// Tile size of the contact sheet, pixels.
     #[arg(long, default_value_t = 320, value_parser = clap::value_parser!(u32).range(32..=1024))]
     tile: u32,
@@ -70,9 +74,9 @@ fn main() -> ExitCode {
         }
     };
     let result = if let Some(path) = &args.screenshot {
-        headless::screenshot(args.kind, args.seed, args.frames, (args.width, args.height), path)
+        headless::screenshot(args.kind, args.seed, args.frames, (args.width, args.height), args.debug, path)
     } else if let Some(path) = &args.sheet {
-        headless::sheet(args.kind, args.seed, usize::from(args.count), args.frames, args.tile, path)
+        headless::sheet(args.kind, args.seed, usize::from(args.count), args.frames, args.tile, args.debug, path)
     } else {
         window(args.kind, args.seed);
         Ok(())
@@ -207,12 +211,15 @@ fn describe(creatures: Query<(&Subject, &CreatureRig), Changed<CreatureRig>>, mu
     }
 }
 
+/// The lab's creature, for the camera.
+type SubjectQuery<'w, 's> = Query<'w, 's, (&'static Transform, &'static CreatureRig), (With<Subject>, Without<Orbit>)>;
+
 fn orbit(
     time: Res<Time>,
     buttons: Res<ButtonInput<MouseButton>>,
     motion: Res<AccumulatedMouseMotion>,
     scroll: Res<AccumulatedMouseScroll>,
-    subjects: Query<(&Transform, &CreatureRig), (With<Subject>, Without<Orbit>)>,
+    subjects: SubjectQuery,
     mut cameras: Query<(&mut Orbit, &mut Transform)>,
 ) {
     let Some((at, rig)) = subjects.iter().next() else { return };
