@@ -3,8 +3,10 @@
 
 use bevy::color::Color;
 use bevy::ecs::prelude::*;
+use bevy::gizmos::config::GizmoConfigGroup;
 use bevy::gizmos::gizmos::Gizmos;
 use bevy::math::{Isometry3d, Quat, Vec2, Vec3};
+use bevy::reflect::Reflect;
 use creature::LimbKind;
 use creature::geometry::{convex_hull, inside_distance};
 
@@ -35,6 +37,11 @@ impl Default for CreatureDebug {
     }
 }
 
+/// The gizmo group the debug drawing uses: drawn over the creature (a depth bias of -1), so
+/// bones and feet show through the skin. Change it through `GizmoConfigStore`.
+#[derive(Clone, Copy, Debug, Default, Reflect, GizmoConfigGroup)]
+pub struct CreatureGizmos;
+
 const BONE: Color = Color::srgb(1.0, 0.85, 0.2);
 const LIMB: Color = Color::srgb(0.3, 0.85, 1.0);
 const SOCKET: Color = Color::srgb(0.9, 0.4, 1.0);
@@ -44,7 +51,11 @@ const TARGET: Color = Color::WHITE;
 const INSIDE: Color = Color::srgb(0.2, 1.0, 0.3);
 const OUTSIDE: Color = Color::srgb(1.0, 0.2, 0.2);
 
-pub(crate) fn draw(settings: Res<CreatureDebug>, creatures: Query<(&CreatureAnimator, &CreatureRig)>, mut g: Gizmos) {
+pub(crate) fn draw(
+    settings: Res<CreatureDebug>,
+    creatures: Query<(&CreatureAnimator, &CreatureRig)>,
+    mut g: Gizmos<CreatureGizmos>,
+) {
     for (anim, rig) in &creatures {
         let c = &rig.creature;
         let world = &anim.pose().world;

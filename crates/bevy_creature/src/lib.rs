@@ -68,7 +68,7 @@ pub use animate::{CreatureAnimator, CreatureControl, CreatureSystems, CreatureTi
 /// The engine-agnostic core, re-exported so its version always matches the plugin's.
 pub use creature;
 #[cfg(feature = "debug_draw")]
-pub use debug::CreatureDebug;
+pub use debug::{CreatureDebug, CreatureGizmos};
 pub use ground::{CreatureGround, HeightFieldGround, terrain_mesh};
 pub use mesh::{creature_mesh, inverse_bindposes};
 pub use spawn::{CreatureBuildError, CreatureGenome, CreatureJoint, CreatureRig, CreatureSocket};
@@ -130,6 +130,11 @@ impl Plugin for CreaturePlugin {
         // Gizmos exist only where the app has the gizmo plugin (not under MinimalPlugins).
         #[cfg(feature = "debug_draw")]
         if app.world().contains_resource::<bevy::gizmos::config::GizmoConfigStore>() {
+            use bevy::gizmos::AppGizmoBuilder;
+            let mut config = bevy::gizmos::config::GizmoConfig::default();
+            config.depth_bias = -1.0;
+            config.line.width = 2.0;
+            app.insert_gizmo_config(CreatureGizmos, config);
             let on = |d: bevy::ecs::system::Res<CreatureDebug>| d.enabled;
             app.add_systems(
                 bevy::app::PostUpdate,

@@ -284,7 +284,7 @@ pub fn sheet(
         let (c, r) = (i as u32 % cols, i as u32 / cols);
         let camera = spawn_camera(&mut app, &target, (c * tile, r * tile, tile, tile), i);
         spawn_subject(&mut app, kind, seed + i as u64, i, Vec3::new(40.0 * i as f32, 0.0, 0.0));
-        label(&mut app, camera, format!("{kind} · seed {}", seed + i as u64), (tile as f32 / 22.0).clamp(8.0, 20.0));
+        label(&mut app, camera, format!("{kind}, seed {}", seed + i as u64), (tile as f32 / 22.0).clamp(8.0, 20.0));
     }
     let image = shoot(&mut app, &target, frames)?;
     save_png(image, path)

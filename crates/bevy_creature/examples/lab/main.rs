@@ -204,7 +204,7 @@ fn describe(creatures: Query<(&Subject, &CreatureRig), Changed<CreatureRig>>, mu
     for (subject, rig) in &creatures {
         for mut text in &mut info {
             text.0 = format!(
-                "{}\nW/↑ walk · A D/← → turn · Shift hurry · N/Space new · 1 2 3 walking flying swimming · G debug · drag orbit · scroll zoom",
+                "{}\nW or Up: walk | A D or Left Right: turn | Shift: hurry | N or Space: new creature | 1 2 3: walking flying swimming | G: debug | drag: orbit | scroll: zoom",
                 scene::describe(&rig.creature, subject.seed)
             );
         }

@@ -124,7 +124,7 @@ pub fn describe(c: &Creature, seed: u64) -> String {
         }
     };
     format!(
-        "seed {seed} · {} · {:.2} m long · scale {:.2} · {limbs} · {} bones · {} triangles · speed {:.2} m/s",
+        "seed {seed}, {}, {:.2} m long, scale {:.2}, {limbs}, {} bones, {} triangles, speed {:.2} m/s",
         c.kind(),
         c.body_length,
         c.scale,
