@@ -23,7 +23,8 @@ fn a_headless_screenshot_shows_the_creature() {
     let target = headless::target(&mut app, w, h);
     headless::spawn_camera(&mut app, &target, (0, 0, w, h), 0);
     let mut shares = Vec::new();
-    for (i, kind) in Kind::ALL.into_iter().enumerate() {
+    // The walker last: the debug check below draws its feet and support polygon.
+    for (i, kind) in [Kind::Swimming, Kind::Flying, Kind::Walking].into_iter().enumerate() {
         if i > 0 {
             // One creature at a time in front of the camera.
             let world = app.world_mut();
@@ -39,6 +40,21 @@ fn a_headless_screenshot_shows_the_creature() {
         let share = headless::coverage(&image, sky);
         shares.push((kind, share));
     }
+    // Debug drawing shows: the same moment (the clock does not run) with gizmos on has more
+    // drawn pixels than without (the support polygon and feet lie outside the body).
+    let plain = headless::shoot(&mut app, &target, 0).unwrap();
+    let plain = headless::coverage(&plain, headless::corner(&plain));
+    app.world_mut().resource_mut::<bevy_creature::CreatureDebug>().enabled = true;
+    let mut with_debug = 0.0;
+    for _ in 0..10 {
+        // The gizmo pipeline compiles in the background on first use.
+        let image = headless::shoot(&mut app, &target, 0).unwrap();
+        with_debug = headless::coverage(&image, headless::corner(&image));
+        if with_debug > plain + 0.002 {
+            break;
+        }
+    }
+    assert!(with_debug > plain + 0.002, "debug drawing added nothing: {plain} -> {with_debug}");
     for (kind, share) in shares {
         // Framed by its bounding sphere, a creature covers well under the whole frame but far
         // more than a speck.
