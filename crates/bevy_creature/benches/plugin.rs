@@ -72,7 +72,7 @@ fn app(threads: Option<usize>, creatures: &[Arc<Creature>]) -> App {
 fn thousand_walkers(cr: &mut Criterion) {
     let all = creatures();
     let mut group = cr.benchmark_group("thousand_walkers");
-    group.sample_size(40).measurement_time(Duration::from_secs(8));
+    group.sample_size(60).measurement_time(Duration::from_secs(10));
 
     let ground = Flat::default();
     let mut bare: Vec<(Arc<Creature>, Animator, Pose)> = all

@@ -107,14 +107,17 @@ impl CreatureAnimator {
         }
         self.animator.step = step;
         self.animator.tick(&self.creature, ground, control, &mut self.pose);
-        let t = self.entity_transform();
-        let inv = t.rotation.inverse();
+        // The root joint's pose is the root motion (position, heading) raised by the body's
+        // height and bob: the entity takes the first, the `root` joint keeps the rest.
         let l0 = self.pose.local[0];
-        self.root_local =
-            creature::Transform { translation: inv * (l0.translation - t.translation), rotation: inv * l0.rotation };
-        if transform.translation != t.translation || transform.rotation != t.rotation {
-            transform.translation = t.translation;
-            transform.rotation = t.rotation;
+        let at = l0.translation.with_y(self.animator.ground_height());
+        self.root_local = creature::Transform {
+            translation: l0.rotation.inverse() * (l0.translation - at),
+            rotation: bevy::math::Quat::IDENTITY,
+        };
+        if transform.translation != at || transform.rotation != l0.rotation {
+            transform.translation = at;
+            transform.rotation = l0.rotation;
         }
     }
 }
