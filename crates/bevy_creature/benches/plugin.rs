@@ -3,9 +3,12 @@
 //! ticking the same 1,000 creatures in a loop. Transform propagation and rendering are the
 //! engine's, and not counted.
 //!
-//! `plugin_1_thread` runs the schedule on one thread, as the core loop does: the ratio of the
-//! two medians is the plugin's overhead. `plugin_all_threads` is what a game with the
-//! `multi_threaded` feature gets on this machine.
+//! Everything runs on one thread (Bevy's task pools are process-wide, so one process cannot
+//! measure two thread counts): the ratio of the medians is the plugin's overhead.
+//! `plugin` stands on the default `CreatureGround` (flat, ticked through code specialised for
+//! it); `plugin_custom_ground` on a ground of the game's own type, asked through `dyn Ground`;
+//! `core_scattered` is the core loop with each animator made right after its creature is built,
+//! as spawning in the plugin does.
 
 use std::hint::black_box;
 use std::sync::Arc;
@@ -37,18 +40,25 @@ fn creatures() -> Vec<Arc<Creature>> {
     (0..COUNT).map(|s| Arc::new(creature::build(&Genome::sample(Kind::Walking, s)))).collect()
 }
 
-fn app(threads: Option<usize>, creatures: &[Arc<Creature>]) -> App {
-    let mut app = App::new();
-    let pool = match threads {
-        Some(n) => TaskPoolPlugin { task_pool_options: TaskPoolOptions::with_num_threads(n) },
-        None => TaskPoolPlugin::default(),
-    };
-    app.add_plugins(MinimalPlugins.set(pool)).add_plugins((TransformPlugin, CreaturePlugin::default()));
-    if threads == Some(1) {
-        app.edit_schedule(FixedUpdate, |s| {
-            s.set_executor(SingleThreadedExecutor::new());
-        });
+/// A ground type of the game's own (here flat), which the plugin asks through `dyn Ground`.
+struct Custom;
+
+impl creature::Ground for Custom {
+    fn ray_down(&self, from: Vec3) -> Option<creature::ground::Hit> {
+        Flat::default().ray_down(from)
     }
+}
+
+fn app(custom: bool, creatures: &[Arc<Creature>]) -> App {
+    let mut app = App::new();
+    let pool = TaskPoolPlugin { task_pool_options: TaskPoolOptions::with_num_threads(1) };
+    app.add_plugins(MinimalPlugins.set(pool)).add_plugins((TransformPlugin, CreaturePlugin::default()));
+    if custom {
+        app.insert_resource(CreatureGround::new(Custom));
+    }
+    app.edit_schedule(FixedUpdate, |s| {
+        s.set_executor(SingleThreadedExecutor::new());
+    });
     // Every run of `FixedUpdate` below is one fixed step of 1/60 s.
     let mut time = Time::<Fixed>::from_duration(step());
     time.advance_by(step());
@@ -99,8 +109,35 @@ fn thousand_walkers(cr: &mut Criterion) {
         });
     });
 
-    for (name, threads) in [("plugin_1_thread", Some(1)), ("plugin_all_threads", None)] {
-        let mut app = app(threads, &all);
+    // The same ticks, but each animator made right after its creature is built, as the
+    // plugin's spawning does: the animator's buffers land wherever the build's freed
+    // temporaries left room, not side by side.
+    let mut scattered: Vec<(Arc<Creature>, Animator, Pose)> = (0..COUNT)
+        .map(|s| {
+            let c = Arc::new(creature::build(&Genome::sample(Kind::Walking, s)));
+            let mut a = Animator::new(&c, &ground);
+            a.position = place(s);
+            a.step = step().as_secs_f32();
+            a.reset(&c, &ground);
+            let mut pose = Pose::rest(&c);
+            for _ in 0..WARM {
+                a.tick(&c, &ground, control(&c), &mut pose);
+            }
+            (c, a, pose)
+        })
+        .collect();
+    group.bench_function("core_scattered", |b| {
+        b.iter(|| {
+            for (c, a, pose) in &mut scattered {
+                a.tick(c, &ground, control(c), pose);
+            }
+            black_box(&scattered[0].2.local[0]);
+        });
+    });
+    drop(scattered);
+
+    for (name, custom) in [("plugin", false), ("plugin_custom_ground", true)] {
+        let mut app = app(custom, &all);
         group.bench_function(name, |b| {
             b.iter(|| app.world_mut().run_schedule(FixedUpdate));
         });

@@ -170,7 +170,14 @@ pub fn tick_creatures<G: Ground + Sync + ?Sized>(ground: &G, step: f32, creature
 
 /// The plugin's tick: every creature on the [`CreatureGround`].
 pub(crate) fn tick(time: Res<Time>, ground: Res<CreatureGround>, mut creatures: CreatureTickQuery) {
-    tick_creatures(&*ground.0, time.delta_secs(), &mut creatures);
+    use crate::ground::Source;
+    let step = time.delta_secs();
+    // Specialised for the built-in grounds, so their rays inline into the animator.
+    match &ground.0 {
+        Source::Flat(g) => tick_creatures(g, step, &mut creatures),
+        Source::Field(g) => tick_creatures(&**g, step, &mut creatures),
+        Source::Custom(g) => tick_creatures(&**g, step, &mut creatures),
+    }
 }
 
 /// Writes each joint entity's `Transform` from its creature's pose. Joints of a creature are

@@ -28,14 +28,42 @@ use creature::{Flat, Ground, HeightField};
 /// [`CreaturePlugin::without_tick`](crate::CreaturePlugin::without_tick) and call
 /// [`tick_creatures`](crate::tick_creatures) from your own system with an adapter that
 /// implements [`Ground`] over your system parameters.
+///
+/// [`Flat`] and [`HeightFieldGround`] are recognised and ticked through code specialised for
+/// them; any other ground is asked through a `dyn Ground` call per ray, which measured about
+/// 1.6 times slower for 1,000 walkers (the animator cannot inline it).
 #[derive(Resource, Clone)]
-pub struct CreatureGround(pub Arc<dyn Ground + Send + Sync>);
+pub struct CreatureGround(pub(crate) Source);
+
+#[derive(Clone)]
+pub(crate) enum Source {
+    Flat(Flat),
+    Field(Arc<HeightFieldGround>),
+    Custom(Arc<dyn Ground + Send + Sync>),
+}
 
 impl CreatureGround {
     /// Wraps a ground.
     #[must_use]
     pub fn new(ground: impl Ground + Send + Sync + 'static) -> CreatureGround {
-        CreatureGround(Arc::new(ground))
+        let any: &dyn std::any::Any = &ground;
+        if let Some(flat) = any.downcast_ref::<Flat>() {
+            return CreatureGround(Source::Flat(*flat));
+        }
+        if let Some(field) = any.downcast_ref::<HeightFieldGround>() {
+            return CreatureGround(Source::Field(Arc::new(field.clone())));
+        }
+        CreatureGround(Source::Custom(Arc::new(ground)))
+    }
+}
+
+impl Ground for CreatureGround {
+    fn ray_down(&self, from: Vec3) -> Option<Hit> {
+        match &self.0 {
+            Source::Flat(g) => g.ray_down(from),
+            Source::Field(g) => g.ray_down(from),
+            Source::Custom(g) => g.ray_down(from),
+        }
     }
 }
 
@@ -47,7 +75,11 @@ impl Default for CreatureGround {
 
 impl std::fmt::Debug for CreatureGround {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("CreatureGround(..)")
+        f.write_str(match self.0 {
+            Source::Flat(_) => "CreatureGround(Flat)",
+            Source::Field(_) => "CreatureGround(HeightFieldGround)",
+            Source::Custom(_) => "CreatureGround(..)",
+        })
     }
 }
 
@@ -205,6 +237,25 @@ mod tests {
         let corner = f.heights[0];
         assert_eq!(g.sample(f.origin.0 - 5.0, f.origin.1 - 5.0).0, corner);
         assert!(g.ray_down(Vec3::new(0.0, -10.0, 0.0)).is_none());
+    }
+
+    #[test]
+    fn built_in_grounds_are_recognised_and_answer_alike() {
+        struct Own;
+        impl Ground for Own {
+            fn ray_down(&self, from: Vec3) -> Option<Hit> {
+                Flat { height: 0.25 }.ray_down(from)
+            }
+        }
+        let flat = CreatureGround::new(Flat { height: 0.5 });
+        let field = CreatureGround::new(field());
+        let own = CreatureGround::new(Own);
+        assert!(matches!(flat.0, Source::Flat(_)) && matches!(field.0, Source::Field(_)));
+        assert!(matches!(own.0, Source::Custom(_)));
+        let p = Vec3::new(0.7, 9.0, -0.3);
+        assert_eq!(flat.ray_down(p).map(|h| h.point.y), Some(0.5));
+        assert_eq!(field.ray_down(p), self::field().ray_down(p));
+        assert_eq!(own.ray_down(p).map(|h| h.point.y), Some(0.25));
     }
 
     #[test]

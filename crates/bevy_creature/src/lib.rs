@@ -131,8 +131,7 @@ impl Plugin for CreaturePlugin {
         #[cfg(feature = "debug_draw")]
         if app.world().contains_resource::<bevy::gizmos::config::GizmoConfigStore>() {
             use bevy::gizmos::AppGizmoBuilder;
-            let mut config = bevy::gizmos::config::GizmoConfig::default();
-            config.depth_bias = -1.0;
+            let mut config = bevy::gizmos::config::GizmoConfig { depth_bias: -1.0, ..Default::default() };
             config.line.width = 2.0;
             app.insert_gizmo_config(CreatureGizmos, config);
             let on = |d: bevy::ecs::system::Res<CreatureDebug>| d.enabled;

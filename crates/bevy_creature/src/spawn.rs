@@ -130,7 +130,7 @@ pub(crate) fn build_creature(
             return;
         }
     };
-    let ground = &*ground.0;
+    let ground: &CreatureGround = &ground;
     let mut animator = Animator::new(&c, ground);
     animator.position = start.translation.with_y(0.0);
     animator.yaw = yaw_of(start.rotation);

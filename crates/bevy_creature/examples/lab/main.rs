@@ -73,6 +73,18 @@ fn main() -> ExitCode {
             return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
     };
+    // A picture takes seconds to render: refuse an unwritable place before, not after.
+    for path in args.screenshot.iter().chain(&args.sheet) {
+        let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+        if !dir.is_dir() {
+            eprintln!("lab: {}: the folder {} does not exist", path.display(), dir.display());
+            return ExitCode::FAILURE;
+        }
+        if path.is_dir() {
+            eprintln!("lab: {}: is a folder, not a file name", path.display());
+            return ExitCode::FAILURE;
+        }
+    }
     let result = if let Some(path) = &args.screenshot {
         headless::screenshot(args.kind, args.seed, args.frames, (args.width, args.height), args.debug, path)
     } else if let Some(path) = &args.sheet {
