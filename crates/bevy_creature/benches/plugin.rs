@@ -79,62 +79,52 @@ fn app(custom: bool, creatures: &[Arc<Creature>]) -> App {
     app
 }
 
+/// A creature ticking on the core alone, warmed up into its gait.
+struct Live {
+    c: Arc<Creature>,
+    a: Animator,
+    pose: Pose,
+}
+
+fn live(c: Arc<Creature>, i: u64) -> Live {
+    let ground = Flat::default();
+    let mut a = Animator::new(&c, &ground);
+    a.position = place(i);
+    a.step = step().as_secs_f32();
+    a.reset(&c, &ground);
+    let mut pose = Pose::rest(&c);
+    for _ in 0..WARM {
+        a.tick(&c, &ground, control(&c), &mut pose);
+    }
+    Live { c, a, pose }
+}
+
 fn thousand_walkers(cr: &mut Criterion) {
     let all = creatures();
     let mut group = cr.benchmark_group("thousand_walkers");
     group.sample_size(60).measurement_time(Duration::from_secs(10));
 
-    let ground = Flat::default();
-    let mut bare: Vec<(Arc<Creature>, Animator, Pose)> = all
-        .iter()
-        .enumerate()
-        .map(|(i, c)| {
-            let mut a = Animator::new(c, &ground);
-            a.position = place(i as u64);
-            a.step = step().as_secs_f32();
-            a.reset(c, &ground);
-            let mut pose = Pose::rest(c);
-            for _ in 0..WARM {
-                a.tick(c, &ground, control(c), &mut pose);
+    // The core loop over the creatures as built above, then over creatures each built right
+    // before its animator is made, as the plugin's spawning does: the animator's buffers land
+    // wherever the build's freed temporaries left room, not side by side.
+    for (name, scattered) in [("core", false), ("core_scattered", true)] {
+        let make = |s: u64| {
+            if scattered {
+                Arc::new(creature::build(&Genome::sample(Kind::Walking, s)))
+            } else {
+                all[s as usize].clone()
             }
-            (c.clone(), a, pose)
-        })
-        .collect();
-    group.bench_function("core", |b| {
-        b.iter(|| {
-            for (c, a, pose) in &mut bare {
-                a.tick(c, &ground, control(c), pose);
-            }
-            black_box(&bare[0].2.local[0]);
+        };
+        let mut set: Vec<Live> = (0..COUNT).map(|s| live(make(s), s)).collect();
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                for l in &mut set {
+                    l.a.tick(&l.c, &Flat::default(), control(&l.c), &mut l.pose);
+                }
+                black_box(&set[0].pose.local[0]);
+            });
         });
-    });
-
-    // The same ticks, but each animator made right after its creature is built, as the
-    // plugin's spawning does: the animator's buffers land wherever the build's freed
-    // temporaries left room, not side by side.
-    let mut scattered: Vec<(Arc<Creature>, Animator, Pose)> = (0..COUNT)
-        .map(|s| {
-            let c = Arc::new(creature::build(&Genome::sample(Kind::Walking, s)));
-            let mut a = Animator::new(&c, &ground);
-            a.position = place(s);
-            a.step = step().as_secs_f32();
-            a.reset(&c, &ground);
-            let mut pose = Pose::rest(&c);
-            for _ in 0..WARM {
-                a.tick(&c, &ground, control(&c), &mut pose);
-            }
-            (c, a, pose)
-        })
-        .collect();
-    group.bench_function("core_scattered", |b| {
-        b.iter(|| {
-            for (c, a, pose) in &mut scattered {
-                a.tick(c, &ground, control(c), pose);
-            }
-            black_box(&scattered[0].2.local[0]);
-        });
-    });
-    drop(scattered);
+    }
 
     for (name, custom) in [("plugin", false), ("plugin_custom_ground", true)] {
         let mut app = app(custom, &all);
