@@ -1,7 +1,7 @@
 //! A creature's skin as a Bevy [`Mesh`]: low poly, one skinned mesh per creature.
 
 use bevy::asset::RenderAssetUsages;
-use bevy::math::{Mat4, Vec3};
+use bevy::math::Mat4;
 use bevy::mesh::skinning::SkinnedMeshInverseBindposes;
 use bevy::mesh::{Indices, Mesh, PrimitiveTopology, VertexAttributeValues};
 use creature::Creature;
@@ -12,24 +12,18 @@ use creature::Creature;
 /// creature's skeleton. Positions are in model space at rest.
 #[must_use]
 pub fn creature_mesh(c: &Creature) -> Mesh {
-    let m = &c.mesh;
-    let n = m.triangles.len() * 3;
+    let n = c.mesh.triangles.len() * 3;
     let mut positions = Vec::with_capacity(n);
     let mut normals = Vec::with_capacity(n);
     let mut colours = Vec::with_capacity(n);
     let mut joints = Vec::with_capacity(n);
     let mut weights = Vec::with_capacity(n);
-    for (t, colour) in m.triangles.iter().zip(&m.face_colors) {
-        let [a, b, cc] = t.map(|i| m.positions[i as usize]);
-        let normal = (b - a).cross(cc - a).try_normalize().unwrap_or(Vec3::Y).to_array();
-        for &i in t {
-            let i = i as usize;
-            positions.push(m.positions[i].to_array());
-            normals.push(normal);
-            colours.push([colour[0], colour[1], colour[2], 1.0]);
-            joints.push(m.joints[i]);
-            weights.push(m.weights[i]);
-        }
+    for k in c.mesh.corners() {
+        positions.push(k.position.to_array());
+        normals.push(k.normal.to_array());
+        colours.push([k.colour[0], k.colour[1], k.colour[2], 1.0]);
+        joints.push(k.joints);
+        weights.push(k.weights);
     }
     Mesh::new(PrimitiveTopology::TriangleList, RenderAssetUsages::default())
         .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)

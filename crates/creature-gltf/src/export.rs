@@ -101,17 +101,12 @@ pub fn to_glb_with(c: &Creature, options: ExportOptions) -> Vec<u8> {
     let mut col = Vec::with_capacity(n);
     let mut jnt = Vec::with_capacity(n * 4);
     let mut wgt = Vec::with_capacity(n * 4);
-    for (t, colour) in m.triangles.iter().zip(&m.face_colors) {
-        let [a, b, cc] = t.map(|i| m.positions[i as usize]);
-        let normal = (b - a).cross(cc - a).try_normalize().unwrap_or(Vec3::Y);
-        for &i in t {
-            let i = i as usize;
-            pos.push(m.positions[i]);
-            nor.push(normal);
-            col.push(*colour);
-            jnt.extend(m.joints[i]);
-            wgt.extend(m.weights[i]);
-        }
+    for k in m.corners() {
+        pos.push(k.position);
+        nor.push(k.normal);
+        col.push(k.colour);
+        jnt.extend(k.joints);
+        wgt.extend(k.weights);
     }
     let (lo, hi) = pos.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(l, h), p| (l.min(*p), h.max(*p)));
 

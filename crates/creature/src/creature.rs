@@ -25,7 +25,36 @@ pub struct Mesh {
     pub weights: Vec<[f32; INFLUENCES]>,
 }
 
+/// One corner of a triangle in the flat-shaded (unwelded) mesh, as exporters and engines
+/// draw it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Corner {
+    /// Position, model space at rest.
+    pub position: Vec3,
+    /// The face's unit normal (`+y` for a degenerate face).
+    pub normal: Vec3,
+    /// The face's linear RGB colour.
+    pub colour: [f32; 3],
+    /// The vertex's joints.
+    pub joints: [u16; INFLUENCES],
+    /// The vertex's skin weights.
+    pub weights: [f32; INFLUENCES],
+}
+
 impl Mesh {
+    /// Every triangle's three corners in order, each with the face's normal and colour: the
+    /// mesh unwelded for flat shading (three times as many vertices as triangles).
+    pub fn corners(&self) -> impl Iterator<Item = Corner> + '_ {
+        self.triangles.iter().zip(&self.face_colors).flat_map(move |(t, &colour)| {
+            let [a, b, c] = t.map(|i| self.positions[i as usize]);
+            let normal = (b - a).cross(c - a).try_normalize().unwrap_or(Vec3::Y);
+            t.map(|i| {
+                let i = i as usize;
+                Corner { position: self.positions[i], normal, colour, joints: self.joints[i], weights: self.weights[i] }
+            })
+        })
+    }
+
     /// Axis-aligned bounds `(min, max)`.
     #[must_use]
     pub fn bounds(&self) -> (Vec3, Vec3) {
