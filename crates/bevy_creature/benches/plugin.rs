@@ -1,25 +1,31 @@
 //! The plugin's CPU cost: one fixed step of 1,000 walking creatures (animator ticks plus the
-//! joint `Transform` writes, the plugin's two `FixedUpdate` systems) against the bare core
-//! ticking the same 1,000 creatures in a loop. Transform propagation and rendering are the
-//! engine's, and not counted.
+//! joint `Transform` writes: the plugin's `FixedUpdate`) against the bare core ticking the same
+//! 1,000 creatures in a loop. Transform propagation and rendering are the engine's, and not
+//! counted. The ratio of the medians is the plugin's overhead.
 //!
-//! Everything runs on one thread (Bevy's task pools are process-wide, so one process cannot
-//! measure two thread counts): the ratio of the medians is the plugin's overhead.
+//! Two settings: `thousand_walkers` runs tick after tick, so whatever stays in the caches from
+//! one tick helps the next; `thousand_walkers_frame` sweeps 40 MB of other memory (untimed)
+//! before each tick, as the rest of a game frame would, so every tick starts from cold caches.
+//! `core` ticks creatures and animators made in a loop, as a game without Bevy would make them;
+//! `core_gathered` the same state copied in one go afterwards, as the plugin does with newly
+//! spawned creatures (each creature's buffers next to the last one's).
 //! `plugin` stands on the default `CreatureGround` (flat, ticked through code specialised for
-//! it); `plugin_custom_ground` on a ground of the game's own type, asked through `dyn Ground`;
-//! `core_scattered` is the core loop with each animator made right after its creature is built,
-//! as spawning in the plugin does.
+//! it); `plugin_custom_ground` on a ground of the game's own type, asked through `dyn Ground`.
+//!
+//! Everything runs on one thread, or on `CREATURE_BENCH_THREADS` compute threads (Bevy's task
+//! pools are process-wide, so one process measures one thread count; the core loop then runs
+//! its creatures in as many chunks on the same pool). Group names carry the thread count.
 
 use std::hint::black_box;
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-use bevy::app::{TaskPoolOptions, TaskPoolPlugin};
 use bevy::ecs::schedule::SingleThreadedExecutor;
 use bevy::prelude::*;
+use bevy::tasks::{ComputeTaskPool, ParallelSliceMut, TaskPool, TaskPoolBuilder};
 use bevy_creature::creature::{self, Animator, Control, Creature, Flat, Genome, Kind, Pose};
 use bevy_creature::prelude::*;
-use criterion::{Criterion, criterion_main};
+use criterion::{BenchmarkGroup, Criterion, criterion_main, measurement::WallTime};
 
 const COUNT: u64 = 1000;
 const WARM: usize = 120;
@@ -36,10 +42,6 @@ fn place(i: u64) -> Vec3 {
     Vec3::new(4.0 * (i % 32) as f32, 0.0, 4.0 * (i / 32) as f32)
 }
 
-fn creatures() -> Vec<Arc<Creature>> {
-    (0..COUNT).map(|s| Arc::new(creature::build(&Genome::sample(Kind::Walking, s)))).collect()
-}
-
 /// A ground type of the game's own (here flat), which the plugin asks through `dyn Ground`.
 struct Custom;
 
@@ -49,10 +51,10 @@ impl creature::Ground for Custom {
     }
 }
 
-fn app(custom: bool, creatures: &[Arc<Creature>]) -> App {
+fn app(custom: bool) -> App {
     let mut app = App::new();
-    let pool = TaskPoolPlugin { task_pool_options: TaskPoolOptions::with_num_threads(1) };
-    app.add_plugins(MinimalPlugins.set(pool)).add_plugins((TransformPlugin, CreaturePlugin::default()));
+    // The compute pool made in `thousand_walkers` is the one the app's `TaskPoolPlugin` keeps.
+    app.add_plugins(MinimalPlugins).add_plugins((TransformPlugin, CreaturePlugin::default()));
     if custom {
         app.insert_resource(CreatureGround::new(Custom));
     }
@@ -63,12 +65,12 @@ fn app(custom: bool, creatures: &[Arc<Creature>]) -> App {
     let mut time = Time::<Fixed>::from_duration(step());
     time.advance_by(step());
     app.insert_resource(time.as_generic());
-    for (i, c) in creatures.iter().enumerate() {
+    for i in 0..COUNT {
         let e = app
             .world_mut()
-            .spawn((CreatureGenome(c.genome.clone()), Transform::from_translation(place(i as u64))))
+            .spawn((CreatureGenome::sample(Kind::Walking, i), Transform::from_translation(place(i))))
             .id();
-        let speed = c.speed;
+        let speed = app.world().get::<CreatureRig>(e).unwrap().creature.speed;
         app.world_mut().get_mut::<CreatureControl>(e).unwrap().forward = 0.8 * speed;
         app.world_mut().get_mut::<CreatureControl>(e).unwrap().turn = 0.2;
     }
@@ -84,6 +86,7 @@ struct Live {
     c: Arc<Creature>,
     a: Animator,
     pose: Pose,
+    control: Control,
 }
 
 fn live(c: Arc<Creature>, i: u64) -> Live {
@@ -96,43 +99,89 @@ fn live(c: Arc<Creature>, i: u64) -> Live {
     for _ in 0..WARM {
         a.tick(&c, &ground, control(&c), &mut pose);
     }
-    Live { c, a, pose }
+    Live { control: control(&c), c, a, pose }
+}
+
+fn tick_all(set: &mut [Live]) {
+    for l in set {
+        l.a.tick(&l.c, &Flat::default(), l.control, &mut l.pose);
+    }
+}
+
+/// The core loop over `set`, split into one chunk a thread where there are several.
+fn tick_on(pool: &TaskPool, threads: usize, mut set: &mut [Live]) {
+    if threads == 1 {
+        tick_all(set);
+    } else {
+        let chunk = set.len().div_ceil(threads);
+        set.par_chunk_map_mut(pool, chunk, |_, part| tick_all(part));
+    }
+    black_box(&set[0].pose.local[0]);
+}
+
+/// Runs `tick` as the benchmark: back to back, or (`sweep`) after evicting the caches.
+fn measure(group: &mut BenchmarkGroup<WallTime>, name: &str, sweep: Option<&mut Vec<u64>>, mut tick: impl FnMut()) {
+    match sweep {
+        None => {
+            group.bench_function(name, |b| b.iter(&mut tick));
+        }
+        Some(buf) => {
+            group.bench_function(name, |b| {
+                b.iter_custom(|iters| {
+                    let mut total = Duration::ZERO;
+                    for _ in 0..iters {
+                        // One write a cache line, over more memory than the last-level cache.
+                        for x in buf.iter_mut().step_by(8) {
+                            *x = x.wrapping_add(1);
+                        }
+                        black_box(&buf[0]);
+                        let t0 = Instant::now();
+                        tick();
+                        total += t0.elapsed();
+                    }
+                    total
+                });
+            });
+        }
+    }
 }
 
 fn thousand_walkers(cr: &mut Criterion) {
-    let all = creatures();
-    let mut group = cr.benchmark_group("thousand_walkers");
-    group.sample_size(60).measurement_time(Duration::from_secs(10));
+    let threads: usize = std::env::var("CREATURE_BENCH_THREADS").ok().and_then(|t| t.parse().ok()).unwrap_or(1);
+    let pool: &TaskPool = ComputeTaskPool::get_or_init(|| TaskPoolBuilder::new().num_threads(threads).build());
+    let suffix = if threads == 1 { String::new() } else { format!("_{threads}_threads") };
 
-    // The core loop over the creatures as built above, then over creatures each built right
-    // before its animator is made, as the plugin's spawning does: the animator's buffers land
-    // wherever the build's freed temporaries left room, not side by side.
-    for (name, scattered) in [("core", false), ("core_scattered", true)] {
-        let make = |s: u64| {
-            if scattered {
-                Arc::new(creature::build(&Genome::sample(Kind::Walking, s)))
-            } else {
-                all[s as usize].clone()
-            }
-        };
-        let mut set: Vec<Live> = (0..COUNT).map(|s| live(make(s), s)).collect();
-        group.bench_function(name, |b| {
-            b.iter(|| {
-                for l in &mut set {
-                    l.a.tick(&l.c, &Flat::default(), control(&l.c), &mut l.pose);
-                }
-                black_box(&set[0].pose.local[0]);
-            });
-        });
-    }
+    // The core as a game without Bevy would use it: creatures built in a loop, then an
+    // animator and a pose for each.
+    let built: Vec<Arc<Creature>> =
+        (0..COUNT).map(|s| Arc::new(creature::build(&Genome::sample(Kind::Walking, s)))).collect();
+    let mut core: Vec<Live> = built.into_iter().enumerate().map(|(i, c)| live(c, i as u64)).collect();
+    // The same state copied in one go after it was made, as the plugin does with the state
+    // of newly spawned creatures (so each creature's buffers lie next to the last one's).
+    let mut gathered: Vec<Live> = core
+        .iter()
+        .map(|l| Live { c: l.c.clone(), a: l.a.clone(), pose: l.pose.clone(), control: l.control })
+        .collect();
+    let mut plugin = app(false);
+    let mut custom = app(true);
+    let mut buf = vec![0u64; 40 << 17];
 
-    for (name, custom) in [("plugin", false), ("plugin_custom_ground", true)] {
-        let mut app = app(custom, &all);
-        group.bench_function(name, |b| {
-            b.iter(|| app.world_mut().run_schedule(FixedUpdate));
+    for frame in [false, true] {
+        let name = if frame { format!("thousand_walkers_frame{suffix}") } else { format!("thousand_walkers{suffix}") };
+        let mut group = cr.benchmark_group(name);
+        if frame {
+            group.sample_size(40).measurement_time(Duration::from_secs(4));
+        } else {
+            group.sample_size(60).measurement_time(Duration::from_secs(10));
+        }
+        measure(&mut group, "core", frame.then_some(&mut buf), || tick_on(pool, threads, &mut core));
+        measure(&mut group, "core_gathered", frame.then_some(&mut buf), || tick_on(pool, threads, &mut gathered));
+        measure(&mut group, "plugin", frame.then_some(&mut buf), || plugin.world_mut().run_schedule(FixedUpdate));
+        measure(&mut group, "plugin_custom_ground", frame.then_some(&mut buf), || {
+            custom.world_mut().run_schedule(FixedUpdate)
         });
+        group.finish();
     }
-    group.finish();
 }
 
 mod group {

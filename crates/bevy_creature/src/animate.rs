@@ -4,13 +4,14 @@
 use std::sync::Arc;
 
 use bevy::ecs::prelude::*;
+use bevy::ecs::system::SystemParam;
 use bevy::math::{Quat, Vec3};
 use bevy::time::Time;
 use bevy::transform::components::Transform;
 use creature::{Animator, Control, Creature, Ground, Pose};
 
 use crate::ground::CreatureGround;
-use crate::spawn::CreatureJoint;
+use crate::spawn::{CreatureJoint, CreatureRig};
 
 /// What a creature is asked to do, the only input: set it from your game's controls or AI.
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
@@ -39,6 +40,8 @@ pub struct CreatureAnimator {
     root_local: creature::Transform,
     /// Centre of mass at rest in the `root` joint's frame.
     com: Vec3,
+    /// Whether this state was made by [`CreatureTicks::gather_new`] (next to other creatures').
+    gathered: bool,
 }
 
 impl CreatureAnimator {
@@ -48,7 +51,7 @@ impl CreatureAnimator {
         let root_rest = creature.skeleton.rest_model()[0];
         let com = root_rest.inverse().transform_point3(creature::quality::centre_of_mass(&creature));
         let root_local = pose.local[0];
-        CreatureAnimator { creature, animator, pose, root_local, com }
+        CreatureAnimator { creature, animator, pose, root_local, com, gathered: false }
     }
 
     /// The creature it animates.
@@ -99,9 +102,21 @@ impl CreatureAnimator {
         self.animator.reset(&self.creature, ground);
     }
 
+    /// The local transform of joint `i` as its entity takes it (the `root` joint relative to
+    /// the creature entity, the others relative to their parent joint).
+    fn joint_local(&self, i: usize) -> creature::Transform {
+        if i == 0 { self.root_local } else { self.pose.local[i] }
+    }
+
     /// One fixed step of `step` seconds: ticks the animator and writes the entity's root motion
-    /// into `transform`.
-    pub fn tick<G: Ground + ?Sized>(&mut self, ground: &G, control: Control, step: f32, transform: &mut Transform) {
+    /// into `transform` ([`tick_creatures`] writes the joints).
+    pub(crate) fn tick<G: Ground + ?Sized>(
+        &mut self,
+        ground: &G,
+        control: Control,
+        step: f32,
+        transform: &mut Transform,
+    ) {
         if step.is_nan() || step <= 0.0 {
             return;
         }
@@ -122,28 +137,37 @@ impl CreatureAnimator {
     }
 }
 
-/// The plugin's system sets, in `FixedUpdate`, in this order.
+/// The plugin's system set, in `FixedUpdate`.
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum CreatureSystems {
-    /// Animators tick (root motion written to the creature entities).
+    /// Animators tick: root motion written to the creature entities, poses to their joint
+    /// entities. Order your systems that set [`CreatureControl`] before it, and those that
+    /// read joint `Transform`s after it.
     Tick,
-    /// Poses written to the joint entities.
-    WriteJoints,
 }
 
-/// The creatures [`tick_creatures`] drives.
-pub type CreatureTickQuery<'w, 's> =
-    Query<'w, 's, (&'static mut CreatureAnimator, &'static CreatureControl, &'static mut Transform)>;
+/// What [`tick_creatures`] reads and writes: the creatures (animator, control, root-motion
+/// `Transform`, rig) and their joint entities' `Transform`s.
+#[derive(SystemParam)]
+pub struct CreatureTicks<'w, 's> {
+    creatures: Query<
+        'w,
+        's,
+        (&'static mut CreatureAnimator, &'static CreatureControl, &'static mut Transform, Option<&'static CreatureRig>),
+        Without<CreatureJoint>,
+    >,
+    joints: Query<'w, 's, (&'static CreatureJoint, &'static mut Transform)>,
+}
 
-/// Ticks every creature once by `step` seconds on `ground` (in parallel where the app has the
-/// `multi_threaded` feature). The plugin's own `FixedUpdate` system calls this with the
-/// [`CreatureGround`] resource; call it from your own system to use a ground that needs the
-/// ECS, after adding [`CreaturePlugin::without_tick`](crate::CreaturePlugin::without_tick):
+/// Ticks every creature once by `step` seconds on `ground` and writes its pose to its joint
+/// entities. The plugin's own `FixedUpdate` system calls this with the [`CreatureGround`]
+/// resource; call it from your own system to use a ground that needs the ECS, after adding
+/// [`CreaturePlugin::without_tick`](crate::CreaturePlugin::without_tick):
 ///
 /// ```
 /// use bevy::prelude::*;
 /// use bevy_creature::creature::{ground::Hit, Ground};
-/// use bevy_creature::{CreatureSystems, CreatureTickQuery, tick_creatures};
+/// use bevy_creature::{CreatureSystems, CreatureTicks, tick_creatures};
 ///
 /// /// Stand-in for a physics engine's ray cast (e.g. a `SpatialQuery` system parameter).
 /// struct Raycast<'a>(&'a [(Vec3, f32)]);
@@ -155,48 +179,154 @@ pub type CreatureTickQuery<'w, 's> =
 ///     }
 /// }
 ///
-/// fn tick_on_physics(time: Res<Time>, mut creatures: CreatureTickQuery) {
+/// fn tick_on_physics(time: Res<Time>, mut creatures: CreatureTicks) {
 ///     let platforms = [(Vec3::new(3.0, 0.2, 0.0), 1.0)];
 ///     tick_creatures(&Raycast(&platforms), time.delta_secs(), &mut creatures);
 /// }
 ///
 /// App::new().add_systems(FixedUpdate, tick_on_physics.in_set(CreatureSystems::Tick));
 /// ```
-pub fn tick_creatures<G: Ground + Sync + ?Sized>(ground: &G, step: f32, creatures: &mut CreatureTickQuery) {
-    creatures.par_iter_mut().for_each(|(mut anim, control, mut transform)| {
+///
+/// Creatures tick in parallel (where Bevy's compute task pool has threads), then their joints
+/// are written in a second parallel pass over the joint entities: a tick cannot reach other
+/// entities' components from a parallel task, and the joints of a creature sit together in
+/// their table, so the pass looks a creature up once a run of its joints, not once a joint.
+pub fn tick_creatures<G: Ground + Sync + ?Sized>(ground: &G, step: f32, ticks: &mut CreatureTicks) {
+    ticks.gather_new();
+    ticks.creatures.par_iter_mut().for_each(|(mut anim, control, mut transform, _)| {
         anim.tick(ground, (*control).into(), step, &mut transform);
     });
+    let creatures = &ticks.creatures;
+    ticks.joints.par_iter_mut().for_each_init(
+        || (Entity::PLACEHOLDER, None),
+        |cache: &mut (Entity, Option<&CreatureAnimator>), (joint, mut t)| {
+            if cache.0 != joint.creature {
+                *cache = (joint.creature, creatures.get(joint.creature).ok().map(|(a, ..)| a));
+            }
+            if let Some(a) = cache.1 {
+                write(&mut t, a.joint_local(usize::from(joint.index)));
+            }
+        },
+    );
+}
+
+impl CreatureTicks<'_, '_> {
+    /// Moves the runtime state of creatures spawned since the last tick next to each other.
+    ///
+    /// Spawning makes a creature's animator and pose among the allocations of its build, mesh
+    /// and entities, so the state of creatures spawned together ends up pages apart, and a
+    /// tick of many creatures pays cache and TLB misses for the scatter (about a third more
+    /// time for 1,000 walkers, measured). Copied here in one go (all copies made
+    /// before any original is freed, so no copy takes an original's place) they lie side by
+    /// side, as they would in a game loop that made them together. Nothing changes but where
+    /// the state lives.
+    fn gather_new(&mut self) {
+        let fresh: Vec<CreatureAnimator> = self
+            .creatures
+            .iter()
+            .filter(|(a, ..)| !a.gathered)
+            .map(|(a, ..)| CreatureAnimator { gathered: true, ..a.clone() })
+            .collect();
+        if fresh.is_empty() {
+            return;
+        }
+        let mut fresh = fresh.into_iter();
+        for (mut anim, ..) in &mut self.creatures {
+            if !anim.gathered
+                && let Some(copy) = fresh.next()
+            {
+                *anim = copy;
+            }
+        }
+    }
+}
+
+/// Writes `l` into `t`, without comparing first: the first spine joint moves every tick
+/// (breathing, flapping, swimming) and nearly every joint hangs below it, so nearly the whole
+/// hierarchy propagates each tick anyway, and a blind write does not wait for the old value.
+fn write(t: &mut Mut<Transform>, l: creature::Transform) {
+    t.translation = l.translation;
+    t.rotation = l.rotation;
 }
 
 /// The plugin's tick: every creature on the [`CreatureGround`].
-pub(crate) fn tick(time: Res<Time>, ground: Res<CreatureGround>, mut creatures: CreatureTickQuery) {
+pub(crate) fn tick(time: Res<Time>, ground: Res<CreatureGround>, mut ticks: CreatureTicks) {
     use crate::ground::Source;
     let step = time.delta_secs();
     // Specialised for the built-in grounds, so their rays inline into the animator.
     match &ground.0 {
-        Source::Flat(g) => tick_creatures(g, step, &mut creatures),
-        Source::Field(g) => tick_creatures(&**g, step, &mut creatures),
-        Source::Custom(g) => tick_creatures(&**g, step, &mut creatures),
+        Source::Flat(g) => tick_creatures(g, step, &mut ticks),
+        Source::Field(g) => tick_creatures(&**g, step, &mut ticks),
+        Source::Custom(g) => tick_creatures(&**g, step, &mut ticks),
     }
 }
 
-/// Writes each joint entity's `Transform` from its creature's pose. Joints of a creature are
-/// spawned together, so they sit together in the table: the creature is looked up once a run
-/// of joints, not once a joint. Unchanged joints are not touched, so they do not propagate.
-pub(crate) fn write_joints(anims: Query<&CreatureAnimator>, mut joints: Query<(&CreatureJoint, &mut Transform)>) {
-    joints.par_iter_mut().for_each_init(
-        || (Entity::PLACEHOLDER, None),
-        |cache: &mut (Entity, Option<&CreatureAnimator>), (joint, mut t)| {
-            if cache.0 != joint.creature {
-                *cache = (joint.creature, anims.get(joint.creature).ok());
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spawn::{CreatureGenome, build_creature};
+    use bevy::ecs::system::RunSystemOnce;
+    use creature::{Flat, Kind};
+
+    /// A world of creatures of every kind, walking and turning, on a two-thread pool (so the
+    /// parallel passes really split).
+    fn world() -> (World, Vec<Entity>) {
+        bevy::tasks::ComputeTaskPool::get_or_init(|| bevy::tasks::TaskPoolBuilder::new().num_threads(2).build());
+        let mut world = World::new();
+        world.init_resource::<CreatureGround>();
+        world.add_observer(build_creature);
+        let mut spawned = Vec::new();
+        for (k, kind) in Kind::ALL.into_iter().enumerate() {
+            for seed in 0..4 {
+                let at = Transform::from_xyz(3.0 * seed as f32, 0.0, 3.0 * k as f32);
+                let e = world.spawn((CreatureGenome::sample(kind, seed), at)).id();
+                let speed = world.get::<CreatureRig>(e).unwrap().creature.speed;
+                *world.get_mut::<CreatureControl>(e).unwrap() = CreatureControl { forward: 0.7 * speed, turn: 0.3 };
+                spawned.push(e);
             }
-            let Some(a) = cache.1 else { return };
-            let i = usize::from(joint.index);
-            let l = if i == 0 { a.root_local } else { a.pose.local[i] };
-            if t.translation != l.translation || t.rotation != l.rotation {
-                t.translation = l.translation;
-                t.rotation = l.rotation;
+        }
+        world.flush();
+        (world, spawned)
+    }
+
+    fn tick(world: &mut World) {
+        world.run_system_once(|mut t: CreatureTicks| tick_creatures(&Flat::default(), 1.0 / 60.0, &mut t)).unwrap();
+    }
+
+    #[test]
+    fn every_joint_takes_its_creatures_pose() {
+        let (mut world, spawned) = world();
+        for _ in 0..60 {
+            tick(&mut world);
+        }
+        for &e in &spawned {
+            let a = world.get::<CreatureAnimator>(e).unwrap();
+            assert_eq!(a.animator().ticks(), 60);
+            let joints = &world.get::<CreatureRig>(e).unwrap().joints;
+            for (i, &j) in joints.iter().enumerate() {
+                let t = world.get::<Transform>(j).unwrap();
+                let want = a.joint_local(i);
+                assert_eq!((t.translation, t.rotation), (want.translation, want.rotation), "joint {i}");
             }
-        },
-    );
+            assert_eq!(*world.get::<Transform>(e).unwrap(), a.entity_transform());
+        }
+    }
+
+    #[test]
+    fn new_creatures_state_is_gathered_once() {
+        let (mut world, spawned) = world();
+        let at = |world: &World| -> Vec<usize> {
+            let a = |e| world.get::<CreatureAnimator>(e).unwrap();
+            spawned.iter().map(|&e| a(e).pose().local.as_ptr() as usize).collect()
+        };
+        let spawned_at = at(&world);
+        tick(&mut world);
+        let first = at(&world);
+        // Every creature's state moved on its first tick, and stays put afterwards.
+        assert!(spawned_at.iter().zip(&first).all(|(a, b)| a != b));
+        for _ in 0..5 {
+            tick(&mut world);
+        }
+        assert_eq!(at(&world), first);
+    }
 }

@@ -33,8 +33,8 @@
 //!   (`socket_05_L`, …, for attaching props), a [`CreatureRig`] listing them, a
 //!   [`CreatureAnimator`] and a [`CreatureControl`].
 //! - **Driving**: in `FixedUpdate` the core's [`creature::Animator`] ticks once a fixed step
-//!   ([`CreatureSystems::Tick`]) and its pose is written to the joints' `Transform`s
-//!   ([`CreatureSystems::WriteJoints`]), before `PostUpdate`'s transform propagation. Nothing
+//!   and its pose is written to the joints' `Transform`s ([`CreatureSystems::Tick`]), before
+//!   `PostUpdate`'s transform propagation. Nothing
 //!   is re-implemented here. The creature entity's `Transform` is the root motion: on the
 //!   ground under the creature, turned to its heading. [`CreatureControl`] (forward speed,
 //!   turn rate) is the only input.
@@ -64,7 +64,7 @@ mod spawn;
 use bevy::app::{App, FixedUpdate, Plugin};
 use bevy::ecs::schedule::IntoScheduleConfigs;
 
-pub use animate::{CreatureAnimator, CreatureControl, CreatureSystems, CreatureTickQuery, tick_creatures};
+pub use animate::{CreatureAnimator, CreatureControl, CreatureSystems, CreatureTicks, tick_creatures};
 /// The engine-agnostic core, re-exported so its version always matches the plugin's.
 pub use creature;
 #[cfg(feature = "debug_draw")]
@@ -105,8 +105,8 @@ impl Default for CreaturePlugin {
 
 impl CreaturePlugin {
     /// A plugin that leaves ticking to you: call [`tick_creatures`] from a `FixedUpdate`
-    /// system in [`CreatureSystems::Tick`] with your own [`creature::Ground`]. Joints are
-    /// still written.
+    /// system in [`CreatureSystems::Tick`] with your own [`creature::Ground`]; it writes the
+    /// joints too.
     #[must_use]
     pub fn without_tick() -> CreaturePlugin {
         CreaturePlugin { tick: false }
@@ -115,10 +115,7 @@ impl CreaturePlugin {
 
 impl Plugin for CreaturePlugin {
     fn build(&self, app: &mut App) {
-        app.init_resource::<CreatureGround>()
-            .add_observer(spawn::build_creature)
-            .configure_sets(FixedUpdate, (CreatureSystems::Tick, CreatureSystems::WriteJoints).chain())
-            .add_systems(FixedUpdate, animate::write_joints.in_set(CreatureSystems::WriteJoints));
+        app.init_resource::<CreatureGround>().add_observer(spawn::build_creature);
         if self.tick {
             app.add_systems(FixedUpdate, animate::tick.in_set(CreatureSystems::Tick));
         }

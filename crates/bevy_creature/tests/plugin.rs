@@ -8,7 +8,7 @@ use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use bevy_creature::creature::{self, Animator, Control, Flat, Genome, Ground, HeightField, Kind, LimbKind, Pose};
 use bevy_creature::prelude::*;
-use bevy_creature::{CreatureBuildError, CreatureJoint, CreatureSocket, CreatureTickQuery, HeightFieldGround};
+use bevy_creature::{CreatureBuildError, CreatureJoint, CreatureSocket, CreatureTicks, HeightFieldGround};
 
 fn step() -> Duration {
     Duration::from_secs_f64(1.0 / 60.0)
@@ -230,7 +230,7 @@ fn a_game_can_tick_on_its_own_ground() {
             (from.y >= 0.4).then(|| creature::ground::Hit { point: from.with_y(0.4), normal: Vec3::Y })
         }
     }
-    fn tick_on_shelf(time: Res<Time>, mut creatures: CreatureTickQuery) {
+    fn tick_on_shelf(time: Res<Time>, mut creatures: CreatureTicks) {
         bevy_creature::tick_creatures(&Shelf, time.delta_secs(), &mut creatures);
     }
     let mut app = app(CreaturePlugin::without_tick());

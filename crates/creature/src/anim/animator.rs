@@ -61,16 +61,48 @@ impl Creature {
     }
 }
 
+/// How a joint's rotation is set each tick.
 #[derive(Clone, Copy, Debug)]
 enum Mode {
     Rigid,
+    /// Follows its parent with lag: `tau` seconds, at most `max_lag` radians behind.
     Damped {
-        slot: usize,
         tau: f32,
         max_lag: f32,
     },
     /// Set by IK after the forward pass (legs, arms): skipped there.
     Ik,
+}
+
+/// No parent: the root.
+const NO_PARENT: u32 = u32::MAX;
+
+/// Which of a tick's procedural motions move a joint, on top of its rest pose.
+#[derive(Clone, Copy, Debug, Default)]
+struct Moves {
+    /// Place along the spine, front to back, for a slithering walker's travelling wave.
+    wave: Option<u16>,
+    /// A wing root: flaps about `z`, this sign.
+    flap: Option<f32>,
+    /// Neck or tail: bends towards a turn.
+    bend: bool,
+    /// A swimmer's spine behind the first bone: bends half as much the other way.
+    counter: bool,
+}
+
+/// One joint's constants and state, side by side so that a tick walks one array.
+#[derive(Clone, Copy, Debug)]
+struct Joint {
+    rest: Transform,
+    /// Scratch: world rotation this tick (transforms are rigid, so this saves decomposing
+    /// matrices).
+    rot: Quat,
+    /// Damped joints: the lagging world rotation, and its follow factor for the current step.
+    damp: Quat,
+    damp_factor: f32,
+    parent: u32,
+    mode: Mode,
+    moves: Moves,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -94,9 +126,29 @@ struct LegRig {
     foot: usize,
     /// Feet it waits on before stepping.
     waits: (usize, Option<usize>),
+    /// The leg whose foot is `waits.0`.
+    partner: usize,
+}
+
+/// One limb's rig and state.
+#[derive(Clone, Copy, Debug)]
+struct Leg {
+    rig: LegRig,
+    /// Rest point on the previous tick, for its velocity.
+    rest_prev: Vec3,
+    /// Scratch: rest point this tick.
+    rest_now: Vec3,
+    /// Hanging legs: the damped foot target (world).
+    hang: Vec3,
+    /// Legs and arms: whether the foot was near full stretch on the previous tick (its
+    /// partner hurries).
+    strained: bool,
 }
 
 /// Per-creature runtime state: root motion, foot plants and steps, damped-chain state.
+///
+/// Its state lives in three arrays (joints, limbs, feet), so that a tick of many creatures
+/// reads few separate blocks of memory.
 #[derive(Clone, Debug)]
 pub struct Animator {
     /// The fixed time step in seconds.
@@ -115,38 +167,20 @@ pub struct Animator {
     speed: f32,
     turn: f32,
     roll: f32,
-    modes: Vec<Mode>,
-    damp: Vec<Quat>,
-    /// Follow factor of each damped slot for the current step.
-    damp_factor: Vec<f32>,
-    /// Scratch: world rotation of each joint this tick (transforms are rigid, so this saves
-    /// decomposing matrices).
-    rot: Vec<Quat>,
-    legs: Vec<LegRig>,
+    joints: Vec<Joint>,
+    legs: Vec<Leg>,
     feet: Vec<Foot>,
-    /// Hanging legs' damped foot targets (world).
-    hang: Vec<Vec3>,
-    /// Each leg's rest point on the previous tick, for its velocity.
-    rest_prev: Vec<Vec3>,
-    /// Scratch: each leg's rest point this tick.
-    rest_now: Vec<Vec3>,
-    /// Whether each foot was near full stretch on the previous tick (its partner hurries).
-    strained: Vec<bool>,
     spine0: usize,
     /// The lowest body vertex in each of six slices along the body, at rest (model space):
     /// the ground is checked under them so bumps do not pierce the belly.
     belly_probes: [Vec3; 6],
-    neck: Vec<usize>,
-    tail: Vec<usize>,
-    wings: Vec<(usize, f32)>,
     buzzing: bool,
     /// A walker with no legs slithers: a wave of side-to-side bends runs down its spine.
     slither: bool,
-    /// Spine joints, front to back.
-    spine: Vec<usize>,
     kind: crate::Kind,
     body_length: f32,
     top_speed: f32,
+    scale: f32,
 }
 
 fn yaw_dir(yaw: f32) -> Vec3 {
@@ -178,13 +212,20 @@ impl Animator {
         let rest = sk.rest_model();
         let pos = |j: usize| Vec3::from(rest[j].translation);
 
-        let mut modes = vec![Mode::Rigid; n];
-        let mut slots = 0;
-        let mut damp_joint = |j: usize, tau: f32, max_lag: f32, modes: &mut Vec<Mode>| {
-            modes[j] = Mode::Damped { slot: slots, tau, max_lag };
-            slots += 1;
+        let mut joints: Vec<Joint> = (0..n)
+            .map(|i| Joint {
+                rest: sk.rest[i],
+                rot: Quat::IDENTITY,
+                damp: Quat::IDENTITY,
+                damp_factor: 0.0,
+                parent: sk.parents[i].map_or(NO_PARENT, |p| u32::try_from(p).expect("skeletons are small")),
+                mode: Mode::Rigid,
+                moves: Moves::default(),
+            })
+            .collect();
+        let damp_joint = |j: usize, tau: f32, max_lag: f32, joints: &mut Vec<Joint>| {
+            joints[j].mode = Mode::Damped { tau, max_lag };
         };
-        let mut wings = Vec::new();
         let mut buzzing = false;
         match &c.genome.limbs {
             Limbs::Flying(f) => {
@@ -192,13 +233,13 @@ impl Animator {
                 // Damped transforms on every other bone from the middle to the tail tip.
                 for (k, &j) in tail.iter().enumerate() {
                     if k % 2 == 1 || k + 1 == tail.len() {
-                        damp_joint(j, 0.12, 0.5, &mut modes);
+                        damp_joint(j, 0.12, 0.5, &mut joints);
                     }
                 }
             }
             Limbs::Swimming(_) => {
                 for &j in c.spine.iter().skip(1) {
-                    damp_joint(j, 0.09, 0.6, &mut modes);
+                    damp_joint(j, 0.09, 0.6, &mut joints);
                 }
             }
             Limbs::Walking(_) => {}
@@ -255,28 +296,48 @@ impl Animator {
                         lift: if l.kind == LimbKind::Arm { 0.5 * lift } else { lift },
                         foot,
                         waits,
+                        partner: 0,
                     });
                 }
                 LimbKind::Wing => {
                     let sign = if l.side == Some(crate::Side::Right) { -1.0 } else { 1.0 };
-                    wings.push((l.joints[0], sign));
+                    joints[l.joints[0]].moves.flap = Some(sign);
                     for &j in &l.joints[1..] {
-                        damp_joint(j, 0.06, 0.5, &mut modes);
+                        damp_joint(j, 0.06, 0.5, &mut joints);
                     }
                 }
                 LimbKind::DorsalFin | LimbKind::PectoralFin | LimbKind::TailFin => {
                     for &j in &l.joints[1..] {
-                        damp_joint(j, 0.07, 0.6, &mut modes);
+                        damp_joint(j, 0.07, 0.6, &mut joints);
                     }
                 }
             }
         }
-        for leg in &legs {
-            modes[leg.upper] = Mode::Ik;
-            modes[leg.lower] = Mode::Ik;
-            modes[leg.tip] = Mode::Ik;
+        let walks = |l: &LegRig| matches!(l.kind, LimbKind::Leg | LimbKind::Arm);
+        let partners: Vec<usize> = legs
+            .iter()
+            .map(|l| if walks(l) { legs.iter().position(|o| walks(o) && o.foot == l.waits.0).unwrap_or(0) } else { 0 })
+            .collect();
+        for (leg, partner) in legs.iter_mut().zip(partners) {
+            leg.partner = partner;
+            joints[leg.upper].mode = Mode::Ik;
+            joints[leg.lower].mode = Mode::Ik;
+            joints[leg.tip].mode = Mode::Ik;
         }
-        let damp = vec![Quat::IDENTITY; slots];
+        let slither = c.kind() == crate::Kind::Walking && !c.limbs.iter().any(|l| l.kind == LimbKind::Leg);
+        if slither {
+            for (i, &j) in c.spine.iter().enumerate() {
+                joints[j].moves.wave = Some(u16::try_from(i).expect("spines are short"));
+            }
+        }
+        for &j in neck.iter().chain(&tail) {
+            joints[j].moves.bend = true;
+        }
+        if c.kind() == crate::Kind::Swimming {
+            for &j in c.spine.iter().skip(1) {
+                joints[j].moves.counter = true;
+            }
+        }
         let mut belly_probes = [Vec3::new(0.0, f32::MAX, 0.0); 6];
         if let Some(b) = c.part("body") {
             let verts = &c.mesh.positions[b.vertices.clone()];
@@ -294,8 +355,16 @@ impl Animator {
                 p.y = 0.0;
             }
         }
-        let rest_prev = vec![Vec3::ZERO; legs.len()];
-        let strained = vec![false; feet.len()];
+        let legs = legs
+            .into_iter()
+            .map(|rig| Leg {
+                rig,
+                rest_prev: Vec3::ZERO,
+                rest_now: Vec3::ZERO,
+                hang: if rig.kind == LimbKind::HangingLeg { hang[rig.foot] } else { Vec3::ZERO },
+                strained: false,
+            })
+            .collect();
         let body_y = ground.height_or(0.0, 0.0, 0.0);
         let mut a = Animator {
             step: DEFAULT_STEP,
@@ -308,27 +377,17 @@ impl Animator {
             speed: 0.0,
             turn: 0.0,
             roll: 0.0,
-            rot: vec![Quat::IDENTITY; n],
-            damp_factor: vec![0.0; slots],
-            modes,
-            damp,
+            joints,
             legs,
             feet,
-            hang,
-            rest_now: rest_prev.clone(),
-            rest_prev,
-            strained,
             spine0,
             belly_probes,
-            neck,
-            tail,
-            wings,
             buzzing,
-            slither: c.kind() == crate::Kind::Walking && !c.limbs.iter().any(|l| l.kind == LimbKind::Leg),
-            spine: c.spine.clone(),
+            slither,
             kind: c.kind(),
             body_length: c.body_length,
             top_speed: c.speed.max(1e-3),
+            scale: c.scale,
         };
         a.reset(c, ground);
         a
@@ -338,20 +397,22 @@ impl Animator {
     pub fn reset<G: Ground + ?Sized>(&mut self, c: &Creature, ground: &G) {
         let rot = Quat::from_rotation_y(self.yaw);
         self.body_y = ground.height_or(self.position.x, self.position.z, 0.0);
-        for (k, leg) in self.legs.iter().enumerate() {
-            let p = self.rest_target(leg, rot, ground);
-            self.rest_prev[k] = p;
-            match leg.kind {
-                LimbKind::HangingLeg => self.hang[leg.foot] = p,
-                _ => self.feet[leg.foot] = Foot::planted_at(p),
+        for k in 0..self.legs.len() {
+            let rig = self.legs[k].rig;
+            let p = self.rest_target(&rig, rot, ground);
+            let leg = &mut self.legs[k];
+            leg.rest_prev = p;
+            match rig.kind {
+                LimbKind::HangingLeg => leg.hang = p,
+                _ => self.feet[rig.foot] = Foot::planted_at(p),
             }
         }
         // Damped bones start at their rest world rotation.
         let rest = c.skeleton.rest_model();
-        for (j, m) in self.modes.iter().enumerate() {
-            if let Mode::Damped { slot, .. } = m {
+        for (j, joint) in self.joints.iter_mut().enumerate() {
+            if let Mode::Damped { .. } = joint.mode {
                 let (_, r, _) = rest[j].to_scale_rotation_translation();
-                self.damp[*slot] = rot * r;
+                joint.damp = rot * r;
             }
         }
         self.speed = 0.0;
@@ -410,8 +471,9 @@ impl Animator {
     /// If `pose` was not made for this creature.
     pub fn tick<G: Ground + ?Sized>(&mut self, c: &Creature, ground: &G, control: Control, pose: &mut Pose) {
         let h = self.step;
-        let sk = &c.skeleton;
-        assert!(pose.local.len() == sk.len() && pose.world.len() == sk.len(), "pose made for another creature");
+        let n = self.joints.len();
+        debug_assert_eq!(c.skeleton.len(), n, "animator made for another creature");
+        assert!(pose.local.len() == n && pose.world.len() == n, "pose made for another creature");
         self.ticks += 1;
         let t = self.time() as f32;
         let len = self.body_length;
@@ -420,9 +482,9 @@ impl Animator {
         let want = control.forward.max(0.0);
         if self.factors.0 != h {
             self.factors = (h, [0.25, 0.2, 0.08, 0.15, 0.1].map(|tau| damped::follow_factor(h, tau)));
-            for m in &self.modes {
-                if let Mode::Damped { slot, tau, .. } = *m {
-                    self.damp_factor[slot] = damped::follow_factor(h, tau);
+            for j in &mut self.joints {
+                if let Mode::Damped { tau, .. } = j.mode {
+                    j.damp_factor = damped::follow_factor(h, tau);
                 }
             }
         }
@@ -440,13 +502,13 @@ impl Animator {
         let base = self.position.with_y(0.0);
         let mut sum = 0.0;
         let mut k = 0.0;
-        for (i, leg) in self.legs.iter().enumerate() {
-            let b = base + rot * leg.rest_tip.with_y(0.0);
-            self.rest_now[i] = if leg.kind == LimbKind::Leg {
+        for leg in &mut self.legs {
+            let b = base + rot * leg.rig.rest_tip.with_y(0.0);
+            leg.rest_now = if leg.rig.kind == LimbKind::Leg {
                 let g = ground.height_or(b.x, b.z, self.body_y);
                 sum += g;
                 k += 1.0;
-                b.with_y(g + leg.rest_tip.y)
+                b.with_y(g + leg.rig.rest_tip.y)
             } else {
                 b
             };
@@ -466,33 +528,24 @@ impl Animator {
         };
         self.body_y += (ground_y - self.body_y) * f_body;
 
-        pose.local.copy_from_slice(&sk.rest);
-        let mut bob = 0.0;
-        let size = c.scale;
-
+        // This tick's procedural motions, applied to each joint's rest pose below.
+        let size = self.scale;
+        let (mut breath, mut wave, mut flap, mut sway, mut bob) = (0.0, None, None, 0.0, 0.0);
         match self.kind {
             crate::Kind::Walking => {
                 // Breathing: a slow bob of the body, larger for larger creatures.
-                let breath = 0.006 * len * (std::f32::consts::TAU * 0.35 * t).sin();
-                pose.local[self.spine0].translation.y += breath;
-                pose.local[self.spine0].rotation *= Quat::from_rotation_z(self.roll);
+                breath = 0.006 * len * (std::f32::consts::TAU * 0.35 * t).sin();
                 if self.slither {
                     // Lateral undulation: a travelling wave, faster and wider with speed.
                     let freq = 0.6 + 1.4 * pace;
                     let amp = 0.05 + 0.2 * pace.min(1.0);
-                    for (i, &j) in self.spine.iter().enumerate() {
-                        let phase = std::f32::consts::TAU * freq * t - 0.9 * i as f32;
-                        pose.local[j].rotation *= Quat::from_rotation_y(amp * phase.sin());
-                    }
+                    wave = Some((freq, amp));
                 }
             }
             crate::Kind::Flying => {
                 let (freq, amp) = if self.buzzing { (12.0, 0.6) } else { (2.2 / size.sqrt(), 0.75) };
                 let phase = std::f32::consts::TAU * freq * t;
-                let flap = amp * phase.sin();
-                for &(j, sign) in &self.wings {
-                    pose.local[j].rotation *= Quat::from_rotation_z(sign * flap);
-                }
+                flap = Some(amp * phase.sin());
                 bob = if self.buzzing {
                     // Buzzing flyers hover in place and hold still when they move forward.
                     0.04 * len * (std::f32::consts::TAU * 0.9 * t).sin() * (1.0 - pace.min(1.0))
@@ -504,47 +557,68 @@ impl Animator {
             crate::Kind::Swimming => {
                 let freq = 0.45 + 1.1 * pace;
                 let amp = 0.06 + 0.22 * pace.min(1.2);
-                let sway = amp * (std::f32::consts::TAU * freq * t).sin();
-                pose.local[self.spine0].rotation *= Quat::from_rotation_y(sway);
+                sway = amp * (std::f32::consts::TAU * freq * t).sin();
             }
         }
-        // Turning bends neck and tail towards the turn, more for longer spines.
+        // Turning bends neck and tail towards the turn, more for longer spines; a swimmer's
+        // spine bends half as much the other way.
         let bend = self.turn.clamp(-1.5, 1.5) * 0.07;
-        if bend != 0.0 {
-            let q = Quat::from_rotation_y(bend);
-            for &j in self.neck.iter().chain(&self.tail) {
-                pose.local[j].rotation *= q;
-            }
-            if self.kind == crate::Kind::Swimming {
-                let q = Quat::from_rotation_y(-0.5 * bend);
-                for &j in c.spine.iter().skip(1) {
-                    pose.local[j].rotation *= q;
-                }
-            }
-        }
-        pose.local[0] =
+        let (q_bend, q_counter) = (Quat::from_rotation_y(bend), Quat::from_rotation_y(-0.5 * bend));
+        let root =
             Transform { translation: Vec3::new(self.position.x, self.body_y + bob, self.position.z), rotation: rot };
 
-        // Forward pass; damped bones follow their parents with lag.
-        for i in 0..sk.len() {
-            let parent = sk.parents[i];
-            if let (Mode::Damped { slot, max_lag, .. }, Some(p)) = (self.modes[i], parent) {
-                let prot = self.rot[p];
-                let target = prot * pose.local[i].rotation;
-                let s = damped::follow_by(self.damp[slot], target, self.damp_factor[slot], max_lag);
-                self.damp[slot] = s;
-                pose.local[i].rotation = (prot.inverse() * s).normalize();
+        // One pass over the joints, parents first: each joint's local transform is its rest
+        // pose moved by this tick's motions, then composed with its parent's; damped bones
+        // follow their parents with lag.
+        for i in 0..n {
+            let j = self.joints[i];
+            let mut local = j.rest;
+            if i == self.spine0 {
+                match self.kind {
+                    crate::Kind::Walking => {
+                        local.translation.y += breath;
+                        local.rotation *= Quat::from_rotation_z(self.roll);
+                    }
+                    crate::Kind::Swimming => local.rotation *= Quat::from_rotation_y(sway),
+                    crate::Kind::Flying => {}
+                }
             }
-            if matches!(self.modes[i], Mode::Ik) {
+            if let (Some((freq, amp)), Some(w)) = (wave, j.moves.wave) {
+                let phase = std::f32::consts::TAU * freq * t - 0.9 * f32::from(w);
+                local.rotation *= Quat::from_rotation_y(amp * phase.sin());
+            }
+            if let (Some(flap), Some(sign)) = (flap, j.moves.flap) {
+                local.rotation *= Quat::from_rotation_z(sign * flap);
+            }
+            if bend != 0.0 {
+                if j.moves.bend {
+                    local.rotation *= q_bend;
+                }
+                if j.moves.counter {
+                    local.rotation *= q_counter;
+                }
+            }
+            if i == 0 {
+                local = root;
+            }
+            let parent = (j.parent != NO_PARENT).then_some(j.parent as usize);
+            if let (Mode::Damped { max_lag, .. }, Some(p)) = (j.mode, parent) {
+                let prot = self.joints[p].rot;
+                let target = prot * local.rotation;
+                let s = damped::follow_by(j.damp, target, j.damp_factor, max_lag);
+                self.joints[i].damp = s;
+                local.rotation = (prot.inverse() * s).normalize();
+            }
+            pose.local[i] = local;
+            if matches!(j.mode, Mode::Ik) {
                 continue;
             }
             // Rigid transforms compose as rotation and translation; one matrix per joint.
-            let local = pose.local[i];
             let (r, t) = match parent {
-                Some(p) => (self.rot[p] * local.rotation, pose.world[p].transform_point3(local.translation)),
+                Some(p) => (self.joints[p].rot * local.rotation, pose.world[p].transform_point3(local.translation)),
                 None => (local.rotation, local.translation),
             };
-            self.rot[i] = r;
+            self.joints[i].rot = r;
             pose.world[i] = Affine3A::from_rotation_translation(r, t);
         }
 
@@ -552,27 +626,25 @@ impl Animator {
         let mut roll_sum = 0.0;
         let mut roll_n = 0.0;
         for k in 0..self.legs.len() {
-            let leg = self.legs[k];
+            let Leg { rig: leg, rest_now, rest_prev, .. } = self.legs[k];
             let hip = pose.world[leg.parent].transform_point3(pose.local[leg.upper].translation);
-            let mut rest = self.rest_now[k];
+            let mut rest = rest_now;
             if leg.kind != LimbKind::Leg {
                 rest.y = self.body_y + leg.rest_tip.y;
             }
-            let rest_prev = self.rest_prev[k];
-            self.rest_prev[k] = rest;
+            self.legs[k].rest_prev = rest;
             let target = match leg.kind {
                 LimbKind::HangingLeg => {
-                    let p = self.hang[leg.foot];
+                    let p = self.legs[k].hang;
                     let next = p + (rest - p) * f_hang;
-                    self.hang[leg.foot] = next;
+                    self.legs[k].hang = next;
                     next
                 }
                 LimbKind::Leg | LimbKind::Arm => {
                     let partner_planted = !self.feet[leg.waits.0].stepping;
                     // A foot near full stretch stops waiting on its diagonal (never on its
                     // partner: a pair's two feet do not swing together).
-                    let diagonal_planted =
-                        leg.waits.1.is_none_or(|d| !self.feet[d].stepping) || self.strained[leg.foot];
+                    let diagonal_planted = leg.waits.1.is_none_or(|d| !self.feet[d].stepping) || self.legs[k].strained;
                     let foot = self.feet[leg.foot];
                     // Moving, a foot's stance runs from up to three quarter steps ahead of its
                     // rest point to a quarter step behind it: a window of half a step around a
@@ -603,7 +675,7 @@ impl Animator {
                     // Progress never stalls: a swing lasts at most 1.25 stances at this speed, so
                     // a turn or a stop, which slow the approach, still land the foot.
                     let mut min_rate = 1.6 * u / leg.step.max(1e-6);
-                    if self.strained[leg.waits.0] {
+                    if self.legs[leg.partner].strained {
                         // The partner is near full stretch: land sooner.
                         min_rate = min_rate.max(STATIONARY_RATE) * 3.0;
                     }
@@ -626,7 +698,7 @@ impl Animator {
             let (knee, tip) = ik::solve(hip, target, leg.l1, leg.l2, pole);
             if matches!(leg.kind, LimbKind::Leg | LimbKind::Arm) {
                 let reach = 0.95 * (leg.l1 + leg.l2);
-                self.strained[leg.foot] = hip.distance_squared(target) > reach * reach;
+                self.legs[k].strained = hip.distance_squared(target) > reach * reach;
             }
             self.aim(pose, leg, knee, tip, rot);
             if leg.kind == LimbKind::Leg {
@@ -650,7 +722,7 @@ impl Animator {
         // directly rather than composed from its parent's (unit quaternions multiplied a few
         // times per tick, from rest each tick, need no renormalising).
         let parent = pose.world[leg.parent];
-        let prot = self.rot[leg.parent];
+        let prot = self.joints[leg.parent].rot;
         let hip = parent.transform_point3(pose.local[leg.upper].translation);
         let w_upper_rest = prot * pose.local[leg.upper].rotation;
         // IK keeps bone lengths exactly, so dividing by them normalises.
