@@ -563,7 +563,8 @@ impl Animator {
         // Turning bends neck and tail towards the turn, more for longer spines; a swimmer's
         // spine bends half as much the other way.
         let bend = self.turn.clamp(-1.5, 1.5) * 0.07;
-        let (q_bend, q_counter) = (Quat::from_rotation_y(bend), Quat::from_rotation_y(-0.5 * bend));
+        let q_bend = (bend != 0.0).then(|| Quat::from_rotation_y(bend));
+        let q_counter = (bend != 0.0 && self.kind == crate::Kind::Swimming).then(|| Quat::from_rotation_y(-0.5 * bend));
         let root =
             Transform { translation: Vec3::new(self.position.x, self.body_y + bob, self.position.z), rotation: rot };
 
@@ -590,13 +591,11 @@ impl Animator {
             if let (Some(flap), Some(sign)) = (flap, j.moves.flap) {
                 local.rotation *= Quat::from_rotation_z(sign * flap);
             }
-            if bend != 0.0 {
-                if j.moves.bend {
-                    local.rotation *= q_bend;
-                }
-                if j.moves.counter {
-                    local.rotation *= q_counter;
-                }
+            if let (Some(q), true) = (q_bend, j.moves.bend) {
+                local.rotation *= q;
+            }
+            if let (Some(q), true) = (q_counter, j.moves.counter) {
+                local.rotation *= q;
             }
             if i == 0 {
                 local = root;
