@@ -11,7 +11,7 @@ use bevy::transform::components::Transform;
 use creature::{Animator, Control, Creature, Ground, Pose};
 
 use crate::ground::CreatureGround;
-use crate::spawn::{CreatureJoint, CreatureRig};
+use crate::spawn::CreatureJoint;
 
 /// What a creature is asked to do, the only input: set it from your game's controls or AI.
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
@@ -147,13 +147,13 @@ pub enum CreatureSystems {
 }
 
 /// What [`tick_creatures`] reads and writes: the creatures (animator, control, root-motion
-/// `Transform`, rig) and their joint entities' `Transform`s.
+/// `Transform`) and their joint entities' `Transform`s.
 #[derive(SystemParam)]
 pub struct CreatureTicks<'w, 's> {
     creatures: Query<
         'w,
         's,
-        (&'static mut CreatureAnimator, &'static CreatureControl, &'static mut Transform, Option<&'static CreatureRig>),
+        (&'static mut CreatureAnimator, &'static CreatureControl, &'static mut Transform),
         Without<CreatureJoint>,
     >,
     joints: Query<'w, 's, (&'static CreatureJoint, &'static mut Transform)>,
@@ -193,7 +193,7 @@ pub struct CreatureTicks<'w, 's> {
 /// their table, so the pass looks a creature up once a run of its joints, not once a joint.
 pub fn tick_creatures<G: Ground + Sync + ?Sized>(ground: &G, step: f32, ticks: &mut CreatureTicks) {
     ticks.gather_new();
-    ticks.creatures.par_iter_mut().for_each(|(mut anim, control, mut transform, _)| {
+    ticks.creatures.par_iter_mut().for_each(|(mut anim, control, mut transform)| {
         anim.tick(ground, (*control).into(), step, &mut transform);
     });
     let creatures = &ticks.creatures;
@@ -264,7 +264,7 @@ pub(crate) fn tick(time: Res<Time>, ground: Res<CreatureGround>, mut ticks: Crea
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spawn::{CreatureGenome, build_creature};
+    use crate::spawn::{CreatureGenome, CreatureRig, build_creature};
     use bevy::ecs::system::RunSystemOnce;
     use creature::{Flat, Kind};
 

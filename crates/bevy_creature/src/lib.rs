@@ -34,9 +34,9 @@
 //!   [`CreatureAnimator`] and a [`CreatureControl`].
 //! - **Driving**: in `FixedUpdate` the core's [`creature::Animator`] ticks once a fixed step
 //!   and its pose is written to the joints' `Transform`s ([`CreatureSystems::Tick`]), before
-//!   `PostUpdate`'s transform propagation. Nothing
-//!   is re-implemented here. The creature entity's `Transform` is the root motion: on the
-//!   ground under the creature, turned to its heading. [`CreatureControl`] (forward speed,
+//!   `PostUpdate`'s transform propagation. Nothing is re-implemented here. The creature
+//!   entity's `Transform` is the root motion: on the ground under the creature, turned to its
+//!   heading. [`CreatureControl`] (forward speed,
 //!   turn rate) is the only input.
 //! - **Ground**: creatures ask the [`CreatureGround`] resource (flat `y = 0` by default).
 //!   [`HeightFieldGround`] and [`terrain_mesh`] give a terrain whose drawn triangles are the
