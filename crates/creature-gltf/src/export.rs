@@ -256,25 +256,81 @@ fn glb(json: &[u8], mut bin: Vec<u8>) -> Vec<u8> {
 
 /// Writes `bytes` to `path` atomically: to a temporary file beside it, then renamed into
 /// place, so a failure never leaves a partial file at `path`.
+///
+/// As other tools do, a symbolic link at `path` is followed and the file it points to is
+/// replaced (the link stays), and a path that is not a regular file (a character device such
+/// as `/dev/null`, a FIFO) is written to directly, never replaced. A directory is an error.
+/// The temporary file (`.creature-<pid>-<n>.tmp`, short whatever the target's name) is
+/// removed on error.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
     let err = |source| ExportError::Write { path: path.display().to_string(), source };
-    let dir = match path.parent() {
+    let target = resolve_links(path).map_err(err)?;
+    match std::fs::metadata(&target) {
+        Ok(m) if m.is_dir() => return Err(err(std::io::Error::other("it is a directory"))),
+        Ok(m) if !m.is_file() => {
+            // A device or a FIFO: write through, as a shell redirection does.
+            let mut f = std::fs::OpenOptions::new().write(true).open(&target).map_err(err)?;
+            return f.write_all(bytes).and_then(|()| f.flush()).map_err(err);
+        }
+        _ => {}
+    }
+    let dir = match target.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => std::path::PathBuf::from("."),
     };
-    let name = path.file_name().ok_or_else(|| err(std::io::Error::other("the path has no file name")))?;
-    let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
+    if target.file_name().is_none() {
+        return Err(err(std::io::Error::other("the path has no file name")));
+    }
+    let (tmp, mut f) = temp_file(&dir).map_err(err)?;
     let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
+        if let Ok(m) = std::fs::metadata(&target) {
+            // Replacing a file keeps its permissions.
+            f.set_permissions(m.permissions())?;
+        }
         f.sync_all()?;
-        std::fs::rename(&tmp, path)
+        drop(f);
+        std::fs::rename(&tmp, &target)
     })();
     if let Err(e) = result {
         let _ = std::fs::remove_file(&tmp);
         return Err(err(e));
     }
     Ok(())
+}
+
+/// Follows symbolic links at the last component of `path` (dangling ones too: their target
+/// is where the file goes).
+fn resolve_links(path: &Path) -> std::io::Result<std::path::PathBuf> {
+    let mut p = path.to_path_buf();
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let link = std::fs::read_link(&p)?;
+                p = match p.parent() {
+                    Some(dir) if link.is_relative() => dir.join(link),
+                    _ => link,
+                };
+            }
+            _ => return Ok(p),
+        }
+    }
+    Err(std::io::Error::other("too many levels of symbolic links"))
+}
+
+/// Creates a new, short-named temporary file in `dir`.
+fn temp_file(dir: &Path) -> std::io::Result<(std::path::PathBuf, std::fs::File)> {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    loop {
+        let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let tmp = dir.join(format!(".creature-{}-{n}.tmp", std::process::id()));
+        match std::fs::OpenOptions::new().write(true).create_new(true).open(&tmp) {
+            Ok(f) => return Ok((tmp, f)),
+            // Left behind by an earlier process with the same id: try the next number.
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && n < 1_000_000 => {}
+            Err(e) => return Err(e),
+        }
+    }
 }
 
 /// Writes the creature as a `.glb` file, atomically (see [`to_glb`]).
