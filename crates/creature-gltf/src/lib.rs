@@ -21,4 +21,4 @@ mod export;
 mod summary;
 
 pub use export::{EXTRAS_KEY, ExportError, ExportOptions, to_glb, to_glb_with, write_atomic, write_glb};
-pub use summary::{Summary, read_summary};
+pub use summary::{MAX_ERROR_CHARS, Summary, read_summary};
