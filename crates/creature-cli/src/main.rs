@@ -93,40 +93,190 @@ enum Command {
     },
 }
 
+/// Why a subcommand stopped early.
+enum Failure {
+    /// A problem to report on one line of standard error (exit status 1).
+    Message(String),
+    /// Standard output was closed by its reader (`| head`): stop quietly.
+    ClosedPipe,
+}
+
+impl From<String> for Failure {
+    fn from(msg: String) -> Self {
+        Failure::Message(msg)
+    }
+}
+
+impl From<&str> for Failure {
+    fn from(msg: &str) -> Self {
+        Failure::Message(msg.to_owned())
+    }
+}
+
+/// The longest error line, in characters, whatever the input that it quotes.
+const MAX_ERROR_CHARS: usize = 300;
+
+/// Quoted input kept in an error line, in characters.
+const QUOTE_KEEP: usize = 40;
+
+/// `msg` as one line of at most [`MAX_ERROR_CHARS`] characters: control characters (line
+/// breaks too) become spaces, a quoted span (`"…"`, `'…'` or `` `…` ``) keeps its first
+/// [`QUOTE_KEEP`] characters, and what is left over the limit is cut.
+fn bounded(msg: &str) -> String {
+    let mut out = String::with_capacity(msg.len().min(4 * MAX_ERROR_CHARS));
+    let mut quote: Option<char> = None;
+    let mut kept = 0usize;
+    let mut escaped = false;
+    let mut chars = msg.chars().peekable();
+    let mut prev = ' ';
+    while let Some(c) = chars.next() {
+        let ch = if c.is_control() { ' ' } else { c };
+        match quote {
+            Some(q) if ch == q && !escaped => {
+                if kept > QUOTE_KEEP {
+                    out.push('…');
+                }
+                out.push(ch);
+                quote = None;
+            }
+            Some(_) => {
+                escaped = !escaped && ch == '\\';
+                if kept < QUOTE_KEEP {
+                    out.push(ch);
+                }
+                kept += 1;
+            }
+            None => {
+                // A single quote opens a span only where it cannot be an apostrophe.
+                let opens = ch == '"' || ch == '`' || (ch == '\'' && !prev.is_alphanumeric());
+                if opens && chars.peek().is_some() {
+                    quote = Some(ch);
+                    kept = 0;
+                    escaped = false;
+                }
+                out.push(ch);
+            }
+        }
+        prev = ch;
+        // Past this many bytes there are more than enough characters.
+        if out.len() > 4 * MAX_ERROR_CHARS {
+            break;
+        }
+    }
+    if quote.is_some() && kept > QUOTE_KEEP {
+        out.push('…');
+    }
+    if out.chars().count() > MAX_ERROR_CHARS {
+        out = out.chars().take(MAX_ERROR_CHARS - 1).collect();
+        out.push('…');
+    }
+    out
+}
+
+/// Prints one line on standard error, bounded; a closed or full standard error is ignored
+/// (there is nowhere left to report it).
+fn say(msg: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "{}", bounded(&format!("creature: {msg}")));
+}
+
+/// Writes `text` to standard output: the one way this program prints results.
+fn emit(text: &str) -> Result<(), Failure> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes()).and_then(|()| out.flush()).map_err(stdout_failure)
+}
+
+fn stdout_failure(e: std::io::Error) -> Failure {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        Failure::ClosedPipe
+    } else {
+        Failure::Message(format!("cannot write to standard output: {e}"))
+    }
+}
+
+/// A clap error as one line that names the problem (and the argument), without the usage
+/// block and the "For more information" hint.
+fn usage_line(e: &clap::Error) -> String {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    if e.kind() == ErrorKind::MissingRequiredArgument
+        && let Some(ContextValue::Strings(args)) = e.get(ContextKind::InvalidArg)
+    {
+        // "--output <OUTPUT>" names the argument as "--output"; a positional keeps "<FILE>".
+        let names: Vec<&str> = args.iter().map(|a| a.split_whitespace().next().unwrap_or(a)).collect();
+        let s = if names.len() == 1 { "" } else { "s" };
+        return format!("missing required argument{s} {}", names.join(", "));
+    }
+    let text = e.to_string();
+    let lines: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty())
+        .collect();
+    let mut line = String::new();
+    for l in lines {
+        if !line.is_empty() {
+            line.push_str(if l.starts_with("tip:") { "; " } else { " " });
+        }
+        line.push_str(l);
+    }
+    let line = line.trim_start_matches("error: ");
+    if line.is_empty() { "invalid arguments".to_owned() } else { line.to_owned() }
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
             use clap::error::ErrorKind;
-            if matches!(
-                e.kind(),
-                ErrorKind::DisplayHelp
-                    | ErrorKind::DisplayVersion
-                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
-            ) {
-                let _ = e.print();
-                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+            return match e.kind() {
+                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => match e.print() {
+                    Ok(()) => ExitCode::SUCCESS,
+                    Err(io) => finish(Err(stdout_failure(io))),
+                },
+                ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+                    let _ = e.print();
                     ExitCode::from(2)
-                } else {
-                    ExitCode::SUCCESS
-                };
-            }
-            let text = e.to_string();
-            let first = text.lines().next().unwrap_or("invalid arguments").trim_start_matches("error: ");
-            eprintln!("creature: error: {first} (see 'creature --help')");
-            return ExitCode::from(2);
+                }
+                _ => {
+                    say(&format!("error: {} (see 'creature --help')", usage_line(&e)));
+                    ExitCode::from(2)
+                }
+            };
         }
     };
-    match run(cli.command) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(msg) => {
-            eprintln!("creature: error: {msg}");
+    finish(run(cli.command))
+}
+
+fn finish(r: Result<(), Failure>) -> ExitCode {
+    match r {
+        Ok(()) | Err(Failure::ClosedPipe) => ExitCode::SUCCESS,
+        Err(Failure::Message(msg)) => {
+            say(&format!("error: {msg}"));
             ExitCode::FAILURE
         }
     }
 }
 
-fn run(cmd: Command) -> Result<(), String> {
+/// Largest `.glb` that `inspect` reads (creatures are a few hundred KB).
+const MAX_GLB_BYTES: u64 = 256 << 20;
+
+/// Largest genome file that `new --genome` reads.
+const MAX_GENOME_BYTES: u64 = 16 << 20;
+
+/// Reads at most `limit` bytes of `path`; a longer file (or an endless device) is an error.
+fn read_limited(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?.take(limit + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(std::io::Error::other(format!("the file is larger than {} MiB", limit >> 20)));
+    }
+    Ok(bytes)
+}
+
+fn run(cmd: Command) -> Result<(), Failure> {
     match cmd {
         Command::New { kind, seed, genome, output } => {
             let genome = match genome {
@@ -134,7 +284,7 @@ fn run(cmd: Command) -> Result<(), String> {
                 None => {
                     let seed = seed.unwrap_or_else(|| {
                         let s = random_seed();
-                        eprintln!("creature: no --seed given, using seed {s}");
+                        say(&format!("no --seed given, using seed {s}"));
                         s
                     });
                     Genome::sample(kind, seed)
@@ -142,23 +292,29 @@ fn run(cmd: Command) -> Result<(), String> {
             };
             let c = creature::try_build(&genome).map_err(|e| e.to_string())?;
             creature_gltf::write_glb(&c, &output).map_err(|e| e.to_string())?;
-            println!("{}", one_line(&c, &output));
-            Ok(())
+            emit(&format!("{}\n", one_line(&c, &output)))
         }
-        Command::Genome { kind, seed } => {
-            println!("{}", Genome::sample(kind, seed).to_json());
-            Ok(())
-        }
+        Command::Genome { kind, seed } => emit(&format!("{}\n", Genome::sample(kind, seed).to_json())),
         Command::Inspect { file } => {
-            let bytes = std::fs::read(&file).map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+            let bytes =
+                read_limited(&file, MAX_GLB_BYTES).map_err(|e| format!("cannot read {}: {e}", file.display()))?;
             let s = creature_gltf::read_summary(&bytes).map_err(|e| format!("{}: {e}", file.display()))?;
-            print!("{}", inspect_text(&file, &s));
-            Ok(())
+            emit(&inspect_text(&file, &s))
         }
         Command::Batch { kind, count, start, out } => batch(kind, count, start, &out),
         Command::Audit { kind, count, start, thesis, motion } => audit(kind, count, start, thesis, motion),
         Command::Bench { count } => bench(count),
     }
+}
+
+/// The last of `count` seeds from `start`, when `count` is at least 1 and it fits in a u64.
+fn last_seed(start: u64, count: u64) -> Result<u64, String> {
+    if count == 0 {
+        return Err("--count must be at least 1".into());
+    }
+    start
+        .checked_add(count - 1)
+        .ok_or_else(|| format!("--start {start} plus --count {count} runs past the largest seed, {}", u64::MAX))
 }
 
 fn random_seed() -> u64 {
@@ -171,7 +327,9 @@ fn random_seed() -> u64 {
 }
 
 fn read_genome(path: &Path) -> Result<Genome, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read genome file {}: {e}", path.display()))?;
+    let cannot = |e: &dyn std::fmt::Display| format!("cannot read genome file {}: {e}", path.display());
+    let bytes = read_limited(path, MAX_GENOME_BYTES).map_err(|e| cannot(&e))?;
+    let text = String::from_utf8(bytes).map_err(|_| cannot(&"it is not UTF-8 text"))?;
     Genome::from_json(&text).map_err(|e| format!("genome file {}: {e}", path.display()))
 }
 
@@ -189,6 +347,12 @@ fn one_line(c: &Creature, path: &Path) -> String {
     )
 }
 
+/// A name from a file as printed: control characters (a terminal's escape sequences, line
+/// breaks) escaped, so that a hostile file cannot redraw the terminal or add lines.
+fn printable(name: &str) -> String {
+    if name.chars().any(char::is_control) { name.escape_debug().to_string() } else { name.to_owned() }
+}
+
 fn inspect_text(file: &Path, s: &creature_gltf::Summary) -> String {
     use std::fmt::Write;
     let mut o = String::new();
@@ -203,7 +367,8 @@ fn inspect_text(file: &Path, s: &creature_gltf::Summary) -> String {
     }
     let _ = writeln!(o, "vertices     {}", s.vertices);
     let _ = writeln!(o, "triangles    {}", s.triangles);
-    let _ = writeln!(o, "joints       {}: {}", s.joints, s.joint_names.join(" "));
+    let names: Vec<String> = s.joint_names.iter().map(|n| printable(n)).collect();
+    let _ = writeln!(o, "joints       {}: {}", s.joints, names.join(" "));
     let _ = writeln!(o, "sockets      {}", s.sockets.len());
     for (k, v) in &s.figures {
         let unit = match k.as_str() {
@@ -213,7 +378,8 @@ fn inspect_text(file: &Path, s: &creature_gltf::Summary) -> String {
         };
         let _ = writeln!(o, "{:<12} {v:.3}{unit}", k.replace('_', " "));
     }
-    let anims = if s.animations.is_empty() { "none".to_owned() } else { s.animations.join(" ") };
+    let anims: Vec<String> = s.animations.iter().map(|n| printable(n)).collect();
+    let anims = if anims.is_empty() { "none".to_owned() } else { anims.join(" ") };
     let _ = writeln!(o, "animations   {anims}");
     match &s.genome {
         Some(g) => {
@@ -233,18 +399,20 @@ fn inspect_text(file: &Path, s: &creature_gltf::Summary) -> String {
     o
 }
 
-fn batch(kind: Kind, count: u64, start: u64, out: &Path) -> Result<(), String> {
-    if count == 0 {
-        return Err("--count must be at least 1".into());
+fn batch(kind: Kind, count: u64, start: u64, out: &Path) -> Result<(), Failure> {
+    last_seed(start, count)?;
+    if out.exists() && !out.is_dir() {
+        return Err(format!("cannot write to {}: it exists and is not a directory", out.display()).into());
     }
-    let end = start.checked_add(count).ok_or("--start plus --count overflows")?;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create directory {}: {e}", out.display()))?;
     let bar = progress(count, "creatures");
     let done = AtomicUsize::new(0);
-    let results: Vec<Result<(u64, String), String>> = (start..end)
+    // Offsets from `start`, so that the last seed may be u64::MAX.
+    let results: Vec<Result<(u64, String), String>> = (0..count)
         .into_par_iter()
-        .map(|seed| {
-            let c = creature::build(&Genome::sample(kind, seed));
+        .map(|i| {
+            let seed = start + i;
+            let c = creature::try_build(&Genome::sample(kind, seed)).map_err(|e| format!("seed {seed}: {e}"))?;
             let name = format!("{kind}_{seed:06}.glb");
             let r = creature_gltf::write_glb(&c, &out.join(&name)).map_err(|e| e.to_string());
             done.fetch_add(1, Ordering::Relaxed);
@@ -261,8 +429,7 @@ fn batch(kind: Kind, count: u64, start: u64, out: &Path) -> Result<(), String> {
     let json = serde_json::to_string_pretty(&serde_json::json!({ "kind": kind.name(), "creatures": index }))
         .map_err(|e| e.to_string())?;
     creature_gltf::write_atomic(&out.join("index.json"), json.as_bytes()).map_err(|e| e.to_string())?;
-    println!("wrote {} creatures and index.json to {}", done.load(Ordering::Relaxed), out.display());
-    Ok(())
+    emit(&format!("wrote {} creatures and index.json to {}\n", done.load(Ordering::Relaxed), out.display()))
 }
 
 fn progress(count: u64, what: &str) -> indicatif::ProgressBar {
@@ -276,23 +443,23 @@ fn progress(count: u64, what: &str) -> indicatif::ProgressBar {
     bar
 }
 
-fn audit(kind: Kind, count: u64, start: u64, thesis: bool, motion: bool) -> Result<(), String> {
+fn audit(kind: Kind, count: u64, start: u64, thesis: bool, motion: bool) -> Result<(), Failure> {
     use creature::quality;
-    if count == 0 {
-        return Err("--count must be at least 1".into());
-    }
-    let end = start.checked_add(count).ok_or("--start plus --count overflows")?;
+    use std::fmt::Write;
+    let last = last_seed(start, count)?;
     let bar = progress(count, "creatures");
-    let results: Vec<(u64, Vec<quality::Check>)> = (start..end)
+    // Offsets from `start`, so that the last seed may be u64::MAX.
+    let results: Result<Vec<(u64, Vec<quality::Check>)>, String> = (0..count)
         .into_par_iter()
-        .map(|seed| {
+        .map(|i| {
+            let seed = start + i;
             let fixes = if thesis {
                 creature::attach::walking::Fixes { balance: false, low_sockets: false, sized_overlap: false }
             } else {
                 creature::attach::walking::Fixes::default()
             };
-            let c =
-                creature::build::try_build_with(&Genome::sample(kind, seed), fixes).expect("sampled genomes are valid");
+            let c = creature::build::try_build_with(&Genome::sample(kind, seed), fixes)
+                .map_err(|e| format!("seed {seed}: {e}"))?;
             let mut checks = quality::audit(&c).to_vec();
             if motion {
                 let flat = quality::motion(&c, &creature::Flat::default(), 20.0);
@@ -304,10 +471,11 @@ fn audit(kind: Kind, count: u64, start: u64, thesis: bool, motion: bool) -> Resu
                 );
             }
             bar.inc(1);
-            (seed, checks)
+            Ok((seed, checks))
         })
         .collect();
     bar.finish_and_clear();
+    let results = results?;
     let mut names: Vec<&'static str> = quality::CHECKS.to_vec();
     if motion {
         names.extend(quality::MOTION_CHECKS);
@@ -317,19 +485,20 @@ fn audit(kind: Kind, count: u64, start: u64, thesis: bool, motion: bool) -> Resu
         report.add(*seed, checks);
     }
     let how = if thesis { " (thesis placement, fixes off)" } else { "" };
-    println!("audit: {count} {kind} creatures, seeds {start}..{end}{how}");
-    println!("{:<16} {:>9}  worst margins (seed: margin, fraction of body length)", "check", "pass rate");
+    let mut text = format!("audit: {count} {kind} creatures, seeds {start} to {last}{how}\n");
+    let _ = writeln!(text, "{:<16} {:>9}  worst margins (seed: margin, fraction of body length)", "check", "pass rate");
     for c in &report.checks {
         let rate = 100.0 * c.passed as f64 / c.total.max(1) as f64;
         let worst: Vec<String> = c.worst.iter().take(3).map(|(s, m)| format!("{s}: {m:+.4}")).collect();
         let worst = if worst.is_empty() { "n/a for this kind".to_owned() } else { worst.join(", ") };
-        println!("{:<16} {:>8.2}%  {worst}", c.name, rate);
+        let _ = writeln!(text, "{:<16} {:>8.2}%  {worst}", c.name, rate);
     }
+    emit(&text)?;
     if report.all_passed() {
         Ok(())
     } else {
         let failing: Vec<&str> = report.checks.iter().filter(|c| c.passed < c.total).map(|c| c.name).collect();
-        Err(format!("checks below 100%: {}", failing.join(", ")))
+        Err(format!("checks below 100%: {}", failing.join(", ")).into())
     }
 }
 
@@ -338,7 +507,7 @@ fn median(mut v: Vec<f64>) -> f64 {
     if v.is_empty() { 0.0 } else { v[v.len() / 2] }
 }
 
-fn bench(count: u64) -> Result<(), String> {
+fn bench(count: u64) -> Result<(), Failure> {
     use creature::{Animator, Control, Flat, Pose};
     use std::time::Instant;
     if count == 0 {
@@ -396,6 +565,5 @@ fn bench(count: u64) -> Result<(), String> {
         "threads": 1,
         "kinds": kinds,
     });
-    println!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
-    Ok(())
+    emit(&format!("{}\n", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?))
 }

@@ -130,3 +130,332 @@ fn unwritable_output_is_an_error_with_nothing_half_written() {
     assert!(left.is_empty(), "nothing left behind: {left:?}");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+// ---- Hardening: output streams, usage errors, seeds, output paths, hostile files ----
+
+/// One line of at most 300 characters on stderr, no panic, and the given exit code.
+fn assert_bounded_error(o: &Output, code: i32, needle: &str) {
+    let e = stderr(o);
+    assert_eq!(o.status.code(), Some(code), "exit code, stderr {e:?}");
+    assert_eq!(e.trim_end().lines().count(), 1, "one line: {e:?}");
+    assert!(e.trim_end().chars().count() <= 300, "bounded: {} chars", e.chars().count());
+    assert!(e.contains(needle), "{e:?} should mention {needle:?}");
+    assert!(!e.contains("panicked"), "{e}");
+}
+
+fn creature_with_stdout(args: &[&str], stdout: impl Into<std::process::Stdio>) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_creature"))
+        .args(args)
+        .stdout(stdout)
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .expect("the binary runs")
+}
+
+#[test]
+fn a_full_disk_on_stdout_is_one_error_line_and_exit_1() {
+    let d = tmpdir("devfull");
+    let glb = d.join("a.glb");
+    assert!(creature(&["new", "-s", "1", "-o", s(&glb)]).status.success());
+    for args in [
+        vec!["genome", "--seed", "1"],
+        vec!["inspect", s(&glb)],
+        vec!["new", "-s", "2", "-o", s(&d.join("b.glb"))],
+        vec!["audit", "--count", "1"],
+        vec!["batch", "--count", "1", "--out", s(&d.join("herd"))],
+    ] {
+        let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+        let o = creature_with_stdout(&args, full);
+        assert_bounded_error(&o, 1, "cannot write to standard output");
+        assert!(stderr(&o).contains("No space left"), "{args:?}: {}", stderr(&o));
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn a_closed_pipe_on_stdout_ends_quietly() {
+    let d = tmpdir("pipe");
+    let glb = d.join("a.glb");
+    assert!(creature(&["new", "-s", "1", "-o", s(&glb)]).status.success());
+    for args in [
+        vec!["genome", "--seed", "1"],
+        vec!["inspect", s(&glb)],
+        vec!["new", "-s", "2", "-o", s(&d.join("b.glb"))],
+        vec!["audit", "--count", "1"],
+        vec!["--help"],
+    ] {
+        // The reading end is closed before the program starts: its first write finds no reader.
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let o = creature_with_stdout(&args, writer);
+        assert_eq!(stderr(&o), "", "{args:?}: nothing on stderr");
+        #[cfg(unix)]
+        {
+            use std::os::unix::process::ExitStatusExt;
+            assert!(o.status.success() || o.status.signal() == Some(13), "{args:?}: {:?}", o.status);
+        }
+        #[cfg(not(unix))]
+        assert!(o.status.success(), "{args:?}: {:?}", o.status);
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn usage_errors_name_the_argument_on_one_line_with_exit_2() {
+    let o = creature(&["new", "--seed", "1"]);
+    assert_bounded_error(&o, 2, "missing required argument --output");
+    let o = creature(&["inspect"]);
+    assert_bounded_error(&o, 2, "missing required argument <FILE>");
+    let o = creature(&["batch", "--out", "x"]);
+    assert_bounded_error(&o, 2, "--count");
+    let o = creature(&["new", "--kind", "crawling", "-o", "x.glb"]);
+    assert_bounded_error(&o, 2, "expected walking, flying or swimming");
+    // clap's tip, on its own line in clap's message, joins the one line.
+    assert_bounded_error(&creature(&["new", "--sed", "1", "-o", "x.glb"]), 2, "similar argument exists: '--seed'");
+    // A long bad value is quoted only in part.
+    let long = "z".repeat(5000);
+    assert_bounded_error(&creature(&["genome", "--seed", &long]), 2, "zzzz");
+
+    for flag in ["--help", "--version"] {
+        let o = creature(&[flag]);
+        assert_eq!(o.status.code(), Some(0), "{flag}");
+        assert!(String::from_utf8_lossy(&o.stdout).contains("creature"), "{flag}");
+        assert_eq!(stderr(&o), "");
+    }
+    let o = creature(&["new", "--help"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("--output"));
+}
+
+#[test]
+fn the_largest_seed_works_for_batch_and_audit_as_for_new() {
+    let max = u64::MAX.to_string();
+    let d = tmpdir("maxseed");
+    let out = d.join("herd");
+    let o = creature(&["batch", "--start", &max, "--count", "1", "--out", s(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let single = d.join("single.glb");
+    assert!(creature(&["new", "-s", &max, "-o", s(&single)]).status.success());
+    let index: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("index.json")).unwrap()).unwrap();
+    assert_eq!(index["creatures"][0]["seed"].as_u64(), Some(u64::MAX));
+    let file = out.join(index["creatures"][0]["file"].as_str().unwrap());
+    assert_eq!(std::fs::read(file).unwrap(), std::fs::read(&single).unwrap());
+
+    let before = (u64::MAX - 1).to_string();
+    let o = creature(&["audit", "--start", &before, "--count", "2"]);
+    // The audit may find a check short of 100% for these seeds (exit 1), but it runs them.
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains(&format!("seeds {before} to {max}")), "{text} {}", stderr(&o));
+    assert!(!stderr(&o).contains("largest seed"), "{}", stderr(&o));
+
+    // One past the end is refused, naming the arguments.
+    assert_bounded_error(&creature(&["audit", "--start", &max, "--count", "2"]), 1, "--count");
+    assert_bounded_error(&creature(&["batch", "--start", &max, "--count", "2", "--out", s(&out)]), 1, "--start");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn a_250_byte_file_name_is_written_and_nothing_else_is_left() {
+    let d = tmpdir("longname");
+    let name = format!("{}.glb", "a".repeat(246));
+    assert_eq!(name.len(), 250);
+    let o = creature(&["new", "-s", "5", "-o", s(&d.join(&name))]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let left: Vec<String> =
+        std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert_eq!(left, vec![name.clone()]);
+    assert_eq!(&std::fs::read(d.join(&name)).unwrap()[0..4], b"glTF");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[cfg(unix)]
+#[test]
+fn output_to_dev_null_writes_through_and_keeps_the_device() {
+    use std::os::unix::fs::FileTypeExt;
+    let o = creature(&["new", "-s", "1", "-o", "/dev/null"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let m = std::fs::symlink_metadata("/dev/null").unwrap();
+    assert!(m.file_type().is_char_device(), "/dev/null is still a character device");
+    // The device takes no temporary file beside it.
+    let strays: Vec<_> = std::fs::read_dir("/dev")
+        .unwrap()
+        .filter_map(Result::ok)
+        .filter(|e| e.file_name().to_string_lossy().starts_with(".creature-"))
+        .collect();
+    assert!(strays.is_empty(), "{strays:?}");
+    // A full device is an error, not a replaced file.
+    let o = creature(&["new", "-s", "1", "-o", "/dev/full"]);
+    assert_bounded_error(&o, 1, "/dev/full");
+    assert!(std::fs::symlink_metadata("/dev/full").unwrap().file_type().is_char_device());
+}
+
+#[cfg(unix)]
+#[test]
+fn output_through_a_symlink_replaces_the_target_and_keeps_the_link() {
+    let d = tmpdir("symlink");
+    let real = d.join("real.glb");
+    let link = d.join("link.glb");
+    std::fs::write(&real, b"old").unwrap();
+    std::os::unix::fs::symlink("real.glb", &link).unwrap();
+    let o = creature(&["new", "-s", "3", "-o", s(&link)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link stays a link");
+    assert_eq!(std::fs::read_link(&link).unwrap(), Path::new("real.glb"));
+    let want = d.join("want.glb");
+    assert!(creature(&["new", "-s", "3", "-o", s(&want)]).status.success());
+    assert_eq!(std::fs::read(&real).unwrap(), std::fs::read(&want).unwrap(), "the target holds the new file");
+
+    // A dangling link: the file it names is created, the link kept.
+    let dangling = d.join("dangling.glb");
+    std::os::unix::fs::symlink(d.join("made.glb"), &dangling).unwrap();
+    assert!(creature(&["new", "-s", "3", "-o", s(&dangling)]).status.success());
+    assert!(std::fs::symlink_metadata(&dangling).unwrap().file_type().is_symlink());
+    assert_eq!(std::fs::read(d.join("made.glb")).unwrap(), std::fs::read(&want).unwrap());
+
+    let mut left: Vec<String> =
+        std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    left.sort();
+    assert_eq!(left, ["dangling.glb", "link.glb", "made.glb", "real.glb", "want.glb"], "no temporary files left");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn batch_and_others_refuse_bad_places_and_counts_on_one_line() {
+    let d = tmpdir("badplaces");
+    let file = d.join("taken");
+    std::fs::write(&file, b"keep me").unwrap();
+    assert_bounded_error(&creature(&["batch", "--count", "1", "--out", s(&file)]), 1, "not a directory");
+    assert_eq!(std::fs::read(&file).unwrap(), b"keep me");
+    assert_bounded_error(&creature(&["batch", "--count", "1", "--out", s(&file.join("sub"))]), 1, "taken/sub");
+    assert_bounded_error(&creature(&["batch", "--count", "1", "--out", "/proc/creature-never"]), 1, "/proc");
+    assert_bounded_error(&creature(&["audit", "--count", "0"]), 1, "--count");
+    assert_bounded_error(&creature(&["bench", "--count", "0"]), 1, "--count");
+    assert_bounded_error(&creature(&["new", "-s", "1", "-o", "/proc/creature-never.glb"]), 1, "/proc");
+    assert_bounded_error(&creature(&["inspect", s(&d)]), 1, "cannot read");
+    // An endless genome file is refused after a bounded read.
+    assert_bounded_error(&creature(&["new", "--genome", "/dev/zero", "-o", s(&d.join("z.glb"))]), 1, "larger than");
+    assert!(!d.join("z.glb").exists());
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+// ---- Broken .glb files: a real export, edited ----
+
+/// The JSON chunk and the BIN chunk of a GLB written by `creature`.
+fn split_glb(glb: &[u8]) -> (serde_json::Value, Vec<u8>) {
+    let json_len = u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize;
+    let json = serde_json::from_slice(&glb[20..20 + json_len]).unwrap();
+    let bin = glb[20 + json_len + 8..].to_vec();
+    (json, bin)
+}
+
+/// A GLB of the JSON and BIN chunks, padded and with correct lengths.
+fn join_glb(json: &serde_json::Value, bin: &[u8]) -> Vec<u8> {
+    let mut j = serde_json::to_vec(json).unwrap();
+    while !j.len().is_multiple_of(4) {
+        j.push(b' ');
+    }
+    let total = 12 + 8 + j.len() + 8 + bin.len();
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(j.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&j);
+    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(bin);
+    out
+}
+
+fn set_header_length(glb: &mut [u8]) {
+    let n = glb.len() as u32;
+    glb[8..12].copy_from_slice(&n.to_le_bytes());
+}
+
+#[test]
+fn broken_glb_files_are_refused_with_one_line_naming_the_problem() {
+    let d = tmpdir("brokenglb");
+    let good = d.join("good.glb");
+    assert!(creature(&["new", "-k", "walking", "-s", "4", "-o", s(&good)]).status.success());
+    let glb = std::fs::read(&good).unwrap();
+    let (json, bin) = split_glb(&glb);
+    assert!(join_glb(&json, &bin).len().is_multiple_of(4));
+    assert!(creature(&["inspect", s(&good)]).status.success());
+    // The unedited round trip reads: the edits below are what breaks each file.
+    let same = d.join("same.glb");
+    std::fs::write(&same, join_glb(&json, &bin)).unwrap();
+    assert!(creature(&["inspect", s(&same)]).status.success(), "{}", stderr(&creature(&["inspect", s(&same)])));
+
+    let edit = |f: &dyn Fn(&mut serde_json::Value)| {
+        let mut j = json.clone();
+        f(&mut j);
+        join_glb(&j, &bin)
+    };
+    let position = json["meshes"][0]["primitives"][0]["attributes"]["POSITION"].as_u64().unwrap() as usize;
+    let root = json["scenes"][0]["nodes"][0].as_u64().unwrap() as usize;
+    let child = json["nodes"][root]["children"][0].as_u64().unwrap();
+
+    let mut trailing = glb.clone();
+    trailing.extend_from_slice(b"garbage!garbage!");
+    let mut trailing_counted = trailing.clone();
+    set_header_length(&mut trailing_counted);
+    let mut stray = glb.clone();
+    stray.extend_from_slice(b"xyz");
+    set_header_length(&mut stray);
+    let mut short_header = glb.clone();
+    short_header[8..12].copy_from_slice(&(glb.len() as u32 - 4).to_le_bytes());
+    let mut long_json = glb.clone();
+    long_json[12..16].copy_from_slice(&(glb.len() as u32).to_le_bytes());
+    let mut bin_first = glb.clone();
+    bin_first[16..20].copy_from_slice(b"BIN\0");
+    let mut long_bin = glb.clone();
+    let json_len = u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize;
+    long_bin[20 + json_len..24 + json_len].copy_from_slice(&(bin.len() as u32 + 8).to_le_bytes());
+
+    let accessor = format!("accessor {position} ");
+    let cases: Vec<(&str, Vec<u8>, &str)> = vec![
+        ("huge_count", edit(&|j| j["accessors"][position]["count"] = 4_294_967_295u64.into()), &accessor),
+        ("own_child", edit(&|j| j["nodes"][root]["children"] = vec![root].into()), "its own child"),
+        (
+            "cycle",
+            edit(&|j| {
+                let c = &mut j["nodes"][child as usize];
+                let mut kids = c.get("children").cloned().unwrap_or_else(|| serde_json::json!([]));
+                kids.as_array_mut().unwrap().push(root.into());
+                c["children"] = kids;
+            }),
+            "cycle",
+        ),
+        ("short_header", short_header, "header gives a length"),
+        ("trailing", trailing, "header gives a length"),
+        ("trailing_counted", trailing_counted, "chunk 2"),
+        ("stray", stray, "stray bytes"),
+        ("long_json_chunk", long_json, "chunk 0"),
+        ("bin_first", bin_first, "first chunk is not JSON"),
+        ("long_bin_chunk", long_bin, "chunk 1"),
+        ("bin_vs_buffer", edit(&|j| j["buffers"][0]["byteLength"] = (bin.len() + 64).into()), "BIN chunk holds"),
+        ("view_past_buffer", edit(&|j| j["bufferViews"][0]["byteOffset"] = (bin.len()).into()), "buffer view 0"),
+        ("truncated", glb[..glb.len() / 2].to_vec(), "header gives a length"),
+        ("tiny", b"glTF\x02\0\0".to_vec(), "header"),
+        (
+            "huge_genome_string",
+            edit(&|j| j["asset"]["extras"]["creature"]["genome"]["kind"] = "k".repeat(100_000).into()),
+            "genome",
+        ),
+        (
+            "huge_genome_value",
+            edit(&|j| j["asset"]["extras"]["creature"]["genome"]["scale"] = "9".repeat(100_000).into()),
+            "genome",
+        ),
+    ];
+    for (name, bytes, needle) in cases {
+        let path = d.join(format!("{name}.glb"));
+        std::fs::write(&path, &bytes).unwrap();
+        let o = creature(&["inspect", s(&path)]);
+        assert_bounded_error(&o, 1, needle);
+        assert!(stderr(&o).contains(&format!("{name}.glb")), "names the file: {}", stderr(&o));
+        assert!(o.stdout.is_empty(), "{name}: nothing printed");
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
