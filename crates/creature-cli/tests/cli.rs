@@ -115,6 +115,14 @@ fn bad_genome_file_names_the_file_and_field_and_writes_nothing() {
 
     std::fs::write(&bad, b"garbage").unwrap();
     assert_one_line_error(&creature(&["inspect", s(&bad)]), "bad.json");
+
+    // A huge string in a genome file is quoted only in part.
+    v["kind"] = "k".repeat(100_000).into();
+    std::fs::write(&bad, v.to_string()).unwrap();
+    let o = creature(&["new", "--genome", s(&bad), "-o", s(&out)]);
+    assert_one_line_error(&o, "bad.json");
+    assert!(stderr(&o).chars().count() <= 301, "bounded: {} chars", stderr(&o).chars().count());
+    assert!(!out.exists());
     std::fs::remove_dir_all(&d).unwrap();
 }
 
@@ -287,6 +295,30 @@ fn output_to_dev_null_writes_through_and_keeps_the_device() {
     let o = creature(&["new", "-s", "1", "-o", "/dev/full"]);
     assert_bounded_error(&o, 1, "/dev/full");
     assert!(std::fs::symlink_metadata("/dev/full").unwrap().file_type().is_char_device());
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn output_to_a_fifo_writes_through_and_keeps_the_fifo() {
+    use std::os::unix::fs::{FileTypeExt, OpenOptionsExt};
+    let d = tmpdir("fifo");
+    let fifo = d.join("pipe.glb");
+    assert!(Command::new("mkfifo").arg(&fifo).status().expect("mkfifo runs").success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read(fifo).unwrap())
+    };
+    let o = creature(&["new", "-s", "6", "-o", s(&fifo)]);
+    // Should the program not have opened the FIFO, release the waiting reader (O_NONBLOCK:
+    // this fails at once when no reader waits).
+    let _ = std::fs::OpenOptions::new().write(true).custom_flags(0o4000).open(&fifo);
+    let got = reader.join().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let want = d.join("want.glb");
+    assert!(creature(&["new", "-s", "6", "-o", s(&want)]).status.success());
+    assert_eq!(got, std::fs::read(&want).unwrap(), "the reader got the whole file");
+    assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo(), "still a FIFO");
+    std::fs::remove_dir_all(&d).unwrap();
 }
 
 #[cfg(unix)]
