@@ -344,10 +344,17 @@ fn output_through_a_symlink_replaces_the_target_and_keeps_the_link() {
     assert!(std::fs::symlink_metadata(&dangling).unwrap().file_type().is_symlink());
     assert_eq!(std::fs::read(d.join("made.glb")).unwrap(), std::fs::read(&want).unwrap());
 
+    // A loop of links is an error that leaves both links alone.
+    std::os::unix::fs::symlink("loop_b.glb", d.join("loop_a.glb")).unwrap();
+    std::os::unix::fs::symlink("loop_a.glb", d.join("loop_b.glb")).unwrap();
+    assert_bounded_error(&creature(&["new", "-s", "3", "-o", s(&d.join("loop_a.glb"))]), 1, "symbolic links");
+    assert_eq!(std::fs::read_link(d.join("loop_a.glb")).unwrap(), Path::new("loop_b.glb"));
+
     let mut left: Vec<String> =
         std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
     left.sort();
-    assert_eq!(left, ["dangling.glb", "link.glb", "made.glb", "real.glb", "want.glb"], "no temporary files left");
+    let want_left = ["dangling.glb", "link.glb", "loop_a.glb", "loop_b.glb", "made.glb", "real.glb", "want.glb"];
+    assert_eq!(left, want_left, "no temporary files left");
     std::fs::remove_dir_all(&d).unwrap();
 }
 
