@@ -120,57 +120,61 @@ const MAX_ERROR_CHARS: usize = 300;
 const QUOTE_KEEP: usize = 40;
 
 /// `msg` as one line of at most [`MAX_ERROR_CHARS`] characters: control characters (line
-/// breaks too) become spaces, a quoted span (`"…"`, `'…'` or `` `…` ``) keeps its first
+/// breaks too) become spaces, a closed quoted span (`"…"`, `'…'` or `` `…` ``) keeps its first
 /// [`QUOTE_KEEP`] characters, and what is left over the limit is cut.
 fn bounded(msg: &str) -> String {
-    let mut out = String::with_capacity(msg.len().min(4 * MAX_ERROR_CHARS));
-    let mut quote: Option<char> = None;
-    let mut kept = 0usize;
-    let mut escaped = false;
-    let mut chars = msg.chars().peekable();
-    let mut prev = ' ';
-    while let Some(c) = chars.next() {
-        let ch = if c.is_control() { ' ' } else { c };
-        match quote {
-            Some(q) if ch == q && !escaped => {
-                if kept > QUOTE_KEEP {
-                    out.push('…');
+    const QUOTES: [char; 3] = ['"', '\'', '`'];
+    let chars: Vec<char> = msg.chars().map(|c| if c.is_control() { ' ' } else { c }).collect();
+    let mut out = String::with_capacity(chars.len().min(4 * MAX_ERROR_CHARS));
+    // Per quote character: none closes after the position last searched from.
+    let mut unclosed = [false; QUOTES.len()];
+    let mut i = 0;
+    // Past this many bytes there are more than enough characters.
+    while i < chars.len() && out.len() <= 4 * MAX_ERROR_CHARS {
+        let c = chars[i];
+        if let Some(k) = QUOTES.iter().position(|&q| q == c)
+            && !unclosed[k]
+            // A single quote after a letter or digit is an apostrophe.
+            && (c != '\'' || i == 0 || !chars[i - 1].is_alphanumeric())
+        {
+            match closing(&chars[i + 1..], c) {
+                Some(len) => {
+                    let span = &chars[i + 1..i + 1 + len];
+                    out.push(c);
+                    out.extend(span.iter().take(QUOTE_KEEP));
+                    if span.len() > QUOTE_KEEP {
+                        out.push('…');
+                    }
+                    out.push(c);
+                    i += len + 2;
+                    continue;
                 }
-                out.push(ch);
-                quote = None;
-            }
-            Some(_) => {
-                escaped = !escaped && ch == '\\';
-                if kept < QUOTE_KEEP {
-                    out.push(ch);
-                }
-                kept += 1;
-            }
-            None => {
-                // A single quote opens a span only where it cannot be an apostrophe.
-                let opens = ch == '"' || ch == '`' || (ch == '\'' && !prev.is_alphanumeric());
-                if opens && chars.peek().is_some() {
-                    quote = Some(ch);
-                    kept = 0;
-                    escaped = false;
-                }
-                out.push(ch);
+                None => unclosed[k] = true,
             }
         }
-        prev = ch;
-        // Past this many bytes there are more than enough characters.
-        if out.len() > 4 * MAX_ERROR_CHARS {
-            break;
-        }
-    }
-    if quote.is_some() && kept > QUOTE_KEEP {
-        out.push('…');
+        out.push(c);
+        i += 1;
     }
     if out.chars().count() > MAX_ERROR_CHARS {
         out = out.chars().take(MAX_ERROR_CHARS - 1).collect();
         out.push('…');
     }
     out
+}
+
+/// Characters before the first unescaped `quote` in `chars`, if there is one.
+fn closing(chars: &[char], quote: char) -> Option<usize> {
+    let mut escaped = false;
+    for (j, &c) in chars.iter().enumerate() {
+        if escaped {
+            escaped = false;
+        } else if c == '\\' {
+            escaped = true;
+        } else if c == quote {
+            return Some(j);
+        }
+    }
+    None
 }
 
 /// Prints one line on standard error, bounded; a closed or full standard error is ignored
@@ -566,4 +570,32 @@ fn bench(count: u64) -> Result<(), Failure> {
         "kinds": kinds,
     });
     emit(&format!("{}\n", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bounded_cuts_closed_quotes_keeps_the_rest_and_stays_short() {
+        let long = format!("invalid value '{}' for '--seed <SEED>': bad\ndigit", "9".repeat(10_000));
+        let b = bounded(&long);
+        assert_eq!(b, format!("invalid value '{}…' for '--seed <SEED>': bad digit", "9".repeat(QUOTE_KEEP)));
+        // An apostrophe or an unclosed quote opens no span: the text after it is kept.
+        let odd = format!("can't read '{}: gone", "p".repeat(60));
+        assert_eq!(bounded(&odd), odd);
+        // Whatever the input, one line of at most MAX_ERROR_CHARS characters.
+        for msg in ["x".repeat(100_000), "\"".repeat(100_000), "é\n".repeat(50_000), "'a".repeat(50_000)] {
+            let b = bounded(&msg);
+            assert!(b.chars().count() <= MAX_ERROR_CHARS && !b.contains('\n'), "{b}");
+        }
+    }
+
+    #[test]
+    fn last_seed_reaches_u64_max_and_no_further() {
+        assert_eq!(last_seed(u64::MAX, 1), Ok(u64::MAX));
+        assert_eq!(last_seed(u64::MAX - 9, 10), Ok(u64::MAX));
+        assert!(last_seed(u64::MAX - 9, 11).is_err());
+        assert!(last_seed(0, 0).is_err());
+    }
 }

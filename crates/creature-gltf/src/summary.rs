@@ -104,52 +104,59 @@ fn genome_error(msg: &str) -> ExportError {
 }
 
 /// `msg` as one line of at most [`MAX_ERROR_CHARS`] characters: control characters (line
-/// breaks too) become spaces, a quoted span (`"…"` or `` `…` ``) keeps its first
+/// breaks too) become spaces, a closed quoted span (`"…"` or `` `…` ``) keeps its first
 /// [`QUOTE_KEEP`] characters, and what is left over the limit is cut.
 fn bounded(msg: &str) -> String {
-    let mut out = String::with_capacity(msg.len().min(MAX_ERROR_CHARS * 4));
-    let mut quote: Option<char> = None;
-    let mut kept = 0usize;
-    let mut escaped = false;
-    for ch in msg.chars() {
-        let ch = if ch.is_control() { ' ' } else { ch };
-        match quote {
-            Some(q) if ch == q && !escaped => {
-                if kept > QUOTE_KEEP {
-                    out.push('…');
+    const QUOTES: [char; 2] = ['"', '`'];
+    let chars: Vec<char> = msg.chars().map(|c| if c.is_control() { ' ' } else { c }).collect();
+    let mut out = String::with_capacity(chars.len().min(4 * MAX_ERROR_CHARS));
+    // Per quote character: none closes after the position last searched from.
+    let mut unclosed = [false; QUOTES.len()];
+    let mut i = 0;
+    // Past this many bytes there are more than enough characters.
+    while i < chars.len() && out.len() <= 4 * MAX_ERROR_CHARS {
+        let c = chars[i];
+        if let Some(k) = QUOTES.iter().position(|&q| q == c)
+            && !unclosed[k]
+        {
+            match closing(&chars[i + 1..], c) {
+                Some(len) => {
+                    let span = &chars[i + 1..i + 1 + len];
+                    out.push(c);
+                    out.extend(span.iter().take(QUOTE_KEEP));
+                    if span.len() > QUOTE_KEEP {
+                        out.push('…');
+                    }
+                    out.push(c);
+                    i += len + 2;
+                    continue;
                 }
-                out.push(ch);
-                quote = None;
-            }
-            Some(_) => {
-                escaped = !escaped && ch == '\\';
-                if kept < QUOTE_KEEP {
-                    out.push(ch);
-                }
-                kept += 1;
-            }
-            None => {
-                if ch == '"' || ch == '`' {
-                    quote = Some(ch);
-                    kept = 0;
-                    escaped = false;
-                }
-                out.push(ch);
+                None => unclosed[k] = true,
             }
         }
-        // Past this many bytes there are more than enough characters.
-        if out.len() > 4 * MAX_ERROR_CHARS {
-            break;
-        }
-    }
-    if quote.is_some() && kept > QUOTE_KEEP {
-        out.push('…');
+        out.push(c);
+        i += 1;
     }
     if out.chars().count() > MAX_ERROR_CHARS {
         out = out.chars().take(MAX_ERROR_CHARS - 1).collect();
         out.push('…');
     }
     out
+}
+
+/// Characters before the first unescaped `quote` in `chars`, if there is one.
+fn closing(chars: &[char], quote: char) -> Option<usize> {
+    let mut escaped = false;
+    for (j, &c) in chars.iter().enumerate() {
+        if escaped {
+            escaped = false;
+        } else if c == '\\' {
+            escaped = true;
+        } else if c == quote {
+            return Some(j);
+        }
+    }
+    None
 }
 
 const CHUNK_JSON: u32 = 0x4E4F_534A;
@@ -373,5 +380,8 @@ mod tests {
         // An escaped quote does not end the span.
         let esc = format!("s \"{}\\\"{}\" end", "a".repeat(40), "b".repeat(40));
         assert_eq!(bounded(&esc), format!("s \"{}…\" end", "a".repeat(QUOTE_KEEP)));
+        // An unclosed quote opens no span: what follows it is kept (within the limit).
+        let open = format!("a \"{} tail", "c".repeat(50));
+        assert_eq!(bounded(&open), open);
     }
 }
