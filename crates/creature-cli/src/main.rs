@@ -32,7 +32,8 @@ enum Command {
         /// Build from a genome JSON file (as printed by `creature genome`) instead of a seed.
         #[arg(long, short)]
         genome: Option<PathBuf>,
-        /// Output .glb file.
+        /// Output .glb file, replaced atomically; a symlink is followed (its target replaced),
+        /// a device or FIFO such as /dev/null is written to directly.
         #[arg(long, short)]
         output: PathBuf,
     },
