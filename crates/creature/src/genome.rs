@@ -74,13 +74,14 @@ impl std::str::FromStr for Kind {
             "walking" | "walker" | "walk" => Ok(Kind::Walking),
             "flying" | "flyer" | "fly" => Ok(Kind::Flying),
             "swimming" | "swimmer" | "swim" => Ok(Kind::Swimming),
-            _ => Err(GenomeError::UnknownKind(s.to_owned())),
+            _ => Err(GenomeError::UnknownKind(cut(s, QUOTE_LIMIT))),
         }
     }
 }
 
 /// The creature's three colours, linear RGB, each channel in `[0, 1]`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Palette {
     /// Colour of the back and sides.
     pub back: [f32; 3],
@@ -95,7 +96,11 @@ pub struct Palette {
 ///
 /// Ranges are checked by [`Genome::validate`]; [`Genome::sample`] draws from narrower,
 /// per-kind ranges inside them.
+///
+/// Reading JSON ([`Genome::from_json`]) refuses unknown fields at every level, so a misspelt
+/// gene is an error rather than silently left at nothing.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Genome {
     /// Format version; must be [`GENOME_VERSION`].
     pub version: u32,
@@ -137,6 +142,9 @@ pub struct Genome {
 }
 
 /// A gene out of range, or an input that cannot be read as a genome.
+///
+/// Every message is one line and a few hundred characters at most, whatever the input: a
+/// piece of the input quoted in it is cut to [`QUOTE_LIMIT`] characters.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GenomeError {
     /// A number outside its allowed range.
@@ -158,9 +166,222 @@ pub enum GenomeError {
     /// A kind name that is not walking, flying or swimming.
     #[error("unknown kind `{0}`; expected walking, flying or swimming")]
     UnknownKind(String),
-    /// JSON that does not parse as a genome.
-    #[error("genome JSON is invalid: {0}")]
-    Json(String),
+    /// A JSON key that is not a field of the genome format (a misspelt gene, say).
+    #[error("genome field `{field}` is unknown{}{}", suggestion.as_ref().map_or(String::new(), |s| format!(" (did you mean `{s}`?)")), at(*line, *column))]
+    UnknownField {
+        /// The field's path, e.g. `limbs.walking.legs.raech` (keys cut to [`QUOTE_LIMIT`]).
+        field: String,
+        /// The known field of the same object nearest in spelling, if one is near.
+        suggestion: Option<String>,
+        /// Line of the input where it was found (1-based; 0 when not read from text).
+        line: usize,
+        /// Column of the input where it was found (1-based; 0 when not read from text).
+        column: usize,
+    },
+    /// A field the genome format requires is absent.
+    #[error("genome field `{field}` is missing{}", at(*line, *column))]
+    MissingField {
+        /// The field's path, e.g. `limbs.walking.legs.reach`.
+        field: String,
+        /// Line of the input where its object ends (0 when not read from text).
+        line: usize,
+        /// Column of the input where its object ends (0 when not read from text).
+        column: usize,
+    },
+    /// JSON that does not parse as a genome: a syntax error, or a value of the wrong type.
+    #[error("genome JSON is invalid{}{}: {message}", if field.is_empty() { String::new() } else { format!(" at `{field}`") }, at(*line, *column))]
+    Json {
+        /// The path of the field being read, e.g. `limbs.walking.legs.reach`; empty at the top.
+        field: String,
+        /// What is wrong, with quoted input cut to [`QUOTE_LIMIT`] characters.
+        message: String,
+        /// Line of the input (1-based; 0 when not read from text).
+        line: usize,
+        /// Column of the input (1-based; 0 when not read from text).
+        column: usize,
+    },
+}
+
+/// Most characters of one piece of input (a string, a key) quoted in an error message;
+/// longer ones are cut and end in `…`.
+pub const QUOTE_LIMIT: usize = 40;
+
+/// Most characters of the free-text part of an error message (serde's description).
+const MESSAGE_LIMIT: usize = 240;
+
+/// Most characters of a field path in an error message.
+const PATH_LIMIT: usize = 120;
+
+fn at(line: usize, column: usize) -> String {
+    if line == 0 { String::new() } else { format!(" (line {line}, column {column})") }
+}
+
+/// `s` made safe to quote in a one-line message: control characters escaped, and cut to
+/// `max` characters plus `…`.
+fn cut(s: &str, max: usize) -> String {
+    let mut out = String::new();
+    for (n, ch) in s.chars().enumerate() {
+        if n == max {
+            out.push('…');
+            break;
+        }
+        if ch.is_control() {
+            out.extend(ch.escape_default());
+        } else {
+            out.push(ch);
+        }
+    }
+    out
+}
+
+/// `msg` with every quoted span (between `"` or between `` ` ``) cut to [`QUOTE_LIMIT`]
+/// characters, control characters escaped, and the whole cut to `MESSAGE_LIMIT`.
+fn shorten(msg: &str) -> String {
+    let mut out = String::new();
+    let mut chars = msg.chars().peekable();
+    while let Some(ch) = chars.next() {
+        if ch != '"' && ch != '`' {
+            out.push(ch);
+            continue;
+        }
+        let mut quoted = String::new();
+        let mut closed = false;
+        while let Some(c) = chars.next() {
+            if c == ch {
+                closed = true;
+                break;
+            }
+            quoted.push(c);
+            // An escaped quote (Debug formatting) does not end a double-quoted span.
+            if c == '\\'
+                && ch == '"'
+                && let Some(e) = chars.next()
+            {
+                quoted.push(e);
+            }
+        }
+        out.push(ch);
+        out.push_str(&cut(&quoted, QUOTE_LIMIT));
+        if closed {
+            out.push(ch);
+        }
+    }
+    cut(&out, MESSAGE_LIMIT)
+}
+
+/// A field path as the range errors write it: `limbs.walking.legs.reach`, `ffd_x[3]`.
+fn path_string(path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    let mut out = String::new();
+    for seg in path.iter() {
+        match seg {
+            Segment::Seq { index } => out.push_str(&format!("[{index}]")),
+            Segment::Map { key } | Segment::Enum { variant: key } => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push_str(&cut(key, QUOTE_LIMIT));
+            }
+            Segment::Unknown => out.push_str(if out.is_empty() { "?" } else { ".?" }),
+        }
+    }
+    cut(&out, PATH_LIMIT)
+}
+
+fn join(path: &str, name: &str) -> String {
+    let name = cut(name, QUOTE_LIMIT);
+    if path.is_empty() { name } else { cut(&format!("{path}.{name}"), PATH_LIMIT) }
+}
+
+/// The serde message of `e` without serde_json's own " at line L column C" suffix.
+fn bare_message(e: &serde_json::Error) -> String {
+    let full = e.to_string();
+    let suffix = format!(" at line {} column {}", e.line(), e.column());
+    full.strip_suffix(&suffix).map_or_else(|| full.clone(), str::to_owned)
+}
+
+/// The text between the first pair of backticks after `prefix`, for serde's
+/// "unknown field `x`, expected …" and "missing field `x`" messages, and the rest after it.
+fn backticked<'a>(msg: &'a str, prefix: &str) -> Option<(&'a str, &'a str)> {
+    let rest = msg.strip_prefix(prefix)?;
+    // serde does not escape the name, so take the last "`" that ends the name: the one before
+    // ", expected" / ", there are no fields", or the very last.
+    let end = [rest.rfind("`, expected"), rest.rfind("`, there are no fields")]
+        .into_iter()
+        .flatten()
+        .min()
+        .or_else(|| rest.rfind('`'))?;
+    Some((&rest[..end], &rest[end + 1..]))
+}
+
+/// The candidates serde lists after "expected" in an unknown-field message.
+fn expected_names(tail: &str) -> Vec<&str> {
+    tail.split('`').skip(1).step_by(2).collect()
+}
+
+/// Edit distance between two short names, for "did you mean": insertions, deletions,
+/// substitutions and swaps of two neighbours (`scael` → `scale`) count one each.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let w = b.len() + 1;
+    let mut d = vec![0usize; (a.len() + 1) * w];
+    for i in 0..=a.len() {
+        for j in 0..=b.len() {
+            d[i * w + j] = if i == 0 || j == 0 {
+                i + j
+            } else {
+                let mut best = (d[(i - 1) * w + j - 1] + usize::from(a[i - 1] != b[j - 1]))
+                    .min(d[(i - 1) * w + j] + 1)
+                    .min(d[i * w + j - 1] + 1);
+                if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                    best = best.min(d[(i - 2) * w + j - 2] + 1);
+                }
+                best
+            };
+        }
+    }
+    d[a.len() * w + b.len()]
+}
+
+/// The expected name nearest `name`, if within a third of its length (at least 1, at most 3
+/// edits).
+fn suggest(name: &str, expected: &[&str]) -> Option<String> {
+    if name.chars().count() > 2 * QUOTE_LIMIT {
+        return None;
+    }
+    let limit = (name.chars().count() / 3).clamp(1, 3);
+    expected
+        .iter()
+        .map(|e| (edit_distance(name, e), *e))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, e)| e.to_owned())
+}
+
+impl GenomeError {
+    /// The error for a JSON input that failed to deserialise, naming the field's path.
+    fn from_serde(e: &serde_path_to_error::Error<serde_json::Error>) -> GenomeError {
+        let inner = e.inner();
+        let (line, column) = (inner.line(), inner.column());
+        let path = path_string(e.path());
+        let msg = bare_message(inner);
+        if inner.is_data() {
+            if let Some((name, tail)) = backticked(&msg, "unknown field `") {
+                let suggestion = suggest(name, &expected_names(tail));
+                // The path ends with the unknown key where serde's derived reader refused it,
+                // at the object holding it where a hand-written reader did (`limbs`).
+                let ends_with_key = matches!(e.path().iter().next_back(),
+                    Some(serde_path_to_error::Segment::Map { key }) if key == name);
+                let field = if ends_with_key { path } else { join(&path, name) };
+                return GenomeError::UnknownField { field, suggestion, line, column };
+            }
+            if let Some((name, _)) = backticked(&msg, "missing field `") {
+                return GenomeError::MissingField { field: join(&path, name), line, column };
+            }
+        }
+        GenomeError::Json { field: path, message: shorten(&msg), line, column }
+    }
 }
 
 pub(crate) fn check(field: &str, value: f32, lo: f32, hi: f32) -> Result<(), GenomeError> {
@@ -331,9 +552,28 @@ impl Genome {
         serde_json::to_string_pretty(self).expect("a genome always serialises")
     }
 
-    /// Reads a genome from JSON and validates it.
+    /// Reads a genome from JSON text and validates it. Unknown fields are refused; every
+    /// error names the field's path (`limbs.walking.legs.reach`) and, for text, the line and
+    /// column, in one line of bounded length.
     pub fn from_json(json: &str) -> Result<Genome, GenomeError> {
-        let g: Genome = serde_json::from_str(json).map_err(|e| GenomeError::Json(e.to_string()))?;
+        let mut de = serde_json::Deserializer::from_str(json);
+        let g: Genome = serde_path_to_error::deserialize(&mut de).map_err(|e| GenomeError::from_serde(&e))?;
+        // Trailing characters after the genome, as `serde_json::from_str` refuses them.
+        de.end().map_err(|e| GenomeError::Json {
+            field: String::new(),
+            message: shorten(&bare_message(&e)),
+            line: e.line(),
+            column: e.column(),
+        })?;
+        g.validate()?;
+        Ok(g)
+    }
+
+    /// Reads a genome from an already parsed JSON value (the `genome` of a `.glb`'s extras,
+    /// say) and validates it, with the errors of [`Genome::from_json`] (without line and
+    /// column, which a value does not have).
+    pub fn from_json_value(value: &serde_json::Value) -> Result<Genome, GenomeError> {
+        let g: Genome = serde_path_to_error::deserialize(value).map_err(|e| GenomeError::from_serde(&e))?;
         g.validate()?;
         Ok(g)
     }
@@ -412,11 +652,113 @@ mod tests {
 
     #[test]
     fn bad_json_is_an_error_not_a_panic() {
-        assert!(matches!(Genome::from_json("{"), Err(GenomeError::Json(_))));
-        assert!(matches!(Genome::from_json("{\"kind\": \"walking\"}"), Err(GenomeError::Json(_))));
+        assert!(matches!(Genome::from_json("{"), Err(GenomeError::Json { .. })));
+        assert!(matches!(Genome::from_json("{\"kind\": \"walking\"}"), Err(GenomeError::MissingField { .. })));
         let mut v: serde_json::Value = serde_json::from_str(&Genome::sample(Kind::Swimming, 1).to_json()).unwrap();
         v["kind"] = "crawling".into();
-        assert!(matches!(Genome::from_json(&v.to_string()), Err(GenomeError::Json(_))));
+        let e = Genome::from_json(&v.to_string()).unwrap_err();
+        assert!(matches!(&e, GenomeError::Json { field, .. } if field == "kind"), "{e}");
+        // Trailing text after the genome is refused, as serde_json::from_str does.
+        let text = Genome::sample(Kind::Swimming, 1).to_json() + " x";
+        assert!(matches!(Genome::from_json(&text), Err(GenomeError::Json { .. })));
+    }
+
+    /// The sample walker's JSON as a value, to edit.
+    fn walker_value() -> serde_json::Value {
+        serde_json::from_str(&Genome::sample(Kind::Walking, 7).to_json()).unwrap()
+    }
+
+    fn error_of(v: &serde_json::Value) -> String {
+        let text = serde_json::to_string_pretty(v).unwrap();
+        let e = Genome::from_json(&text).unwrap_err().to_string();
+        // The value reader gives the same field and reason, without a position.
+        let ev = Genome::from_json_value(v).unwrap_err().to_string();
+        assert!(!ev.contains("line "), "{ev}");
+        assert!(!e.contains('\n') && e.len() < 500, "{e}");
+        e
+    }
+
+    #[test]
+    fn unknown_fields_are_refused_by_path() {
+        let mut v = walker_value();
+        v["scael"] = 1.9.into();
+        let e = error_of(&v);
+        assert!(e.contains("`scael` is unknown") && e.contains("did you mean `scale`"), "{e}");
+
+        for (at, key) in [
+            ("/limbs/walking/legs", "knee_dir"),
+            ("/limbs/walking", "arm"),
+            ("/palette", "stripe"),
+            ("/limbs", "wings"),
+        ] {
+            let mut v = walker_value();
+            v.pointer_mut(at).unwrap()[key] = 1.into();
+            let want = format!("{}.{key}", at[1..].replace('/', "."));
+            let e = error_of(&v);
+            assert!(e.contains(&format!("genome field `{want}` is unknown")), "{at} {key}: {e}");
+            assert!(!e.contains("expected value"), "{e}");
+        }
+
+        // Two plans: the second is named.
+        let mut v = walker_value();
+        let swim: serde_json::Value = serde_json::from_str(&Genome::sample(Kind::Swimming, 5).to_json()).unwrap();
+        v["limbs"]["swimming"] = swim["limbs"]["swimming"].clone();
+        let e = error_of(&v);
+        assert!(e.contains("at `limbs`") && e.contains("second limb plan `walking`"), "{e}");
+
+        let mut v: serde_json::Value = serde_json::from_str(&Genome::sample(Kind::Swimming, 5).to_json()).unwrap();
+        v["limbs"]["swimming"]["tail"]["size"] = 1.into();
+        assert!(error_of(&v).contains("`limbs.swimming.tail.size` is unknown"));
+        let mut v: serde_json::Value = serde_json::from_str(&Genome::sample(Kind::Flying, 5).to_json()).unwrap();
+        v["limbs"]["flying"]["legs"]["reech"] = 0.8.into();
+        let e = error_of(&v);
+        assert!(e.contains("`limbs.flying.legs.reech` is unknown (did you mean `reach`?)"), "{e}");
+    }
+
+    #[test]
+    fn json_errors_name_the_field_path() {
+        // A NaN token where a number belongs: invalid JSON, but the path says where.
+        let text = Genome::sample(Kind::Walking, 7).to_json();
+        let i = text.find("\"reach\": ").unwrap() + "\"reach\": ".len();
+        let j = i + text[i..].find(',').unwrap();
+        let nan = format!("{}NaN{}", &text[..i], &text[j..]);
+        let e = Genome::from_json(&nan).unwrap_err().to_string();
+        assert!(e.contains("`limbs.walking.legs.reach`") && e.contains("line "), "{e}");
+
+        let mut v = walker_value();
+        v["limbs"]["walking"]["legs"].as_object_mut().unwrap().remove("reach");
+        let e = error_of(&v);
+        assert!(e.contains("genome field `limbs.walking.legs.reach` is missing"), "{e}");
+
+        let mut v = walker_value();
+        v["ffd_x"][3] = "wide".into();
+        let e = error_of(&v);
+        assert!(e.contains("`ffd_x[3]`") && e.contains("invalid type"), "{e}");
+
+        let mut v = walker_value();
+        v.as_object_mut().unwrap().remove("version");
+        assert!(error_of(&v).contains("genome field `version` is missing"));
+    }
+
+    #[test]
+    fn errors_never_echo_the_input_whole() {
+        let huge = "x".repeat(1 << 20);
+        let mut v = walker_value();
+        v["scale"] = huge.clone().into();
+        let e = error_of(&v);
+        assert!(e.contains("`scale`") && e.contains("xxxx…"), "{e}");
+        // An unknown key, a bad kind and a bad enum value, each a megabyte long.
+        let mut v = walker_value();
+        v[huge.as_str()] = 1.into();
+        assert!(error_of(&v).contains("xxx…` is unknown"));
+        let mut v = walker_value();
+        v["kind"] = huge.clone().into();
+        error_of(&v);
+        let mut v = walker_value();
+        v["limbs"]["walking"]["legs"]["knee"] = format!("{huge}\n\u{7}").into();
+        error_of(&v);
+        let e = huge.parse::<Kind>().unwrap_err().to_string();
+        assert!(e.len() < 200, "{e}");
     }
 
     #[test]

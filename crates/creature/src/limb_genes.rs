@@ -21,12 +21,16 @@ pub enum Knee {
 
 /// Shape of a two-bone leg or arm.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LegGenes {
     /// Knee direction, chosen once per creature.
     pub knee: Knee,
     /// Rest distance hip to foot as a fraction of the leg's full length, in `[0.6, 0.95]`.
     pub reach: f32,
-    /// Upper bone's share of the leg length, in `[0.3, 0.7]`.
+    /// Upper bone's share of the leg length, in `[0.3, 0.7]`. Where the reach leaves the knee
+    /// no room (a long upper bone and a short reach would put the knee past the foot, under
+    /// the ground), the build moves the share towards 0.5 just enough; see
+    /// [`crate::attach::unfolded_share`].
     pub upper: f32,
     /// Thickness relative to the default, in `[0.5, 1.6]`.
     pub thickness: f32,
@@ -38,6 +42,7 @@ pub struct LegGenes {
 
 /// Limb plan of a walker.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct WalkGenes {
     /// Legs.
     pub legs: LegGenes,
@@ -69,6 +74,7 @@ impl WingStyle {
 
 /// Limb plan of a flyer.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct FlyGenes {
     /// Wing style.
     pub wing: WingStyle,
@@ -121,6 +127,7 @@ pub enum TailStyle {
 
 /// One fin (or pair of fins).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Fin<S> {
     /// Style.
     pub style: S,
@@ -132,6 +139,7 @@ pub struct Fin<S> {
 
 /// Limb plan of a swimmer.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SwimGenes {
     /// Dorsal fins, at most 3.
     pub dorsal: Vec<Fin<DorsalStyle>>,
@@ -142,7 +150,11 @@ pub struct SwimGenes {
 }
 
 /// The limb plan, one variant per kind.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+///
+/// In JSON an object with exactly one key, the kind's name: `{"walking": {...}}`. Reading
+/// refuses a second key (an unknown one, or a second plan) by name, where serde's derived
+/// enum reader would only say "expected value".
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Limbs {
     /// Legs and arms.
@@ -151,6 +163,66 @@ pub enum Limbs {
     Flying(FlyGenes),
     /// Fins.
     Swimming(SwimGenes),
+}
+
+/// The names of the plans, as JSON keys.
+const PLAN_NAMES: &[&str] = &["walking", "flying", "swimming"];
+
+impl<'de> Deserialize<'de> for Limbs {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_map(LimbsVisitor)
+    }
+}
+
+struct LimbsVisitor;
+
+impl<'de> serde::de::Visitor<'de> for LimbsVisitor {
+    type Value = Limbs;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("an object with one key, `walking`, `flying` or `swimming`")
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Limbs, A::Error> {
+        use serde::de::Error;
+        let Some(key) = map.next_key::<PlanKey>()? else {
+            return Err(A::Error::invalid_length(0, &self));
+        };
+        let limbs = match key {
+            PlanKey::Walking => Limbs::Walking(map.next_value()?),
+            PlanKey::Flying => Limbs::Flying(map.next_value()?),
+            PlanKey::Swimming => Limbs::Swimming(map.next_value()?),
+        };
+        // A second key: name it.
+        if let Some(extra) = map.next_key::<String>()? {
+            if PLAN_NAMES.contains(&extra.as_str()) {
+                return Err(A::Error::custom(format!(
+                    "a second limb plan `{extra}`; keep only the one that matches `kind`"
+                )));
+            }
+            return Err(A::Error::unknown_field(&extra, &[]));
+        }
+        Ok(limbs)
+    }
+}
+
+/// The key of a limb plan.
+enum PlanKey {
+    Walking,
+    Flying,
+    Swimming,
+}
+
+impl<'de> Deserialize<'de> for PlanKey {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(deserializer)?;
+        match name.as_str() {
+            "walking" => Ok(PlanKey::Walking),
+            "flying" => Ok(PlanKey::Flying),
+            "swimming" => Ok(PlanKey::Swimming),
+            other => Err(serde::de::Error::unknown_field(other, PLAN_NAMES)),
+        }
+    }
 }
 
 /// Most dorsal fins.
