@@ -4,7 +4,7 @@
 use glam::{Affine3A, Vec2, Vec3};
 
 use crate::attach::walking::{Fixes, WalkInput, WalkPlan};
-use crate::attach::{Station, flying, swimming};
+use crate::attach::{MIN_KNEE_ALONG, Station, flying, swimming, unfolded_share};
 use crate::creature::{Limb, LimbKind, Part};
 use crate::limb_genes::{DorsalStyle, FlyGenes, Knee, PectoralStyle, SwimGenes, TailStyle, WalkGenes};
 use crate::parts::leg::{self, LegSpec, Tip};
@@ -147,14 +147,20 @@ pub(crate) fn walking(asm: &mut Assembly, info: &BodyInfo, g: &WalkGenes, speed_
             let dir = mirror(Vec3::new(0.15, -0.7, 0.35).normalize(), side);
             let mut target = hip + dir * (g.legs.reach * d.length);
             target.y = target.y.max(ground + 0.1 * info.stations[a.station].height + d.foot_radius);
+            // Raising the hand off the ground brings it nearer the shoulder: keep the elbow
+            // between shoulder and hand, the arm never folded back through itself.
+            let reach = target.distance(hip) / d.length;
+            let share = unfolded_share(g.legs.upper, reach, MIN_KNEE_ALONG, 1.0 - MIN_KNEE_ALONG);
+            let (upper, lower) =
+                if share == g.legs.upper { (d.upper, d.lower) } else { (share * d.length, (1.0 - share) * d.length) };
             let spec = LegSpec {
                 prefix: "arm0".into(),
                 side,
                 parent: info.joint(a.station),
                 hip,
                 target,
-                upper: d.upper,
-                lower: d.lower,
+                upper,
+                lower,
                 pole: Vec3::new(0.0, -0.2, -1.0).normalize(),
                 radius: d.radius,
                 foot_radius: d.foot_radius,

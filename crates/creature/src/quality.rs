@@ -117,8 +117,17 @@ impl Check {
 }
 
 /// Names of the checks [`audit`] runs, in its order.
-pub const CHECKS: [&str; 7] =
-    ["finite", "ground", "part_roots", "balance", "stride_overlap", "limb_clearance", "reach"];
+pub const CHECKS: [&str; 9] = [
+    "finite",
+    "ground",
+    "part_roots",
+    "balance",
+    "stride_overlap",
+    "limb_clearance",
+    "reach",
+    "knee_height",
+    "limb_fold",
+];
 
 /// Centre of mass of the whole mesh, from the volume of its closed parts.
 #[must_use]
@@ -202,6 +211,45 @@ pub fn reach_margin(c: &Creature) -> f32 {
         .fold(f32::MAX, f32::min)
 }
 
+/// Hip, knee and tip joints of each two-bone limb of `kinds` at rest, with the limb.
+fn chains<'a>(
+    c: &'a Creature,
+    model: &'a [glam::Affine3A],
+    kinds: &'a [crate::LimbKind],
+) -> impl Iterator<Item = (&'a crate::Limb, [Vec3; 3])> + 'a {
+    c.limbs
+        .iter()
+        .filter(|l| kinds.contains(&l.kind) && l.joints.len() == 3)
+        .map(|l| (l, [l.joints[0], l.joints[1], l.joints[2]].map(|j| Vec3::from(model[j].translation))))
+}
+
+/// The worst fold of a leg, hanging leg or arm at rest: how far inside `[0, 1]` of the way
+/// from hip to tip each knee projects on the hip–tip line (negative: the limb folds back
+/// through itself past its tip, or behind its hip). Infinite when there are none.
+#[must_use]
+pub fn fold_margin(c: &Creature) -> f32 {
+    use crate::LimbKind::{Arm, HangingLeg, Leg};
+    let model = c.skeleton.rest_model();
+    chains(c, &model, &[Leg, HangingLeg, Arm])
+        .map(|(_, [hip, knee, tip])| {
+            let line = tip - hip;
+            let t = (knee - hip).dot(line) / line.length_squared().max(1e-12);
+            t.min(1.0 - t)
+        })
+        .fold(f32::INFINITY, f32::min)
+}
+
+/// The lowest knee of a walker's standing legs above its foot joint, as a fraction of body
+/// length (negative: a knee below its foot, folded under it into the ground). Infinite when
+/// there are none.
+#[must_use]
+pub fn knee_margin(c: &Creature) -> f32 {
+    let model = c.skeleton.rest_model();
+    chains(c, &model, &[crate::LimbKind::Leg])
+        .map(|(_, [_, knee, tip])| (knee.y - tip.y) / c.body_length)
+        .fold(f32::INFINITY, f32::min)
+}
+
 /// The farthest a limb's root lies from the body surface, as a fraction of body length.
 #[must_use]
 pub fn worst_root_offset(c: &Creature) -> f32 {
@@ -211,7 +259,7 @@ pub fn worst_root_offset(c: &Creature) -> f32 {
 /// Every believability check of one creature at rest. Checks that do not apply to its kind
 /// (balance for a fish) pass with an infinite margin.
 #[must_use]
-pub fn audit(c: &Creature) -> [Check; 7] {
+pub fn audit(c: &Creature) -> [Check; 9] {
     let walker = c.kind() == crate::Kind::Walking;
     let na = f32::INFINITY;
     let finite = if all_finite(c) { na } else { -1.0 };
@@ -227,6 +275,8 @@ pub fn audit(c: &Creature) -> [Check; 7] {
         Check { name: CHECKS[4], margin: or_na(stride_gap(c)) },
         Check { name: CHECKS[5], margin: or_na(limb_clearance(c)) },
         Check { name: CHECKS[6], margin: if walker { or_na(reach_margin(c)) } else { na } },
+        Check { name: CHECKS[7], margin: knee_margin(c) },
+        Check { name: CHECKS[8], margin: fold_margin(c) },
     ]
 }
 

@@ -87,7 +87,10 @@ pub fn plan(stations: &[Station], centre: usize, body_length: f32, g: &FlyGenes)
     let length = body_length * (0.42 + (0.16 - 0.42) * crowd) * (0.75 + 0.5 * g.leg_scale);
     let hang = |i: usize| {
         let s = &stations[i];
-        let upper = g.legs.upper * length;
+        // The knee stays between hip and foot along the leg: never folded back through itself.
+        let share =
+            super::unfolded_share(g.legs.upper, g.legs.reach, super::MIN_KNEE_ALONG, 1.0 - super::MIN_KNEE_ALONG);
+        let upper = share * length;
         let radius = (g.legs.thickness * 0.06 * length).min(0.3 * s.width).max(0.003 * body_length);
         let dir = Vec3::new(g.legs.splay, -0.85, -0.4).normalize();
         let foot = dir * (g.legs.reach * length);

@@ -29,6 +29,9 @@ pub const MIN_SOCKET_HEIGHT: f32 = 0.6;
 /// Extra clearance between two legs' footprints, a fraction of body length, so that float
 /// noise between the left and right sockets never makes them touch.
 pub const GAP_SLACK: f32 = 1e-3;
+/// Least height of a leg's knee joint above the ground, in hip radii: the knee's prisms reach
+/// about 1.2 radii below the joint, and the mesh must stay above the ground.
+pub const KNEE_CLEARANCE: f32 = 1.3;
 /// Widths within this fraction of the widest count as "a second wide point" or "a tube".
 pub const WIDE_RATIO: f32 = 0.75;
 
@@ -133,11 +136,15 @@ pub fn leg_dims(st: &Station, g: &LegGenes, speed_factor: f32, body_length: f32)
         let drop = (h - pad).max(1e-4);
         let d = (splay * splay + drop * drop).sqrt();
         let length = d / g.reach;
-        let upper = g.upper * length;
-        let lower = length - upper;
         let radius = (g.thickness * 0.09 * length).min(0.3 * st.width).max(0.004 * body_length);
         let r_lower = 0.7 * radius;
         pad = 0.8 * r_lower;
+        // The knee stands `h - t·drop` above the ground when it projects `t` of the way down
+        // the hip–foot line; keep it KNEE_CLEARANCE radii up (the knee's prisms reach about
+        // 1.2 radii below it), and never past the foot (a leg folded back through itself).
+        let highest_along = (h - KNEE_CLEARANCE * radius) / drop;
+        let upper = super::unfolded_share(g.upper, g.reach, super::MIN_KNEE_ALONG, highest_along) * length;
+        let lower = length - upper;
         let foot_x = st.hip_x + splay;
         let foot_radius = (g.foot * (r_lower + 0.035 * length)).min(0.8 * foot_x).max(0.5 * r_lower);
         let foot_length = 1.3 * foot_radius;
