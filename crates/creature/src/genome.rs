@@ -288,6 +288,14 @@ fn path_string(path: &serde_path_to_error::Path) -> String {
     cut(&out, PATH_LIMIT)
 }
 
+/// The token of `json` starting at 1-based `line` and `column` (serde_json's position of a
+/// syntax error), cut to [`QUOTE_LIMIT`]; `None` where there is none.
+fn token_at(json: &str, line: usize, column: usize) -> Option<String> {
+    let text = json.split('\n').nth(line.checked_sub(1)?)?.get(column.checked_sub(1)?..)?;
+    let end = text.find(|c: char| c.is_whitespace() || ",:[]{}\"".contains(c)).unwrap_or(text.len());
+    (end > 0).then(|| cut(&text[..end], QUOTE_LIMIT))
+}
+
 fn join(path: &str, name: &str) -> String {
     let name = cut(name, QUOTE_LIMIT);
     if path.is_empty() { name } else { cut(&format!("{path}.{name}"), PATH_LIMIT) }
@@ -492,7 +500,9 @@ impl Genome {
     }
 
     /// Checks every gene against its allowed range; the error names the first field that is
-    /// out of range and the range it must lie in.
+    /// out of range and the range it must lie in. Every genome it accepts builds a creature
+    /// that passes the rest checks of [`crate::quality::audit`] (property-tested over the
+    /// whole accepted space, `tests/accepted_space.rs`).
     pub fn validate(&self) -> Result<(), GenomeError> {
         if self.version != GENOME_VERSION {
             return Err(GenomeError::Version(self.version));
@@ -557,7 +567,23 @@ impl Genome {
     /// column, in one line of bounded length.
     pub fn from_json(json: &str) -> Result<Genome, GenomeError> {
         let mut de = serde_json::Deserializer::from_str(json);
-        let g: Genome = serde_path_to_error::deserialize(&mut de).map_err(|e| GenomeError::from_serde(&e))?;
+        let g: Genome = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let mut err = GenomeError::from_serde(&e);
+            // "expected value" alone does not say what was there instead (a NaN, say).
+            if let GenomeError::Json { message, line, column, .. } = &mut err
+                && e.inner().is_syntax()
+                && message == "expected value"
+                && let Some(found) = token_at(json, *line, *column)
+            {
+                message.push_str(&format!(", found `{found}`"));
+                if ["nan", "-nan", "inf", "-inf", "infinity", "-infinity"]
+                    .contains(&found.to_ascii_lowercase().as_str())
+                {
+                    message.push_str(" (not a JSON number)");
+                }
+            }
+            err
+        })?;
         // Trailing characters after the genome, as `serde_json::from_str` refuses them.
         de.end().map_err(|e| GenomeError::Json {
             field: String::new(),
@@ -724,6 +750,7 @@ mod tests {
         let nan = format!("{}NaN{}", &text[..i], &text[j..]);
         let e = Genome::from_json(&nan).unwrap_err().to_string();
         assert!(e.contains("`limbs.walking.legs.reach`") && e.contains("line "), "{e}");
+        assert!(e.contains("found `NaN` (not a JSON number)"), "{e}");
 
         let mut v = walker_value();
         v["limbs"]["walking"]["legs"].as_object_mut().unwrap().remove("reach");
