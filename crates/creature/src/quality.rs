@@ -223,18 +223,18 @@ fn chains<'a>(
         .map(|l| (l, [l.joints[0], l.joints[1], l.joints[2]].map(|j| Vec3::from(model[j].translation))))
 }
 
-/// The worst fold of a leg, hanging leg or arm at rest: how far inside `[0, 1]` of the way
-/// from hip to tip each knee projects on the hip–tip line (negative: the limb folds back
-/// through itself past its tip, or behind its hip). Infinite when there are none.
+/// The worst fold of a leg, hanging leg or arm at rest: how far inside the hip–tip segment
+/// each knee projects on the hip–tip line, as a fraction of body length (negative: the limb
+/// folds back through itself past its tip, or behind its hip). Infinite when there are none.
 #[must_use]
 pub fn fold_margin(c: &Creature) -> f32 {
     use crate::LimbKind::{Arm, HangingLeg, Leg};
     let model = c.skeleton.rest_model();
     chains(c, &model, &[Leg, HangingLeg, Arm])
         .map(|(_, [hip, knee, tip])| {
-            let line = tip - hip;
-            let t = (knee - hip).dot(line) / line.length_squared().max(1e-12);
-            t.min(1.0 - t)
+            let d = hip.distance(tip);
+            let a = (knee - hip).dot((tip - hip).normalize_or_zero());
+            a.min(d - a) / c.body_length
         })
         .fold(f32::INFINITY, f32::min)
 }
