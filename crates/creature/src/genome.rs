@@ -1,7 +1,7 @@
 //! [`Kind`], [`Genome`]: every decision the generator makes, as plain serde data.
 //!
 //! [`Genome::sample`] is the only place in the crate where randomness is used. Everything
-//! downstream ([`crate::build`]) is a pure function of the genome, so a genome saved as JSON
+//! downstream ([`crate::build()`]) is a pure function of the genome, so a genome saved as JSON
 //! regenerates the same creature, byte for byte, and can be edited by hand.
 
 use rand::{Rng, SeedableRng};
@@ -92,7 +92,7 @@ pub struct Palette {
 }
 
 /// Every decision of the generator for one creature. Plain data: edit it, save it as JSON,
-/// breed it; [`crate::build`] turns it into a [`crate::Creature`].
+/// breed it; [`crate::build()`] turns it into a [`crate::Creature`].
 ///
 /// Ranges are checked by [`Genome::validate`]; [`Genome::sample`] draws from narrower,
 /// per-kind ranges inside them.
@@ -106,7 +106,7 @@ pub struct Genome {
     pub version: u32,
     /// How the creature moves.
     pub kind: Kind,
-    /// The seed this genome was sampled from, if any (provenance only; [`crate::build`] ignores it).
+    /// The seed this genome was sampled from, if any (provenance only; [`crate::build()`] ignores it).
     #[serde(default)]
     pub seed: Option<u64>,
     /// The three base bodies that are blended (thesis 4.1.1); must be distinct.
