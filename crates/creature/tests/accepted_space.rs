@@ -137,7 +137,7 @@ fn config(cases: u32) -> ProptestConfig {
 }
 
 proptest! {
-    #![proptest_config(config(4000))]
+    #![proptest_config(config(10_000))]
 
     /// Every genome `validate` accepts builds, and the creature passes every rest check of the
     /// audit (nothing below the ground, no knee under its foot, no limb folded back through
@@ -151,6 +151,10 @@ proptest! {
         }
         prop_assert!(quality::bad_skin_weight(&c).is_none(), "{:?}", quality::bad_skin_weight(&c));
     }
+}
+
+proptest! {
+    #![proptest_config(config(4000))]
 
     /// Serialising an accepted genome and reading it back gives the same genome, bit for bit,
     /// from text and from a parsed JSON value.
