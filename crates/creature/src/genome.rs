@@ -220,16 +220,15 @@ fn at(line: usize, column: usize) -> String {
 /// `max` characters plus `…`.
 fn cut(s: &str, max: usize) -> String {
     let mut out = String::new();
-    for (n, ch) in s.chars().enumerate() {
-        if n == max {
+    let mut count = 0;
+    for ch in s.chars() {
+        let escaped: Vec<char> = if ch.is_control() { ch.escape_default().collect() } else { vec![ch] };
+        if count + escaped.len() > max {
             out.push('…');
             break;
         }
-        if ch.is_control() {
-            out.extend(ch.escape_default());
-        } else {
-            out.push(ch);
-        }
+        count += escaped.len();
+        out.extend(escaped);
     }
     out
 }
@@ -786,6 +785,9 @@ mod tests {
         error_of(&v);
         let e = huge.parse::<Kind>().unwrap_err().to_string();
         assert!(e.len() < 200, "{e}");
+        // Control characters are escaped, and count as what they print.
+        let e = "\u{1}".repeat(1000).parse::<Kind>().unwrap_err().to_string();
+        assert!(e.starts_with("unknown kind `\\u{1}") && e.chars().count() < 120, "{e}");
     }
 
     #[test]
