@@ -120,62 +120,10 @@ const MAX_ERROR_CHARS: usize = 300;
 /// Quoted input kept in an error line, in characters.
 const QUOTE_KEEP: usize = 40;
 
-/// `msg` as one line of at most [`MAX_ERROR_CHARS`] characters: control characters (line
-/// breaks too) become spaces, a closed quoted span (`"…"`, `'…'` or `` `…` ``) keeps its first
-/// [`QUOTE_KEEP`] characters, and what is left over the limit is cut.
+/// `msg` as one line of at most [`MAX_ERROR_CHARS`] characters, quoted input cut to
+/// [`QUOTE_KEEP`] characters (see [`creature::text::one_line`]).
 fn bounded(msg: &str) -> String {
-    const QUOTES: [char; 3] = ['"', '\'', '`'];
-    let chars: Vec<char> = msg.chars().map(|c| if c.is_control() { ' ' } else { c }).collect();
-    let mut out = String::with_capacity(chars.len().min(4 * MAX_ERROR_CHARS));
-    // Per quote character: none closes after the position last searched from.
-    let mut unclosed = [false; QUOTES.len()];
-    let mut i = 0;
-    // Past this many bytes there are more than enough characters.
-    while i < chars.len() && out.len() <= 4 * MAX_ERROR_CHARS {
-        let c = chars[i];
-        if let Some(k) = QUOTES.iter().position(|&q| q == c)
-            && !unclosed[k]
-            // A single quote after a letter or digit is an apostrophe.
-            && (c != '\'' || i == 0 || !chars[i - 1].is_alphanumeric())
-        {
-            match closing(&chars[i + 1..], c) {
-                Some(len) => {
-                    let span = &chars[i + 1..i + 1 + len];
-                    out.push(c);
-                    out.extend(span.iter().take(QUOTE_KEEP));
-                    if span.len() > QUOTE_KEEP {
-                        out.push('…');
-                    }
-                    out.push(c);
-                    i += len + 2;
-                    continue;
-                }
-                None => unclosed[k] = true,
-            }
-        }
-        out.push(c);
-        i += 1;
-    }
-    if out.chars().count() > MAX_ERROR_CHARS {
-        out = out.chars().take(MAX_ERROR_CHARS - 1).collect();
-        out.push('…');
-    }
-    out
-}
-
-/// Characters before the first unescaped `quote` in `chars`, if there is one.
-fn closing(chars: &[char], quote: char) -> Option<usize> {
-    let mut escaped = false;
-    for (j, &c) in chars.iter().enumerate() {
-        if escaped {
-            escaped = false;
-        } else if c == '\\' {
-            escaped = true;
-        } else if c == quote {
-            return Some(j);
-        }
-    }
-    None
+    creature::text::one_line(msg, MAX_ERROR_CHARS, QUOTE_KEEP)
 }
 
 /// Prints one line on standard error, bounded; a closed or full standard error is ignored

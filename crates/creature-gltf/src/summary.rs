@@ -77,7 +77,7 @@ pub fn read_summary(bytes: &[u8]) -> Result<Summary, ExportError> {
         let v: serde_json::Value = serde_json::from_str(extras.get()).map_err(|e| genome_error(&e.to_string()))?;
         if let Some(data) = v.get(EXTRAS_KEY) {
             let gv = data.get("genome").ok_or_else(|| genome_error("`genome` is missing"))?;
-            let parsed = Genome::from_json(&gv.to_string()).map_err(|e| genome_error(&e.to_string()))?;
+            let parsed = Genome::from_json_value(gv).map_err(|e| genome_error(&e.to_string()))?;
             genome = Some(parsed);
             for key in ["body_length", "ride_height", "scale", "speed"] {
                 if let Some(x) = data.get(key).and_then(serde_json::Value::as_f64) {
@@ -103,60 +103,10 @@ fn genome_error(msg: &str) -> ExportError {
     ExportError::Genome(bounded(msg))
 }
 
-/// `msg` as one line of at most [`MAX_ERROR_CHARS`] characters: control characters (line
-/// breaks too) become spaces, a closed quoted span (`"…"` or `` `…` ``) keeps its first
-/// [`QUOTE_KEEP`] characters, and what is left over the limit is cut.
+/// `msg` as one line of at most [`MAX_ERROR_CHARS`] characters, quoted input cut to
+/// [`QUOTE_KEEP`] characters (see [`creature::text::one_line`]).
 fn bounded(msg: &str) -> String {
-    const QUOTES: [char; 2] = ['"', '`'];
-    let chars: Vec<char> = msg.chars().map(|c| if c.is_control() { ' ' } else { c }).collect();
-    let mut out = String::with_capacity(chars.len().min(4 * MAX_ERROR_CHARS));
-    // Per quote character: none closes after the position last searched from.
-    let mut unclosed = [false; QUOTES.len()];
-    let mut i = 0;
-    // Past this many bytes there are more than enough characters.
-    while i < chars.len() && out.len() <= 4 * MAX_ERROR_CHARS {
-        let c = chars[i];
-        if let Some(k) = QUOTES.iter().position(|&q| q == c)
-            && !unclosed[k]
-        {
-            match closing(&chars[i + 1..], c) {
-                Some(len) => {
-                    let span = &chars[i + 1..i + 1 + len];
-                    out.push(c);
-                    out.extend(span.iter().take(QUOTE_KEEP));
-                    if span.len() > QUOTE_KEEP {
-                        out.push('…');
-                    }
-                    out.push(c);
-                    i += len + 2;
-                    continue;
-                }
-                None => unclosed[k] = true,
-            }
-        }
-        out.push(c);
-        i += 1;
-    }
-    if out.chars().count() > MAX_ERROR_CHARS {
-        out = out.chars().take(MAX_ERROR_CHARS - 1).collect();
-        out.push('…');
-    }
-    out
-}
-
-/// Characters before the first unescaped `quote` in `chars`, if there is one.
-fn closing(chars: &[char], quote: char) -> Option<usize> {
-    let mut escaped = false;
-    for (j, &c) in chars.iter().enumerate() {
-        if escaped {
-            escaped = false;
-        } else if c == '\\' {
-            escaped = true;
-        } else if c == quote {
-            return Some(j);
-        }
-    }
-    None
+    creature::text::one_line(msg, MAX_ERROR_CHARS, QUOTE_KEEP)
 }
 
 const CHUNK_JSON: u32 = 0x4E4F_534A;

@@ -56,6 +56,7 @@ pub mod limb_genes;
 pub mod parts;
 pub mod quality;
 pub mod rig;
+pub mod text;
 
 pub use anim::{Animator, Control, Pose};
 pub use body::BaseBody;
