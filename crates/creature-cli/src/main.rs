@@ -446,12 +446,17 @@ fn audit(kind: Kind, count: u64, start: u64, thesis: bool, motion: bool) -> Resu
         let worst = if worst.is_empty() { "n/a for this kind".to_owned() } else { worst.join(", ") };
         let _ = writeln!(text, "{:<16} {:>8.2}%  {worst}", c.name, rate);
     }
-    emit(&text)?;
+    // A closed pipe ends the printing quietly, but not the verdict: a failing audit still
+    // exits non-zero, so `creature audit | head` in a script cannot hide a failure.
+    let printed = emit(&text);
     if report.all_passed() {
-        Ok(())
+        printed
     } else {
         let failing: Vec<&str> = report.checks.iter().filter(|c| c.passed < c.total).map(|c| c.name).collect();
-        Err(format!("checks below 100%: {}", failing.join(", ")).into())
+        match printed {
+            Err(Failure::Message(m)) => Err(Failure::Message(m)),
+            _ => Err(format!("checks below 100%: {}", failing.join(", ")).into()),
+        }
     }
 }
 

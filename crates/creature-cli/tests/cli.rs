@@ -205,6 +205,13 @@ fn a_closed_pipe_on_stdout_ends_quietly() {
         #[cfg(not(unix))]
         assert!(o.status.success(), "{args:?}: {:?}", o.status);
     }
+    // A failing audit (the thesis' placement leaves walkers unbalanced) still fails when
+    // nobody reads its table.
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let o = creature_with_stdout(&["audit", "--thesis", "--count", "40"], writer);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("checks below 100%"), "{}", stderr(&o));
     std::fs::remove_dir_all(&d).unwrap();
 }
 
