@@ -1,4 +1,4 @@
-//! [`Creature`]: what [`crate::build`] makes from a [`crate::Genome`].
+//! [`Creature`]: what [`crate::build()`] makes from a [`crate::Genome`].
 
 use std::ops::Range;
 
