@@ -90,6 +90,24 @@ pub struct Palette {
     pub accent: [f32; 3],
 }
 
+/// Gait genes, each in `[0, 1]` (see [`crate::anim::gait`]). Older genomes without them read
+/// as [`GaitGenes::default`]: a biped that walks, a quadruped that gallops leading left.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GaitGenes {
+    /// Bipeds hop, kangaroo style, below [`crate::anim::gait::HOP_SHARE`].
+    pub hop: f32,
+    /// Quadrupeds bound rather than gallop above 0.5.
+    pub bound: f32,
+    /// Leading leg of gallops and bounds: left below 0.5.
+    pub lead: f32,
+}
+
+impl Default for GaitGenes {
+    fn default() -> Self {
+        GaitGenes { hop: 0.5, bound: 0.25, lead: 0.25 }
+    }
+}
+
 /// Every decision of the generator for one creature. Plain data: edit it, save it as JSON,
 /// breed it; [`crate::build`] turns it into a [`crate::Creature`].
 ///
@@ -134,6 +152,9 @@ pub struct Genome {
     pub stripes: u8,
     /// The limb plan; its variant must match `kind`.
     pub limbs: Limbs,
+    /// How it walks, for walkers (ignored by other kinds).
+    #[serde(default)]
+    pub gait: GaitGenes,
 }
 
 /// A gene out of range, or an input that cannot be read as a genome.
@@ -248,6 +269,9 @@ impl Genome {
         let accent = hsv(accent_hue, range((0.5, 0.9)), range((0.2, 0.9)));
         let stripes = rng.random_range(0..=8u8);
         let limbs = Limbs::sample(kind, &mut rng);
+        // Gait genes come from a stream of their own, so adding them changed no other gene.
+        let mut gait_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(17) ^ 0x6761_6974);
+        let gait = GaitGenes { hop: gait_rng.random(), bound: gait_rng.random(), lead: gait_rng.random() };
 
         Genome {
             version: GENOME_VERSION,
@@ -267,6 +291,7 @@ impl Genome {
             palette: Palette { back, belly, accent },
             stripes,
             limbs,
+            gait,
         }
     }
 
@@ -322,6 +347,9 @@ impl Genome {
                 range: "0..=8".into(),
             });
         }
+        check("gait.hop", self.gait.hop, 0.0, 1.0)?;
+        check("gait.bound", self.gait.bound, 0.0, 1.0)?;
+        check("gait.lead", self.gait.lead, 0.0, 1.0)?;
         self.limbs.validate(self.kind)
     }
 
@@ -417,6 +445,22 @@ mod tests {
         let mut v: serde_json::Value = serde_json::from_str(&Genome::sample(Kind::Swimming, 1).to_json()).unwrap();
         v["kind"] = "crawling".into();
         assert!(matches!(Genome::from_json(&v.to_string()), Err(GenomeError::Json(_))));
+    }
+
+    #[test]
+    fn gait_genes_default_for_older_files_and_are_checked() {
+        let g = Genome::sample(Kind::Walking, 21);
+        let mut v: serde_json::Value = serde_json::from_str(&g.to_json()).unwrap();
+        v.as_object_mut().unwrap().remove("gait");
+        let old = Genome::from_json(&v.to_string()).unwrap();
+        assert_eq!(old.gait, GaitGenes::default());
+        assert_eq!(Genome { gait: g.gait, ..old }, g, "nothing else differs");
+        let mut bad = g.clone();
+        bad.gait.hop = 1.5;
+        assert!(bad.validate().unwrap_err().to_string().contains("`gait.hop`"));
+        // The gait genes are drawn from their own stream: they vary over seeds.
+        let hops: Vec<f32> = (0..50).map(|s| Genome::sample(Kind::Walking, s).gait.hop).collect();
+        assert!(hops.iter().any(|&h| h < 0.3) && hops.iter().any(|&h| h > 0.7));
     }
 
     #[test]
