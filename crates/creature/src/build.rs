@@ -3,13 +3,14 @@
 
 use glam::{Affine3A, Quat, Vec3};
 
+use crate::anim::gait::{GaitChoice, GaitSet, LegLayout};
 use crate::assemble::{self, Assembly, BodyInfo};
 use crate::attach::Station;
 use crate::attach::walking::Fixes;
 use crate::body::base;
 use crate::body::ffd::{self, CREATURE_DEGREE, Lattice};
 use crate::body::head;
-use crate::creature::{Creature, LimbKind, Mesh, Part};
+use crate::creature::{Creature, LimbKind, Mesh, Motion, Part};
 use crate::genome::{Genome, GenomeError, Kind};
 use crate::limb_genes::Limbs;
 use crate::parts::PartMesh;
@@ -17,12 +18,10 @@ use crate::rig::autorig::{self, SPINE_INSET};
 use crate::rig::skin::{self, INFLUENCES};
 
 /// Forward speed of a creature of scale 1 and speed factor 1, metres per second.
-/// A creature's speed is `BASE_SPEED × scale × speed_factor`, for walkers at most
-/// [`GAIT_RATE`] strides of their shortest step a second.
+/// A creature's speed is `BASE_SPEED × scale × speed_factor`, for walkers at most their
+/// cruising speed (Froude number [`crate::anim::gait::CRUISE_FR`]) and 80% of their legs'
+/// top speed.
 pub const BASE_SPEED: f32 = 1.0;
-
-/// Most strides per second a walker takes; caps its speed by its legs (see [`build`]).
-pub const GAIT_RATE: f32 = 2.5;
 
 /// Largest total bend of the neck or the tail; each bone may bend `2 × MAX_CHAIN_BEND / bones`.
 pub const MAX_CHAIN_BEND_DEG: f32 = 100.0;
@@ -252,12 +251,23 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         p
     });
 
-    // A walker cannot outrun its legs: at most GAIT_RATE full strides a second of its
-    // shortest leg's step.
+    // A walker cruises in its slowest gait and within what its legs can do.
     let mut speed = BASE_SPEED * s * g.speed_factor;
-    if let Some(step) = limbs.iter().filter(|l| l.kind == LimbKind::Leg).map(|l| l.step).min_by(f32::total_cmp) {
-        speed = speed.min(GAIT_RATE * step);
-    }
+    let gaits = gait_set(g, &limbs, &skeleton);
+    let (run_speed, top_speed) = if gaits.is_empty() {
+        (speed, speed)
+    } else {
+        let top = gaits.top_speed();
+        speed = speed.min(gaits.speed_at(crate::anim::gait::CRUISE_FR)).min(0.8 * top);
+        (gaits.run_speed().max(speed), top)
+    };
+    let motion = Motion {
+        gaits,
+        run_speed,
+        top_speed,
+        lift: 0.22 * g.speed_factor.max(1.0),
+        buzzing: matches!(&g.limbs, Limbs::Flying(f) if f.wing.buzzing()),
+    };
 
     Creature {
         genome: g.clone(),
@@ -281,7 +291,34 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         ride_height: ride * s,
         scale: s,
         speed,
+        motion,
     }
+}
+
+/// The gaits of a walker's legs (none for other kinds).
+fn gait_set(g: &Genome, limbs: &[crate::Limb], skeleton: &crate::Skeleton) -> GaitSet {
+    let legs: Vec<LegLayout> = if g.kind == Kind::Walking {
+        let model = skeleton.rest_model();
+        limbs
+            .iter()
+            .filter(|l| l.kind == LimbKind::Leg)
+            .map(|l| LegLayout {
+                pair: l.pair,
+                left: l.side == Some(crate::Side::Left),
+                step: l.step,
+                length: l.length(),
+                hip_to_foot: l.tip - Vec3::from(model[l.joints[0]].translation),
+                // Stances are planned without lowering the body (it lowers only to absorb
+                // what the ground and blends add).
+                drop: 0.0,
+                foot: glam::Vec2::new(l.tip.x, l.tip.z),
+                hip_height: model[l.joints[0]].translation.y,
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    GaitSet::for_legs(&legs, GaitChoice { hop: g.gait.hop, bound: g.gait.bound, lead: g.gait.lead })
 }
 
 fn blend_point(mats: &[Affine3A], j: &[u16; INFLUENCES], w: &[f32; INFLUENCES], v: Vec3) -> Vec3 {

@@ -173,8 +173,28 @@ pub struct Creature {
     pub ride_height: f32,
     /// Uniform scale applied to the whole creature.
     pub scale: f32,
-    /// Forward speed, metres per second.
+    /// Forward speed, metres per second: the cruising speed of the `walk` clip and of the
+    /// motion audit. For walkers at most the speed of Froude number
+    /// [`crate::anim::gait::CRUISE_FR`] and within what their legs can do.
     pub speed: f32,
+    /// What the animator needs, computed here so that a tick reads no genome and no names.
+    pub motion: Motion,
+}
+
+/// Motion data of a creature, computed by [`crate::build`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Motion {
+    /// The walker's gaits (empty for other kinds and for legless walkers).
+    pub gaits: crate::anim::gait::GaitSet,
+    /// The speed of its fastest comfortable gait (its `run`, `gallop` or `hop` clip), m/s;
+    /// equal to [`Creature::speed`] for kinds without gaits.
+    pub run_speed: f32,
+    /// The fastest its legs can go (see [`crate::anim::gait::GaitSet::top_speed`]), m/s.
+    pub top_speed: f32,
+    /// Swing height of feet and hands, per unit of limb length.
+    pub lift: f32,
+    /// Wings that buzz (fast, rigid) rather than flap.
+    pub buzzing: bool,
 }
 
 impl Creature {

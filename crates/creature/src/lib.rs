@@ -60,7 +60,7 @@ pub mod rig;
 pub use anim::{Animator, Control, Pose};
 pub use body::BaseBody;
 pub use build::{build, try_build};
-pub use creature::{Corner, Creature, Limb, LimbKind, Mesh, Part};
+pub use creature::{Corner, Creature, Limb, LimbKind, Mesh, Motion, Part};
 pub use genome::{Genome, GenomeError, Kind, Palette};
 pub use ground::{Flat, Ground, HeightField};
 pub use limb_genes::{Knee, Limbs, WingStyle};

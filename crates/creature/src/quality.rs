@@ -297,18 +297,62 @@ pub fn rough_ground(c: &Creature) -> crate::HeightField {
 }
 
 /// Names of the checks [`motion`] runs, in its order.
-pub const MOTION_CHECKS: [&str; 5] = ["motion_finite", "foot_slide", "pair_swing", "body_above_ground", "foot_reach"];
+pub const MOTION_CHECKS: [&str; 10] = [
+    "motion_finite",
+    "slide_straight",
+    "slide_turning",
+    "slide_gait_change",
+    "footfall",
+    "joint_turn",
+    "knee_above_foot",
+    "feet_on_ground",
+    "body_above_ground",
+    "foot_reach",
+];
 
-/// The control schedule of the motion audit at time `t` (20 s): walk, turn left, turn right
-/// while walking, slow down, stop and turn on the spot.
+/// Largest turn of a limb joint's local rotation in one tick that the motion audit allows,
+/// radians (30°); buzzing wings are exempt.
+pub const MAX_JOINT_TURN: f32 = std::f32::consts::PI / 6.0;
+
+/// What the motion audit's schedule is doing at a moment, for measuring foot slide
+/// separately.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Segment {
+    /// Walking straight, slowing, stopping.
+    Straight,
+    /// Speeding up to the fastest gait, running, slowing back to a walk.
+    GaitChange,
+    /// Turning while walking, and on the spot.
+    Turning,
+}
+
+/// The segment of the [`audit_control`] schedule at time `t`, and whether the gait is steady
+/// there (the footfall check's windows: the last two seconds of the walk, the last 1.5 s of
+/// the run).
+#[must_use]
+pub fn audit_segment(t: f32) -> (Segment, bool) {
+    match t {
+        t if t < 5.0 => (Segment::Straight, t >= 3.0),
+        t if t < 10.0 => (Segment::GaitChange, (6.5..8.0).contains(&t)),
+        t if t < 16.0 => (Segment::Turning, false),
+        t if t < 18.0 => (Segment::Straight, false),
+        _ => (Segment::Turning, false),
+    }
+}
+
+/// The control schedule of the motion audit at time `t` (20 s): walk; speed up to the
+/// fastest comfortable gait ([`crate::Motion::run_speed`]) and back; turn left, turn right
+/// while walking; slow down; stop; turn on the spot.
 #[must_use]
 pub fn audit_control(c: &Creature, t: f32) -> crate::anim::Control {
     let v = c.speed;
     let (forward, turn) = match t {
-        t if t < 6.0 => (v, 0.0),
-        t if t < 10.0 => (v, 0.7),
-        t if t < 14.0 => (v, -0.7),
-        t if t < 16.0 => (0.5 * v, 0.0),
+        t if t < 5.0 => (v, 0.0),
+        t if t < 8.0 => (c.motion.run_speed, 0.0),
+        t if t < 10.0 => (v, 0.0),
+        t if t < 13.0 => (v, 0.7),
+        t if t < 16.0 => (v, -0.7),
+        t if t < 17.0 => (0.5 * v, 0.0),
         t if t < 18.0 => (0.0, 0.0),
         _ => (0.0, 0.8),
     };
@@ -316,59 +360,109 @@ pub fn audit_control(c: &Creature, t: f32) -> crate::anim::Control {
 }
 
 /// Runs a creature for `seconds` of the [`audit_control`] schedule on `ground` and measures
-/// its motion: no NaN; planted feet slide at most 2% of the distance the body travels (margin
-/// `0.02 - slide / travel`); a pair's two feet never swing together; no body vertex below the
-/// ground (checked every 6th tick); no foot farther from its hip than its leg is long.
+/// its motion: no NaN; planted feet slide at most 2% of the distance their rest points
+/// travel, measured separately for walking straight, turning and changing gait (margin
+/// `0.02 - slide / travel`); in steady gaits each foot is planted when its gait says (margin
+/// `0.08 - share of foot-ticks that differ`: a foot pulled beyond its reach lifts early); no
+/// limb joint turns more than [`MAX_JOINT_TURN`] in a tick (margin `1 - turn / limit`); no
+/// knee below its foot; planted feet on the ground and swinging feet not below it (within 2%
+/// of body length); no body
+/// vertex below the ground (checked every 6th tick); no foot farther from its hip than its
+/// leg is long.
 #[must_use]
-pub fn motion<G: crate::Ground + ?Sized>(c: &Creature, ground: &G, seconds: f32) -> [Check; 5] {
-    use crate::anim::{Animator, Pose};
+pub fn motion<G: crate::Ground + ?Sized>(c: &Creature, ground: &G, seconds: f32) -> [Check; 10] {
+    use crate::LimbKind;
+    use crate::anim::{Animator, Pose, gait};
     let mut anim = Animator::new(c, ground);
     let mut pose = Pose::rest(c);
     let ib = c.inverse_binds();
     let mut skin = vec![glam::Affine3A::IDENTITY; c.skeleton.len()];
-    let feet: Vec<usize> = (0..c.limbs.len()).filter(|&i| c.limbs[i].kind == crate::LimbKind::Leg).collect();
+    let feet: Vec<usize> = (0..c.limbs.len()).filter(|&i| c.limbs[i].kind == LimbKind::Leg).collect();
     let mut last_tip: Vec<Option<Vec3>> = vec![None; feet.len()];
-    let mut slide = vec![0.0f32; feet.len()];
-    let mut travel = 0.0f32;
+    let mut last_rest: Vec<Option<Vec3>> = vec![None; feet.len()];
+    // Slide and rest-point travel per segment: straight, gait change, turning.
+    let mut slide = vec![[0.0f32; 3]; feet.len()];
+    let mut travel = [0.0f32; 3];
     let mut finite = true;
-    let mut both_swing = 0u32;
+    let (mut footfall_bad, mut footfall_n) = (0u32, 0u32);
+    let mut turn = 0.0f32;
+    let mut knee = f32::MAX;
+    let mut on_ground = 0.0f32;
     let mut below = f32::MAX;
     let mut reach = f32::MAX;
     let body = c.part("body").cloned();
+    // Limb joints whose per-tick turn is measured (buzzing wings are exempt).
+    let turning: Vec<usize> = c
+        .limbs
+        .iter()
+        .filter(|l| !(l.kind == LimbKind::Wing && c.motion.buzzing))
+        .flat_map(|l| l.joints.iter().copied())
+        .collect();
+    let mut last_rot: Vec<glam::Quat> = turning.iter().map(|&j| pose.local[j].rotation).collect();
     let ticks = (seconds / anim.step).round() as u32;
-    let mut last_pos = anim.position;
+    let bl = c.body_length;
     for k in 0..ticks {
-        let control = audit_control(c, anim.time() as f32);
+        let t = anim.time() as f32;
+        let control = audit_control(c, t);
+        let (segment, steady) = audit_segment(t);
         anim.tick(c, ground, control, &mut pose);
-        travel += anim.position.distance(last_pos);
-        last_pos = anim.position;
         if !pose.world.iter().all(|m| m.is_finite()) {
             finite = false;
             break;
         }
+        let seg = match segment {
+            Segment::Straight => 0,
+            Segment::GaitChange => 1,
+            Segment::Turning => 2,
+        };
+        for (n, &j) in turning.iter().enumerate() {
+            let r = pose.local[j].rotation;
+            if k > 0 {
+                turn = turn.max(r.angle_between(last_rot[n]));
+            }
+            last_rot[n] = r;
+        }
+        let root = pose.world[0];
+        let gaits = &c.motion.gaits;
+        let steady_gait = steady && anim.gait_name(c).is_some() && !anim.blending();
+        let mut ground_err = 0.0f32;
+        let mut rest_travel = 0.0;
         for (n, &li) in feet.iter().enumerate() {
             let l = &c.limbs[li];
             let tip = Vec3::from(pose.world[l.joints[2]].translation);
             let hip = Vec3::from(pose.world[l.joints[0]].translation);
-            reach = reach.min((l.length() - hip.distance(tip)) / c.body_length + 1e-4);
+            let knee_at = Vec3::from(pose.world[l.joints[1]].translation);
+            reach = reach.min((l.length() - hip.distance(tip)) / bl + 1e-4);
+            knee = knee.min((knee_at.y - tip.y) / bl + 1e-4);
+            let rest = root.transform_point3(l.tip.with_y(0.0)).with_y(0.0);
+            if let Some(p) = last_rest[n] {
+                rest_travel += rest.distance(p) / feet.len() as f32;
+            }
+            last_rest[n] = Some(rest);
             let stepping = anim.foot_stepping(c, li).unwrap_or(false);
+            let g = ground.height_or(tip.x, tip.z, f32::MIN) + l.tip.y;
             if stepping {
                 last_tip[n] = None;
+                ground_err = ground_err.max(g - tip.y);
             } else {
                 if let Some(p) = last_tip[n] {
-                    slide[n] += (tip - p).with_y(0.0).length();
+                    slide[n][seg] += (tip - p).with_y(0.0).length();
                 }
                 last_tip[n] = Some(tip);
+                ground_err = ground_err.max((tip.y - g).abs());
             }
-            // The partner is the next limb for a left foot.
-            if l.side == Some(crate::Side::Left)
-                && let Some(&r) = feet.get(n + 1)
-                && stepping
-                && anim.foot_stepping(c, r).unwrap_or(false)
-            {
-                both_swing += 1;
+            if steady_gait {
+                // The measured footfall against the gait's definition.
+                let beat = anim.beats()[n];
+                let planted = gait::planted_at(beat, gaits.rates[n], anim.clock());
+                footfall_n += 1;
+                if planted == stepping {
+                    footfall_bad += 1;
+                }
             }
         }
+        travel[seg] += rest_travel;
+        on_ground = on_ground.max(ground_err / bl);
         if k % 6 == 0
             && let Some(b) = &body
         {
@@ -383,17 +477,29 @@ pub fn motion<G: crate::Ground + ?Sized>(c: &Creature, ground: &G, seconds: f32)
                     }
                 }
                 let g = ground.height_or(q.x, q.z, f32::MIN);
-                below = below.min((q.y - g) / c.body_length);
+                below = below.min((q.y - g) / bl);
             }
         }
     }
-    let worst_slide = slide.iter().copied().fold(0.0, f32::max);
-    let slide_margin = if travel > 1e-3 { 0.02 - worst_slide / travel } else { f32::INFINITY };
+    let slide_margin = |seg: usize| {
+        let worst = slide.iter().map(|s| s[seg]).fold(0.0, f32::max);
+        if feet.is_empty() || travel[seg] < 1e-3 { f32::INFINITY } else { 0.02 - worst / travel[seg] }
+    };
+    let na = f32::INFINITY;
+    let or_na = |x: f32| if x == f32::MAX { na } else { x };
     [
-        Check { name: MOTION_CHECKS[0], margin: if finite { f32::INFINITY } else { -1.0 } },
-        Check { name: MOTION_CHECKS[1], margin: if feet.is_empty() { f32::INFINITY } else { slide_margin } },
-        Check { name: MOTION_CHECKS[2], margin: if both_swing == 0 { f32::INFINITY } else { -(both_swing as f32) } },
-        Check { name: MOTION_CHECKS[3], margin: if below == f32::MAX { f32::INFINITY } else { below + 1e-4 } },
-        Check { name: MOTION_CHECKS[4], margin: if reach == f32::MAX { f32::INFINITY } else { reach } },
+        Check { name: MOTION_CHECKS[0], margin: if finite { na } else { -1.0 } },
+        Check { name: MOTION_CHECKS[1], margin: slide_margin(0) },
+        Check { name: MOTION_CHECKS[2], margin: slide_margin(2) },
+        Check { name: MOTION_CHECKS[3], margin: slide_margin(1) },
+        Check {
+            name: MOTION_CHECKS[4],
+            margin: if footfall_n == 0 { na } else { 0.08 - footfall_bad as f32 / footfall_n as f32 },
+        },
+        Check { name: MOTION_CHECKS[5], margin: 1.0 - turn / MAX_JOINT_TURN },
+        Check { name: MOTION_CHECKS[6], margin: or_na(knee) },
+        Check { name: MOTION_CHECKS[7], margin: if feet.is_empty() { na } else { 0.02 - on_ground } },
+        Check { name: MOTION_CHECKS[8], margin: if below == f32::MAX { na } else { below + 1e-4 } },
+        Check { name: MOTION_CHECKS[9], margin: or_na(reach) },
     ]
 }

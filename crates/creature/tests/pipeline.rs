@@ -148,7 +148,18 @@ fn scale_makes_a_larger_animal_of_the_same_shape() {
         assert!((*a * 2.0 - *b).length() < 1e-4);
     }
     assert!((two.ride_height - 2.0 * one.ride_height).abs() < 1e-4);
-    assert!((two.speed - 2.0 * one.speed).abs() < 1e-5);
+    // Legs double, so do their stances and hip height; speed grows, but by Froude similarity
+    // (v ∝ √h) where the gait caps it, not beyond twice.
+    let (g1, g2) = (&one.motion.gaits, &two.motion.gaits);
+    assert!((g2.hip_height - 2.0 * g1.hip_height).abs() < 1e-4);
+    for (a, b) in g1.stance_max.iter().zip(&g2.stance_max) {
+        assert!((b - 2.0 * a).abs() < 1e-4);
+    }
+    assert!(two.speed > one.speed && two.speed <= 2.0 * one.speed + 1e-5, "{} vs {}", two.speed, one.speed);
+    for c in [&one, &two] {
+        let fr = creature::anim::gait::froude(c.speed, c.motion.gaits.hip_height);
+        assert!(fr <= creature::anim::gait::CRUISE_FR + 1e-4, "cruising at Fr {fr}");
+    }
 }
 
 #[test]

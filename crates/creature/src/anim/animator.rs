@@ -4,15 +4,19 @@
 use glam::{Affine3A, Quat, Vec3};
 
 use super::damped;
-use super::gait::{self, Foot, STATIONARY_RATE};
+use super::feet::{Foot, FootInput};
+use super::gait::{self, Beat, GaitName};
 use super::ik;
 use crate::creature::{Creature, LimbKind};
 use crate::ground::Ground;
-use crate::limb_genes::Limbs;
 use crate::rig::Transform;
 
 /// The default fixed time step: 60 Hz.
 pub const DEFAULT_STEP: f32 = 1.0 / 60.0;
+
+/// The most a leg or arm joint turns in one tick, radians (28°): a chain that would turn
+/// faster lags its target for a tick.
+pub const MAX_TICK_TURN: f32 = 28.0 * std::f32::consts::PI / 180.0;
 
 /// What the creature is asked to do: the only input.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -120,14 +124,16 @@ struct LegRig {
     dir_lower: Vec3,
     /// Rest position of the tip joint, model space (ground at 0).
     rest_tip: Vec3,
+    /// Rest position of the hip (or shoulder), model space.
+    rest_hip: Vec3,
     step: f32,
     lift: f32,
     /// Index of its foot state, for legs and arms.
     foot: usize,
-    /// Feet it waits on before stepping.
-    waits: (usize, Option<usize>),
-    /// The leg whose foot is `waits.0`.
-    partner: usize,
+    /// Legs: index of its beat in the gait; arms: 0 (left) or 1 (right).
+    beat: usize,
+    /// Legs: cycles per gait cycle.
+    rate: f32,
 }
 
 /// One limb's rig and state.
@@ -140,9 +146,8 @@ struct Leg {
     rest_now: Vec3,
     /// Hanging legs: the damped foot target (world).
     hang: Vec3,
-    /// Legs and arms: whether the foot was near full stretch on the previous tick (its
-    /// partner hurries).
-    strained: bool,
+    /// The chain's local rotations on the previous tick (none after a reset).
+    last: Option<[Quat; 3]>,
 }
 
 /// Per-creature runtime state: root motion, foot plants and steps, damped-chain state.
@@ -156,8 +161,8 @@ pub struct Animator {
     /// Real time not yet simulated, in ticks.
     accumulator: f64,
     /// Smoothing factors for the current step, recomputed when `step` changes:
-    /// speed, turn, body height, hanging feet, hip roll.
-    factors: (f32, [f32; 5]),
+    /// speed, turn, body height, hanging feet, hip roll, lowering the body, gait frequency.
+    factors: (f32, [f32; 7]),
     ticks: u64,
     /// Root position on the ground plane (its `y` follows the ground).
     pub position: Vec3,
@@ -167,9 +172,26 @@ pub struct Animator {
     speed: f32,
     turn: f32,
     roll: f32,
+    /// How far the body is lowered so that planted legs keep within reach.
+    drop: f32,
     joints: Vec<Joint>,
     legs: Vec<Leg>,
     feet: Vec<Foot>,
+    /// The gait clock's phase, `[0, 1)`.
+    clock: f32,
+    /// The current gait (index into the creature's gait set), and how far the blend into it
+    /// has come, `[0, 1]`.
+    gait: usize,
+    blend: f32,
+    /// Beats when the blend began, the current gait's beats at this speed, and the blend of
+    /// the two that the feet follow: one per leg.
+    from: Vec<Beat>,
+    want: Vec<Beat>,
+    beats: Vec<Beat>,
+    froude: f32,
+    frequency: f32,
+    /// Body pitch of hopping.
+    pitch: f32,
     spine0: usize,
     /// The lowest body vertex in each of six slices along the body, at rest (model space):
     /// the ground is checked under them so bumps do not pierce the belly.
@@ -181,6 +203,15 @@ pub struct Animator {
     body_length: f32,
     top_speed: f32,
     scale: f32,
+}
+
+/// Height of the ground under `(x, z)`; where the ray misses or the ground answers something
+/// that is not a finite number, the last known height `last`.
+fn height<G: Ground + ?Sized>(ground: &G, x: f32, z: f32, last: f32) -> f32 {
+    match ground.ray_down(Vec3::new(x, 1.0e6, z)) {
+        Some(hit) if hit.point.y.is_finite() => hit.point.y,
+        _ => last,
+    }
 }
 
 fn yaw_dir(yaw: f32) -> Vec3 {
@@ -226,10 +257,9 @@ impl Animator {
         let damp_joint = |j: usize, tau: f32, max_lag: f32, joints: &mut Vec<Joint>| {
             joints[j].mode = Mode::Damped { tau, max_lag };
         };
-        let mut buzzing = false;
-        match &c.genome.limbs {
-            Limbs::Flying(f) => {
-                buzzing = f.wing.buzzing();
+        let buzzing = c.motion.buzzing;
+        match c.kind() {
+            crate::Kind::Flying => {
                 // Damped transforms on every other bone from the middle to the tail tip.
                 for (k, &j) in tail.iter().enumerate() {
                     if k % 2 == 1 || k + 1 == tail.len() {
@@ -237,28 +267,17 @@ impl Animator {
                     }
                 }
             }
-            Limbs::Swimming(_) => {
+            crate::Kind::Swimming => {
                 for &j in c.spine.iter().skip(1) {
                     damp_joint(j, 0.09, 0.6, &mut joints);
                 }
             }
-            Limbs::Walking(_) => {}
+            crate::Kind::Walking => {}
         }
         let mut legs = Vec::new();
         let mut feet = Vec::new();
         let mut hang = Vec::new();
-        let leg_lengths: Vec<f32> = {
-            let mut v: Vec<f32> = c
-                .limbs
-                .iter()
-                .filter(|l| l.kind == LimbKind::Leg && l.side == Some(crate::Side::Left))
-                .map(|l| l.length())
-                .collect();
-            if v.is_empty() {
-                v.push(1.0);
-            }
-            v
-        };
+        let mut beat = 0;
         for l in &c.limbs {
             match l.kind {
                 LimbKind::Leg | LimbKind::Arm | LimbKind::HangingLeg => {
@@ -273,13 +292,16 @@ impl Animator {
                             feet.len() - 1
                         }
                     };
-                    let waits = if l.kind == LimbKind::Leg {
-                        gait::waits_on(l.pair, left, &leg_lengths)
+                    let (my_beat, rate) = if l.kind == LimbKind::Leg {
+                        beat += 1;
+                        (beat - 1, c.motion.gaits.rates.get(beat - 1).map_or(1.0, |&r| f32::from(r)))
                     } else {
-                        // Arms alternate with their partner only.
-                        (if left { foot + 1 } else { foot - 1 }, None)
+                        (usize::from(!left), 1.0)
                     };
-                    let lift = 0.22 * l.length() * c.genome.speed_factor.max(1.0);
+                    // Feet lift at most 0.3 of the hip's height, so a knee never folds under
+                    // its foot.
+                    let hip_y = pos(l.joints[0]).y;
+                    let lift = (c.motion.lift * l.length()).min(0.3 * hip_y);
                     legs.push(LegRig {
                         kind: l.kind,
                         upper: l.joints[0],
@@ -292,11 +314,12 @@ impl Animator {
                         dir_upper: sk.rest[l.joints[1]].translation.normalize_or(Vec3::NEG_Y),
                         dir_lower: sk.rest[l.joints[2]].translation.normalize_or(Vec3::NEG_Y),
                         rest_tip: pos(l.joints[2]),
+                        rest_hip: pos(l.joints[0]),
                         step: l.step,
                         lift: if l.kind == LimbKind::Arm { 0.5 * lift } else { lift },
                         foot,
-                        waits,
-                        partner: 0,
+                        beat: my_beat,
+                        rate,
                     });
                 }
                 LimbKind::Wing => {
@@ -313,13 +336,7 @@ impl Animator {
                 }
             }
         }
-        let walks = |l: &LegRig| matches!(l.kind, LimbKind::Leg | LimbKind::Arm);
-        let partners: Vec<usize> = legs
-            .iter()
-            .map(|l| if walks(l) { legs.iter().position(|o| walks(o) && o.foot == l.waits.0).unwrap_or(0) } else { 0 })
-            .collect();
-        for (leg, partner) in legs.iter_mut().zip(partners) {
-            leg.partner = partner;
+        for leg in &legs {
             joints[leg.upper].mode = Mode::Ik;
             joints[leg.lower].mode = Mode::Ik;
             joints[leg.tip].mode = Mode::Ik;
@@ -362,14 +379,17 @@ impl Animator {
                 rest_prev: Vec3::ZERO,
                 rest_now: Vec3::ZERO,
                 hang: if rig.kind == LimbKind::HangingLeg { hang[rig.foot] } else { Vec3::ZERO },
-                strained: false,
+                last: None,
             })
             .collect();
-        let body_y = ground.height_or(0.0, 0.0, 0.0);
+        let body_y = height(ground, 0.0, 0.0, 0.0);
+        let n_beats = c.motion.gaits.feet.len();
+        let mut want = vec![Beat { phase: 0.0, duty: 0.5 }; n_beats];
+        c.motion.gaits.beats(0, c.motion.gaits.duty(0, 0.0), &mut want);
         let mut a = Animator {
             step: DEFAULT_STEP,
             accumulator: 0.0,
-            factors: (0.0, [0.0; 5]),
+            factors: (0.0, [0.0; 7]),
             ticks: 0,
             position: Vec3::ZERO,
             yaw: 0.0,
@@ -377,9 +397,19 @@ impl Animator {
             speed: 0.0,
             turn: 0.0,
             roll: 0.0,
+            drop: 0.0,
             joints,
             legs,
             feet,
+            clock: 0.0,
+            gait: 0,
+            blend: 1.0,
+            from: want.clone(),
+            beats: want.clone(),
+            want,
+            froude: 0.0,
+            frequency: 0.0,
+            pitch: 0.0,
             spine0,
             belly_probes,
             buzzing,
@@ -396,12 +426,13 @@ impl Animator {
     /// Puts the creature back at rest at its current position and heading, feet planted.
     pub fn reset<G: Ground + ?Sized>(&mut self, c: &Creature, ground: &G) {
         let rot = Quat::from_rotation_y(self.yaw);
-        self.body_y = ground.height_or(self.position.x, self.position.z, 0.0);
+        self.body_y = height(ground, self.position.x, self.position.z, self.body_y);
         for k in 0..self.legs.len() {
             let rig = self.legs[k].rig;
             let p = self.rest_target(&rig, rot, ground);
             let leg = &mut self.legs[k];
             leg.rest_prev = p;
+            leg.last = None;
             match rig.kind {
                 LimbKind::HangingLeg => leg.hang = p,
                 _ => self.feet[rig.foot] = Foot::planted_at(p),
@@ -418,6 +449,54 @@ impl Animator {
         self.speed = 0.0;
         self.turn = 0.0;
         self.roll = 0.0;
+        self.drop = 0.0;
+        self.pitch = 0.0;
+        self.clock = 0.0;
+        self.gait = 0;
+        self.blend = 1.0;
+        c.motion.gaits.beats(0, c.motion.gaits.duty(0, 0.0), &mut self.want);
+        self.from.copy_from_slice(&self.want);
+        self.beats.copy_from_slice(&self.want);
+        self.froude = 0.0;
+        self.frequency = 0.0;
+    }
+
+    /// The current gait's name (`None` for creatures without legs).
+    #[must_use]
+    pub fn gait_name(&self, c: &Creature) -> Option<GaitName> {
+        c.motion.gaits.gaits.get(self.gait).map(|g| g.name)
+    }
+
+    /// The Froude number `v² / (g·h)` of the current speed (`h` the mean hip height), as of the
+    /// last tick; 0 for creatures without legs.
+    #[must_use]
+    pub fn froude(&self) -> f32 {
+        self.froude
+    }
+
+    /// Whether the feet are still blending from one gait (or duty factor jump) into the next.
+    #[must_use]
+    pub fn blending(&self) -> bool {
+        self.blend < 1.0
+    }
+
+    /// Gait cycles per second, as of the last tick.
+    #[must_use]
+    pub fn frequency(&self) -> f32 {
+        self.frequency
+    }
+
+    /// The gait clock's phase in `[0, 1)`.
+    #[must_use]
+    pub fn clock(&self) -> f32 {
+        self.clock
+    }
+
+    /// The beats (per leg foot: touch-down phase and duty factor) the feet follow now,
+    /// blends included.
+    #[must_use]
+    pub fn beats(&self) -> &[Beat] {
+        &self.beats
     }
 
     /// Fixed ticks run so far.
@@ -458,7 +537,7 @@ impl Animator {
         let base = self.position.with_y(0.0) + rot * leg.rest_tip.with_y(0.0);
         match leg.kind {
             LimbKind::Leg => {
-                let g = ground.height_or(base.x, base.z, self.body_y);
+                let g = height(ground, base.x, base.z, self.body_y);
                 base.with_y(g + leg.rest_tip.y)
             }
             _ => base.with_y(self.body_y + leg.rest_tip.y),
@@ -481,14 +560,14 @@ impl Animator {
         // Root motion, with the control smoothed so starts and stops ease in.
         let want = control.forward.max(0.0);
         if self.factors.0 != h {
-            self.factors = (h, [0.25, 0.2, 0.08, 0.15, 0.1].map(|tau| damped::follow_factor(h, tau)));
+            self.factors = (h, [0.25, 0.2, 0.08, 0.15, 0.1, 0.03, 0.15].map(|tau| damped::follow_factor(h, tau)));
             for j in &mut self.joints {
                 if let Mode::Damped { tau, .. } = j.mode {
                     j.damp_factor = damped::follow_factor(h, tau);
                 }
             }
         }
-        let [f_speed, f_turn, f_body, f_hang, f_roll] = self.factors.1;
+        let [f_speed, f_turn, f_body, f_hang, f_roll, f_drop_down, f_freq] = self.factors.1;
         self.speed += (want - self.speed) * f_speed;
         self.turn += (control.turn - self.turn) * f_turn;
         self.yaw += self.turn * h;
@@ -505,7 +584,7 @@ impl Animator {
         for leg in &mut self.legs {
             let b = base + rot * leg.rig.rest_tip.with_y(0.0);
             leg.rest_now = if leg.rig.kind == LimbKind::Leg {
-                let g = ground.height_or(b.x, b.z, self.body_y);
+                let g = height(ground, b.x, b.z, self.body_y);
                 sum += g;
                 k += 1.0;
                 b.with_y(g + leg.rig.rest_tip.y)
@@ -513,28 +592,62 @@ impl Animator {
                 b
             };
         }
+        let mut bump = f32::MIN;
         let ground_y = if self.kind == crate::Kind::Walking && k > 0.0 {
             let feet = sum / k;
             // Never let a bump bring the belly closer to the ground than 30% of its rest
             // clearance.
-            let mut bump = f32::MIN;
             for p in self.belly_probes {
                 let b = base + rot * p.with_y(0.0);
-                bump = bump.max(ground.height_or(b.x, b.z, feet) - 0.7 * p.y);
+                bump = bump.max(height(ground, b.x, b.z, feet) - 0.7 * p.y);
             }
             feet.max(bump)
         } else {
-            ground.height_or(self.position.x, self.position.z, self.body_y)
+            height(ground, self.position.x, self.position.z, self.body_y)
         };
         self.body_y += (ground_y - self.body_y) * f_body;
+
+        // The gait clock: the Froude number picks the gait, a change blends phases and duties
+        // over two cycles, and speed sets the frequency.
+        let gaits = &c.motion.gaits;
+        if !gaits.is_empty() {
+            let fr = gait::froude(self.speed, gaits.hip_height);
+            let g = gaits.pick(self.gait, fr);
+            if g != self.gait {
+                self.from.copy_from_slice(&self.beats);
+                self.blend = 0.0;
+                self.gait = g;
+            }
+            let cycle = gaits.cycle_in(g, self.speed, self.turn);
+            gaits.beats(g, cycle.duty, &mut self.want);
+            self.blend = (self.blend + 0.5 * cycle.frequency * h).min(1.0);
+            let b = self.blend * self.blend * (3.0 - 2.0 * self.blend);
+            gait::blend(&self.from, &self.want, b, &mut self.beats);
+            // The frequency eases to the gait's (a change of gait changes it by a step).
+            if self.frequency == 0.0 {
+                self.frequency = cycle.frequency;
+            }
+            self.frequency += (cycle.frequency - self.frequency) * f_freq;
+            self.clock = (self.clock + self.frequency * h).fract();
+            self.froude = fr;
+        }
+        let hopping = self.gait_name(c) == Some(GaitName::Hop);
+        // No swing shorter than the gait's shortest, blends and speed changes included.
+        let max_rate = 1.0 / gaits.shortest_swing().max(1e-3);
 
         // This tick's procedural motions, applied to each joint's rest pose below.
         let size = self.scale;
         let (mut breath, mut wave, mut flap, mut sway, mut bob) = (0.0, None, None, 0.0, 0.0);
         match self.kind {
             crate::Kind::Walking => {
-                // Breathing: a slow bob of the body, larger for larger creatures.
-                breath = 0.006 * len * (std::f32::consts::TAU * 0.35 * t).sin();
+                // Breathing: a slow bob of the body, larger for larger creatures, while it
+                // stands (it fades out as it starts to walk, so walking is periodic in its gait).
+                let still = (1.0 - 4.0 * pace).clamp(0.0, 1.0);
+                breath = still * 0.006 * len * (std::f32::consts::TAU * 0.35 * t).sin();
+                if hopping {
+                    // The body rises over each hop.
+                    bob = self.pitch.abs() * 0.5 * len;
+                }
                 if self.slither {
                     // Lateral undulation: a travelling wave, faster and wider with speed.
                     let freq = 0.6 + 1.4 * pace;
@@ -565,8 +678,32 @@ impl Animator {
         let bend = self.turn.clamp(-1.5, 1.5) * 0.07;
         let q_bend = (bend != 0.0).then(|| Quat::from_rotation_y(bend));
         let q_counter = (bend != 0.0 && self.kind == crate::Kind::Swimming).then(|| Quat::from_rotation_y(-0.5 * bend));
-        let root =
-            Transform { translation: Vec3::new(self.position.x, self.body_y + bob, self.position.z), rotation: rot };
+        // Lower the body where a planted foot would otherwise pull its leg past 96% of its
+        // length (a long stance, a foot in a dip), at most a quarter of the hip's height.
+        let mut drop = 0.0f32;
+        for leg in &self.legs {
+            if leg.rig.kind != LimbKind::Leg {
+                continue;
+            }
+            let f = self.feet[leg.rig.foot];
+            let foot = if f.stepping { f.target } else { f.planted };
+            let hip = Vec3::new(self.position.x, self.body_y, self.position.z) + rot * leg.rig.rest_hip;
+            let reach = 0.96 * (leg.rig.l1 + leg.rig.l2);
+            let flat2 = (hip - foot).with_y(0.0).length_squared();
+            let up = (reach * reach - flat2).max(0.0).sqrt();
+            let weight = if f.stepping { f.progress * f.progress } else { 1.0 };
+            drop = drop.max(weight * (hip.y - foot.y - up).clamp(0.0, 0.25 * leg.rig.rest_hip.y));
+        }
+        // Never more than 30% of the belly's clearance.
+        drop = drop.min(0.3 * self.belly_probes.iter().map(|p| p.y).fold(f32::MAX, f32::min).max(0.0));
+        // Nor below the belly's floor over bumps (30% of its rest clearance).
+        drop = drop.min((self.body_y - bump).max(0.0));
+        let f_drop = if drop > self.drop { f_drop_down } else { f_hang };
+        self.drop += (drop - self.drop) * f_drop;
+        let root = Transform {
+            translation: Vec3::new(self.position.x, self.body_y + bob - self.drop, self.position.z),
+            rotation: rot,
+        };
 
         // One pass over the joints, parents first: each joint's local transform is its rest
         // pose moved by this tick's motions, then composed with its parent's; damped bones
@@ -578,7 +715,7 @@ impl Animator {
                 match self.kind {
                     crate::Kind::Walking => {
                         local.translation.y += breath;
-                        local.rotation *= Quat::from_rotation_z(self.roll);
+                        local.rotation *= Quat::from_rotation_z(self.roll) * Quat::from_rotation_x(self.pitch);
                     }
                     crate::Kind::Swimming => local.rotation *= Quat::from_rotation_y(sway),
                     crate::Kind::Flying => {}
@@ -622,6 +759,7 @@ impl Animator {
         }
 
         // Feet: step, then solve each chain.
+        let mut flight = 0.0f32;
         let mut roll_sum = 0.0;
         let mut roll_n = 0.0;
         for k in 0..self.legs.len() {
@@ -639,67 +777,77 @@ impl Animator {
                     self.legs[k].hang = next;
                     next
                 }
-                LimbKind::Leg | LimbKind::Arm => {
-                    let partner_planted = !self.feet[leg.waits.0].stepping;
-                    // A foot near full stretch stops waiting on its diagonal (never on its
-                    // partner: a pair's two feet do not swing together).
-                    let diagonal_planted = leg.waits.1.is_none_or(|d| !self.feet[d].stepping) || self.legs[k].strained;
-                    let foot = self.feet[leg.foot];
-                    // Moving, a foot's stance runs from up to three quarter steps ahead of its
-                    // rest point to a quarter step behind it: a window of half a step around a
-                    // point a quarter step ahead (`lead`, along the rest point's own path, so
-                    // turns swing outer feet wider). Outside it, the foot steps three leads
-                    // ahead; swing and stance take about as long, so pairs alternate.
-                    let quarter = 0.2 * leg.step;
+                LimbKind::Leg => {
+                    let b = self.beats[leg.beat];
+                    let mut phase = (leg.rate * self.clock - b.phase).rem_euclid(1.0);
+                    if phase >= 1.0 {
+                        phase = 0.0;
+                    }
                     // Each foot goes by its own rest point's speed: turning on the spot moves
                     // the outer feet while the body stands.
                     let velocity = ((rest - rest_prev) / h).with_y(0.0);
-                    let u = velocity.length();
-                    let moving = u > 0.03 * self.top_speed;
-                    let lead = if moving { velocity * (quarter / u) } else { Vec3::ZERO };
-                    // |lead| is a quarter window while moving; compared squared.
-                    let threshold = if moving { 2.0 * quarter } else { 0.12 * leg.step };
-                    let off2 = (foot.planted - (rest + lead)).with_y(0.0).length_squared();
-                    // The body's reference for this foot; the step is done when it reaches
-                    // the target.
-                    let body = (rest + lead).with_y(0.0);
-                    let mut f = foot;
-                    if !f.stepping && off2 > threshold * threshold && partner_planted && diagonal_planted {
-                        let mut to = rest + 3.0 * lead;
-                        if leg.kind == LimbKind::Leg {
-                            to.y = ground.height_or(to.x, to.z, self.body_y) + leg.rest_tip.y;
-                        }
-                        f.start(to, body);
-                    }
-                    // Progress never stalls: a swing lasts at most 1.25 stances at this speed, so
-                    // a turn or a stop, which slow the approach, still land the foot.
-                    let mut min_rate = 1.6 * u / leg.step.max(1e-6);
-                    if self.legs[leg.partner].strained {
-                        // The partner is near full stretch: land sooner.
-                        min_rate = min_rate.max(STATIONARY_RATE) * 3.0;
-                    }
-                    f.advance(body, moving, min_rate, h);
-                    if leg.kind == LimbKind::Arm {
-                        // Arms ignore the ground: they swing at their resting height.
-                        f.planted.y = rest.y;
-                        f.target.y = rest.y;
-                    }
+                    let input = FootInput {
+                        phase,
+                        duty: b.duty,
+                        rate: leg.rate * self.frequency,
+                        rest,
+                        velocity,
+                        moving: velocity.length() > 0.03 * self.top_speed,
+                        settle: 0.1 * leg.step,
+                        tip_y: leg.rest_tip.y,
+                        max_rate,
+                        dt: h,
+                        stance_max: gaits.stance_max[leg.beat],
+                        hip,
+                        reach: 0.98 * (leg.l1 + leg.l2),
+                    };
+                    let body_y = self.body_y;
+                    let mut f = self.feet[leg.foot];
+                    f.update(&input, &mut |x, z| height(ground, x, z, body_y));
                     self.feet[leg.foot] = f;
                     let mut p = f.position(leg.lift);
-                    if leg.kind == LimbKind::Arm && !moving {
-                        p.y += 0.04 * leg.l1 * (std::f32::consts::TAU * 0.5 * t + k as f32).sin();
+                    if f.stepping {
+                        // A swinging foot never dips into the ground (a step's edge).
+                        p.y = p.y.max(height(ground, p.x, p.z, body_y) + leg.rest_tip.y);
+                        if leg.beat == 0 {
+                            flight = f.progress;
+                        }
                     }
+                    p
+                }
+                LimbKind::Arm => {
+                    // Arms keep off the ground and swing with the gait clock, the two half a
+                    // cycle apart, more the faster the creature goes; standing, they sway.
+                    let side = if leg.beat == 0 { 0.0 } else { 0.5 };
+                    let (s, co) = (std::f32::consts::TAU * (self.clock + side)).sin_cos();
+                    let amount = pace.min(1.0);
+                    let mut p =
+                        rest + rot * Vec3::new(0.0, 0.25 * leg.lift * amount * (1.0 - co), 0.3 * leg.step * amount * s);
+                    p.y += (1.0 - amount) * 0.04 * leg.l1 * (std::f32::consts::TAU * 0.5 * t + k as f32).sin();
+                    self.feet[leg.foot] = Foot::planted_at(p);
                     p
                 }
                 _ => rest,
             };
             let pole = rot * leg.pole;
-            let (knee, tip) = ik::solve(hip, target, leg.l1, leg.l2, pole);
-            if matches!(leg.kind, LimbKind::Leg | LimbKind::Arm) {
-                let reach = 0.95 * (leg.l1 + leg.l2);
-                self.legs[k].strained = hip.distance_squared(target) > reach * reach;
+            let (mut knee, mut tip) = ik::solve_soft(hip, target, leg.l1, leg.l2, pole, 0.97);
+            if leg.kind == LimbKind::Leg {
+                // A swinging foot far ahead of a backward knee (or behind a forward one) would
+                // lift above its knee: hold it lower, never below the ground.
+                let floor = height(ground, target.x, target.z, self.body_y) + leg.rest_tip.y;
+                let mut t = target;
+                for _ in 0..2 {
+                    let under = tip.y - knee.y;
+                    if under <= 0.0 || t.y <= floor {
+                        break;
+                    }
+                    t.y = (t.y - 1.5 * under).max(floor);
+                    (knee, tip) = ik::solve_soft(hip, t, leg.l1, leg.l2, pole, 0.97);
+                }
             }
-            self.aim(pose, leg, knee, tip, rot);
+            let last = self.legs[k].last;
+            let now = self.aim(pose, leg, knee, tip, rot, last);
+            self.legs[k].last = Some(now);
             if leg.kind == LimbKind::Leg {
                 let sign = if leg.foot.is_multiple_of(2) { 1.0 } else { -1.0 };
                 roll_sum += sign * (tip.y - rest.y);
@@ -712,11 +860,31 @@ impl Animator {
             let want = (roll_sum / roll_n / width).atan().clamp(-0.2, 0.2) * 0.5;
             self.roll += (want - self.roll) * f_roll;
         }
+        // Hopping pitches the body: nose up as it takes off, down as it lands.
+        self.pitch = if hopping { -0.12 * (std::f32::consts::TAU * flight).sin() } else { 0.0 };
     }
 
     /// Rotates a two-bone chain so its knee and tip land where IK put them, and keeps the
-    /// foot (or hand) level with the body's heading.
-    fn aim(&self, pose: &mut Pose, leg: LegRig, knee: Vec3, tip: Vec3, heading: Quat) {
+    /// foot (or hand) level with the body's heading. With `last` (the chain's local rotations
+    /// on the previous tick), no joint turns more than [`MAX_TICK_TURN`] from it: the chain
+    /// lags its target by the rest for a tick (a landing near full stretch, where two-bone IK
+    /// swings the knee fast). Returns the local rotations written.
+    fn aim(
+        &self,
+        pose: &mut Pose,
+        leg: LegRig,
+        knee: Vec3,
+        tip: Vec3,
+        heading: Quat,
+        last: Option<[Quat; 3]>,
+    ) -> [Quat; 3] {
+        let limit = |i: usize, q: Quat| match last {
+            Some(l) => {
+                let a = l[i].angle_between(q);
+                if a > MAX_TICK_TURN { l[i].slerp(q, MAX_TICK_TURN / a).normalize() } else { q }
+            }
+            None => q,
+        };
         // World rotations and positions are known here, so each joint's world matrix is built
         // directly rather than composed from its parent's (unit quaternions multiplied a few
         // times per tick, from rest each tick, need no renormalising).
@@ -727,17 +895,33 @@ impl Animator {
         // IK keeps bone lengths exactly, so dividing by them normalises.
         let d_rest = w_upper_rest * leg.dir_upper;
         let q_upper = Quat::from_rotation_arc(d_rest, (knee - hip) / leg.l1) * w_upper_rest;
-        pose.local[leg.upper].rotation = prot.inverse() * q_upper;
+        let l_upper = limit(0, prot.inverse() * q_upper);
+        let (q_upper, knee) = if last.is_some() {
+            let q = prot * l_upper;
+            (q, hip + q * pose.local[leg.lower].translation)
+        } else {
+            (q_upper, knee)
+        };
+        pose.local[leg.upper].rotation = l_upper;
         pose.world[leg.upper] = Affine3A::from_rotation_translation(q_upper, hip);
 
         let w_lower_rest = q_upper * pose.local[leg.lower].rotation;
         let d_rest = w_lower_rest * leg.dir_lower;
-        let q_lower = Quat::from_rotation_arc(d_rest, (tip - knee) / leg.l2) * w_lower_rest;
-        pose.local[leg.lower].rotation = q_upper.inverse() * q_lower;
+        let q_lower = Quat::from_rotation_arc(d_rest, (tip - knee).normalize_or(d_rest)) * w_lower_rest;
+        let l_lower = limit(1, q_upper.inverse() * q_lower);
+        let (q_lower, tip) = if last.is_some() {
+            let q = q_upper * l_lower;
+            (q, knee + q * pose.local[leg.tip].translation)
+        } else {
+            (q_lower, tip)
+        };
+        pose.local[leg.lower].rotation = l_lower;
         pose.world[leg.lower] = Affine3A::from_rotation_translation(q_lower, knee);
 
-        pose.local[leg.tip].rotation = q_lower.inverse() * heading;
-        pose.world[leg.tip] = Affine3A::from_rotation_translation(heading, tip);
+        let l_tip = limit(2, q_lower.inverse() * heading);
+        pose.local[leg.tip].rotation = l_tip;
+        pose.world[leg.tip] = Affine3A::from_rotation_translation(q_lower * l_tip, tip);
+        [l_upper, l_lower, l_tip]
     }
 
     /// Height of the ground the body follows (under the feet for walkers, under the body

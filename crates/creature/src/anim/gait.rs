@@ -1,126 +1,755 @@
-//! Foot stepping for walkers (thesis 4.3.3): when a foot is farther than a threshold from its
-//! rest point and the feet it waits on are planted, it steps to a point ahead of the body by
-//! the step size. Step progress follows how close the body is to the new foot position while
-//! it moves, and a steady per-tick increment while it stands, so no foot is left hanging; the
-//! foot lifts on a sine arc.
+//! Gaits as data (Hecker et al. 2008, "Real-time motion retargeting to highly varied
+//! user-created morphologies", the Spore gait model): a gait is a cycle frequency and, per
+//! foot, a phase offset (when in the cycle the foot touches down) and a duty factor (the
+//! share of the cycle it stays planted). A [`GaitSet`] is computed at build time from the leg
+//! layout; at run time the Froude number picks a gait from it and speed sets its stride and
+//! frequency.
+//!
+//! ## The curves and their sources
+//!
+//! - Froude number `Fr = v² / (g · h)`, `h` the mean hip height, `g = 9.81 m/s²`. Animals
+//!   change gait at similar Froude numbers whatever their size (Alexander 1984, "The gaits of
+//!   bipedal and quadrupedal animals", Int. J. Robotics Research 3(2); Alexander & Jayes 1983,
+//!   "A dynamic similarity hypothesis for the gaits of quadrupedal mammals", J. Zool. 201):
+//!   bipeds walk → run near `Fr ≈ 0.5` ([`WALK_RUN_FR`]), quadrupeds walk → trot near
+//!   `Fr ≈ 0.5` and trot → gallop near `Fr ≈ 2.5` ([`TROT_GALLOP_FR`]).
+//! - Relative stride length `λ / h = 2.3 · Fr^0.3` (Alexander 1976, "Estimation of speeds of
+//!   dinosaurs", Nature 261), so the stride frequency is `f = v / λ = Fr^0.2 · √(g/h) / 2.3`
+//!   ([`stride_frequency`]): stride grows and frequency rises slowly with speed. Below
+//!   [`MIN_FR`] the frequency is held at its value there, so a standing or slowly turning
+//!   creature still has a clock (its feet step only when they need to).
+//! - Duty factor falling with speed: `β = 0.55 − 0.2 · log10(Fr / 0.5)` ([`duty_factor`]),
+//!   a log-linear fit through the values Alexander & Jayes 1983 report (β ≈ 0.75 in a slow
+//!   walk at `Fr ≈ 0.05`, ≈ 0.55 at the walk–trot change, ≈ 0.4 in a slow gallop at
+//!   `Fr ≈ 3`), clamped per gait to its own range (walks above 0.5, runs below).
+//! - Two limits from the legs, which give each walker its own top speed: a foot's stance
+//!   travel `v · β / f` may not exceed what the leg reaches ([`stance_limit`]; the frequency
+//!   rises instead), and a swing may not be shorter than [`GaitSet::shortest_swing`]:
+//!   `SWING_MIN · √(h / g)` seconds, and never under [`SWING_FLOOR`] (about thirteen 60 Hz ticks, so
+//!   that no leg joint turns more than 30° in a tick).
 
-use glam::Vec3;
+use glam::Vec2;
 
-/// Per-second progress of a step while the body stands still (a step takes 0.25 s).
-pub const STATIONARY_RATE: f32 = 4.0;
+/// Gravity, m/s².
+pub const G: f32 = 9.81;
+/// Bipeds walk → run, quadrupeds walk → trot, near this Froude number (Alexander 1984).
+pub const WALK_RUN_FR: f32 = 0.5;
+/// Quadrupeds trot → gallop near this Froude number (Alexander & Jayes 1983: 2–3).
+pub const TROT_GALLOP_FR: f32 = 2.5;
+/// Below this Froude number the stride frequency stays at its value here.
+pub const MIN_FR: f32 = 0.02;
+/// Share of a foot's step length that one stance covers at least.
+pub const STANCE_SHARE: f32 = 0.9;
+/// Share of the leg's length the hip-to-foot distance may reach during a stance.
+pub const STANCE_REACH: f32 = 0.95;
+/// Shortest swing, in units of `√(h / g)` (a galloping dog swings a leg in about 0.9 of
+/// that).
+pub const SWING_MIN: f32 = 0.8;
+/// Fastest mean turn of a swinging leg (its stance length over the swing time, over the hip
+/// height), radians per second: keeps every leg joint under 30° per 60 Hz tick.
+pub const MAX_LEG_TURN: f32 = 7.0;
+/// The mean leg turn of the fastest comfortable gait ([`GaitSet::run_speed`]), radians per
+/// second.
+pub const COMFORT_LEG_TURN: f32 = 3.7;
+/// Shortest swing of any leg, seconds.
+pub const SWING_FLOOR: f32 = 0.21;
 
-/// One foot's stepping state.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Foot {
-    /// Where the foot is planted (or was, when the step began).
-    pub planted: Vec3,
-    /// Where the current step goes.
-    pub target: Vec3,
-    /// Progress of the current step in `[0, 1]`.
-    pub progress: f32,
-    /// Whether the foot is in the air.
-    pub stepping: bool,
-    /// Body position (ground projection of the hip) when the step began.
-    pub body_start: Vec3,
-}
-
-impl Foot {
-    /// A foot planted at `at`.
-    #[must_use]
-    pub fn planted_at(at: Vec3) -> Foot {
-        Foot { planted: at, target: at, progress: 0.0, stepping: false, body_start: at }
-    }
-
-    /// Where the foot is now: on the ground when planted, on a sine arc `lift` high while
-    /// stepping.
-    #[must_use]
-    pub fn position(&self, lift: f32) -> Vec3 {
-        if self.stepping {
-            let t = self.progress;
-            self.planted.lerp(self.target, t) + Vec3::Y * (lift * (std::f32::consts::PI * t).sin())
-        } else {
-            self.planted
-        }
-    }
-
-    /// Begins a step to `target` with the body at `body`.
-    pub fn start(&mut self, target: Vec3, body: Vec3) {
-        self.target = target;
-        self.progress = 0.0;
-        self.stepping = true;
-        self.body_start = body;
-    }
-
-    /// Advances a step by `dt`: by the body's approach to the target while `moving` (but at
-    /// least `min_rate` per second, so a swing never outlasts the partner's stance), by
-    /// [`STATIONARY_RATE`] while standing. Lands the foot when progress reaches 1.
-    pub fn advance(&mut self, body: Vec3, moving: bool, min_rate: f32, dt: f32) {
-        if !self.stepping {
-            return;
-        }
-        let flat = |v: Vec3| v.with_y(0.0);
-        let p = if moving {
-            let total = flat(self.target - self.body_start).length().max(1e-6);
-            let left = flat(self.target - body).length();
-            (1.0 - left / total).max(self.progress + min_rate * dt)
-        } else {
-            self.progress + STATIONARY_RATE * dt
-        };
-        self.progress = p.clamp(self.progress, 1.0);
-        if self.progress >= 1.0 {
-            self.planted = self.target;
-            self.stepping = false;
-            self.progress = 0.0;
-        }
-    }
-}
-
-/// Which feet a foot waits on before it may step: its partner across the body always; for a
-/// left foot behind another pair of similar size (scales within 80%), the left foot in front
-/// instead of its partner's opposite — which turns a row of pairs into a diagonal gait.
+/// A foot's longest stance travel, metres: twice the distance along the body its foot may
+/// go either way of its rest point with the hip-to-foot distance at most [`STANCE_REACH`] of
+/// the leg and the body lowered by up to `drop` (`√((0.95·L)² − dx² − (dy − drop)²) − |dz|`,
+/// `d` from hip to foot at rest), but the leg at most about 27° from the vertical (one hip
+/// height) and at most one leg length; at least [`STANCE_SHARE`] of the step (the body
+/// lowers to reach where that is more).
 #[must_use]
-pub fn waits_on(pair: usize, left: bool, lengths: &[f32]) -> (usize, Option<usize>) {
-    // Feet are indexed 2·pair (left) and 2·pair + 1 (right).
-    let partner = if left { 2 * pair + 1 } else { 2 * pair };
-    let diagonal = (left && pair > 0 && {
-        let (a, b) = (lengths[pair], lengths[pair - 1]);
-        a.min(b) >= 0.8 * a.max(b)
-    })
-    .then(|| 2 * (pair - 1));
-    (partner, diagonal)
+pub fn stance_limit(step: f32, length: f32, hip_to_foot: glam::Vec3, hip_height: f32, drop: f32) -> f32 {
+    let r = STANCE_REACH * length;
+    let d = hip_to_foot;
+    let dy = (d.y.abs() - drop.max(0.0)).max(0.0);
+    let half = (r * r - d.x * d.x - dy * dy).max(0.0).sqrt() - d.z.abs();
+    (2.0 * half.max(0.0)).min(length).min(hip_height).max(STANCE_SHARE * step)
+}
+/// Relative hysteresis around a gait threshold, so that a speed near it does not flicker
+/// between gaits.
+pub const HYSTERESIS: f32 = 0.1;
+/// Share of bipeds whose gait gene makes them hoppers.
+pub const HOP_SHARE: f32 = 0.3;
+/// Froude number of a walker's cruising speed at most (its `walk` clip): below the change
+/// to the next gait.
+pub const CRUISE_FR: f32 = 0.35;
+
+/// A gait's name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum GaitName {
+    /// Bipeds, duty above 0.5; small legs with big ones.
+    Walk,
+    /// Bipeds, duty below 0.5: a flight phase.
+    Run,
+    /// Bipeds with both feet in phase (kangaroo style).
+    Hop,
+    /// Quadrupeds: lateral-sequence walk, LH, LF, RH, RF a quarter cycle apart.
+    LateralWalk,
+    /// Quadrupeds: diagonal pairs in phase.
+    Trot,
+    /// Quadrupeds: transverse gallop with a leading leg.
+    Gallop,
+    /// Quadrupeds: hind pair together, then the front pair.
+    Bound,
+    /// Six legs: alternating tripods.
+    Tripod,
+    /// Eight or more legs: a metachronal wave back to front on each side, sides half a
+    /// cycle apart.
+    Wave,
+}
+
+impl GaitName {
+    /// Lower-case name, as footfall diagrams and clip names use it.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            GaitName::Walk => "walk",
+            GaitName::Run => "run",
+            GaitName::Hop => "hop",
+            GaitName::LateralWalk => "lateral walk",
+            GaitName::Trot => "trot",
+            GaitName::Gallop => "gallop",
+            GaitName::Bound => "bound",
+            GaitName::Tripod => "tripod",
+            GaitName::Wave => "wave",
+        }
+    }
+}
+
+/// One foot's part in a gait: it touches down at `phase` of its cycle and stays planted for
+/// `duty` of it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Beat {
+    /// Touch-down phase in `[0, 1)`.
+    pub phase: f32,
+    /// Duty factor in `(0, 1)`.
+    pub duty: f32,
+}
+
+/// A gait of a layout: its name, each foot's phase, the range of duty factors it uses and
+/// the Froude number above which it is chosen.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GaitDef {
+    /// Its name.
+    pub name: GaitName,
+    /// Touch-down phase of each foot (leg feet in limb order), `[0, 1)`.
+    pub phases: Vec<f32>,
+    /// Duty factors are [`duty_factor`] clamped to this range.
+    pub duty: (f32, f32),
+    /// Chosen from this Froude number up (the first gait from 0).
+    pub from_fr: f32,
+}
+
+/// How a creature's legs are laid out, for [`GaitSet::for_legs`]: one entry per leg, in limb
+/// order (pairs front to back, left before right).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LegLayout {
+    /// Pair number, front to back.
+    pub pair: usize,
+    /// Left side.
+    pub left: bool,
+    /// Step length, metres.
+    pub step: f32,
+    /// Leg length (hip to foot joint, both bones), metres.
+    pub length: f32,
+    /// From the hip to the foot joint at rest, model space, metres.
+    pub hip_to_foot: glam::Vec3,
+    /// How far the animator may lower the body to reach, metres.
+    pub drop: f32,
+    /// Rest foot position relative to the root, `(x, z)`.
+    pub foot: Vec2,
+    /// Hip height above the ground at rest.
+    pub hip_height: f32,
+}
+
+/// The genome's gait genes, each in `[0, 1]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GaitChoice {
+    /// Bipeds hop (both feet in phase) when this is below [`HOP_SHARE`].
+    pub hop: f32,
+    /// Quadrupeds bound rather than gallop above 0.5.
+    pub bound: f32,
+    /// The leading leg of gallops and bounds: left below 0.5.
+    pub lead: f32,
+}
+
+/// Every gait a layout has, slowest first, with what a tick needs to run them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GaitSet {
+    /// The gaits, by rising Froude threshold.
+    pub gaits: Vec<GaitDef>,
+    /// Cycles each foot makes per gait cycle: 1, or 2 for a pair much smaller than the
+    /// largest (it steps twice as often, as a small dog beside a big one).
+    pub rates: Vec<u8>,
+    /// Each foot's longest stance travel, metres ([`stance_limit`]).
+    pub stance_max: Vec<f32>,
+    /// Rest foot positions relative to the root, `(x, z)`.
+    pub feet: Vec<Vec2>,
+    /// Mean hip height, metres: the `h` of the Froude number.
+    pub hip_height: f32,
+}
+
+/// One moment's gait figures for a speed: which gait, Froude number, frequency.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cycle {
+    /// Index into [`GaitSet::gaits`].
+    pub gait: usize,
+    /// Froude number of the forward speed.
+    pub froude: f32,
+    /// Gait cycles per second.
+    pub frequency: f32,
+    /// The duty factor [`duty_factor`] gives at this speed (each gait clamps it).
+    pub duty: f32,
+}
+
+/// Stride frequency (cycles per second) at Froude number `fr` for hip height `h`, from
+/// Alexander's relative stride length `λ/h = 2.3 · Fr^0.3`: `f = Fr^0.2 · √(g/h) / 2.3`,
+/// held at its [`MIN_FR`] value below that.
+#[must_use]
+pub fn stride_frequency(fr: f32, h: f32) -> f32 {
+    fr.max(MIN_FR).powf(0.2) * (G / h.max(1e-3)).sqrt() / 2.3
+}
+
+/// Duty factor at Froude number `fr`: `0.55 − 0.2 · log10(Fr / 0.5)`, in `[0.25, 0.8]` (a fit
+/// to Alexander & Jayes 1983; see the module docs).
+#[must_use]
+pub fn duty_factor(fr: f32) -> f32 {
+    (0.55 - 0.2 * (fr.max(1e-4) / WALK_RUN_FR).log10()).clamp(0.25, 0.8)
+}
+
+/// Froude number of speed `v` at hip height `h`.
+#[must_use]
+pub fn froude(v: f32, h: f32) -> f32 {
+    v * v / (G * h.max(1e-3))
+}
+
+/// Wraps a phase difference into `[-0.5, 0.5)`.
+#[must_use]
+pub fn wrap(d: f32) -> f32 {
+    d - (d + 0.5).floor()
+}
+
+impl GaitSet {
+    /// The gaits of a leg layout: one pair (biped walk → run, or hopping); two pairs of
+    /// similar steps (lateral-sequence walk → trot → gallop or bound); two pairs of very
+    /// different steps (the small pair steps twice per cycle; walk → run, or walk → bound
+    /// when the big pair is behind); three pairs (alternating tripod); four or more (a
+    /// metachronal wave). Empty for no legs.
+    #[must_use]
+    pub fn for_legs(legs: &[LegLayout], choice: GaitChoice) -> GaitSet {
+        let n = legs.len();
+        let pairs = legs.iter().map(|l| l.pair + 1).max().unwrap_or(0);
+        let hip_height = if n == 0 { 1.0 } else { legs.iter().map(|l| l.hip_height).sum::<f32>() / n as f32 };
+        let pair_step = |p: usize| legs.iter().filter(|l| l.pair == p).map(|l| l.step).fold(0.0, f32::max);
+        let biggest = (0..pairs).map(pair_step).fold(0.0, f32::max);
+        // A pair with under 60% of the biggest pair's step steps twice per cycle.
+        let small = |p: usize| pairs == 2 && pair_step(p) < 0.6 * biggest;
+        let rates: Vec<u8> = legs.iter().map(|l| if small(l.pair) { 2 } else { 1 }).collect();
+        let phase_of =
+            |f: &dyn Fn(&LegLayout) -> f32| -> Vec<f32> { legs.iter().map(|l| f(l).rem_euclid(1.0)).collect() };
+        let side = |l: &LegLayout| if l.left { 0.0 } else { 0.5 };
+        let walk_duty = (0.55, 0.8);
+        let run_duty = (0.3, 0.45);
+        let mut gaits = Vec::new();
+        match pairs {
+            0 => {}
+            1 => {
+                if choice.hop < HOP_SHARE {
+                    gaits.push(GaitDef {
+                        name: GaitName::Hop,
+                        phases: phase_of(&|_| 0.0),
+                        duty: run_duty,
+                        from_fr: 0.0,
+                    });
+                } else {
+                    gaits.push(GaitDef {
+                        name: GaitName::Walk,
+                        phases: phase_of(&side),
+                        duty: walk_duty,
+                        from_fr: 0.0,
+                    });
+                    gaits.push(GaitDef {
+                        name: GaitName::Run,
+                        phases: phase_of(&side),
+                        duty: run_duty,
+                        from_fr: WALK_RUN_FR,
+                    });
+                }
+            }
+            2 if rates.contains(&2) => {
+                // Pairs of very different sizes: each pair alternates; the small one twice
+                // per cycle, a quarter of its cycle off the big one.
+                let alternate = phase_of(&|l| side(l) + if small(l.pair) { 0.25 } else { 0.0 });
+                gaits.push(GaitDef { name: GaitName::Walk, phases: alternate.clone(), duty: walk_duty, from_fr: 0.0 });
+                let big_behind = pair_step(1) >= pair_step(0);
+                if big_behind {
+                    // The big hind legs bound together, the small front legs land between.
+                    let bound = phase_of(&|l| if small(l.pair) { 0.5 } else { 0.0 });
+                    gaits.push(GaitDef { name: GaitName::Bound, phases: bound, duty: run_duty, from_fr: WALK_RUN_FR });
+                } else {
+                    gaits.push(GaitDef {
+                        name: GaitName::Run,
+                        phases: alternate,
+                        duty: run_duty,
+                        from_fr: WALK_RUN_FR,
+                    });
+                }
+            }
+            2 => {
+                // Hildebrand's conventions, touch-down phases of the hind foot of a side at 0.
+                let lead_left = choice.lead < 0.5;
+                let walk = phase_of(&|l| match (l.pair, l.left) {
+                    (1, true) => 0.0,
+                    (0, true) => 0.25,
+                    (1, false) => 0.5,
+                    _ => 0.75,
+                });
+                let trot = phase_of(&|l| if (l.pair == 0) == l.left { 0.0 } else { 0.5 });
+                gaits.push(GaitDef { name: GaitName::LateralWalk, phases: walk, duty: (0.55, 0.78), from_fr: 0.0 });
+                gaits.push(GaitDef { name: GaitName::Trot, phases: trot, duty: (0.36, 0.5), from_fr: WALK_RUN_FR });
+                // The leading foot of a pair lands a little after the trailing one.
+                let lead = |l: &LegLayout| if l.left == lead_left { 0.1 } else { 0.0 };
+                let fast = if choice.bound > 0.5 {
+                    GaitDef {
+                        name: GaitName::Bound,
+                        phases: phase_of(&|l| if l.pair == 1 { 0.0 } else { 0.5 } + 0.5 * lead(l)),
+                        duty: (0.25, 0.4),
+                        from_fr: TROT_GALLOP_FR,
+                    }
+                } else {
+                    GaitDef {
+                        name: GaitName::Gallop,
+                        phases: phase_of(&|l| if l.pair == 1 { 0.0 } else { 0.5 } + lead(l)),
+                        duty: (0.25, 0.4),
+                        from_fr: TROT_GALLOP_FR,
+                    }
+                };
+                gaits.push(fast);
+            }
+            3 => {
+                let tripod = phase_of(&|l| side(l) + if l.pair == 1 { 0.5 } else { 0.0 });
+                gaits.push(GaitDef { name: GaitName::Tripod, phases: tripod, duty: (0.5, 0.8), from_fr: 0.0 });
+            }
+            _ => {
+                // The hind foot of a side lands first, the wave runs forward; the right side
+                // half a cycle behind the left.
+                let k = pairs as f32;
+                let wave = phase_of(&|l| (pairs - 1 - l.pair) as f32 / k + side(l));
+                // At most one foot of a side in the air at once.
+                let lo = (1.0 - 1.0 / k + 0.02).clamp(0.6, 0.9);
+                gaits.push(GaitDef { name: GaitName::Wave, phases: wave, duty: (lo, 0.9), from_fr: 0.0 });
+            }
+        }
+        GaitSet {
+            gaits,
+            rates,
+            stance_max: legs
+                .iter()
+                .map(|l| stance_limit(l.step, l.length, l.hip_to_foot, l.hip_height, l.drop))
+                .collect(),
+            feet: legs.iter().map(|l| l.foot).collect(),
+            hip_height,
+        }
+    }
+
+    /// Whether there are gaits (the creature has legs).
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.gaits.is_empty()
+    }
+
+    /// The gait for Froude number `fr`, coming from gait `current`: a threshold is crossed
+    /// only [`HYSTERESIS`] beyond it.
+    #[must_use]
+    pub fn pick(&self, current: usize, fr: f32) -> usize {
+        let mut g = current.min(self.gaits.len().saturating_sub(1));
+        while g + 1 < self.gaits.len() && fr > self.gaits[g + 1].from_fr * (1.0 + HYSTERESIS) {
+            g += 1;
+        }
+        while g > 0 && fr < self.gaits[g].from_fr * (1.0 - HYSTERESIS) {
+            g -= 1;
+        }
+        g
+    }
+
+    /// The gait without hysteresis, as a steady speed settles on.
+    #[must_use]
+    pub fn gait_at(&self, fr: f32) -> usize {
+        self.gaits.iter().rposition(|g| fr >= g.from_fr).unwrap_or(0)
+    }
+
+    /// The duty factor of gait `g` at Froude number `fr`.
+    #[must_use]
+    pub fn duty(&self, g: usize, fr: f32) -> f32 {
+        let (lo, hi) = self.gaits.get(g).map_or((0.5, 0.8), |d| d.duty);
+        duty_factor(fr).clamp(lo, hi)
+    }
+
+    /// The fastest speed any foot's rest point moves at for forward speed `v` and turn rate
+    /// `turn`, each foot's speed divided by its stance limit and rate: the worst foot's
+    /// "stances per second needed per unit duty".
+    fn stance_load(&self, v: f32, turn: f32) -> f32 {
+        let mut worst = 0.0f32;
+        for ((p, &s), &r) in self.feet.iter().zip(&self.stance_max).zip(&self.rates) {
+            // Velocity of a point at (x, z) on a body moving at v along +z and turning at
+            // `turn` about +y: (turn·z, v − turn·x).
+            let u = Vec2::new(turn * p.y, v - turn * p.x).length();
+            worst = worst.max(u / (s.max(1e-4) * f32::from(r)));
+        }
+        worst
+    }
+
+    /// The gait cycle at forward speed `v` and turn rate `turn`, in gait `g` (from
+    /// [`GaitSet::pick`] or [`GaitSet::gait_at`]): Alexander's frequency, raised where a foot's
+    /// stance would exceed its limit; where that makes swings shorter than the shortest
+    /// swing, the duty factor falls (to its gait's lowest) so that swings keep their time.
+    #[must_use]
+    pub fn cycle_in(&self, g: usize, v: f32, turn: f32) -> Cycle {
+        let h = self.hip_height;
+        let fr = froude(v, h);
+        let load = self.stance_load(v, turn);
+        let lo = self.gaits.get(g).map_or(0.5, |d| d.duty.0);
+        // With f = duty · load, a swing lasts (1 − duty) / (rate · duty · load): at least the
+        // shortest swing for duty ≤ 1 / (1 + shortest · rate · load).
+        let rate = f32::from(self.rates.iter().copied().max().unwrap_or(1));
+        let fits = 1.0 / (1.0 + self.shortest_swing() * rate * load);
+        // And at Alexander's own frequency f0, a swing lasts (1 − duty) / (rate · f0).
+        let f0 = stride_frequency(fr, h);
+        let fits0 = 1.0 - self.shortest_swing() * rate * f0;
+        let duty = self.duty(g, fr).min(fits).min(fits0).max(lo);
+        // Short-legged creatures at their gait's lowest duty slow their clock below
+        // Alexander's where their swings would be too short.
+        let f_swing = (1.0 - duty) / (rate * self.shortest_swing());
+        let f = f0.min(f_swing).max(duty * load);
+        Cycle { gait: g, froude: fr, frequency: f, duty }
+    }
+
+    /// The steady cycle at speed `v` and turn rate `turn` (no hysteresis).
+    #[must_use]
+    pub fn cycle(&self, v: f32, turn: f32) -> Cycle {
+        self.cycle_in(self.gait_at(froude(v, self.hip_height)), v, turn)
+    }
+
+    /// The shortest swing of these legs, seconds: `SWING_MIN · √(h/g)`, at least
+    /// [`SWING_FLOOR`].
+    #[must_use]
+    pub fn shortest_swing(&self) -> f32 {
+        (SWING_MIN * (self.hip_height / G).sqrt()).max(SWING_FLOOR)
+    }
+
+    /// Whether the legs can keep up at this cycle: every swing lasts at least
+    /// [`GaitSet::shortest_swing`].
+    #[must_use]
+    pub fn feasible(&self, c: &Cycle) -> bool {
+        let min_swing = self.shortest_swing();
+        let rate = f32::from(self.rates.iter().copied().max().unwrap_or(1));
+        let swing = (1.0 - c.duty) / (rate * c.frequency);
+        swing >= 0.999 * min_swing && self.leg_turn(c) <= MAX_LEG_TURN
+    }
+
+    /// How fast a swinging leg turns on average in cycle `c`, radians per second: the foot
+    /// goes back to front through its stance length in its swing time, over the hip height.
+    #[must_use]
+    pub fn leg_turn(&self, c: &Cycle) -> f32 {
+        let rate = f32::from(self.rates.iter().copied().max().unwrap_or(1));
+        let swing = (1.0 - c.duty) / (rate * c.frequency);
+        let v = (c.froude * G * self.hip_height).sqrt();
+        v * c.duty / c.frequency / swing.max(1e-6) / self.hip_height.max(1e-3)
+    }
+
+    /// The fastest straight speed up to which every speed is feasible, m/s (at most that of
+    /// `Fr = 6`): the first infeasible speed of a scan, refined by bisection.
+    #[must_use]
+    pub fn top_speed(&self) -> f32 {
+        let h = self.hip_height;
+        let vmax = (6.0 * G * h).sqrt();
+        if self.is_empty() {
+            return vmax;
+        }
+        let steps = 120;
+        let Some(k) = (1..=steps).find(|&k| !self.feasible(&self.cycle(vmax * k as f32 / steps as f32, 0.0))) else {
+            return vmax;
+        };
+        let (mut lo, mut hi) = (vmax * (k - 1) as f32 / steps as f32, vmax * k as f32 / steps as f32);
+        for _ in 0..30 {
+            let mid = 0.5 * (lo + hi);
+            if self.feasible(&self.cycle(mid, 0.0)) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+
+    /// Speed at Froude number `fr`.
+    #[must_use]
+    pub fn speed_at(&self, fr: f32) -> f32 {
+        (fr * G * self.hip_height).sqrt()
+    }
+
+    /// The speed of the fastest comfortable gait: the last gait, at a Froude number a little
+    /// above its threshold, no faster than a mean leg turn of [`COMFORT_LEG_TURN`] (trotters at 1.2, gallopers and bounders at 2.9, bipeds run or hop
+    /// at 1.2, tripods at 0.8, waves at 0.4), within the top speed.
+    #[must_use]
+    pub fn run_speed(&self) -> f32 {
+        let Some(last) = self.gaits.last() else {
+            return 0.0;
+        };
+        let fr = match last.name {
+            GaitName::Gallop | GaitName::Bound if self.gaits.len() == 3 => 2.9,
+            GaitName::Tripod => 0.8,
+            GaitName::Wave => 0.4,
+            _ => 1.2,
+        };
+        let top = 0.85 * self.top_speed();
+        let want = self.speed_at(fr).min(top);
+        // Within the comfortable leg turn: the first speed of a scan beyond it.
+        let steps = 100;
+        (1..=steps)
+            .map(|k| want * k as f32 / steps as f32)
+            .take_while(|&v| self.leg_turn(&self.cycle(v, 0.0)) <= COMFORT_LEG_TURN)
+            .last()
+            .unwrap_or(0.0)
+    }
+
+    /// The beats of gait `g` with duty factor `duty` (from [`GaitSet::cycle_in`]), written
+    /// into `out` (one per foot).
+    pub fn beats(&self, g: usize, duty: f32, out: &mut [Beat]) {
+        if let Some(def) = self.gaits.get(g) {
+            for (b, &p) in out.iter_mut().zip(&def.phases) {
+                *b = Beat { phase: p, duty };
+            }
+        }
+    }
+}
+
+/// Blends beats `from` towards `to` by `t` in `[0, 1]` into `out`: phases the short way round
+/// the cycle, duties linearly.
+pub fn blend(from: &[Beat], to: &[Beat], t: f32, out: &mut [Beat]) {
+    for ((o, a), b) in out.iter_mut().zip(from).zip(to) {
+        *o = Beat {
+            phase: (a.phase + wrap(b.phase - a.phase) * t).rem_euclid(1.0),
+            duty: a.duty + (b.duty - a.duty) * t,
+        };
+    }
+}
+
+/// Whether a foot with `beat`, making `rate` cycles per gait cycle, is planted at gait phase
+/// `phi` by the gait's definition.
+#[must_use]
+pub fn planted_at(beat: Beat, rate: u8, phi: f32) -> bool {
+    (f32::from(rate) * phi - beat.phase).rem_euclid(1.0) < beat.duty
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn opposite_rule_and_diagonal_override() {
-        assert_eq!(waits_on(0, true, &[1.0, 1.0]), (1, None));
-        assert_eq!(waits_on(0, false, &[1.0, 1.0]), (0, None));
-        // Similar sizes: the hind left waits on the fore left as well as on its partner.
-        assert_eq!(waits_on(1, true, &[1.0, 0.9]), (3, Some(0)));
-        // Very different sizes: no diagonal link.
-        assert_eq!(waits_on(1, true, &[1.0, 0.5]), (3, None));
-        assert_eq!(waits_on(1, false, &[1.0, 0.9]), (2, None));
+    fn layout(steps: &[f32]) -> Vec<LegLayout> {
+        let n = steps.len();
+        let mut v = Vec::new();
+        for (p, &s) in steps.iter().enumerate() {
+            for left in [true, false] {
+                let x = if left { 0.3 } else { -0.3 };
+                let z = 0.5 - p as f32 / n.max(1) as f32;
+                v.push(LegLayout {
+                    pair: p,
+                    left,
+                    step: s,
+                    length: 0.55,
+                    hip_to_foot: glam::Vec3::new(0.0, -0.5, 0.0),
+                    drop: 0.0,
+                    foot: Vec2::new(x, z),
+                    hip_height: 0.5,
+                });
+            }
+        }
+        v
+    }
+
+    const WALKER: GaitChoice = GaitChoice { hop: 0.9, bound: 0.2, lead: 0.2 };
+
+    fn phases(set: &GaitSet, g: usize) -> Vec<f32> {
+        set.gaits[g].phases.clone()
+    }
+
+    fn close(a: &[f32], b: &[f32]) -> bool {
+        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| wrap(x - y).abs() < 1e-5)
     }
 
     #[test]
-    fn stationary_steps_complete_and_moving_steps_follow_the_body() {
-        let mut f = Foot::planted_at(Vec3::ZERO);
-        f.start(Vec3::new(0.0, 0.0, 1.0), Vec3::ZERO);
-        let mut ticks = 0;
-        while f.stepping {
-            f.advance(Vec3::ZERO, false, 0.0, 1.0 / 60.0);
-            ticks += 1;
-            assert!(ticks < 100, "a standing body's step must finish");
-        }
-        assert_eq!(f.planted, Vec3::new(0.0, 0.0, 1.0));
+    fn biped_walks_then_runs_with_a_flight_phase() {
+        let set = GaitSet::for_legs(&layout(&[0.3]), WALKER);
+        let names: Vec<GaitName> = set.gaits.iter().map(|g| g.name).collect();
+        assert_eq!(names, [GaitName::Walk, GaitName::Run]);
+        assert!(close(&phases(&set, 0), &[0.0, 0.5]), "feet half a cycle apart");
+        assert!(set.duty(0, 0.2) > 0.5, "walking: always a foot down");
+        assert!(set.duty(1, 1.0) < 0.5, "running: both feet up between steps");
+        // Both feet in the air at some phase of the run, never in the walk.
+        let mut out = [Beat { phase: 0.0, duty: 0.0 }; 2];
+        set.beats(1, set.duty(1, 1.0), &mut out);
+        let flight = (0..100).any(|i| out.iter().all(|&b| !planted_at(b, 1, i as f32 / 100.0)));
+        assert!(flight);
+        set.beats(0, set.duty(0, 0.2), &mut out);
+        assert!((0..100).all(|i| out.iter().any(|&b| planted_at(b, 1, i as f32 / 100.0))));
+        assert_eq!(set.gait_at(0.3), 0);
+        assert_eq!(set.gait_at(0.6), 1);
+    }
 
-        let mut f = Foot::planted_at(Vec3::ZERO);
-        f.start(Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 0.0, -1.0));
-        f.advance(Vec3::new(0.0, 0.0, 0.0), true, 0.0, 1.0 / 60.0);
-        assert!((f.progress - 0.5).abs() < 1e-5, "halfway there: {}", f.progress);
-        assert!(f.position(0.2).y > 0.19, "lifted at mid-step");
+    #[test]
+    fn hopper_moves_both_feet_together() {
+        let set = GaitSet::for_legs(&layout(&[0.3]), GaitChoice { hop: 0.1, ..WALKER });
+        assert_eq!(set.gaits.len(), 1);
+        assert_eq!(set.gaits[0].name, GaitName::Hop);
+        assert!(close(&phases(&set, 0), &[0.0, 0.0]));
+        assert!(set.duty(0, 1.0) < 0.5);
+    }
+
+    #[test]
+    fn quadruped_walks_in_lateral_sequence_then_trots_then_gallops_or_bounds() {
+        let legs = layout(&[0.3, 0.3]);
+        let set = GaitSet::for_legs(&legs, WALKER);
+        let names: Vec<GaitName> = set.gaits.iter().map(|g| g.name).collect();
+        assert_eq!(names, [GaitName::LateralWalk, GaitName::Trot, GaitName::Gallop]);
+        // Feet: LF, RF, LH, RH. Lateral sequence LH 0, LF ¼, RH ½, RF ¾.
+        assert!(close(&phases(&set, 0), &[0.25, 0.75, 0.0, 0.5]));
+        let d = set.duty(0, 0.1);
+        assert!((0.6..=0.78).contains(&d), "walk duty {d}");
+        // Trot: diagonals LF+RH, RF+LH in phase, half a cycle apart.
+        let t = phases(&set, 1);
+        assert!(wrap(t[0] - t[3]).abs() < 1e-6 && wrap(t[1] - t[2]).abs() < 1e-6);
+        assert!((wrap(t[0] - t[1]).abs() - 0.5).abs() < 1e-6);
+        // Gallop: the leading (left) legs land after the trailing ones of each pair.
+        let g = phases(&set, 2);
+        assert!(wrap(g[0] - g[1]) > 0.05 && wrap(g[2] - g[3]) > 0.05, "{g:?}");
+        assert!(set.duty(2, 3.0) < set.duty(1, 1.0), "duty falls with speed");
+        let b = GaitSet::for_legs(&legs, GaitChoice { bound: 0.9, ..WALKER });
+        assert_eq!(b.gaits[2].name, GaitName::Bound);
+        let p = phases(&b, 2);
+        assert!(wrap(p[2] - p[3]).abs() < 0.06 && (wrap(p[0] - p[2]).abs() - 0.5).abs() < 0.1, "{p:?}");
+        assert_eq!(set.gait_at(0.3), 0);
+        assert_eq!(set.gait_at(1.0), 1);
+        assert_eq!(set.gait_at(3.0), 2);
+    }
+
+    #[test]
+    fn small_front_legs_step_twice_and_big_hind_legs_bound() {
+        let set = GaitSet::for_legs(&layout(&[0.1, 0.4]), WALKER);
+        assert_eq!(set.rates, [2, 2, 1, 1]);
+        assert_eq!(set.gaits.last().unwrap().name, GaitName::Bound);
+        let p = phases(&set, 1);
+        assert!(wrap(p[2] - p[3]).abs() < 1e-6, "hind legs together");
+        // Each small foot's stance covers half as much ground: the frequency need not rise.
+        let slow = set.cycle(0.5, 0.0);
+        let same = GaitSet::for_legs(&layout(&[0.1, 0.1]), WALKER).cycle(0.5, 0.0);
+        assert!(slow.frequency < same.frequency);
+    }
+
+    #[test]
+    fn hexapod_tripods_and_many_legs_wave() {
+        let set = GaitSet::for_legs(&layout(&[0.3, 0.3, 0.3]), WALKER);
+        assert_eq!(set.gaits.len(), 1);
+        assert_eq!(set.gaits[0].name, GaitName::Tripod);
+        // L0, R1, L2 together; R0, L1, R2 half a cycle later.
+        assert!(close(&phases(&set, 0), &[0.0, 0.5, 0.5, 0.0, 0.0, 0.5]));
+        for pairs in 4..=6 {
+            let set = GaitSet::for_legs(&layout(&vec![0.3; pairs]), WALKER);
+            assert_eq!(set.gaits[0].name, GaitName::Wave);
+            let p = phases(&set, 0);
+            for k in 0..pairs - 1 {
+                // Each left foot lands 1/pairs of a cycle after the one behind it.
+                let d = wrap(p[2 * k] - p[2 * (k + 1)]);
+                assert!((d - 1.0 / pairs as f32).abs() < 1e-5, "{pairs} pairs: {p:?}");
+                assert!((wrap(p[2 * k + 1] - p[2 * k]).abs() - 0.5).abs() < 1e-5);
+            }
+            // At most one foot of a side in the air at once.
+            let duty = set.duty(0, 0.3);
+            let beats: Vec<Beat> = p.iter().map(|&phase| Beat { phase, duty }).collect();
+            for i in 0..200 {
+                let phi = i as f32 / 200.0;
+                let up = (0..pairs).filter(|&k| !planted_at(beats[2 * k], 1, phi)).count();
+                assert!(up <= 1, "{pairs} pairs at {phi}: {up} left feet up");
+            }
+        }
+        assert!(GaitSet::for_legs(&[], WALKER).is_empty());
+    }
+
+    #[test]
+    fn stride_grows_and_duty_falls_with_speed() {
+        let h = 0.5;
+        let mut last = (0.0, 1.0);
+        for i in 1..40 {
+            let fr = 0.1 * i as f32;
+            let v = (fr * G * h).sqrt();
+            let f = stride_frequency(fr, h);
+            let stride = v / f;
+            assert!((stride / h - 2.3 * fr.powf(0.3)).abs() < 1e-3, "Alexander's stride at Fr {fr}");
+            assert!(stride > last.0 && duty_factor(fr) <= last.1);
+            last = (stride, duty_factor(fr));
+        }
+        assert!((duty_factor(0.05) - 0.75).abs() < 0.01 && (duty_factor(0.5) - 0.55).abs() < 1e-6);
+    }
+
+    #[test]
+    fn stance_stays_within_the_legs_and_top_speed_is_finite() {
+        let set = GaitSet::for_legs(&layout(&[0.2, 0.2]), WALKER);
+        let r = 0.95f32 * 0.55;
+        assert!((set.stance_max[0] - 2.0 * (r * r - 0.25).sqrt()).abs() < 1e-5);
+        let down = glam::Vec3::new(0.0, -0.54, 0.0);
+        assert_eq!(stance_limit(0.2, 0.55, down, 0.5, 0.0), 0.9 * 0.2, "a stretched leg: most of its step");
+        let lowered = stance_limit(0.2, 0.55, down, 0.5, 0.05);
+        assert!((lowered - 2.0 * (r * r - 0.49f32 * 0.49).sqrt()).abs() < 1e-5, "lowering the body helps: {lowered}");
+        assert_eq!(
+            stance_limit(0.2, 0.55, glam::Vec3::new(0.0, -0.3, 0.0), 0.25, 0.0),
+            0.25,
+            "a short hip: its height"
+        );
+        // A foot ahead of its hip has less room in front.
+        let ahead = stance_limit(0.1, 0.55, glam::Vec3::new(0.0, -0.4, 0.1), 0.5, 0.0);
+        assert!((ahead - 2.0 * ((r * r - 0.16).sqrt() - 0.1)).abs() < 1e-5, "{ahead}");
+        for v in [0.0, 0.3, 1.0, 2.0] {
+            for turn in [0.0, 0.9] {
+                let c = set.cycle(v, turn);
+                let u = Vec2::new(turn * 0.5, v + turn * 0.3).length();
+                let stance = u * c.duty / c.frequency;
+                assert!(stance <= set.stance_max[0] + 1e-4, "v {v} turn {turn}: stance {stance}");
+            }
+        }
+        let top = set.top_speed();
+        assert!(top > 0.3 && top.is_finite(), "{top}");
+        assert!((1..=99).all(|k| set.feasible(&set.cycle(0.01 * k as f32 * top, 0.0))));
+        assert!(!set.feasible(&set.cycle(1.01 * top, 0.0)));
+        assert!(set.run_speed() <= top);
+    }
+
+    #[test]
+    fn hysteresis_and_blends_are_continuous() {
+        let set = GaitSet::for_legs(&layout(&[0.3, 0.3]), WALKER);
+        assert_eq!(set.pick(0, 0.52), 0, "just above the threshold: stays");
+        assert_eq!(set.pick(0, 0.6), 1);
+        assert_eq!(set.pick(1, 0.48), 1, "just below: stays");
+        assert_eq!(set.pick(1, 0.4), 0);
+        assert_eq!(set.pick(0, 5.0), 2);
+        let mut a = [Beat { phase: 0.0, duty: 0.0 }; 4];
+        let mut b = a;
+        set.beats(0, set.duty(0, 0.4), &mut a);
+        set.beats(1, set.duty(1, 0.6), &mut b);
+        let mut out = a;
+        let mut prev = a;
+        for i in 0..=100 {
+            blend(&a, &b, i as f32 / 100.0, &mut out);
+            for (o, p) in out.iter().zip(&prev) {
+                assert!(wrap(o.phase - p.phase).abs() <= 0.5 / 100.0 + 1e-5, "phase jumps");
+                assert!((o.duty - p.duty).abs() <= 0.01);
+            }
+            prev = out;
+        }
+        for (o, t) in out.iter().zip(&b) {
+            assert!(wrap(o.phase - t.phase).abs() < 1e-5 && (o.duty - t.duty).abs() < 1e-6);
+        }
     }
 }

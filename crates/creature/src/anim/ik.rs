@@ -32,6 +32,24 @@ pub fn solve(root: Vec3, target: Vec3, upper: f32, lower: f32, pole: Vec3) -> (V
     (knee, knee + tip_dir * lower)
 }
 
+/// [`solve`] with a soft limit: targets farther than `soft` of the chain's full length are
+/// pulled in along an exponential, so the chain straightens only in the limit and the knee
+/// never swings fast near full stretch (the singularity of two-bone IK). Targets within
+/// `soft · (upper + lower)` are reached exactly.
+#[must_use]
+pub fn solve_soft(root: Vec3, target: Vec3, upper: f32, lower: f32, pole: Vec3, soft: f32) -> (Vec3, Vec3) {
+    let max = upper + lower;
+    let ds = soft.clamp(0.5, 1.0) * max;
+    let to = target - root;
+    let d = to.length();
+    if d <= ds || max - ds < 1e-9 {
+        return solve(root, target, upper, lower, pole);
+    }
+    let band = max - ds;
+    let d2 = ds + band * (1.0 - (-(d - ds) / band).exp());
+    solve(root, root + to * (d2 / d), upper, lower, pole)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -51,6 +69,21 @@ mod tests {
             let dir = (t - root).normalize();
             let side = (k - root - dir * (k - root).dot(dir)).dot(pole);
             assert!(side > 0.0, "knee on the pole's side");
+        }
+    }
+
+    #[test]
+    fn soft_limit_keeps_the_knee_moving_slowly_near_full_stretch() {
+        let pole = Vec3::Z;
+        let (k, t) = solve_soft(Vec3::ZERO, Vec3::new(0.0, -1.5, 0.0), 1.0, 1.0, pole, 0.96);
+        assert!(t.distance(Vec3::new(0.0, -1.5, 0.0)) < 1e-4 && (k.length() - 1.0).abs() < 1e-5, "near targets exact");
+        // Pulling the target out from 1.9 to 2.1 moves the knee little per step.
+        let mut last = solve_soft(Vec3::ZERO, Vec3::new(0.0, -1.9, 0.0), 1.0, 1.0, pole, 0.96).0;
+        for i in 1..=40 {
+            let d = 1.9 + 0.005 * i as f32;
+            let (k, _) = solve_soft(Vec3::ZERO, Vec3::new(0.0, -d, 0.0), 1.0, 1.0, pole, 0.96);
+            assert!(k.distance(last) < 0.03, "at {d}: the knee jumped {}", k.distance(last));
+            last = k;
         }
     }
 

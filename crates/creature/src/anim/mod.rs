@@ -2,9 +2,10 @@
 //! [`Ground`](crate::ground::Ground) and a [`Control`] input, an [`Animator`] advances the
 //! creature's root motion and writes a [`Pose`] on a fixed time step.
 //!
-//! - Walkers place their feet by ray casts, step when a foot falls too far behind its rest
-//!   point and the feet it waits on are planted (diagonal gaits for rows of similar legs),
-//!   solve each leg with two-bone IK, roll their hips over the lifted foot, breathe, and bend
+//! - Walkers follow a gait ([`gait`]: per-foot phase and duty factor on a shared clock,
+//!   picked by the Froude number from the leg layout); stance feet stay where they landed
+//!   (ray cast), swing feet arc to a target predicted for their next mid-stance ([`feet`]);
+//!   each leg is solved with two-bone IK, roll their hips over the lifted foot, breathe, and bend
 //!   neck and tail into turns.
 //! - Flyers flap (buzzing wings fast, flapping wings slower and bending through damped
 //!   bones), bob in the air, trail a damped tail, and let their legs hang by IK towards
@@ -13,6 +14,7 @@
 
 pub mod animator;
 pub mod damped;
+pub mod feet;
 pub mod gait;
 pub mod ik;
 

@@ -1,0 +1,256 @@
+//! The phase-clocked foot controller: each leg's foot follows its beat on the gait clock. In
+//! the stance part of its cycle a foot stays where it landed (its height found by a ray
+//! cast); when its phase passes the duty factor it lifts and swings on an arc to a target
+//! predicted for the middle of its next stance, so that the body passes over it then. A foot
+//! that is already where it would step to (a standing creature) skips the swing.
+
+use glam::Vec3;
+
+use super::gait::wrap;
+
+/// One foot's state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Foot {
+    /// Where the foot is planted (or was, when the swing began).
+    pub planted: Vec3,
+    /// Where the current swing goes.
+    pub target: Vec3,
+    /// Progress of the current swing in `[0, 1]`.
+    pub progress: f32,
+    /// Whether the foot is in the air.
+    pub stepping: bool,
+    /// The foot's phase in its own cycle on the last tick, `[0, 1)`; it touches down at 0.
+    pub phase: f32,
+    /// Whether `phase` was in the stance part of the cycle on the last tick.
+    pub in_stance: bool,
+}
+
+/// What a foot needs each tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FootInput {
+    /// The foot's phase this tick, `[0, 1)`.
+    pub phase: f32,
+    /// Its duty factor.
+    pub duty: f32,
+    /// Its own cycles per second.
+    pub rate: f32,
+    /// Its rest point this tick (world, at its rest height over the ground).
+    pub rest: Vec3,
+    /// Horizontal velocity of its rest point, m/s.
+    pub velocity: Vec3,
+    /// Whether the body moves (then every swing is taken).
+    pub moving: bool,
+    /// A standing foot closer than this to its target skips its swing.
+    pub settle: f32,
+    /// Height of the foot joint over the ground when planted.
+    pub tip_y: f32,
+    /// Fastest swing progress, per second (the shortest swing's inverse): blends of phases
+    /// and sudden changes of speed never swing a foot faster.
+    pub max_rate: f32,
+    /// The tick's length, seconds.
+    pub dt: f32,
+    /// The foot's longest stance travel: a planted foot left farther than 0.6 of this
+    /// behind its rest point lifts early, so no leg overstretches when the gait changes.
+    pub stance_max: f32,
+    /// The hip this tick, and the farthest its planted foot may be from it: a foot pulled
+    /// farther (a blend, the ground) lifts early.
+    pub hip: Vec3,
+    /// See `hip`.
+    pub reach: f32,
+}
+
+impl Foot {
+    /// A foot planted at `at`, in the stance part of its cycle.
+    #[must_use]
+    pub fn planted_at(at: Vec3) -> Foot {
+        Foot { planted: at, target: at, progress: 0.0, stepping: false, phase: 0.0, in_stance: true }
+    }
+
+    /// Where the foot is now: planted, or on its swing arc `lift` high (higher by half the
+    /// climb when the target is above or below the lift-off point), eased in and out
+    /// (smoothstep along, `sin²` up) so it leaves and lands at rest.
+    #[must_use]
+    pub fn position(&self, lift: f32) -> Vec3 {
+        if !self.stepping {
+            return self.planted;
+        }
+        let s = self.progress;
+        let e = s * s * (3.0 - 2.0 * s);
+        let climb = (self.target.y - self.planted.y).abs();
+        let arc = (std::f32::consts::PI * s).sin();
+        self.planted.lerp(self.target, e) + Vec3::Y * ((lift + 0.5 * climb) * arc * arc)
+    }
+
+    /// Where this foot would land with `progress` of its swing done: its rest point carried
+    /// on by the rest point's velocity over the rest of the swing and half the next stance.
+    /// `height(x, z)` is the ground under a point.
+    fn predict(inp: &FootInput, progress: f32, height: &mut impl FnMut(f32, f32) -> f32) -> Vec3 {
+        let rate = inp.rate.max(1e-3);
+        let ahead = ((1.0 - progress) * (1.0 - inp.duty) + 0.5 * inp.duty) / rate;
+        let p = inp.rest + inp.velocity.with_y(0.0) * ahead;
+        p.with_y(height(p.x, p.z) + inp.tip_y)
+    }
+
+    /// Advances the foot by one tick: lifts it when its phase leaves the stance (unless it is
+    /// standing where it would step), moves a swinging foot on by the share of the remaining
+    /// swing phase that passed (so it lands exactly when its phase wraps, whatever the
+    /// blending of phases does), re-aims it at its predicted landing point, and plants it.
+    pub fn update(&mut self, inp: &FootInput, height: &mut impl FnMut(f32, f32) -> f32) {
+        let d = wrap(inp.phase - self.phase);
+        let stance_now = inp.phase < inp.duty;
+        if self.stepping {
+            // Off its clock: the phase is in the stance part (the foot lifted early, or the
+            // phase wrapped or a blend moved it before the swing ended): the swing goes on at
+            // its nominal pace, `rate / (1 − duty)` per second.
+            let off_clock = (d > 0.0 && self.phase + d >= 1.0) || inp.phase < inp.duty;
+            let next = if off_clock {
+                self.progress + inp.dt * inp.rate / (1.0 - inp.duty).max(0.05)
+            } else if d > 0.0 {
+                self.progress + (1.0 - self.progress) * (d / (1.0 - self.phase).max(1e-4)).min(1.0)
+            } else {
+                self.progress
+            };
+            self.progress = next.min(self.progress + inp.max_rate * inp.dt).min(1.0);
+            if next >= 1.0 - 1e-5 && self.progress > 1.0 - 1e-4 {
+                self.progress = 1.0;
+            }
+            // Aim at where the body will be: the rest of the swing plus half a stance ahead.
+            let to = Foot::predict(inp, self.progress, height);
+            self.target = to;
+            if self.progress >= 1.0 - 1e-5 {
+                self.planted = self.target;
+                self.stepping = false;
+                self.progress = 0.0;
+            }
+        } else if (self.in_stance && !stance_now && d > 0.0) || self.overstretched(inp) {
+            let to = Foot::predict(inp, 0.0, height);
+            if inp.moving || to.with_y(0.0).distance(self.planted.with_y(0.0)) > inp.settle {
+                self.target = to;
+                self.progress = 0.0;
+                self.stepping = true;
+            }
+        }
+        self.phase = inp.phase;
+        self.in_stance = stance_now;
+    }
+
+    /// Whether a planted foot lies more than 0.6 of its longest stance behind its rest point
+    /// (along the rest point's travel, or in any direction while it stands), or beyond its
+    /// hip's reach.
+    fn overstretched(&self, inp: &FootInput) -> bool {
+        let off = (inp.rest - self.planted).with_y(0.0);
+        let u = inp.velocity.with_y(0.0);
+        let behind = if u.length_squared() > 1e-8 { off.dot(u) / u.length() } else { off.length() };
+        behind > 0.6 * inp.stance_max || self.planted.distance_squared(inp.hip) > inp.reach * inp.reach
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const H: f32 = 1.0 / 60.0;
+
+    /// Walks a body along +z at `v`; one foot with rest point under the body, frequency `f`.
+    fn walk(v: f32, f: f32, duty: f32, ticks: u32) -> (Vec<(bool, Vec3)>, Vec<Vec3>) {
+        let mut foot = Foot::planted_at(Vec3::ZERO);
+        let mut out = Vec::new();
+        let mut rests = Vec::new();
+        let mut phi = 0.0f32;
+        for k in 0..ticks {
+            phi = (phi + f * H).fract();
+            let rest = Vec3::new(0.0, 0.0, v * H * (k + 1) as f32);
+            let inp = FootInput {
+                phase: phi,
+                duty,
+                rate: f,
+                rest,
+                velocity: Vec3::new(0.0, 0.0, v),
+                moving: v > 0.0,
+                settle: 0.01,
+                tip_y: 0.0,
+                max_rate: 1.0 / 0.05,
+                dt: H,
+                stance_max: 10.0,
+                hip: rest + Vec3::Y,
+                reach: 10.0,
+            };
+            foot.update(&inp, &mut |_, _| 0.0);
+            out.push((foot.stepping, foot.position(0.1)));
+            rests.push(rest);
+        }
+        (out, rests)
+    }
+
+    #[test]
+    fn stance_feet_stay_planted_and_swings_follow_the_duty() {
+        let (v, f, duty) = (1.0, 2.0, 0.6);
+        let (out, rests) = walk(v, f, duty, 600);
+        // Planted feet never move.
+        for w in out.windows(2) {
+            if !w[0].0 && !w[1].0 {
+                assert_eq!(w[0].1, w[1].1);
+            }
+        }
+        // The measured duty factor is the gait's.
+        let planted = out[60..].iter().filter(|o| !o.0).count() as f32 / (out.len() - 60) as f32;
+        assert!((planted - duty).abs() < 0.03, "duty {planted}");
+        // No jump within a tick bigger than a swing's share of a stride.
+        let stride = v / f;
+        let bound = 3.0 * stride / ((1.0 - duty) / (f * H));
+        for w in out.windows(2) {
+            assert!(w[0].1.distance(w[1].1) < bound, "{} vs {}", w[0].1, w[1].1);
+        }
+        // Mid-stance the foot is under its rest point.
+        let landings: Vec<usize> = (1..out.len()).filter(|&k| out[k - 1].0 && !out[k].0).collect();
+        assert!(landings.len() > 15);
+        for &k in &landings[2..] {
+            let mid = k + ((duty / 2.0) / (f * H)) as usize;
+            if mid < out.len() {
+                let off = out[k].1.z - rests[mid].z;
+                assert!(off.abs() < 0.05 * stride, "mid-stance offset {off}");
+            }
+        }
+    }
+
+    #[test]
+    fn standing_feet_skip_their_swings() {
+        let (out, _) = walk(0.0, 1.0, 0.6, 300);
+        assert!(out.iter().all(|o| !o.0 && o.1 == Vec3::ZERO));
+    }
+
+    #[test]
+    fn swings_land_at_the_phase_wrap_under_blended_phases() {
+        let mut foot = Foot::planted_at(Vec3::ZERO);
+        let mut phase = 0.0f32;
+        let mut landed = 0;
+        for k in 0..400 {
+            // A clock whose speed wobbles, as a blend of offsets makes it.
+            let step = 0.02 + 0.015 * (k as f32 * 0.1).sin();
+            phase = (phase + step).fract();
+            let inp = FootInput {
+                phase,
+                duty: 0.5,
+                rate: 1.0,
+                rest: Vec3::new(0.0, 0.0, 0.01 * k as f32),
+                velocity: Vec3::new(0.0, 0.0, 0.6),
+                moving: true,
+                settle: 0.01,
+                tip_y: 0.0,
+                max_rate: 1.0 / 0.05,
+                dt: H,
+                stance_max: 10.0,
+                hip: Vec3::new(0.0, 1.0, 0.01 * k as f32),
+                reach: 10.0,
+            };
+            let was = foot.stepping;
+            foot.update(&inp, &mut |_, _| 0.0);
+            if was && !foot.stepping {
+                landed += 1;
+                assert!(phase < 0.1, "landed at phase {phase}");
+            }
+            assert!((0.0..=1.0).contains(&foot.progress));
+        }
+        assert!(landed > 5);
+    }
+}
