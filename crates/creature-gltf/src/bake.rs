@@ -1,20 +1,24 @@
-//! Baked clips: the core's animator run on flat ground, recorded and cut on whole cycles.
+//! Baked clips: the core's animator run on flat ground under a steady control, recorded over
+//! a whole number of its motion's periods ([`creature::Animator::loop_period`]: gait cycles
+//! from the gait clock, wing beats, strokes, breaths).
 //!
-//! Each clip is found by warming the gait up, then searching for the period after which the
-//! pose comes back to the first frame (the smallest largest joint-angle difference). The
-//! remaining seam error is spread evenly over the clip, so the last frame equals the first
-//! and the loop has no pop; [`Clip::seam_deg`] reports the error before it was spread.
+//! After a warm-up the animator's time step is set so that the clip's periods span a whole
+//! number of keys exactly (two ticks a key, close to 60 Hz), and it warms up again; then the
+//! last key repeats the first but for what the motion has not settled (reported as
+//! [`Clip::seam_deg`], before any correction). That residual, a small fraction of a degree,
+//! is spread over the clip so the loop closes exactly.
 
-use creature::{Animator, Control, Creature, Flat, Kind, Pose};
+use creature::{Animator, Control, Creature, Flat, Kind, LimbKind, Pose};
 use glam::{Quat, Vec3};
 
-/// Frames per second of baked clips.
+/// Keys per second of baked clips (about: each clip's step is adjusted to whole periods).
 pub const FPS: f32 = 30.0;
 
 /// One baked clip.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Clip {
-    /// Name: `idle`, `walk`, `fly`, `swim`, `turn_left`, `turn_right`.
+    /// Name: `idle`, `walk`, `run` (or the gait it is: `trot`, `gallop`, `bound`, `hop`),
+    /// `fly`, `swim`, `turn_left`, `turn_right`.
     pub name: String,
     /// Key times, seconds, from 0.
     pub times: Vec<f32>,
@@ -22,9 +26,14 @@ pub struct Clip {
     pub rotations: Vec<Vec<Quat>>,
     /// Translation of the root joint at every key (root motion).
     pub root_translation: Vec<Vec3>,
-    /// Largest joint-rotation difference between the cycle's two ends before the seam was
+    /// Largest joint-rotation difference between the clip's two ends before the residual was
     /// spread, degrees.
     pub seam_deg: f32,
+    /// Whole periods of the motion the clip spans.
+    pub cycles: u32,
+    /// For walkers' leg feet, in limb order: their names and whether each is planted at each
+    /// key.
+    pub contacts: Vec<(String, Vec<bool>)>,
 }
 
 impl Clip {
@@ -35,82 +44,89 @@ impl Clip {
     }
 }
 
-struct Recording {
-    rotations: Vec<Vec<Quat>>,
-    root: Vec<Vec3>,
-}
-
-fn record(c: &Creature, control: Control, warmup: f32, span: f32) -> Recording {
+/// Records a clip of `control` on flat ground: warm up, fit the step to whole periods, warm
+/// up again, record.
+fn record(c: &Creature, name: &str, control: Control) -> Clip {
     let ground = Flat::default();
     let mut anim = Animator::new(c, &ground);
     let mut pose = Pose::rest(c);
-    let ticks_per_key = (1.0 / (FPS * anim.step)).round().max(1.0) as u32;
-    let warm = (warmup / anim.step).round() as u32;
-    for _ in 0..warm {
+    for _ in 0..240 {
         anim.tick(c, &ground, control, &mut pose);
     }
-    let keys = (span * FPS).round() as usize;
+    // Whole periods of at least a second (or one, if longer), a whole number of keys.
+    let period = anim.loop_period().clamp(1e-2, 30.0);
+    let cycles = (1.0 / period).ceil().max(1.0);
+    let span = cycles * period;
+    let keys = (span * FPS).round().max(8.0) as usize;
+    let ticks_per_key = 2;
+    anim.step = span / (keys * ticks_per_key) as f32;
+    for _ in 0..((2.0 / anim.step) as u32) {
+        anim.tick(c, &ground, control, &mut pose);
+    }
     let n = c.skeleton.len();
-    let mut rotations = vec![Vec::with_capacity(keys); n];
-    let mut root = Vec::with_capacity(keys);
+    let legs: Vec<usize> = (0..c.limbs.len()).filter(|&i| c.limbs[i].kind == LimbKind::Leg).collect();
+    let mut contacts: Vec<(String, Vec<bool>)> =
+        legs.iter().map(|&i| (c.limbs[i].name.clone(), Vec::with_capacity(2 * keys + 1))).collect();
+    // Two spans are recorded: a motion whose feet settle into a pattern of two periods (a
+    // forced early step every other cycle) loops on both.
+    let mut rotations = vec![Vec::with_capacity(2 * keys + 1); n];
+    let mut root = Vec::with_capacity(2 * keys + 1);
     let start = pose.local[0];
     let inv = start.rotation.inverse();
-    for _ in 0..keys {
+    for k in 0..=2 * keys {
         for (j, r) in rotations.iter_mut().enumerate() {
             let q = if j == 0 { inv * pose.local[0].rotation } else { pose.local[j].rotation };
             r.push(q.normalize());
         }
         // Root motion relative to where the clip starts, in the creature's starting frame.
         root.push(inv * (pose.local[0].translation - start.translation.with_y(0.0)));
-        for _ in 0..ticks_per_key {
-            anim.tick(c, &ground, control, &mut pose);
+        for (slot, &i) in contacts.iter_mut().zip(&legs) {
+            slot.1.push(!anim.foot_stepping(c, i).unwrap_or(false));
         }
-    }
-    Recording { rotations, root }
-}
-
-fn angle(a: Quat, b: Quat) -> f32 {
-    a.angle_between(b)
-}
-
-/// The key count `p` in `[lo, hi]` whose frame best matches frame 0 (ignoring the root's own
-/// heading, which turn clips change on purpose), with that error in radians.
-fn best_period(r: &Recording, lo: usize, hi: usize) -> (usize, f32) {
-    let mut best = (hi, f32::MAX);
-    for p in lo..=hi.min(r.root.len() - 1) {
-        let mut worst = 0.0f32;
-        for rot in r.rotations.iter().skip(1) {
-            worst = worst.max(angle(rot[0], rot[p]));
-            if worst >= best.1 {
-                break;
+        if k < 2 * keys {
+            for _ in 0..ticks_per_key {
+                anim.tick(c, &ground, control, &mut pose);
             }
         }
-        if worst < best.1 {
-            best = (p, worst);
-        }
     }
-    best
+    let key_dt = anim.step * ticks_per_key as f32;
+    let seam = |last: usize| rotations.iter().skip(1).map(|r| r[0].angle_between(r[last])).fold(0.0f32, f32::max);
+    let (keys, cycles) =
+        if seam(keys) <= 1e-3 || seam(keys) <= seam(2 * keys) { (keys, cycles) } else { (2 * keys, 2.0 * cycles) };
+    for r in &mut rotations {
+        r.truncate(keys + 1);
+    }
+    root.truncate(keys + 1);
+    for slot in &mut contacts {
+        slot.1.truncate(keys + 1);
+    }
+    let mut clip = Clip {
+        name: name.to_owned(),
+        times: (0..=keys).map(|i| i as f32 * key_dt).collect(),
+        rotations,
+        root_translation: root,
+        seam_deg: 0.0,
+        cycles: cycles as u32,
+        contacts,
+    };
+    close_seam(&mut clip);
+    clip
 }
 
-fn cut(name: &str, r: Recording, period: usize, err: f32) -> Clip {
-    let keys = period + 1;
-    let mut rotations: Vec<Vec<Quat>> = r
-        .rotations
-        .into_iter()
-        .map(|mut v| {
-            v.truncate(keys);
-            v
-        })
-        .collect();
-    // Spread each joint's seam error linearly over the cycle so the last key equals the
-    // first (the root's heading excepted: turning clips turn).
-    for (j, rot) in rotations.iter_mut().enumerate() {
-        if j == 0 {
-            continue;
-        }
-        let fix = rot[0] * rot[period].inverse();
+/// Measures the seam (the largest joint-rotation difference between the first and last
+/// keys, the root's heading excepted: turning clips turn), then spreads it linearly over the
+/// clip so the last key equals the first.
+fn close_seam(clip: &mut Clip) {
+    let last = clip.times.len() - 1;
+    let mut worst = 0.0f32;
+    for rot in clip.rotations.iter().skip(1) {
+        worst = worst.max(rot[0].angle_between(rot[last]));
+    }
+    clip.seam_deg = worst.to_degrees();
+    for rot in clip.rotations.iter_mut().skip(1) {
+        let fix = rot[0] * rot[last].inverse();
         for (i, q) in rot.iter_mut().enumerate() {
-            let t = i as f32 / period as f32;
+            let t = i as f32 / last as f32;
             *q = (Quat::IDENTITY.slerp(fix, t) * *q).normalize();
         }
         // Keep neighbouring keys in the same hemisphere so interpolation takes the short way.
@@ -120,19 +136,26 @@ fn cut(name: &str, r: Recording, period: usize, err: f32) -> Clip {
             }
         }
     }
-    let mut root = r.root;
-    root.truncate(keys);
-    Clip {
-        name: name.to_owned(),
-        times: (0..keys).map(|i| i as f32 / FPS).collect(),
-        rotations,
-        root_translation: root,
-        seam_deg: err.to_degrees(),
+}
+
+/// The name of a walker's fast clip: the gait it runs in (`trot`, `gallop`, `bound`, `hop`),
+/// or `run`.
+fn run_name(c: &Creature) -> &'static str {
+    let gaits = &c.motion.gaits;
+    let g = gaits.cycle(c.motion.run_speed, 0.0).gait;
+    match gaits.gaits.get(g).map(|d| d.name) {
+        Some(creature::anim::gait::GaitName::Trot) => "trot",
+        Some(creature::anim::gait::GaitName::Gallop) => "gallop",
+        Some(creature::anim::gait::GaitName::Bound) => "bound",
+        Some(creature::anim::gait::GaitName::Hop) => "hop",
+        _ => "run",
     }
 }
 
-/// Bakes the clips of a creature's kind: walkers `idle`, `walk`, `turn_left`, `turn_right`;
-/// flyers `idle`, `fly`, …; swimmers `idle`, `swim`, …. Each loops on whole cycles.
+/// Bakes the clips of a creature's kind: walkers `idle`, `walk`, their fast gait (`run`,
+/// `trot`, `gallop`, `bound` or `hop`, where their legs go faster than they cruise),
+/// `turn_left`, `turn_right`; flyers `idle`, `fly`, …; swimmers `idle`, `swim`, …. Each is a
+/// whole number of its motion's periods.
 #[must_use]
 pub fn bake(c: &Creature) -> Vec<Clip> {
     let v = c.speed;
@@ -141,22 +164,14 @@ pub fn bake(c: &Creature) -> Vec<Clip> {
         Kind::Flying => "fly",
         Kind::Swimming => "swim",
     };
-    let clips: [(&str, Control, f32, f32); 4] = [
-        ("idle", Control::default(), 3.0, 3.2),
-        (moving, Control { forward: v, turn: 0.0 }, 4.0, 6.0),
-        ("turn_left", Control { forward: 0.5 * v, turn: 0.9 }, 4.0, 6.0),
-        ("turn_right", Control { forward: 0.5 * v, turn: -0.9 }, 4.0, 6.0),
-    ];
-    clips
-        .iter()
-        .map(|&(name, control, warmup, max_period)| {
-            let r = record(c, control, warmup, max_period + 0.5);
-            let lo = (0.4 * FPS) as usize;
-            let hi = (max_period * FPS) as usize;
-            let (p, err) = best_period(&r, lo, hi);
-            cut(name, r, p, err)
-        })
-        .collect()
+    let mut clips: Vec<(&str, Control)> =
+        vec![("idle", Control::default()), (moving, Control { forward: v, turn: 0.0 })];
+    if c.kind() == Kind::Walking && !c.motion.gaits.is_empty() && c.motion.run_speed > 1.1 * v {
+        clips.push((run_name(c), Control { forward: c.motion.run_speed, turn: 0.0 }));
+    }
+    clips.push(("turn_left", Control { forward: 0.5 * v, turn: 0.9 }));
+    clips.push(("turn_right", Control { forward: 0.5 * v, turn: -0.9 }));
+    clips.iter().map(|&(name, control)| record(c, name, control)).collect()
 }
 
 #[cfg(test)]
@@ -165,29 +180,23 @@ mod tests {
     use creature::Genome;
 
     #[test]
-    fn clips_loop_and_carry_root_motion() {
+    fn clips_are_whole_periods_and_carry_root_motion() {
         for kind in Kind::ALL {
-            let c = creature::build(&Genome::sample(kind, 4));
-            let clips = bake(&c);
-            assert_eq!(clips.len(), 4);
-            for clip in &clips {
-                assert!(clip.times.len() >= 12, "{kind} {}: {} keys", clip.name, clip.times.len());
-                for rot in clip.rotations.iter().skip(1) {
-                    let d = rot[0].angle_between(*rot.last().unwrap()).to_degrees();
-                    assert!(d < 2.0, "{kind} {}: seam {d}°", clip.name);
+            for seed in [4, 9] {
+                let c = creature::build(&Genome::sample(kind, seed));
+                let clips = bake(&c);
+                assert!(clips.len() >= 4);
+                for clip in &clips {
+                    assert!(clip.times.len() >= 9, "{kind} {}: {} keys", clip.name, clip.times.len());
+                    assert!(clip.seam_deg < 0.5, "{kind} {seed} {}: raw seam {}°", clip.name, clip.seam_deg);
+                    for rot in clip.rotations.iter().skip(1) {
+                        assert!(rot[0].angle_between(*rot.last().unwrap()) < 1e-3, "{kind} {}: closed", clip.name);
+                    }
                 }
+                let walk = &clips[1];
+                let travelled = walk.root_translation.last().unwrap().z - walk.root_translation[0].z;
+                assert!(travelled > 0.3 * c.speed * walk.duration(), "{kind}: root moves forward");
             }
-            // Cycle finding, not only the spread seam: hovering, swimming and idling come
-            // back to their first pose on their own.
-            for clip in &clips {
-                let periodic = clip.name == "idle" || kind != Kind::Walking;
-                if periodic {
-                    assert!(clip.seam_deg < 7.0, "{kind} {}: raw seam {}°", clip.name, clip.seam_deg);
-                }
-            }
-            let walk = &clips[1];
-            let travelled = walk.root_translation.last().unwrap().z - walk.root_translation[0].z;
-            assert!(travelled > 0.3 * c.speed * walk.duration(), "{kind}: root moves forward");
         }
     }
 }

@@ -227,7 +227,13 @@ fn animation(bin: &mut Bin, clip: &crate::bake::Clip) -> Value {
         "name": clip.name,
         "samplers": samplers,
         "channels": channels,
-        "extras": { "seam_deg": clip.seam_deg, "loop": true },
+        "extras": {
+            "seam_deg": clip.seam_deg,
+            "loop": true,
+            "cycles": clip.cycles,
+            // Per leg foot: 1 where it is planted at that key, 0 in the air.
+            "contacts": clip.contacts.iter().map(|(name, on)| (name.clone(), json!(on.iter().map(|&p| u8::from(p)).collect::<Vec<u8>>()))).collect::<serde_json::Map<String, Value>>(),
+        },
     })
 }
 

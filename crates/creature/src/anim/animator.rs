@@ -14,6 +14,9 @@ use crate::rig::Transform;
 /// The default fixed time step: 60 Hz.
 pub const DEFAULT_STEP: f32 = 1.0 / 60.0;
 
+/// Breaths per second of a standing walker (also its arms' idle sway).
+pub const BREATH_HZ: f32 = 0.35;
+
 /// The most a leg or arm joint turns in one tick, radians (28°): a chain that would turn
 /// faster lags its target for a tick.
 pub const MAX_TICK_TURN: f32 = 28.0 * std::f32::consts::PI / 180.0;
@@ -192,6 +195,8 @@ pub struct Animator {
     frequency: f32,
     /// Body pitch of hopping.
     pitch: f32,
+    /// The period of the slowest of the last tick's rhythms, seconds.
+    period: f32,
     spine0: usize,
     /// The lowest body vertex in each of six slices along the body, at rest (model space):
     /// the ground is checked under them so bumps do not pierce the belly.
@@ -410,6 +415,7 @@ impl Animator {
             froude: 0.0,
             frequency: 0.0,
             pitch: 0.0,
+            period: 1.0 / BREATH_HZ,
             spine0,
             belly_probes,
             buzzing,
@@ -472,6 +478,15 @@ impl Animator {
     #[must_use]
     pub fn froude(&self) -> f32 {
         self.froude
+    }
+
+    /// The period of the motion as of the last tick, seconds: under a steady control the
+    /// pose repeats after it (once smoothing and damping have settled). A gait cycle for a
+    /// moving walker, a breath for a standing one, a wing beat (thirteen for a hovering
+    /// buzzer), a swimming stroke. Baked clips are whole periods.
+    #[must_use]
+    pub fn loop_period(&self) -> f32 {
+        self.period
     }
 
     /// Whether the feet are still blending from one gait (or duty factor jump) into the next.
@@ -638,19 +653,23 @@ impl Animator {
         // This tick's procedural motions, applied to each joint's rest pose below.
         let size = self.scale;
         let (mut breath, mut wave, mut flap, mut sway, mut bob) = (0.0, None, None, 0.0, 0.0);
+        let mut period: f32;
         match self.kind {
             crate::Kind::Walking => {
                 // Breathing: a slow bob of the body, larger for larger creatures, while it
                 // stands (it fades out as it starts to walk, so walking is periodic in its gait).
                 let still = (1.0 - 4.0 * pace).clamp(0.0, 1.0);
-                breath = still * 0.006 * len * (std::f32::consts::TAU * 0.35 * t).sin();
+                breath = still * 0.006 * len * (std::f32::consts::TAU * BREATH_HZ * t).sin();
+                period = if pace <= 0.0 || self.frequency <= 0.0 { 1.0 / BREATH_HZ } else { 1.0 / self.frequency };
                 if hopping {
                     // The body rises over each hop.
                     bob = self.pitch.abs() * 0.5 * len;
                 }
                 if self.slither {
-                    // Lateral undulation: a travelling wave, faster and wider with speed.
-                    let freq = 0.6 + 1.4 * pace;
+                    // Lateral undulation: a travelling wave, faster and wider with speed (twice
+                    // the breath at rest, so idling loops on one breath).
+                    let freq = 2.0 * BREATH_HZ + 1.3 * pace;
+                    period = if still > 0.0 { 1.0 / BREATH_HZ } else { 1.0 / freq };
                     let amp = 0.05 + 0.2 * pace.min(1.0);
                     wave = Some((freq, amp));
                 }
@@ -659,9 +678,14 @@ impl Animator {
                 let (freq, amp) = if self.buzzing { (12.0, 0.6) } else { (2.2 / size.sqrt(), 0.75) };
                 let phase = std::f32::consts::TAU * freq * t;
                 flap = Some(amp * phase.sin());
+                period = 1.0 / freq;
                 bob = if self.buzzing {
-                    // Buzzing flyers hover in place and hold still when they move forward.
-                    0.04 * len * (std::f32::consts::TAU * 0.9 * t).sin() * (1.0 - pace.min(1.0))
+                    // Buzzing flyers hover in place and hold still when they move forward; the
+                    // bob is a thirteenth of the buzz, so a hover loops on thirteen beats.
+                    if pace < 1.0 {
+                        period = 13.0 / freq;
+                    }
+                    0.04 * len * (std::f32::consts::TAU * freq / 13.0 * t).sin() * (1.0 - pace.min(1.0))
                 } else {
                     // Flapping flyers rise on each down-stroke.
                     -0.035 * len * phase.cos()
@@ -669,10 +693,12 @@ impl Animator {
             }
             crate::Kind::Swimming => {
                 let freq = 0.45 + 1.1 * pace;
+                period = 1.0 / freq;
                 let amp = 0.06 + 0.22 * pace.min(1.2);
                 sway = amp * (std::f32::consts::TAU * freq * t).sin();
             }
         }
+        self.period = period;
         // Turning bends neck and tail towards the turn, more for longer spines; a swimmer's
         // spine bends half as much the other way.
         let bend = self.turn.clamp(-1.5, 1.5) * 0.07;
@@ -823,7 +849,7 @@ impl Animator {
                     let amount = pace.min(1.0);
                     let mut p =
                         rest + rot * Vec3::new(0.0, 0.25 * leg.lift * amount * (1.0 - co), 0.3 * leg.step * amount * s);
-                    p.y += (1.0 - amount) * 0.04 * leg.l1 * (std::f32::consts::TAU * 0.5 * t + k as f32).sin();
+                    p.y += (1.0 - amount) * 0.04 * leg.l1 * (std::f32::consts::TAU * BREATH_HZ * t + k as f32).sin();
                     self.feet[leg.foot] = Foot::planted_at(p);
                     p
                 }
