@@ -8,6 +8,8 @@ use clap::{Parser, Subcommand};
 use creature::{Creature, Genome, Kind};
 use rayon::prelude::*;
 
+mod gait_svg;
+
 #[derive(Parser)]
 #[command(
     name = "creature",
@@ -69,6 +71,23 @@ enum Command {
         /// and check the motion (foot slide, gait, ground, reach).
         #[arg(long)]
         motion: bool,
+    },
+    /// Draw a walker's footfall (Hildebrand) diagram as SVG: one row per foot, stance as bars
+    /// over two gait cycles, measured from the animator, with the gait, Froude number, duty
+    /// factors and phases.
+    Gait {
+        /// walking (the other kinds have no legs to walk on).
+        #[arg(long, short, default_value = "walking")]
+        kind: Kind,
+        /// Seed.
+        #[arg(long, short)]
+        seed: u64,
+        /// Speed in m/s; the creature's cruising speed when omitted.
+        #[arg(long)]
+        speed: Option<f32>,
+        /// Output .svg file.
+        #[arg(long, short)]
+        output: PathBuf,
     },
     /// Measure generation and animation speed on this machine and print JSON.
     Bench {
@@ -158,6 +177,15 @@ fn run(cmd: Command) -> Result<(), String> {
         Command::Batch { kind, count, start, out } => batch(kind, count, start, &out),
         Command::Audit { kind, count, start, thesis, motion } => audit(kind, count, start, thesis, motion),
         Command::Bench { count } => bench(count),
+        Command::Gait { kind, seed, speed, output } => {
+            let c = creature::build(&Genome::sample(kind, seed));
+            let f = gait_svg::measure(&c, speed.unwrap_or(c.speed))?;
+            let title = format!("{kind} seed {seed}: {}", f.gait);
+            creature_gltf::write_atomic(&output, gait_svg::svg(&f, &title).as_bytes())
+                .map_err(|e| format!("{}: {e}", output.display()))?;
+            println!("wrote {} ({}, Froude number {:.2})", output.display(), f.gait, f.froude);
+            Ok(())
+        }
     }
 }
 
