@@ -84,3 +84,85 @@ fn motion_audit_over_seeds() {
         }
     }
 }
+
+/// A course for one walker: flat, a 30° ramp up, a landing, then stairs up with risers of 40%
+/// of its shortest leg's length, straight along `+z`.
+struct Course {
+    ramp_start: f32,
+    ramp_top: f32,
+    stairs_start: f32,
+    riser: f32,
+    tread: f32,
+    steps: u32,
+}
+
+impl Course {
+    fn for_creature(c: &creature::Creature) -> Course {
+        let leg = c.limbs.iter().filter(|l| l.kind == LimbKind::Leg).map(|l| l.length()).fold(f32::MAX, f32::min);
+        let l = c.body_length;
+        Course {
+            ramp_start: 2.0 * l,
+            ramp_top: 0.5 * l,
+            stairs_start: 5.0 * l,
+            riser: 0.4 * leg,
+            tread: 1.2 * l,
+            steps: 4,
+        }
+    }
+
+    fn height(&self, z: f32) -> f32 {
+        let slope = 30f32.to_radians().tan();
+        let ramp_len = self.ramp_top / slope;
+        let mut h = ((z - self.ramp_start) / ramp_len).clamp(0.0, 1.0) * self.ramp_top;
+        if z >= self.stairs_start {
+            let k = (((z - self.stairs_start) / self.tread).floor() as u32 + 1).min(self.steps);
+            h += k as f32 * self.riser;
+        }
+        h
+    }
+}
+
+impl creature::Ground for Course {
+    fn ray_down(&self, from: glam::Vec3) -> Option<creature::ground::Hit> {
+        let y = self.height(from.z);
+        (from.y >= y).then(|| creature::ground::Hit { point: from.with_y(y), normal: glam::Vec3::Y })
+    }
+}
+
+/// Walkers climb a 30° ramp and stairs with risers of 40% of their legs: nothing breaks and
+/// every walker gets to the top. Not yet asserted (issue 10, open, printed here): a foot
+/// landing on a step's edge can end up in the riser or hover, and the knees of front legs
+/// climbing a high step can fold below their foot; the body does not yet pitch to the plane
+/// of its feet.
+#[test]
+fn walkers_climb_a_ramp_and_stairs() {
+    let mut climbed = 0;
+    let mut worst = 0.0f32;
+    for seed in 0..30 {
+        let c = creature::build(&Genome::sample(Kind::Walking, seed));
+        if !c.limbs.iter().any(|l| l.kind == LimbKind::Leg) {
+            continue;
+        }
+        let course = Course::for_creature(&c);
+        let mut a = Animator::new(&c, &course);
+        let mut pose = Pose::rest(&c);
+        let end = course.stairs_start + course.tread * course.steps as f32;
+        let mut ticks = 0;
+        let mut deepest = 0.0f32;
+        while a.position.z < end && ticks < 60 * 60 {
+            a.tick(&c, &course, Control { forward: c.speed, turn: 0.0 }, &mut pose);
+            ticks += 1;
+            assert!(pose.world.iter().all(|m| m.is_finite()), "seed {seed}: NaN");
+            for l in c.limbs.iter().filter(|l| l.kind == LimbKind::Leg) {
+                let tip = glam::Vec3::from(pose.world[l.joints[2]].translation);
+                let g = course.height(tip.z) + l.tip.y;
+                deepest = deepest.max((g - tip.y) / c.body_length);
+            }
+        }
+        assert!(a.position.z >= end, "seed {seed}: stuck at z {}", a.position.z);
+        worst = worst.max(deepest);
+        climbed += 1;
+    }
+    assert!(climbed > 20);
+    println!("deepest foot below the ground: {worst} body lengths");
+}
