@@ -132,8 +132,8 @@ impl creature::Ground for Course {
 /// Walkers climb a 30° ramp and stairs with risers of 40% of their legs: nothing breaks and
 /// every walker gets to the top. Not yet asserted (issue 10, open, printed here): a foot
 /// landing on a step's edge can end up in the riser or hover, and the knees of front legs
-/// climbing a high step can fold below their foot; the body does not yet pitch to the plane
-/// of its feet.
+/// climbing a high step can fold below their foot, for a tick or a few at a step's edge; the
+/// body pitches with the slope under its feet but does not roll.
 #[test]
 fn walkers_climb_a_ramp_and_stairs() {
     let mut climbed = 0;
@@ -156,7 +156,8 @@ fn walkers_climb_a_ramp_and_stairs() {
             for l in c.limbs.iter().filter(|l| l.kind == LimbKind::Leg) {
                 let tip = glam::Vec3::from(pose.world[l.joints[2]].translation);
                 let g = course.height(tip.z) + l.tip.y;
-                deepest = deepest.max((g - tip.y) / c.body_length);
+                let d = (g - tip.y) / c.body_length;
+                deepest = deepest.max(d);
             }
         }
         assert!(a.position.z >= end, "seed {seed}: stuck at z {}", a.position.z);

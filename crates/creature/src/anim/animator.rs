@@ -195,6 +195,8 @@ pub struct Animator {
     frequency: f32,
     /// Body pitch of hopping.
     pitch: f32,
+    /// Body pitch following the ground's slope under the feet.
+    slope_pitch: f32,
     /// The period of the slowest of the last tick's rhythms, seconds.
     period: f32,
     spine0: usize,
@@ -415,6 +417,7 @@ impl Animator {
             froude: 0.0,
             frequency: 0.0,
             pitch: 0.0,
+            slope_pitch: 0.0,
             period: 1.0 / BREATH_HZ,
             spine0,
             belly_probes,
@@ -457,6 +460,7 @@ impl Animator {
         self.roll = 0.0;
         self.drop = 0.0;
         self.pitch = 0.0;
+        self.slope_pitch = 0.0;
         self.clock = 0.0;
         self.gait = 0;
         self.blend = 1.0;
@@ -595,18 +599,29 @@ impl Animator {
         // Rest points of the feet (one ground query each, reused below).
         let base = self.position.with_y(0.0);
         let mut sum = 0.0;
-        let mut k = 0.0;
+        let mut k = 0.0f32;
+        // A line fitted through the ground under the feet along the body (z, height): the
+        // body pitches to follow it.
+        let (mut sz, mut szz, mut sg, mut szg) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
         for leg in &mut self.legs {
             let b = base + rot * leg.rig.rest_tip.with_y(0.0);
             leg.rest_now = if leg.rig.kind == LimbKind::Leg {
                 let g = height(ground, b.x, b.z, self.body_y);
                 sum += g;
                 k += 1.0;
+                let z = leg.rig.rest_tip.z;
+                (sz, szz, sg, szg) = (sz + z, szz + z * z, sg + g, szg + z * g);
                 b.with_y(g + leg.rig.rest_tip.y)
             } else {
                 b
             };
         }
+        let var = szz - sz * sz / k.max(1.0);
+        let slope =
+            if k > 0.0 && var > 1e-4 * self.body_length * self.body_length { (szg - sz * sg / k) / var } else { 0.0 };
+        // Half the ground's pitch, at most 15°: hips follow a slope part of the way.
+        let want_pitch = -(0.5 * slope.atan()).clamp(-0.26, 0.26);
+        self.slope_pitch += (want_pitch - self.slope_pitch) * f_body;
         let mut bump = f32::MIN;
         let ground_y = if self.kind == crate::Kind::Walking && k > 0.0 {
             let feet = sum / k;
@@ -728,7 +743,7 @@ impl Animator {
         self.drop += (drop - self.drop) * f_drop;
         let root = Transform {
             translation: Vec3::new(self.position.x, self.body_y + bob - self.drop, self.position.z),
-            rotation: rot,
+            rotation: rot * Quat::from_rotation_x(self.slope_pitch),
         };
 
         // One pass over the joints, parents first: each joint's local transform is its rest
