@@ -193,6 +193,8 @@ pub struct Animator {
     beats: Vec<Beat>,
     froude: f32,
     frequency: f32,
+    /// The last gait cycle computed, and for which gait, speed and turn.
+    cycle_cache: Option<((usize, f32, f32), gait::Cycle)>,
     /// Body pitch of hopping.
     pitch: f32,
     /// Body pitch following the ground's slope under the feet.
@@ -416,6 +418,7 @@ impl Animator {
             want,
             froude: 0.0,
             frequency: 0.0,
+            cycle_cache: None,
             pitch: 0.0,
             slope_pitch: 0.0,
             period: 1.0 / BREATH_HZ,
@@ -648,7 +651,17 @@ impl Animator {
                 self.blend = 0.0;
                 self.gait = g;
             }
-            let cycle = gaits.cycle_in(g, self.speed, self.turn);
+            // The cycle is a few powers and logarithms: recomputed only when the gait, speed
+            // or turn changed since the last tick.
+            let key = (g, self.speed, self.turn);
+            let cycle = match self.cycle_cache {
+                Some((k, c)) if k == key => c,
+                _ => {
+                    let c = gaits.cycle_in(g, self.speed, self.turn);
+                    self.cycle_cache = Some((key, c));
+                    c
+                }
+            };
             gaits.beats(g, cycle.duty, &mut self.want);
             self.blend = (self.blend + 0.5 * cycle.frequency * h).min(1.0);
             let b = self.blend * self.blend * (3.0 - 2.0 * self.blend);
@@ -875,11 +888,16 @@ impl Animator {
             if leg.kind == LimbKind::Leg {
                 // A swinging foot far ahead of a backward knee (or behind a forward one) would
                 // lift above its knee: hold it lower, never below the ground.
-                let floor = height(ground, target.x, target.z, self.body_y) + leg.rest_tip.y;
                 let mut t = target;
+                let mut floor = None;
                 for _ in 0..2 {
                     let under = tip.y - knee.y;
-                    if under <= 0.0 || t.y <= floor {
+                    if under <= 0.0 {
+                        break;
+                    }
+                    let floor =
+                        *floor.get_or_insert_with(|| height(ground, target.x, target.z, self.body_y) + leg.rest_tip.y);
+                    if t.y <= floor {
                         break;
                     }
                     t.y = (t.y - 1.5 * under).max(floor);
@@ -919,12 +937,15 @@ impl Animator {
         heading: Quat,
         last: Option<[Quat; 3]>,
     ) -> [Quat; 3] {
+        // |dot| of unit quaternions is cos(angle / 2): compared first, so the usual tick
+        // takes no arc cosine.
+        let cos_half = (0.5 * MAX_TICK_TURN).cos();
         let limit = |i: usize, q: Quat| match last {
-            Some(l) => {
+            Some(l) if l[i].dot(q).abs() < cos_half => {
                 let a = l[i].angle_between(q);
-                if a > MAX_TICK_TURN { l[i].slerp(q, MAX_TICK_TURN / a).normalize() } else { q }
+                (l[i].slerp(q, MAX_TICK_TURN / a).normalize(), true)
             }
-            None => q,
+            _ => (q, false),
         };
         // World rotations and positions are known here, so each joint's world matrix is built
         // directly rather than composed from its parent's (unit quaternions multiplied a few
@@ -936,8 +957,8 @@ impl Animator {
         // IK keeps bone lengths exactly, so dividing by them normalises.
         let d_rest = w_upper_rest * leg.dir_upper;
         let q_upper = Quat::from_rotation_arc(d_rest, (knee - hip) / leg.l1) * w_upper_rest;
-        let l_upper = limit(0, prot.inverse() * q_upper);
-        let (q_upper, knee) = if last.is_some() {
+        let (l_upper, mut clamped) = limit(0, prot.inverse() * q_upper);
+        let (q_upper, knee) = if clamped {
             let q = prot * l_upper;
             (q, hip + q * pose.local[leg.lower].translation)
         } else {
@@ -949,8 +970,9 @@ impl Animator {
         let w_lower_rest = q_upper * pose.local[leg.lower].rotation;
         let d_rest = w_lower_rest * leg.dir_lower;
         let q_lower = Quat::from_rotation_arc(d_rest, (tip - knee).normalize_or(d_rest)) * w_lower_rest;
-        let l_lower = limit(1, q_upper.inverse() * q_lower);
-        let (q_lower, tip) = if last.is_some() {
+        let (l_lower, lower_clamped) = limit(1, q_upper.inverse() * q_lower);
+        clamped |= lower_clamped;
+        let (q_lower, tip) = if clamped {
             let q = q_upper * l_lower;
             (q, knee + q * pose.local[leg.tip].translation)
         } else {
@@ -959,7 +981,7 @@ impl Animator {
         pose.local[leg.lower].rotation = l_lower;
         pose.world[leg.lower] = Affine3A::from_rotation_translation(q_lower, knee);
 
-        let l_tip = limit(2, q_lower.inverse() * heading);
+        let (l_tip, _) = limit(2, q_lower.inverse() * heading);
         pose.local[leg.tip].rotation = l_tip;
         pose.world[leg.tip] = Affine3A::from_rotation_translation(q_lower * l_tip, tip);
         [l_upper, l_lower, l_tip]
