@@ -943,9 +943,9 @@ impl Animator {
         let limit = |i: usize, q: Quat| match last {
             Some(l) if l[i].dot(q).abs() < cos_half => {
                 let a = l[i].angle_between(q);
-                (l[i].slerp(q, MAX_TICK_TURN / a).normalize(), true)
+                l[i].slerp(q, MAX_TICK_TURN / a).normalize()
             }
-            _ => (q, false),
+            _ => q,
         };
         // World rotations and positions are known here, so each joint's world matrix is built
         // directly rather than composed from its parent's (unit quaternions multiplied a few
@@ -957,8 +957,10 @@ impl Animator {
         // IK keeps bone lengths exactly, so dividing by them normalises.
         let d_rest = w_upper_rest * leg.dir_upper;
         let q_upper = Quat::from_rotation_arc(d_rest, (knee - hip) / leg.l1) * w_upper_rest;
-        let (l_upper, mut clamped) = limit(0, prot.inverse() * q_upper);
-        let (q_upper, knee) = if clamped {
+        // Positions by forward kinematics from the (limited) local rotations, so the world
+        // matrices always agree with the locals that clips and engines replay.
+        let l_upper = limit(0, prot.inverse() * q_upper);
+        let (q_upper, knee) = if last.is_some() {
             let q = prot * l_upper;
             (q, hip + q * pose.local[leg.lower].translation)
         } else {
@@ -970,9 +972,8 @@ impl Animator {
         let w_lower_rest = q_upper * pose.local[leg.lower].rotation;
         let d_rest = w_lower_rest * leg.dir_lower;
         let q_lower = Quat::from_rotation_arc(d_rest, (tip - knee).normalize_or(d_rest)) * w_lower_rest;
-        let (l_lower, lower_clamped) = limit(1, q_upper.inverse() * q_lower);
-        clamped |= lower_clamped;
-        let (q_lower, tip) = if clamped {
+        let l_lower = limit(1, q_upper.inverse() * q_lower);
+        let (q_lower, tip) = if last.is_some() {
             let q = q_upper * l_lower;
             (q, knee + q * pose.local[leg.tip].translation)
         } else {
@@ -981,7 +982,7 @@ impl Animator {
         pose.local[leg.lower].rotation = l_lower;
         pose.world[leg.lower] = Affine3A::from_rotation_translation(q_lower, knee);
 
-        let (l_tip, _) = limit(2, q_lower.inverse() * heading);
+        let l_tip = limit(2, q_lower.inverse() * heading);
         pose.local[leg.tip].rotation = l_tip;
         pose.world[leg.tip] = Affine3A::from_rotation_translation(q_lower * l_tip, tip);
         [l_upper, l_lower, l_tip]
