@@ -3,9 +3,10 @@
 
 use glam::{Affine3A, Quat, Vec3};
 
+use super::clock::Clock;
 use super::damped;
 use super::feet::{Foot, FootInput};
-use super::gait::{self, Beat, GaitName};
+use super::gait::{Beat, GaitName};
 use super::ik;
 use crate::creature::{Creature, LimbKind};
 use crate::ground::Ground;
@@ -180,21 +181,8 @@ pub struct Animator {
     joints: Vec<Joint>,
     legs: Vec<Leg>,
     feet: Vec<Foot>,
-    /// The gait clock's phase, `[0, 1)`.
-    clock: f32,
-    /// The current gait (index into the creature's gait set), and how far the blend into it
-    /// has come, `[0, 1]`.
-    gait: usize,
-    blend: f32,
-    /// Beats when the blend began, the current gait's beats at this speed, and the blend of
-    /// the two that the feet follow: one per leg.
-    from: Vec<Beat>,
-    want: Vec<Beat>,
-    beats: Vec<Beat>,
-    froude: f32,
-    frequency: f32,
-    /// The last gait cycle computed, and for which gait, speed and turn.
-    cycle_cache: Option<((usize, f32, f32), gait::Cycle)>,
+    /// The gait clock: phase, gait, blended beats, frequency.
+    clock: Clock,
     /// Body pitch of hopping.
     pitch: f32,
     /// Body pitch following the ground's slope under the feet.
@@ -392,9 +380,7 @@ impl Animator {
             })
             .collect();
         let body_y = height(ground, 0.0, 0.0, 0.0);
-        let n_beats = c.motion.gaits.feet.len();
-        let mut want = vec![Beat { phase: 0.0, duty: 0.5 }; n_beats];
-        c.motion.gaits.beats(0, c.motion.gaits.duty(0, 0.0), &mut want);
+
         let mut a = Animator {
             step: DEFAULT_STEP,
             accumulator: 0.0,
@@ -410,15 +396,7 @@ impl Animator {
             joints,
             legs,
             feet,
-            clock: 0.0,
-            gait: 0,
-            blend: 1.0,
-            from: want.clone(),
-            beats: want.clone(),
-            want,
-            froude: 0.0,
-            frequency: 0.0,
-            cycle_cache: None,
+            clock: Clock::new(&c.motion.gaits),
             pitch: 0.0,
             slope_pitch: 0.0,
             period: 1.0 / BREATH_HZ,
@@ -464,27 +442,20 @@ impl Animator {
         self.drop = 0.0;
         self.pitch = 0.0;
         self.slope_pitch = 0.0;
-        self.clock = 0.0;
-        self.gait = 0;
-        self.blend = 1.0;
-        c.motion.gaits.beats(0, c.motion.gaits.duty(0, 0.0), &mut self.want);
-        self.from.copy_from_slice(&self.want);
-        self.beats.copy_from_slice(&self.want);
-        self.froude = 0.0;
-        self.frequency = 0.0;
+        self.clock.reset(&c.motion.gaits);
     }
 
     /// The current gait's name (`None` for creatures without legs).
     #[must_use]
     pub fn gait_name(&self, c: &Creature) -> Option<GaitName> {
-        c.motion.gaits.gaits.get(self.gait).map(|g| g.name)
+        c.motion.gaits.gaits.get(self.clock.gait).map(|g| g.name)
     }
 
     /// The Froude number `v² / (g·h)` of the current speed (`h` the mean hip height), as of the
     /// last tick; 0 for creatures without legs.
     #[must_use]
     pub fn froude(&self) -> f32 {
-        self.froude
+        self.clock.froude
     }
 
     /// The period of the motion as of the last tick, seconds: under a steady control the
@@ -499,26 +470,26 @@ impl Animator {
     /// Whether the feet are still blending from one gait (or duty factor jump) into the next.
     #[must_use]
     pub fn blending(&self) -> bool {
-        self.blend < 1.0
+        self.clock.blending()
     }
 
     /// Gait cycles per second, as of the last tick.
     #[must_use]
     pub fn frequency(&self) -> f32 {
-        self.frequency
+        self.clock.frequency
     }
 
     /// The gait clock's phase in `[0, 1)`.
     #[must_use]
     pub fn clock(&self) -> f32 {
-        self.clock
+        self.clock.phase
     }
 
     /// The beats (per leg foot: touch-down phase and duty factor) the feet follow now,
     /// blends included.
     #[must_use]
     pub fn beats(&self) -> &[Beat] {
-        &self.beats
+        self.clock.beats()
     }
 
     /// Fixed ticks run so far.
@@ -643,37 +614,7 @@ impl Animator {
         // The gait clock: the Froude number picks the gait, a change blends phases and duties
         // over two cycles, and speed sets the frequency.
         let gaits = &c.motion.gaits;
-        if !gaits.is_empty() {
-            let fr = gait::froude(self.speed, gaits.hip_height);
-            let g = gaits.pick(self.gait, fr);
-            if g != self.gait {
-                self.from.copy_from_slice(&self.beats);
-                self.blend = 0.0;
-                self.gait = g;
-            }
-            // The cycle is a few powers and logarithms: recomputed only when the gait, speed
-            // or turn changed since the last tick.
-            let key = (g, self.speed, self.turn);
-            let cycle = match self.cycle_cache {
-                Some((k, c)) if k == key => c,
-                _ => {
-                    let c = gaits.cycle_in(g, self.speed, self.turn);
-                    self.cycle_cache = Some((key, c));
-                    c
-                }
-            };
-            gaits.beats(g, cycle.duty, &mut self.want);
-            self.blend = (self.blend + 0.5 * cycle.frequency * h).min(1.0);
-            let b = self.blend * self.blend * (3.0 - 2.0 * self.blend);
-            gait::blend(&self.from, &self.want, b, &mut self.beats);
-            // The frequency eases to the gait's (a change of gait changes it by a step).
-            if self.frequency == 0.0 {
-                self.frequency = cycle.frequency;
-            }
-            self.frequency += (cycle.frequency - self.frequency) * f_freq;
-            self.clock = (self.clock + self.frequency * h).fract();
-            self.froude = fr;
-        }
+        self.clock.advance(gaits, self.speed, self.turn, h, f_freq);
         let hopping = self.gait_name(c) == Some(GaitName::Hop);
         // No swing shorter than the gait's shortest, blends and speed changes included.
         let max_rate = 1.0 / gaits.shortest_swing().max(1e-3);
@@ -688,7 +629,11 @@ impl Animator {
                 // stands (it fades out as it starts to walk, so walking is periodic in its gait).
                 let still = (1.0 - 4.0 * pace).clamp(0.0, 1.0);
                 breath = still * 0.006 * len * (std::f32::consts::TAU * BREATH_HZ * t).sin();
-                period = if pace <= 0.0 || self.frequency <= 0.0 { 1.0 / BREATH_HZ } else { 1.0 / self.frequency };
+                period = if pace <= 0.0 || self.clock.frequency <= 0.0 {
+                    1.0 / BREATH_HZ
+                } else {
+                    1.0 / self.clock.frequency
+                };
                 if hopping {
                     // The body rises over each hop.
                     bob = self.pitch.abs() * 0.5 * len;
@@ -832,8 +777,8 @@ impl Animator {
                     next
                 }
                 LimbKind::Leg => {
-                    let b = self.beats[leg.beat];
-                    let mut phase = (leg.rate * self.clock - b.phase).rem_euclid(1.0);
+                    let b = self.clock.beats()[leg.beat];
+                    let mut phase = (leg.rate * self.clock.phase - b.phase).rem_euclid(1.0);
                     if phase >= 1.0 {
                         phase = 0.0;
                     }
@@ -843,7 +788,7 @@ impl Animator {
                     let input = FootInput {
                         phase,
                         duty: b.duty,
-                        rate: leg.rate * self.frequency,
+                        rate: leg.rate * self.clock.frequency,
                         rest,
                         velocity,
                         moving: velocity.length() > 0.03 * self.top_speed,
@@ -873,7 +818,7 @@ impl Animator {
                     // Arms keep off the ground and swing with the gait clock, the two half a
                     // cycle apart, more the faster the creature goes; standing, they sway.
                     let side = if leg.beat == 0 { 0.0 } else { 0.5 };
-                    let (s, co) = (std::f32::consts::TAU * (self.clock + side)).sin_cos();
+                    let (s, co) = (std::f32::consts::TAU * (self.clock.phase + side)).sin_cos();
                     let amount = pace.min(1.0);
                     let mut p =
                         rest + rot * Vec3::new(0.0, 0.25 * leg.lift * amount * (1.0 - co), 0.3 * leg.step * amount * s);

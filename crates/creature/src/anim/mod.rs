@@ -13,6 +13,7 @@
 //! - Swimmers sway their head and let a damped chain carry the ripple to the tail and fins.
 
 pub mod animator;
+pub mod clock;
 pub mod damped;
 pub mod feet;
 pub mod gait;
