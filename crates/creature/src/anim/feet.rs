@@ -117,7 +117,9 @@ impl Foot {
             // Aim at where the body will be: the rest of the swing plus half a stance ahead.
             let to = Foot::predict(inp, self.progress, height);
             self.target = to;
-            if self.progress >= 1.0 - 1e-5 {
+            // A landing point out of the hip's reach (a dip) waits, the foot held over it,
+            // until the body comes over it.
+            if self.progress >= 1.0 - 1e-5 && self.target.distance_squared(inp.hip) <= inp.reach * inp.reach {
                 self.planted = self.target;
                 self.stepping = false;
                 self.progress = 0.0;
