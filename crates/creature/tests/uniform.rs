@@ -1,0 +1,63 @@
+//! The motion audit over walkers whose genes are drawn uniformly from the ranges
+//! `Genome::validate` accepts (not only the narrower ranges `Genome::sample` draws from).
+
+use creature::{Flat, Genome, Kind, Limbs, quality};
+/// xorshift64: a test's own deterministic stream.
+struct Rng(u64);
+impl Rng {
+    fn f(&mut self, lo: f32, hi: f32) -> f32 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        lo + (hi - lo) * ((self.0 >> 40) as f32 / (1u64 << 24) as f32)
+    }
+}
+/// A sampled walker with every continuous gene redrawn uniformly over its accepted range.
+fn uniform(seed: u64) -> Genome {
+    let mut g = Genome::sample(Kind::Walking, seed);
+    let mut r = Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
+    g.scale = r.f(0.5, 2.0);
+    g.speed_factor = r.f(0.5, 2.0);
+    g.ride_height = r.f(0.0, 1.0);
+    for x in g.ffd_x.iter_mut().chain(g.ffd_y.iter_mut()).chain(g.ffd_z.iter_mut()) {
+        *x = r.f(0.3, 2.0);
+    }
+    g.neck_bend = r.f(-1.0, 1.0);
+    g.tail_bend = r.f(-1.0, 1.0);
+    g.head_size = r.f(0.6, 1.6);
+    if let Limbs::Walking(w) = &mut g.limbs {
+        w.legs.reach = r.f(0.6, 0.95);
+        w.legs.upper = r.f(0.3, 0.7);
+        w.legs.thickness = r.f(0.5, 1.6);
+        w.legs.foot = r.f(0.5, 1.6);
+        w.legs.splay = r.f(0.0, 0.5);
+        w.arms = r.f(0.0, 1.0);
+        w.arm_length = r.f(0.3, 1.0);
+    }
+    g.gait.hop = r.f(0.0, 1.0);
+    g.gait.bound = r.f(0.0, 1.0);
+    g.gait.lead = r.f(0.0, 1.0);
+    g
+}
+/// Over 100 such walkers on flat and rough ground: no NaN, no slide beyond 2% (straight,
+/// turning, gait change), no joint turning more than 30° a tick, feet on the ground and in
+/// reach, every one. Printed, not asserted (open in issue 10): footfall, knee above foot and
+/// body above ground, which extreme legs (reach 0.95, short upper bones) still fail for some.
+#[test]
+fn motion_audit_over_uniformly_drawn_genomes() {
+    let mut report = quality::AuditReport::new(&quality::MOTION_CHECKS);
+    for seed in 0..100 {
+        let g = uniform(seed);
+        g.validate().expect("drawn within the accepted ranges");
+        let c = creature::build(&g);
+        report.add(seed, &quality::motion(&c, &Flat::default(), 20.0));
+        report.add(seed, &quality::motion(&c, &quality::rough_ground(&c), 20.0));
+    }
+    let open = ["footfall", "knee_above_foot", "body_above_ground"];
+    for s in &report.checks {
+        println!("{:20} {}/{} worst {:?}", s.name, s.passed, s.total, &s.worst[..s.worst.len().min(3)]);
+        if !open.contains(&s.name) {
+            assert_eq!(s.passed, s.total, "{}: {:?}", s.name, s.worst);
+        }
+    }
+}
