@@ -94,6 +94,7 @@ pub struct Palette {
 /// Gait genes, each in `[0, 1]` (see [`crate::anim::gait`]). Older genomes without them read
 /// as [`GaitGenes::default`]: a biped that walks, a quadruped that gallops leading left.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct GaitGenes {
     /// Bipeds hop, kangaroo style, below [`crate::anim::gait::HOP_SHARE`].
     pub hop: f32,

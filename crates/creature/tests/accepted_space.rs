@@ -1,6 +1,7 @@
 //! Property tests over the whole space `Genome::validate` accepts, not only the narrower
 //! ranges `Genome::sample` draws from: every accepted genome builds a believable creature.
 
+use creature::genome::GaitGenes;
 use creature::limb_genes::{
     DorsalStyle, Fin, FlyGenes, Knee, LegGenes, PectoralStyle, SwimGenes, TailStyle, WalkGenes, WingStyle,
 };
@@ -96,6 +97,7 @@ pub fn genome_of(kind: Kind) -> impl Strategy<Value = Genome> {
         (gene(0.0, 1.0), gene(-1.0, 1.0), gene(-1.0, 1.0), gene(0.6, 1.6), gene(0.5, 2.0), gene(0.5, 2.0)),
         (gene3(0.0, 1.0), gene3(0.0, 1.0), gene3(0.0, 1.0), 0..=8u8),
         limbs(kind),
+        (gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0)),
     );
     (body, rest).prop_map(
         move |(
@@ -104,6 +106,7 @@ pub fn genome_of(kind: Kind) -> impl Strategy<Value = Genome> {
                 (ride_height, neck_bend, tail_bend, head_size, scale, speed_factor),
                 (back, belly, accent, stripes),
                 limbs,
+                (hop, bound, lead),
             ),
         )| Genome {
             version: creature::genome::GENOME_VERSION,
@@ -123,6 +126,7 @@ pub fn genome_of(kind: Kind) -> impl Strategy<Value = Genome> {
             palette: Palette { back, belly, accent },
             stripes,
             limbs,
+            gait: GaitGenes { hop, bound, lead },
         },
     )
 }
