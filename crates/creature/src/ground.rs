@@ -14,15 +14,29 @@ pub struct Hit {
 }
 
 /// A surface that can be ray-cast straight down.
+///
+/// # Where there is no answer
+///
+/// A ground may have no answer somewhere: a hole, a ray past the edge of a finite world
+/// (`ray_down` returns `None`), or a hit whose point is not finite (NaN or infinite, as a
+/// broken physics query can give). The animator never takes such an answer: it keeps the
+/// last ground height it knows there (see [`Animator`](crate::Animator)): planted feet stay
+/// where they are, a foot that steps onto such a spot lands at the body's last ground height,
+/// and the body keeps its height over them. So a creature that walks off the edge of the
+/// world walks on at the height it had, and nothing in its pose becomes NaN or infinite.
 pub trait Ground {
     /// Casts a ray from `from` straight down (`-y`); `None` if it misses (a hole, the edge of
     /// the world). Implementations should be cheap: walkers call this a few times per leg
     /// per tick.
     fn ray_down(&self, from: Vec3) -> Option<Hit>;
 
-    /// Height of the surface under `(x, z)`, or `fallback` where the ray misses.
+    /// Height of the surface under `(x, z)`, or `fallback` where the ray misses or hits at a
+    /// point whose height is not finite.
     fn height_or(&self, x: f32, z: f32, fallback: f32) -> f32 {
-        self.ray_down(Vec3::new(x, 1.0e6, z)).map_or(fallback, |h| h.point.y)
+        match self.ray_down(Vec3::new(x, 1.0e6, z)) {
+            Some(h) if h.point.y.is_finite() => h.point.y,
+            _ => fallback,
+        }
     }
 }
 
@@ -40,7 +54,9 @@ impl Ground for Flat {
 }
 
 /// A regular grid of heights over `x`/`z`, bilinear between samples. Outside the grid the
-/// edge heights continue.
+/// edge heights continue (each point outside takes the height of the nearest point on the
+/// grid's border), so a height field answers every ray from above it: it has no edge to walk
+/// off.
 #[derive(Clone, Debug, PartialEq)]
 pub struct HeightField {
     /// World `(x, z)` of sample `(0, 0)`.
@@ -158,5 +174,31 @@ mod tests {
         let r = HeightField::rolling(20.0, 0.5, 0.3);
         let hit = r.ray_down(Vec3::new(1.3, 5.0, -2.2)).unwrap();
         assert!(hit.point.y.abs() <= 0.3 + 1e-6);
+    }
+
+    #[test]
+    fn height_field_edges_continue() {
+        let r = HeightField::rolling(10.0, 0.5, 0.3);
+        let (x1, z) = (r.origin.0 + (r.nx - 1) as f32 * r.cell, 1.3);
+        let edge = r.sample(x1, z);
+        for far in [0.1, 3.0, 1.0e4] {
+            let hit = r.ray_down(Vec3::new(x1 + far, 100.0, z)).expect("a height field answers off its edge");
+            assert_eq!(hit.point.y, edge.0);
+        }
+    }
+
+    #[test]
+    fn height_or_falls_back_on_misses_and_non_finite_hits() {
+        struct Odd(f32);
+        impl Ground for Odd {
+            fn ray_down(&self, from: Vec3) -> Option<Hit> {
+                (from.x < 0.0).then(|| Hit { point: from.with_y(self.0), normal: Vec3::Y })
+            }
+        }
+        assert_eq!(Odd(0.5).height_or(-1.0, 0.0, 7.0), 0.5);
+        assert_eq!(Odd(0.5).height_or(1.0, 0.0, 7.0), 7.0);
+        for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+            assert_eq!(Odd(bad).height_or(-1.0, 0.0, 7.0), 7.0);
+        }
     }
 }

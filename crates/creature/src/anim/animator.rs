@@ -149,6 +149,17 @@ struct Leg {
 ///
 /// Its state lives in three arrays (joints, limbs, feet), so that a tick of many creatures
 /// reads few separate blocks of memory.
+///
+/// # Where the ground has no answer
+///
+/// Where the [`Ground`] misses (a hole, past the edge of a finite world) or answers a height
+/// that is not finite, the animator keeps the last ground height it knows: the body's ground
+/// height ([`Animator::ground_height`]) stands in for the missing one. So planted feet stay
+/// planted where they are; a foot that steps onto such a spot lands at the body's last ground
+/// height (plus its rest height); the body keeps its height where every foot's rest point
+/// misses (and follows the feet that still have ground where only some miss); a flyer or
+/// swimmer over no ground keeps its height. [`Animator::reset`] over no ground keeps the
+/// height the animator had (0 for a new one). The pose stays finite for finite controls.
 #[derive(Clone, Debug)]
 pub struct Animator {
     /// The fixed time step in seconds.
@@ -181,6 +192,14 @@ pub struct Animator {
     body_length: f32,
     top_speed: f32,
     scale: f32,
+}
+
+/// The ground's height under `(x, z)`, or `fallback` where it has none: a miss, or a height
+/// that is not finite (also from a [`Ground::height_or`] of the ground's own).
+#[inline]
+fn height<G: Ground + ?Sized>(ground: &G, x: f32, z: f32, fallback: f32) -> f32 {
+    let y = ground.height_or(x, z, fallback);
+    if y.is_finite() { y } else { fallback }
 }
 
 fn yaw_dir(yaw: f32) -> Vec3 {
@@ -365,7 +384,7 @@ impl Animator {
                 strained: false,
             })
             .collect();
-        let body_y = ground.height_or(0.0, 0.0, 0.0);
+        let body_y = height(ground, 0.0, 0.0, 0.0);
         let mut a = Animator {
             step: DEFAULT_STEP,
             accumulator: 0.0,
@@ -396,7 +415,8 @@ impl Animator {
     /// Puts the creature back at rest at its current position and heading, feet planted.
     pub fn reset<G: Ground + ?Sized>(&mut self, c: &Creature, ground: &G) {
         let rot = Quat::from_rotation_y(self.yaw);
-        self.body_y = ground.height_or(self.position.x, self.position.z, 0.0);
+        self.body_y =
+            height(ground, self.position.x, self.position.z, if self.body_y.is_finite() { self.body_y } else { 0.0 });
         for k in 0..self.legs.len() {
             let rig = self.legs[k].rig;
             let p = self.rest_target(&rig, rot, ground);
@@ -458,7 +478,7 @@ impl Animator {
         let base = self.position.with_y(0.0) + rot * leg.rest_tip.with_y(0.0);
         match leg.kind {
             LimbKind::Leg => {
-                let g = ground.height_or(base.x, base.z, self.body_y);
+                let g = height(ground, base.x, base.z, self.body_y);
                 base.with_y(g + leg.rest_tip.y)
             }
             _ => base.with_y(self.body_y + leg.rest_tip.y),
@@ -505,7 +525,7 @@ impl Animator {
         for leg in &mut self.legs {
             let b = base + rot * leg.rig.rest_tip.with_y(0.0);
             leg.rest_now = if leg.rig.kind == LimbKind::Leg {
-                let g = ground.height_or(b.x, b.z, self.body_y);
+                let g = height(ground, b.x, b.z, self.body_y);
                 sum += g;
                 k += 1.0;
                 b.with_y(g + leg.rig.rest_tip.y)
@@ -520,11 +540,11 @@ impl Animator {
             let mut bump = f32::MIN;
             for p in self.belly_probes {
                 let b = base + rot * p.with_y(0.0);
-                bump = bump.max(ground.height_or(b.x, b.z, feet) - 0.7 * p.y);
+                bump = bump.max(height(ground, b.x, b.z, feet) - 0.7 * p.y);
             }
             feet.max(bump)
         } else {
-            ground.height_or(self.position.x, self.position.z, self.body_y)
+            height(ground, self.position.x, self.position.z, self.body_y)
         };
         self.body_y += (ground_y - self.body_y) * f_body;
 
@@ -667,7 +687,7 @@ impl Animator {
                     if !f.stepping && off2 > threshold * threshold && partner_planted && diagonal_planted {
                         let mut to = rest + 3.0 * lead;
                         if leg.kind == LimbKind::Leg {
-                            to.y = ground.height_or(to.x, to.z, self.body_y) + leg.rest_tip.y;
+                            to.y = height(ground, to.x, to.z, self.body_y) + leg.rest_tip.y;
                         }
                         f.start(to, body);
                     }
