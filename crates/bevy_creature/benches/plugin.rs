@@ -11,6 +11,10 @@
 //! spawned creatures (each creature's buffers next to the last one's).
 //! `plugin` stands on the default `CreatureGround` (flat, ticked through code specialised for
 //! it); `plugin_custom_ground` on a ground of the game's own type, asked through `dyn Ground`.
+//! Both run with `CreatureInterpolation` off, so that each tick writes the joints as before;
+//! `plugin_interpolated` with it on (the default): the tick then keeps the previous pose and
+//! writes no `Transform`s, and the joints are written by the per-frame interpolation instead
+//! (not measured here).
 //!
 //! Everything runs on one thread, or on `CREATURE_BENCH_THREADS` compute threads (Bevy's task
 //! pools are process-wide, so one process measures one thread count; the core loop then runs
@@ -51,10 +55,11 @@ impl creature::Ground for Custom {
     }
 }
 
-fn app(custom: bool) -> App {
+fn app(custom: bool, interpolated: bool) -> App {
     let mut app = App::new();
     // The compute pool made in `thousand_walkers` is the one the app's `TaskPoolPlugin` keeps.
     app.add_plugins(MinimalPlugins).add_plugins((TransformPlugin, CreaturePlugin::default()));
+    app.insert_resource(CreatureInterpolation { enabled: interpolated });
     if custom {
         app.insert_resource(CreatureGround::new(Custom));
     }
@@ -162,8 +167,9 @@ fn thousand_walkers(cr: &mut Criterion) {
         .iter()
         .map(|l| Live { c: l.c.clone(), a: l.a.clone(), pose: l.pose.clone(), control: l.control })
         .collect();
-    let mut plugin = app(false);
-    let mut custom = app(true);
+    let mut plugin = app(false, false);
+    let mut custom = app(true, false);
+    let mut interpolated = app(false, true);
     let mut buf = vec![0u64; 40 << 17];
 
     for frame in [false, true] {
@@ -179,6 +185,9 @@ fn thousand_walkers(cr: &mut Criterion) {
         measure(&mut group, "plugin", frame.then_some(&mut buf), || plugin.world_mut().run_schedule(FixedUpdate));
         measure(&mut group, "plugin_custom_ground", frame.then_some(&mut buf), || {
             custom.world_mut().run_schedule(FixedUpdate)
+        });
+        measure(&mut group, "plugin_interpolated", frame.then_some(&mut buf), || {
+            interpolated.world_mut().run_schedule(FixedUpdate)
         });
         group.finish();
     }

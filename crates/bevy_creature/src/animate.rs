@@ -1,12 +1,13 @@
-//! Driving: the core's [`Animator`] ticks in `FixedUpdate` and its pose is written to the
-//! joint entities' `Transform`s, before transform propagation.
+//! Driving: the core's [`Animator`] ticks in `FixedUpdate`; its pose is written to the joint
+//! entities' `Transform`s, each frame between the last two ticks ([`CreatureInterpolation`]),
+//! before transform propagation.
 
 use std::sync::Arc;
 
 use bevy::ecs::prelude::*;
 use bevy::ecs::system::SystemParam;
 use bevy::math::{Quat, Vec3};
-use bevy::time::Time;
+use bevy::time::{Fixed, Time};
 use bevy::transform::components::Transform;
 use creature::{Animator, Control, Creature, Ground, Pose};
 
@@ -24,9 +25,46 @@ pub struct CreatureControl {
     pub turn: f32,
 }
 
+/// A control that is not a finite number (NaN, infinite) counts as 0.
 impl From<CreatureControl> for Control {
     fn from(c: CreatureControl) -> Control {
-        Control { forward: c.forward, turn: c.turn }
+        let finite = |x: f32| if x.is_finite() { x } else { 0.0 };
+        Control { forward: finite(c.forward), turn: finite(c.turn) }
+    }
+}
+
+/// Whether creatures are drawn between fixed ticks: on by default (the plugin adds it), a
+/// resource you can change at any time.
+///
+/// The animator ticks on the fixed timestep (60 Hz by default), so on a faster display each
+/// pose would stay on screen for two or three frames, and a walking creature would judder.
+/// With interpolation on, every frame writes the creature entity's `Transform` and its
+/// joints' `Transform`s between the poses of the last two ticks, by how far the frame is into
+/// the next tick ([`Time<Fixed>::overstep_fraction`]), as Bevy's fixed-timestep examples do:
+/// positions are lerped and rotations nlerped (normalised lerp; ticks are close together).
+/// What is drawn is then up to one tick behind the simulation, which keeps moving exactly as
+/// without interpolation.
+///
+/// The interpolation runs in the `RunFixedMainLoop` schedule, right after the fixed loop
+/// ([`CreatureSystems::Interpolate`]), so `Update` sees the drawn transforms and `PostUpdate`
+/// propagates them. Its cost is per frame: one lerp per joint (the ticks themselves only
+/// copy the previous pose, a few hundred bytes per creature, and write no `Transform`s). A
+/// frame that repeats the last one (the game paused) writes nothing.
+///
+/// With interpolation on, the `Transform`s of creatures and joints are what is drawn: read
+/// the simulation from [`CreatureAnimator`] ([`CreatureAnimator::pose`],
+/// [`CreatureAnimator::entity_transform`]). With it off (or where the resource is missing, as
+/// in a bare `World`), each tick writes its pose to the `Transform`s itself, in
+/// [`CreatureSystems::Tick`], exactly as the core computes it.
+#[derive(Resource, Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CreatureInterpolation {
+    /// The switch. The default is `true`.
+    pub enabled: bool,
+}
+
+impl Default for CreatureInterpolation {
+    fn default() -> Self {
+        CreatureInterpolation { enabled: true }
     }
 }
 
@@ -38,6 +76,15 @@ pub struct CreatureAnimator {
     pose: Pose,
     /// The `root` joint relative to the creature entity (whose transform is the root motion).
     root_local: creature::Transform,
+    /// The creature entity's transform (root motion) as of the last tick.
+    entity: Transform,
+    /// What the joints (as [`CreatureAnimator::joint_local`] gives them) and the entity were
+    /// before the last tick, for interpolation; valid where `prev_ok`.
+    prev: Vec<creature::Transform>,
+    prev_entity: Transform,
+    prev_ok: bool,
+    /// Set by a teleport: the next tick starts afresh (not interpolated from before).
+    jumped: bool,
     /// Centre of mass at rest in the `root` joint's frame.
     com: Vec3,
     /// Whether this state was made by [`CreatureTicks::gather_new`] (next to other creatures').
@@ -51,7 +98,21 @@ impl CreatureAnimator {
         let root_rest = creature.skeleton.rest_model()[0];
         let com = root_rest.inverse().transform_point3(creature::quality::centre_of_mass(&creature));
         let root_local = pose.local[0];
-        CreatureAnimator { creature, animator, pose, root_local, com, gathered: false }
+        let entity = entity_transform(&animator);
+        let prev = pose.local.clone();
+        CreatureAnimator {
+            creature,
+            animator,
+            pose,
+            root_local,
+            entity,
+            prev,
+            prev_entity: entity,
+            prev_ok: false,
+            jumped: false,
+            com,
+            gathered: false,
+        }
     }
 
     /// The creature it animates.
@@ -85,21 +146,25 @@ impl CreatureAnimator {
         self.com
     }
 
-    /// The creature entity's transform: on the ground under the creature, facing its heading.
+    /// The creature entity's transform as of the last tick (the root motion): on the ground
+    /// under the creature, facing its heading. With [`CreatureInterpolation`] on, the entity's
+    /// `Transform` is drawn between this and the one before.
     #[must_use]
     pub fn entity_transform(&self) -> Transform {
-        Transform::from_translation(self.animator.position.with_y(self.animator.ground_height()))
-            .with_rotation(Quat::from_rotation_y(self.animator.yaw))
+        self.entity
     }
 
     /// Moves the creature to `position` (its `y` is ignored) facing `yaw` (radians about
     /// `+y`, 0 facing `+z`), at rest with its feet planted on `ground`. The entity's
     /// `Transform` follows on the next tick; setting that `Transform` yourself does not move
     /// the creature.
+    ///
+    /// The jump is not interpolated: from that tick on the creature is drawn at its new place.
     pub fn teleport<G: Ground + ?Sized>(&mut self, ground: &G, position: Vec3, yaw: f32) {
         self.animator.position = position.with_y(0.0);
         self.animator.yaw = yaw;
         self.animator.reset(&self.creature, ground);
+        self.jumped = true;
     }
 
     /// The local transform of joint `i` as its entity takes it (the `root` joint relative to
@@ -108,18 +173,39 @@ impl CreatureAnimator {
         if i == 0 { self.root_local } else { self.pose.local[i] }
     }
 
-    /// One fixed step of `step` seconds: ticks the animator and writes the entity's root motion
-    /// into `transform` ([`tick_creatures`] writes the joints).
-    pub(crate) fn tick<G: Ground + ?Sized>(
-        &mut self,
-        ground: &G,
-        control: Control,
-        step: f32,
-        transform: &mut Transform,
-    ) {
+    /// The entity's and the joints' transforms `alpha` of the way from before the last tick to
+    /// after it (all after it where there is no valid before).
+    fn drawn_entity(&self, alpha: f32) -> Transform {
+        if self.prev_ok { lerp(self.prev_entity, self.entity, alpha) } else { self.entity }
+    }
+
+    fn drawn_joint(&self, i: usize, alpha: f32) -> creature::Transform {
+        let now = self.joint_local(i);
+        if self.prev_ok {
+            let was = self.prev[i];
+            creature::Transform {
+                translation: was.translation.lerp(now.translation, alpha),
+                rotation: was.rotation.lerp(now.rotation, alpha),
+            }
+        } else {
+            now
+        }
+    }
+
+    /// One fixed step of `step` seconds: ticks the animator and computes the entity's root
+    /// motion; with `record`, first keeps the current state for interpolation.
+    pub(crate) fn tick<G: Ground + ?Sized>(&mut self, ground: &G, control: Control, step: f32, record: bool) {
         if step.is_nan() || step <= 0.0 {
             return;
         }
+        let record = record && !self.jumped;
+        self.jumped = false;
+        if record {
+            self.prev.copy_from_slice(&self.pose.local);
+            self.prev[0] = self.root_local;
+            self.prev_entity = self.entity;
+        }
+        self.prev_ok = record;
         self.animator.step = step;
         self.animator.tick(&self.creature, ground, control, &mut self.pose);
         // The root joint's pose is the root motion (position, heading) raised by the body's
@@ -130,26 +216,44 @@ impl CreatureAnimator {
             translation: l0.rotation.inverse() * (l0.translation - at),
             rotation: bevy::math::Quat::IDENTITY,
         };
-        if transform.translation != at || transform.rotation != l0.rotation {
-            transform.translation = at;
-            transform.rotation = l0.rotation;
-        }
+        self.entity.translation = at;
+        self.entity.rotation = l0.rotation;
     }
 }
 
-/// The plugin's system set, in `FixedUpdate`.
+/// The transform of a creature entity standing where `a` has it.
+fn entity_transform(a: &Animator) -> Transform {
+    Transform::from_translation(a.position.with_y(a.ground_height())).with_rotation(Quat::from_rotation_y(a.yaw))
+}
+
+fn lerp(a: Transform, b: Transform, s: f32) -> Transform {
+    Transform {
+        translation: a.translation.lerp(b.translation, s),
+        rotation: a.rotation.lerp(b.rotation, s),
+        scale: b.scale,
+    }
+}
+
+/// The plugin's system sets.
 #[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum CreatureSystems {
-    /// Animators tick: root motion written to the creature entities, poses to their joint
-    /// entities. Order your systems that set [`CreatureControl`] before it, and those that
-    /// read joint `Transform`s after it.
+    /// In `FixedUpdate`: animators tick. Order your systems that set [`CreatureControl`]
+    /// before it, and those that read [`CreatureAnimator`] after it. With
+    /// [`CreatureInterpolation`] off, it also writes the root motion to the creature
+    /// entities' `Transform`s and the poses to their joints'.
     Tick,
+    /// In `RunFixedMainLoop`, after the fixed loop
+    /// (`RunFixedMainLoopSystems::AfterFixedMainLoop`), with [`CreatureInterpolation`] on:
+    /// the creature entities' and joints' `Transform`s drawn between the last two ticks.
+    /// Order a camera that follows a creature after it.
+    Interpolate,
 }
 
 /// What [`tick_creatures`] reads and writes: the creatures (animator, control, root-motion
-/// `Transform`) and their joint entities' `Transform`s.
+/// `Transform`), their joint entities' `Transform`s, and [`CreatureInterpolation`].
 #[derive(SystemParam)]
 pub struct CreatureTicks<'w, 's> {
+    interpolation: Option<Res<'w, CreatureInterpolation>>,
     creatures: Query<
         'w,
         's,
@@ -187,15 +291,27 @@ pub struct CreatureTicks<'w, 's> {
 /// App::new().add_systems(FixedUpdate, tick_on_physics.in_set(CreatureSystems::Tick));
 /// ```
 ///
-/// Creatures tick in parallel (where Bevy's compute task pool has threads), then their joints
-/// are written in a second parallel pass over the joint entities: a tick cannot reach other
-/// entities' components from a parallel task, and the joints of a creature sit together in
-/// their table, so the pass looks a creature up once a run of its joints, not once a joint.
+/// Creatures tick in parallel (where Bevy's compute task pool has threads). With
+/// [`CreatureInterpolation`] on, that is all (each frame draws them); with it off, their
+/// joints are then written in a second parallel pass over the joint entities: a tick cannot
+/// reach other entities' components from a parallel task, and the joints of a creature sit
+/// together in their table, so the pass looks a creature up once a run of its joints, not
+/// once a joint.
 pub fn tick_creatures<G: Ground + Sync + ?Sized>(ground: &G, step: f32, ticks: &mut CreatureTicks) {
     ticks.gather_new();
+    let interpolate = ticks.interpolation.as_ref().is_some_and(|i| i.enabled);
     ticks.creatures.par_iter_mut().for_each(|(mut anim, control, mut transform)| {
-        anim.tick(ground, (*control).into(), step, &mut transform);
+        anim.tick(ground, (*control).into(), step, interpolate);
+        if !interpolate
+            && (transform.translation != anim.entity.translation || transform.rotation != anim.entity.rotation)
+        {
+            transform.translation = anim.entity.translation;
+            transform.rotation = anim.entity.rotation;
+        }
     });
+    if interpolate {
+        return;
+    }
     let creatures = &ticks.creatures;
     ticks.joints.par_iter_mut().for_each_init(
         || (Entity::PLACEHOLDER, None),
@@ -203,7 +319,9 @@ pub fn tick_creatures<G: Ground + Sync + ?Sized>(ground: &G, step: f32, ticks: &
             if cache.0 != joint.creature {
                 *cache = (joint.creature, creatures.get(joint.creature).ok().map(|(a, ..)| a));
             }
-            if let Some(a) = cache.1 {
+            if let Some(a) = cache.1
+                && usize::from(joint.index) < a.prev.len()
+            {
                 write(&mut t, a.joint_local(usize::from(joint.index)));
             }
         },
@@ -247,6 +365,44 @@ impl CreatureTicks<'_, '_> {
 fn write(t: &mut Mut<Transform>, l: creature::Transform) {
     t.translation = l.translation;
     t.rotation = l.rotation;
+}
+
+/// The creature entities and their joints as the interpolation writes them.
+type Drawn<'w, 's> = Query<'w, 's, (&'static CreatureAnimator, &'static mut Transform), Without<CreatureJoint>>;
+
+/// The plugin's interpolation ([`CreatureInterpolation`]): every creature entity and joint
+/// drawn `overstep_fraction` of the way from before the last tick to after it.
+pub(crate) fn interpolate(
+    time: Res<Time<Fixed>>,
+    mut last: Local<Option<(std::time::Duration, std::time::Duration)>>,
+    mut creatures: Drawn,
+    mut joints: Query<(&CreatureJoint, &mut Transform)>,
+) {
+    // A frame with no tick and no time gone by (a paused game) would write what is there.
+    let now = (time.elapsed(), time.overstep());
+    if last.replace(now) == Some(now) {
+        return;
+    }
+    let alpha = time.overstep_fraction().clamp(0.0, 1.0);
+    creatures.par_iter_mut().for_each(|(anim, mut t)| {
+        let d = anim.drawn_entity(alpha);
+        t.translation = d.translation;
+        t.rotation = d.rotation;
+    });
+    let creatures = &creatures;
+    joints.par_iter_mut().for_each_init(
+        || (Entity::PLACEHOLDER, None),
+        |cache: &mut (Entity, Option<&CreatureAnimator>), (joint, mut t)| {
+            if cache.0 != joint.creature {
+                *cache = (joint.creature, creatures.get(joint.creature).ok().map(|(a, _)| a));
+            }
+            if let Some(a) = cache.1
+                && usize::from(joint.index) < a.prev.len()
+            {
+                write(&mut t, a.drawn_joint(usize::from(joint.index), alpha));
+            }
+        },
+    );
 }
 
 /// The plugin's tick: every creature on the [`CreatureGround`].

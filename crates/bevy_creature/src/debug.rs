@@ -54,12 +54,17 @@ const OUTSIDE: Color = Color::srgb(1.0, 0.2, 0.2);
 pub(crate) fn draw(
     settings: Res<CreatureDebug>,
     creatures: Query<(&CreatureAnimator, &CreatureRig)>,
+    globals: Query<&bevy::transform::components::GlobalTransform>,
     mut g: Gizmos<CreatureGizmos>,
 ) {
     for (anim, rig) in &creatures {
         let c = &rig.creature;
+        // Joints where they are drawn (between ticks, with interpolation on), so that the
+        // bones sit in the skin; the last tick's pose where a joint has no world transform.
         let world = &anim.pose().world;
-        let at = |j: usize| Vec3::from(world[j].translation);
+        let global = |j: usize| globals.get(rig.joints[j]).ok().map(|g| g.affine());
+        let matrix = |j: usize| global(j).unwrap_or(world[j]);
+        let at = |j: usize| Vec3::from(matrix(j).translation);
         let size = 0.03 * c.body_length;
         let flat = |p: Vec3| Isometry3d::new(p + Vec3::Y * 1e-3, Quat::from_rotation_x(std::f32::consts::FRAC_PI_2));
         if settings.bones {
@@ -72,7 +77,7 @@ pub(crate) fn draw(
         }
         if settings.sockets {
             for s in &c.sockets {
-                let p = world[s.joint].transform_point3(s.offset);
+                let p = matrix(s.joint).transform_point3(s.offset);
                 g.cross(Isometry3d::from_translation(p), 0.5 * size, SOCKET);
             }
         }
@@ -94,7 +99,7 @@ pub(crate) fn draw(
                 .filter(|(l, f)| l.kind == LimbKind::Leg && !f.stepping)
                 .map(|(_, f)| f.planted)
                 .collect();
-            let com = world[0].transform_point3(anim.centre_of_mass());
+            let com = matrix(0).transform_point3(anim.centre_of_mass());
             let ground = anim.animator().ground_height();
             let shadow = com.with_y(ground + 1e-3);
             let hull = convex_hull(&planted.iter().map(|p| Vec2::new(p.x, p.z)).collect::<Vec<_>>());

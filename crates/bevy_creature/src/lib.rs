@@ -33,12 +33,20 @@
 //!   (`socket_05_L`, …, for attaching props), a [`CreatureRig`] listing them, a
 //!   [`CreatureAnimator`] and a [`CreatureControl`].
 //! - **Driving**: in `FixedUpdate` the core's [`creature::Animator`] ticks once a fixed step
-//!   and its pose is written to the joints' `Transform`s ([`CreatureSystems::Tick`]), before
-//!   `PostUpdate`'s transform propagation. Nothing is re-implemented here. The creature
-//!   entity's `Transform` is the root motion: on the ground under the creature, turned to its
-//!   heading. [`CreatureControl`] (forward speed,
-//!   turn rate) is the only input.
+//!   ([`CreatureSystems::Tick`]). Nothing is re-implemented here. The creature entity's
+//!   `Transform` is the root motion: on the ground under the creature, turned to its heading.
+//!   [`CreatureControl`] (forward speed, turn rate) is the only input.
+//! - **Drawing between ticks** ([`CreatureInterpolation`], on by default): each frame the
+//!   creature entity's and its joints' `Transform`s are written between the poses of the last
+//!   two ticks, by the fixed timestep's overstep, before `PostUpdate`'s transform
+//!   propagation, so motion is smooth at any display rate. Switched off, each tick writes its
+//!   pose to the `Transform`s itself.
+//! - **Changing and removing**: inserting a different [`CreatureGenome`] (or changing it in
+//!   place) rebuilds the creature where it stands; removing it despawns the joints and sockets
+//!   and removes the creature's components (see [`CreatureGenome`]).
 //! - **Ground**: creatures ask the [`CreatureGround`] resource (flat `y = 0` by default).
+//!   Where a ground has no answer (past its edge, a hole, a NaN hit) creatures keep the last
+//!   ground height they know (see [`creature::Ground`]).
 //!   [`HeightFieldGround`] and [`terrain_mesh`] give a terrain whose drawn triangles are the
 //!   surface the feet land on; a game's own ground (a physics ray cast) goes through
 //!   [`tick_creatures`].
@@ -61,10 +69,12 @@ mod ground;
 mod mesh;
 mod spawn;
 
-use bevy::app::{App, FixedUpdate, Plugin};
+use bevy::app::{App, FixedUpdate, Plugin, PostUpdate, RunFixedMainLoop, RunFixedMainLoopSystems};
 use bevy::ecs::schedule::IntoScheduleConfigs;
 
-pub use animate::{CreatureAnimator, CreatureControl, CreatureSystems, CreatureTicks, tick_creatures};
+pub use animate::{
+    CreatureAnimator, CreatureControl, CreatureInterpolation, CreatureSystems, CreatureTicks, tick_creatures,
+};
 /// The engine-agnostic core, re-exported so its version always matches the plugin's.
 pub use creature;
 #[cfg(feature = "debug_draw")]
@@ -78,15 +88,16 @@ pub mod prelude {
     #[cfg(feature = "debug_draw")]
     pub use crate::CreatureDebug;
     pub use crate::{
-        CreatureAnimator, CreatureControl, CreatureGenome, CreatureGround, CreaturePlugin, CreatureRig,
-        CreatureSystems, HeightFieldGround,
+        CreatureAnimator, CreatureControl, CreatureGenome, CreatureGround, CreatureInterpolation, CreaturePlugin,
+        CreatureRig, CreatureSystems, HeightFieldGround,
     };
     pub use creature::{Genome, Kind};
 }
 
-/// Adds creatures to an app: the spawning observer, the `FixedUpdate` systems, the
-/// [`CreatureGround`] resource (unless one is already there) and, with `debug_draw`,
-/// [`CreatureDebug`].
+/// Adds creatures to an app: the observers that build, rebuild and remove creatures (and a
+/// `PostUpdate` system for genomes changed in place), the `FixedUpdate` tick, the
+/// interpolation between ticks, the [`CreatureGround`] and [`CreatureInterpolation`]
+/// resources (unless they are already there) and, with `debug_draw`, [`CreatureDebug`].
 ///
 /// The app must have `AssetPlugin` and `MeshPlugin` (both in `DefaultPlugins`) for creatures
 /// to get meshes; without them creatures are still built and animated (a server, a test).
@@ -115,10 +126,20 @@ impl CreaturePlugin {
 
 impl Plugin for CreaturePlugin {
     fn build(&self, app: &mut App) {
-        app.init_resource::<CreatureGround>().add_observer(spawn::build_creature);
+        app.init_resource::<CreatureGround>()
+            .init_resource::<CreatureInterpolation>()
+            .add_observer(spawn::build_creature)
+            .add_observer(spawn::remove_creature)
+            .add_systems(PostUpdate, spawn::rebuild_changed.before(bevy::transform::TransformSystems::Propagate));
         if self.tick {
             app.add_systems(FixedUpdate, animate::tick.in_set(CreatureSystems::Tick));
         }
+        let on = |i: bevy::ecs::system::Res<CreatureInterpolation>| i.enabled;
+        app.configure_sets(
+            RunFixedMainLoop,
+            CreatureSystems::Interpolate.in_set(RunFixedMainLoopSystems::AfterFixedMainLoop),
+        )
+        .add_systems(RunFixedMainLoop, animate::interpolate.run_if(on).in_set(CreatureSystems::Interpolate));
         #[cfg(feature = "debug_draw")]
         app.init_resource::<CreatureDebug>();
     }

@@ -4,6 +4,7 @@ use std::sync::Arc;
 
 use bevy::asset::Assets;
 use bevy::ecs::prelude::*;
+use bevy::ecs::system::SystemParam;
 use bevy::math::{Quat, Vec3};
 use bevy::mesh::skinning::{SkinnedMesh, SkinnedMeshInverseBindposes};
 use bevy::mesh::{Mesh, Mesh3d};
@@ -26,12 +27,31 @@ use crate::mesh::{creature_mesh, inverse_bindposes};
 /// ```
 ///
 /// The entity gets the skinned [`Mesh3d`] (with a vertex-coloured `StandardMaterial` under
-/// the `pbr` feature when the app has materials), a [`CreatureRig`] naming its joint and
-/// socket entities, a [`CreatureAnimator`] and a [`CreatureControl`]. A genome that does
-/// not build gets a [`CreatureBuildError`] instead.
+/// the `pbr` feature when the app has materials and the entity has no material yet), a
+/// [`CreatureRig`] naming its joint and socket entities, a [`CreatureAnimator`] and a
+/// [`CreatureControl`]. A genome that does not build gets a [`CreatureBuildError`] instead.
 ///
 /// A creature should be a top-level entity: its `Transform` is world space, written by the
-/// animator (root motion) on every fixed tick.
+/// plugin (the root motion).
+///
+/// **Changing the genome** (inserting a different one, or changing it in place through
+/// `Mut<CreatureGenome>`) rebuilds the creature where it stands: the same entity, position
+/// and heading (the simulation's: where its animator has it) and [`CreatureControl`]; a new
+/// mesh, skin, joint and socket entities, [`CreatureRig`] and [`CreatureAnimator`] (at rest,
+/// feet planted); the old joint and socket entities are despawned. Entities you attached
+/// under a joint or socket move to the new joint or socket of the same name, or to the
+/// creature entity where the new creature has none. The material, and a `Name` you gave the
+/// entity, are kept. An insert is rebuilt at once (an observer); a change in place in
+/// `PostUpdate`, before transform propagation. Inserting the genome the creature already
+/// has does nothing.
+///
+/// A new genome that does not build takes the creature apart (as a removal does, but for
+/// [`CreatureControl`]) and gives it a [`CreatureBuildError`].
+///
+/// **Removing the genome** despawns the joint and socket entities (and what you attached to
+/// them) and removes [`CreatureRig`], [`CreatureAnimator`], [`CreatureControl`],
+/// [`CreatureBuildError`] and the mesh, skin and material components; the entity keeps its
+/// `Transform`, `Name` and the rest of what you gave it.
 #[derive(Component, Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "pbr", require(CreatureControl, Transform, bevy::camera::visibility::Visibility))]
 #[cfg_attr(not(feature = "pbr"), require(CreatureControl, Transform))]
@@ -110,32 +130,154 @@ pub(crate) fn yaw_of(rotation: Quat) -> f32 {
     f.x.atan2(f.z)
 }
 
-/// Observer: builds the creature when a [`CreatureGenome`] is added.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn build_creature(
-    add: On<Add, CreatureGenome>,
-    genomes: Query<(&CreatureGenome, &Transform)>,
-    ground: Res<CreatureGround>,
-    meshes: Option<ResMut<Assets<Mesh>>>,
-    binds: Option<ResMut<Assets<SkinnedMeshInverseBindposes>>>,
-    #[cfg(feature = "pbr")] materials: Option<ResMut<Assets<bevy::pbr::StandardMaterial>>>,
-    mut commands: Commands,
-) {
-    let e = add.entity;
-    let Ok((genome, start)) = genomes.get(e) else { return };
-    let c = match creature::try_build(&genome.0) {
-        Ok(c) => Arc::new(c),
-        Err(err) => {
-            commands.entity(e).insert(CreatureBuildError(err));
+/// The name the plugin gives a creature entity of `kind` that has none.
+fn default_name(kind: Kind) -> String {
+    format!("creature_{kind}")
+}
+
+/// What building (and rebuilding) a creature reads and writes.
+#[derive(SystemParam)]
+pub(crate) struct Builder<'w, 's> {
+    genomes: Query<
+        'w,
+        's,
+        (
+            &'static CreatureGenome,
+            &'static Transform,
+            Option<&'static CreatureRig>,
+            Option<&'static CreatureAnimator>,
+            Option<&'static Name>,
+        ),
+    >,
+    children: Query<'w, 's, &'static Children>,
+    parts: Query<'w, 's, (), Or<(With<CreatureJoint>, With<CreatureSocket>)>>,
+    names: Query<'w, 's, &'static Name>,
+    ground: Res<'w, CreatureGround>,
+    meshes: Option<ResMut<'w, Assets<Mesh>>>,
+    binds: Option<ResMut<'w, Assets<SkinnedMeshInverseBindposes>>>,
+    #[cfg(feature = "pbr")]
+    materials: Option<ResMut<'w, Assets<bevy::pbr::StandardMaterial>>>,
+    #[cfg(feature = "pbr")]
+    has_material: Query<'w, 's, (), With<bevy::pbr::MeshMaterial3d<bevy::pbr::StandardMaterial>>>,
+    commands: Commands<'w, 's>,
+}
+
+/// Observer: builds the creature when a [`CreatureGenome`] is inserted (added, or replaced by
+/// another genome).
+pub(crate) fn build_creature(insert: On<Insert, CreatureGenome>, mut builder: Builder) {
+    builder.build(insert.entity);
+}
+
+/// `PostUpdate`: rebuilds creatures whose genome was changed in place.
+pub(crate) fn rebuild_changed(changed: Query<Entity, Changed<CreatureGenome>>, mut builder: Builder) {
+    for e in &changed {
+        builder.build(e);
+    }
+}
+
+/// Observer: takes the creature apart when its [`CreatureGenome`] is removed.
+pub(crate) fn remove_creature(remove: On<Remove, CreatureGenome>, mut commands: Commands) {
+    let e = remove.entity;
+    // Run once the removal is done, and only if no genome came back meanwhile (a genome
+    // removed and inserted again is a rebuild) and the entity is still there (not despawned).
+    commands.queue(move |world: &mut World| {
+        if world.get_entity(e).is_ok_and(|entity| !entity.contains::<CreatureGenome>()) {
+            take_apart(world, e);
+            if let Ok(mut entity) = world.get_entity_mut(e) {
+                entity.remove::<(CreatureControl, CreatureBuildError)>();
+            }
+        }
+    });
+}
+
+/// Despawns creature `e`'s joints and sockets (and what hangs below them) and removes its
+/// rig, animator, mesh, skin and material.
+fn take_apart(world: &mut World, e: Entity) {
+    let Ok(entity) = world.get_entity(e) else { return };
+    let root = entity.get::<CreatureRig>().and_then(|r| r.joints.first().copied());
+    if let Some(root) = root
+        && let Ok(root) = world.get_entity_mut(root)
+    {
+        // Recursively: every joint and socket hangs below the root joint.
+        root.despawn();
+    }
+    if let Ok(mut entity) = world.get_entity_mut(e) {
+        entity.remove::<(CreatureRig, CreatureAnimator, Mesh3d, SkinnedMesh)>();
+        #[cfg(feature = "pbr")]
+        entity.remove::<(
+            bevy::pbr::MeshMaterial3d<bevy::pbr::StandardMaterial>,
+            bevy::camera::visibility::DynamicSkinnedMeshBounds,
+        )>();
+    }
+}
+
+impl Builder<'_, '_> {
+    /// Builds the creature of entity `e` from its genome, or rebuilds it if it has a creature
+    /// of another genome.
+    fn build(&mut self, e: Entity) {
+        let Ok((genome, start, old_rig, old_anim, name)) = self.genomes.get(e) else { return };
+        if old_rig.is_some_and(|r| r.creature.genome == genome.0) {
             return;
         }
-    };
-    let ground: &CreatureGround = &ground;
+        let c = match creature::try_build(&genome.0) {
+            Ok(c) => Arc::new(c),
+            Err(err) => {
+                // A creature whose new genome does not build is taken apart.
+                if old_rig.is_some() {
+                    self.commands.queue(move |world: &mut World| take_apart(world, e));
+                }
+                self.commands.entity(e).insert(CreatureBuildError(err));
+                return;
+            }
+        };
+        // Where it stands: the simulation's place for a creature that is there already.
+        let (position, yaw) = match old_anim {
+            Some(a) => (a.animator().position, a.animator().yaw),
+            None => (start.translation, yaw_of(start.rotation)),
+        };
+        let old_kind = old_rig.map(|r| r.creature.kind());
+        let old_parts: Vec<Entity> =
+            old_rig.map(|r| r.joints.iter().chain(&r.sockets).copied().collect()).unwrap_or_default();
+        let old_root = old_rig.and_then(|r| r.joints.first().copied());
+        let keep_name = name.is_some_and(|n| old_kind.is_none_or(|k| n.as_str() != default_name(k)));
+        spawn_creature(self, e, c, position, yaw, keep_name);
+        // Carry what the game attached under the old joints and sockets over to the new ones.
+        for part in old_parts {
+            let Ok(children) = self.children.get(part) else { continue };
+            for &child in children {
+                if self.parts.contains(child) {
+                    continue;
+                }
+                let name = self.names.get(part).ok().map(|n| n.as_str().to_owned());
+                self.commands.queue(move |world: &mut World| reattach(world, e, child, name.as_deref()));
+            }
+        }
+        if let Some(root) = old_root {
+            self.commands.entity(root).try_despawn();
+        }
+        self.commands.entity(e).remove::<CreatureBuildError>();
+    }
+}
+
+/// Puts `child` under the joint or socket of creature `e` named `name`, or under `e`.
+fn reattach(world: &mut World, e: Entity, child: Entity, name: Option<&str>) {
+    let rig = world.get::<CreatureRig>(e);
+    let to = rig.zip(name).and_then(|(r, n)| r.joint(n).or_else(|| r.socket(n))).unwrap_or(e);
+    if let Ok(mut child) = world.get_entity_mut(child) {
+        child.insert(ChildOf(to));
+    }
+}
+
+/// Spawns creature `c`'s joints and sockets for entity `e` and gives `e` the creature's
+/// components, standing at `position` facing `yaw`.
+fn spawn_creature(b: &mut Builder, e: Entity, c: Arc<Creature>, position: Vec3, yaw: f32, keep_name: bool) {
+    let ground: &CreatureGround = &b.ground;
     let mut animator = Animator::new(&c, ground);
-    animator.position = start.translation.with_y(0.0);
-    animator.yaw = yaw_of(start.rotation);
+    animator.position = position.with_y(0.0);
+    animator.yaw = yaw;
     animator.reset(&c, ground);
     let pose = Pose::rest(&c);
+    let commands = &mut b.commands;
 
     // Joints: each spawned under its parent (parents come first in the skeleton).
     let sk = &c.skeleton;
@@ -174,15 +316,19 @@ pub(crate) fn build_creature(
     }
 
     let mut entity = commands.entity(e);
-    entity.insert_if_new(Name::new(format!("creature_{}", c.kind())));
-    if let (Some(mut meshes), Some(mut binds)) = (meshes, binds) {
+    if !keep_name {
+        entity.insert(Name::new(default_name(c.kind())));
+    }
+    if let (Some(meshes), Some(binds)) = (b.meshes.as_mut(), b.binds.as_mut()) {
         let mesh = meshes.add(creature_mesh(&c));
         let skin = SkinnedMesh { inverse_bindposes: binds.add(inverse_bindposes(&c)), joints: joints.clone() };
         entity.insert((Mesh3d(mesh), skin));
         #[cfg(feature = "pbr")]
         {
             entity.insert(bevy::camera::visibility::DynamicSkinnedMeshBounds);
-            if let Some(mut materials) = materials {
+            if let Some(materials) = b.materials.as_mut()
+                && !b.has_material.contains(e)
+            {
                 let material = materials.add(bevy::pbr::StandardMaterial {
                     perceptual_roughness: 0.85,
                     reflectance: 0.3,
