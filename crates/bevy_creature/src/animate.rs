@@ -469,6 +469,14 @@ mod tests {
     }
 
     #[test]
+    fn non_finite_controls_count_as_zero() {
+        let c: Control = CreatureControl { forward: f32::NAN, turn: f32::NEG_INFINITY }.into();
+        assert_eq!(c, Control::default());
+        let c: Control = CreatureControl { forward: 1.5, turn: -0.5 }.into();
+        assert_eq!(c, Control { forward: 1.5, turn: -0.5 });
+    }
+
+    #[test]
     fn new_creatures_state_is_gathered_once() {
         let (mut world, spawned) = world();
         let at = |world: &World| -> Vec<usize> {
