@@ -135,22 +135,24 @@ fn default_name(kind: Kind) -> String {
     format!("creature_{kind}")
 }
 
+/// A creature entity as building reads it: genome, where it stands, what it has already.
+type Built = (
+    &'static CreatureGenome,
+    &'static Transform,
+    Option<&'static CreatureRig>,
+    Option<&'static CreatureAnimator>,
+    Option<&'static Name>,
+);
+
+/// The creature's own entities below its joints.
+type Part = Or<(With<CreatureJoint>, With<CreatureSocket>)>;
+
 /// What building (and rebuilding) a creature reads and writes.
 #[derive(SystemParam)]
 pub(crate) struct Builder<'w, 's> {
-    genomes: Query<
-        'w,
-        's,
-        (
-            &'static CreatureGenome,
-            &'static Transform,
-            Option<&'static CreatureRig>,
-            Option<&'static CreatureAnimator>,
-            Option<&'static Name>,
-        ),
-    >,
+    genomes: Query<'w, 's, Built>,
     children: Query<'w, 's, &'static Children>,
-    parts: Query<'w, 's, (), Or<(With<CreatureJoint>, With<CreatureSocket>)>>,
+    parts: Query<'w, 's, (), Part>,
     names: Query<'w, 's, &'static Name>,
     ground: Res<'w, CreatureGround>,
     meshes: Option<ResMut<'w, Assets<Mesh>>>,
