@@ -158,6 +158,17 @@ struct Leg {
 ///
 /// Its state lives in three arrays (joints, limbs, feet), so that a tick of many creatures
 /// reads few separate blocks of memory.
+///
+/// # Where the ground has no answer
+///
+/// Where the [`Ground`] misses (a hole, past the edge of a finite world) or answers a height
+/// that is not finite, the animator keeps the last ground height it knows: the body's ground
+/// height ([`Animator::ground_height`]) stands in for the missing one. So planted feet stay
+/// planted where they are; a foot that steps onto such a spot lands at the body's last ground
+/// height (plus its rest height); the body keeps its height where every foot's rest point
+/// misses (and follows the feet that still have ground where only some miss); a flyer or
+/// swimmer over no ground keeps its height. [`Animator::reset`] over no ground keeps the
+/// height the animator had (0 for a new one). The pose stays finite for finite controls.
 #[derive(Clone, Debug)]
 pub struct Animator {
     /// The fixed time step in seconds.
@@ -202,13 +213,12 @@ pub struct Animator {
     scale: f32,
 }
 
-/// Height of the ground under `(x, z)`; where the ray misses or the ground answers something
-/// that is not a finite number, the last known height `last`.
-fn height<G: Ground + ?Sized>(ground: &G, x: f32, z: f32, last: f32) -> f32 {
-    match ground.ray_down(Vec3::new(x, 1.0e6, z)) {
-        Some(hit) if hit.point.y.is_finite() => hit.point.y,
-        _ => last,
-    }
+/// The ground's height under `(x, z)`, or `fallback` where it has none: a miss, or a height
+/// that is not finite (also from a [`Ground::height_or`] of the ground's own).
+#[inline]
+fn height<G: Ground + ?Sized>(ground: &G, x: f32, z: f32, fallback: f32) -> f32 {
+    let y = ground.height_or(x, z, fallback);
+    if y.is_finite() { y } else { fallback }
 }
 
 fn yaw_dir(yaw: f32) -> Vec3 {
@@ -416,7 +426,8 @@ impl Animator {
     /// Puts the creature back at rest at its current position and heading, feet planted.
     pub fn reset<G: Ground + ?Sized>(&mut self, c: &Creature, ground: &G) {
         let rot = Quat::from_rotation_y(self.yaw);
-        self.body_y = height(ground, self.position.x, self.position.z, self.body_y);
+        self.body_y =
+            height(ground, self.position.x, self.position.z, if self.body_y.is_finite() { self.body_y } else { 0.0 });
         for k in 0..self.legs.len() {
             let rig = self.legs[k].rig;
             let p = self.rest_target(&rig, rot, ground);
