@@ -193,7 +193,10 @@ fn joint_transforms_equal_the_core_pose() {
                 assert!(composed.rotation.angle_between(want.rotation) < 1e-5, "{kind}: root");
             } else if interpolated {
                 assert_eq!(t.translation, pose.local[i].translation, "{kind}, interpolated: {name}");
-                assert!(same_rotation(t.rotation, pose.local[i].rotation, 1e-6), "{kind}, interpolated: {name}");
+                // Drawn rotations are renormalised; the gait runtime's own are unit only to
+                // within a few 1e-7.
+                let want = pose.local[i].rotation.normalize();
+                assert!(same_rotation(t.rotation, want, 1e-6), "{kind}, interpolated: {name}");
             } else {
                 assert_eq!(t.translation, pose.local[i].translation, "{kind}: {name}");
                 assert_eq!(t.rotation, pose.local[i].rotation, "{kind}: {name}");

@@ -118,13 +118,21 @@ fn capture(app: &mut App, target: &Handle<Image>) -> Result<Image, String> {
     app.world_mut()
         .spawn(Screenshot::image(target.clone()))
         .observe(|shot: On<ScreenshotCaptured>, mut out: ResMut<Captured>| out.0 = Some(shot.image.clone()));
-    for _ in 0..60 {
+    // The read-back arrives a few frames later; on a loaded machine (a software driver
+    // sharing its cores with other work) it can take many more, so wait by the clock too.
+    let start = std::time::Instant::now();
+    let mut frames = 0;
+    while frames < 60 || start.elapsed() < std::time::Duration::from_secs(30) {
         app.update();
+        frames += 1;
         if let Some(image) = app.world_mut().resource_mut::<Captured>().0.take() {
             return Ok(image);
         }
+        if frames >= 60 {
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
     }
-    Err("the renderer returned no picture after 60 frames".to_owned())
+    Err(format!("the renderer returned no picture after {frames} frames and 30 s"))
 }
 
 /// Share of the picture's pixels that differ from the clear colour's pixel (the top-left
