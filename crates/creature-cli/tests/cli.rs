@@ -396,22 +396,7 @@ fn split_glb(glb: &[u8]) -> (serde_json::Value, Vec<u8>) {
 
 /// A GLB of the JSON and BIN chunks, padded and with correct lengths.
 fn join_glb(json: &serde_json::Value, bin: &[u8]) -> Vec<u8> {
-    let mut j = serde_json::to_vec(json).unwrap();
-    while !j.len().is_multiple_of(4) {
-        j.push(b' ');
-    }
-    let total = 12 + 8 + j.len() + 8 + bin.len();
-    let mut out = Vec::with_capacity(total);
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
-    out.extend_from_slice(&(j.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&j);
-    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(bin);
-    out
+    creature_gltf::pack_glb(&serde_json::to_vec(json).unwrap(), bin.to_vec())
 }
 
 fn set_header_length(glb: &mut [u8]) {

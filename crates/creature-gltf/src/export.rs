@@ -197,7 +197,7 @@ pub fn to_glb_with(c: &Creature, options: ExportOptions) -> Vec<u8> {
         "bufferViews": bin.views,
         "buffers": [{ "byteLength": bin.data.len() }],
     });
-    glb(&serde_json::to_vec(&root).expect("JSON always serialises"), bin.data)
+    pack_glb(&serde_json::to_vec(&root).expect("JSON always serialises"), bin.data)
 }
 
 /// Writes one clip's keys and returns its glTF animation: a rotation channel for every joint
@@ -237,8 +237,18 @@ fn animation(bin: &mut Bin, clip: &crate::bake::Clip) -> Value {
     })
 }
 
-/// Packs JSON and binary chunks into a GLB container.
-fn glb(json: &[u8], mut bin: Vec<u8>) -> Vec<u8> {
+/// Packs a JSON chunk and a binary chunk into a GLB container (version 2), padding the JSON
+/// with spaces and the binary with zeros to 4 bytes and writing every length; for tools and
+/// tests that edit an exported file's JSON and pack it again.
+///
+/// ```
+/// let glb = creature_gltf::pack_glb(br#"{"asset":{"version":"2.0"}}"#, vec![1, 2, 3]);
+/// assert_eq!(&glb[0..4], b"glTF");
+/// assert_eq!(u32::from_le_bytes(glb[8..12].try_into().unwrap()) as usize, glb.len());
+/// assert_eq!(glb.len() % 4, 0);
+/// ```
+#[must_use]
+pub fn pack_glb(json: &[u8], mut bin: Vec<u8>) -> Vec<u8> {
     let mut json = json.to_vec();
     while !json.len().is_multiple_of(4) {
         json.push(b' ');

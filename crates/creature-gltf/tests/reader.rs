@@ -21,21 +21,7 @@ fn split(glb: &[u8]) -> (Value, Vec<u8>) {
 }
 
 fn join(json: &Value, bin: &[u8]) -> Vec<u8> {
-    let mut j = serde_json::to_vec(json).unwrap();
-    while !j.len().is_multiple_of(4) {
-        j.push(b' ');
-    }
-    let total = (28 + j.len() + bin.len()) as u32;
-    let mut out = b"glTF".to_vec();
-    for word in [2, total, j.len() as u32] {
-        out.extend_from_slice(&word.to_le_bytes());
-    }
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&j);
-    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(bin);
-    out
+    creature_gltf::pack_glb(&serde_json::to_vec(json).unwrap(), bin.to_vec())
 }
 
 fn edited(f: impl FnOnce(&mut Value)) -> Vec<u8> {

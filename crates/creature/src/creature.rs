@@ -181,7 +181,7 @@ pub struct Creature {
     pub motion: Motion,
 }
 
-/// Motion data of a creature, computed by [`crate::build`].
+/// Motion data of a creature, computed by [`crate::build()`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Motion {
     /// The walker's gaits (empty for other kinds and for legless walkers).
