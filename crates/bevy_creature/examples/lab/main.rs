@@ -7,8 +7,9 @@
 //! cargo run --release -p bevy_creature --example lab -- --kind walking --sheet sheet.png --count 12
 //! ```
 //!
-//! Keys: `W` / `↑` walk forward, `A` / `←` and `D` / `→` turn, `Shift` hurry, `N` / `Space`
-//! a new random creature, `1` `2` `3` walking, flying, swimming, `G` debug drawing. Drag
+//! Keys: `W` / `↑` walk forward, `A` / `←` and `D` / `→` turn, `Shift` hurry, `E` / `Q` faster
+//! and slower through the gaits (walk, trot, gallop… as the creature's legs allow; the line at
+//! the top shows the gait and its Froude number), `N` / `Space` a new random creature, `1` `2` `3` walking, flying, swimming, `G` debug drawing. Drag
 //! with the mouse to orbit, scroll to zoom.
 //!
 //! `--screenshot` and `--sheet` render with no window, on a machine with no GPU too (Mesa's
@@ -107,7 +108,12 @@ fn main() -> ExitCode {
 struct Lab {
     kind: Kind,
     seed: u64,
+    /// Forward speed with `W`, as a share of the creature's cruising speed (`E` / `Q`).
+    pace: f32,
 }
+
+/// How much `E` and `Q` change the pace.
+const PACE_STEP: f32 = 0.25;
 
 /// The on-screen line.
 #[derive(Component)]
@@ -133,7 +139,7 @@ fn window(kind: Kind, seed: u64) {
         .insert_resource(CreatureGround::new(ground.clone()))
         .insert_resource(ClearColor(scene::SKY))
         .insert_resource(Time::<Fixed>::from_hz(60.0))
-        .insert_resource(Lab { kind, seed })
+        .insert_resource(Lab { kind, seed, pace: 1.0 })
         .add_systems(
             Startup,
             move |mut commands: Commands,
@@ -186,9 +192,21 @@ fn keys(
 ) {
     let pressed = |keys: &[KeyCode]| input.any_pressed(keys.iter().copied());
     let just = |keys: &[KeyCode]| input.any_just_pressed(keys.iter().copied());
+    // E and Q step the pace (a share of the creature's cruising speed) up and down through
+    // its gaits, up to its top speed.
+    if just(&[KeyCode::KeyE]) {
+        lab.pace += PACE_STEP;
+    }
+    if just(&[KeyCode::KeyQ]) {
+        lab.pace = (lab.pace - PACE_STEP).max(PACE_STEP);
+    }
     for (mut control, rig) in &mut creatures {
+        let c = &rig.creature;
+        let top = (c.motion.top_speed / c.speed.max(1e-3)).max(1.0);
+        lab.pace = lab.pace.min(top);
         let hurry = if pressed(&[KeyCode::ShiftLeft, KeyCode::ShiftRight]) { 1.0 } else { 0.6 };
-        control.forward = if pressed(&[KeyCode::KeyW, KeyCode::ArrowUp]) { hurry * rig.creature.speed } else { 0.0 };
+        let pace = (hurry * lab.pace).min(top);
+        control.forward = if pressed(&[KeyCode::KeyW, KeyCode::ArrowUp]) { pace * c.speed } else { 0.0 };
         let left = f32::from(u8::from(pressed(&[KeyCode::KeyA, KeyCode::ArrowLeft])));
         let right = f32::from(u8::from(pressed(&[KeyCode::KeyD, KeyCode::ArrowRight])));
         control.turn = 1.2 * (left - right);
@@ -212,13 +230,33 @@ fn keys(
     }
 }
 
-fn describe(creatures: Query<(&Subject, &CreatureRig), Changed<CreatureRig>>, mut info: Query<&mut Text, With<Info>>) {
-    for (subject, rig) in &creatures {
+fn describe(
+    lab: Res<Lab>,
+    creatures: Query<(&Subject, &CreatureRig, &CreatureAnimator, &CreatureControl)>,
+    mut info: Query<&mut Text, With<Info>>,
+) {
+    for (subject, rig, anim, control) in &creatures {
+        let c = &rig.creature;
+        let a = anim.animator();
+        let gait = match a.gait_name(c) {
+            Some(name) => format!(
+                "gait {}, Froude {:.2}, {:.2} m/s (pace {:.2} x cruise, top {:.2} m/s)",
+                name.name(),
+                a.froude(),
+                control.forward,
+                lab.pace,
+                c.motion.top_speed
+            ),
+            None => format!("{:.2} m/s (pace {:.2} x cruise)", control.forward, lab.pace),
+        };
+        let line = format!(
+            "{}\n{gait}\nW or Up: walk | A D or Left Right: turn | Shift: hurry | E Q: faster, slower | N or Space: new creature | 1 2 3: walking flying swimming | G: debug | drag: orbit | scroll: zoom",
+            scene::describe(c, subject.seed)
+        );
         for mut text in &mut info {
-            text.0 = format!(
-                "{}\nW or Up: walk | A D or Left Right: turn | Shift: hurry | N or Space: new creature | 1 2 3: walking flying swimming | G: debug | drag: orbit | scroll: zoom",
-                scene::describe(&rig.creature, subject.seed)
-            );
+            if text.0 != line {
+                text.0.clone_from(&line);
+            }
         }
     }
 }
