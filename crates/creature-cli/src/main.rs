@@ -467,12 +467,12 @@ fn audit(kind: Kind, count: u64, start: u64, thesis: bool, motion: bool) -> Resu
     }
     let how = if thesis { " (thesis placement, fixes off)" } else { "" };
     let mut text = format!("audit: {count} {kind} creatures, seeds {start} to {last}{how}\n");
-    let _ = writeln!(text, "{:<16} {:>9}  worst margins (seed: margin, fraction of body length)", "check", "pass rate");
+    let _ = writeln!(text, "{:<18} {:>9}  worst margins (seed: margin, fraction of body length)", "check", "pass rate");
     for c in &report.checks {
         let rate = 100.0 * c.passed as f64 / c.total.max(1) as f64;
         let worst: Vec<String> = c.worst.iter().take(3).map(|(s, m)| format!("{s}: {m:+.4}")).collect();
         let worst = if worst.is_empty() { "n/a for this kind".to_owned() } else { worst.join(", ") };
-        let _ = writeln!(text, "{:<16} {:>8.2}%  {worst}", c.name, rate);
+        let _ = writeln!(text, "{:<18} {:>8.2}%  {worst}", c.name, rate);
     }
     // A closed pipe ends the printing quietly, but not the verdict: a failing audit still
     // exits non-zero, so `creature audit | head` in a script cannot hide a failure.
