@@ -6,7 +6,7 @@ use glam::{Affine3A, Quat, Vec3};
 use super::clock::Clock;
 use super::damped;
 use super::feet::{Foot, FootInput};
-use super::gait::{Beat, GaitName};
+use super::gait::{self, Beat, GaitName};
 use super::ik;
 use crate::creature::{Creature, LimbKind};
 use crate::ground::Ground;
@@ -204,6 +204,9 @@ pub struct Animator {
     /// The lowest body vertex in each of six slices along the body, at rest (model space):
     /// the ground is checked under them so bumps do not pierce the belly.
     belly_probes: [Vec3; 6],
+    /// The lowest of `belly_probes`' heights (at least 0): the body never drops by more than
+    /// 30% of it.
+    belly_clearance: f32,
     buzzing: bool,
     /// A walker with no legs slithers: a wave of side-to-side bends runs down its spine.
     slither: bool,
@@ -412,6 +415,7 @@ impl Animator {
             period: 1.0 / BREATH_HZ,
             spine0,
             belly_probes,
+            belly_clearance: belly_probes.iter().map(|p| p.y).fold(f32::MAX, f32::min).max(0.0),
             buzzing,
             slither,
             kind: c.kind(),
@@ -705,7 +709,7 @@ impl Animator {
             drop = drop.max(weight * (hip.y - foot.y - up).clamp(0.0, 0.25 * leg.rig.rest_hip.y));
         }
         // Never more than 30% of the belly's clearance.
-        drop = drop.min(0.3 * self.belly_probes.iter().map(|p| p.y).fold(f32::MAX, f32::min).max(0.0));
+        drop = drop.min(0.3 * self.belly_clearance);
         // Nor below the belly's floor over bumps (30% of its rest clearance).
         drop = drop.min((self.body_y - bump).max(0.0));
         let f_drop = if drop > self.drop { f_drop_down } else { f_hang };
@@ -789,10 +793,7 @@ impl Animator {
                 }
                 LimbKind::Leg => {
                     let b = self.clock.beats()[leg.beat];
-                    let mut phase = (leg.rate * self.clock.phase - b.phase).rem_euclid(1.0);
-                    if phase >= 1.0 {
-                        phase = 0.0;
-                    }
+                    let phase = gait::foot_phase(b, leg.rate, self.clock.phase);
                     // Each foot goes by its own rest point's speed: turning on the spot moves
                     // the outer feet while the body stands.
                     let velocity = ((rest - rest_prev) / h).with_y(0.0);

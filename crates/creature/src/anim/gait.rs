@@ -538,11 +538,20 @@ pub fn blend(from: &[Beat], to: &[Beat], t: f32, out: &mut [Beat]) {
     }
 }
 
+/// The phase in its own cycle, `[0, 1)`, of a foot with `beat` making `rate` cycles per gait
+/// cycle, at gait phase `phi`: 0 when it touches down.
+#[must_use]
+pub fn foot_phase(beat: Beat, rate: f32, phi: f32) -> f32 {
+    let phase = (rate * phi - beat.phase).rem_euclid(1.0);
+    // `rem_euclid` rounds a tiny negative up to 1.0.
+    if phase >= 1.0 { 0.0 } else { phase }
+}
+
 /// Whether a foot with `beat`, making `rate` cycles per gait cycle, is planted at gait phase
 /// `phi` by the gait's definition.
 #[must_use]
 pub fn planted_at(beat: Beat, rate: u8, phi: f32) -> bool {
-    (f32::from(rate) * phi - beat.phase).rem_euclid(1.0) < beat.duty
+    foot_phase(beat, f32::from(rate), phi) < beat.duty
 }
 
 #[cfg(test)]
