@@ -313,16 +313,27 @@ pub fn tick_creatures<G: Ground + Sync + ?Sized>(ground: &G, step: f32, ticks: &
         return;
     }
     let creatures = &ticks.creatures;
-    ticks.joints.par_iter_mut().for_each_init(
+    write_joints(&mut ticks.joints, |e| creatures.get(e).ok().map(|(a, ..)| a), |a, i| a.joint_local(i));
+}
+
+/// Writes every joint entity's `Transform` from its creature's animator (`local` of the
+/// animator and the joint's index), in one parallel pass over the joint entities: the joints
+/// of a creature sit together in their table, so `animator` is asked once a run of them.
+fn write_joints<'a>(
+    joints: &mut Query<(&CreatureJoint, &mut Transform)>,
+    animator: impl Fn(Entity) -> Option<&'a CreatureAnimator> + Sync,
+    local: impl Fn(&CreatureAnimator, usize) -> creature::Transform + Sync,
+) {
+    joints.par_iter_mut().for_each_init(
         || (Entity::PLACEHOLDER, None),
-        |cache: &mut (Entity, Option<&CreatureAnimator>), (joint, mut t)| {
+        |cache: &mut (Entity, Option<&'a CreatureAnimator>), (joint, mut t)| {
             if cache.0 != joint.creature {
-                *cache = (joint.creature, creatures.get(joint.creature).ok().map(|(a, ..)| a));
+                *cache = (joint.creature, animator(joint.creature));
             }
             if let Some(a) = cache.1
                 && usize::from(joint.index) < a.prev.len()
             {
-                write(&mut t, a.joint_local(usize::from(joint.index)));
+                write(&mut t, local(a, usize::from(joint.index)));
             }
         },
     );
@@ -390,19 +401,7 @@ pub(crate) fn interpolate(
         t.rotation = d.rotation;
     });
     let creatures = &creatures;
-    joints.par_iter_mut().for_each_init(
-        || (Entity::PLACEHOLDER, None),
-        |cache: &mut (Entity, Option<&CreatureAnimator>), (joint, mut t)| {
-            if cache.0 != joint.creature {
-                *cache = (joint.creature, creatures.get(joint.creature).ok().map(|(a, _)| a));
-            }
-            if let Some(a) = cache.1
-                && usize::from(joint.index) < a.prev.len()
-            {
-                write(&mut t, a.drawn_joint(usize::from(joint.index), alpha));
-            }
-        },
-    );
+    write_joints(&mut joints, |e| creatures.get(e).ok().map(|(a, _)| a), |a, i| a.drawn_joint(i, alpha));
 }
 
 /// The plugin's tick: every creature on the [`CreatureGround`].
