@@ -22,6 +22,9 @@ pub const BREATH_HZ: f32 = 0.35;
 /// faster lags its target for a tick.
 pub const MAX_TICK_TURN: f32 = 28.0 * std::f32::consts::PI / 180.0;
 
+/// The most a swinging leg's knee turns out to the side to keep above its foot, radians (45°).
+const KNEE_TURN: f32 = std::f32::consts::FRAC_PI_4;
+
 /// What the creature is asked to do: the only input.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Control {
@@ -201,9 +204,10 @@ pub struct Animator {
     /// The period of the slowest of the last tick's rhythms, seconds.
     period: f32,
     spine0: usize,
-    /// The lowest body vertex in each of six slices along the body, at rest (model space):
+    /// The lowest body vertex in each of six slices along the body and its two ends, at rest
+    /// (model space):
     /// the ground is checked under them so bumps do not pierce the belly.
-    belly_probes: [Vec3; 6],
+    belly_probes: [Vec3; 8],
     /// The lowest of `belly_probes`' heights (at least 0): the body never drops by more than
     /// 30% of it.
     belly_clearance: f32,
@@ -365,17 +369,27 @@ impl Animator {
                 joints[j].moves.counter = true;
             }
         }
-        let mut belly_probes = [Vec3::new(0.0, f32::MAX, 0.0); 6];
+        // Six slices' lowest points, then the body's two ends (which a pitch or a bend
+        // lowers most).
+        let mut belly_probes = [Vec3::new(0.0, f32::MAX, 0.0); 8];
         if let Some(b) = c.part("body") {
             let verts = &c.mesh.positions[b.vertices.clone()];
             let (lo, hi) = verts.iter().fold((f32::MAX, f32::MIN), |(l, h), p| (l.min(p.z), h.max(p.z)));
+            let (mut back, mut front) = (Vec3::new(0.0, 0.0, f32::MAX), Vec3::new(0.0, 0.0, f32::MIN));
             for p in verts {
                 let k = (((p.z - lo) / (hi - lo).max(1e-6)) * 6.0) as usize;
                 let slot = &mut belly_probes[k.min(5)];
                 if p.y < slot.y {
                     *slot = *p;
                 }
+                if p.z < back.z {
+                    back = *p;
+                }
+                if p.z > front.z {
+                    front = *p;
+                }
             }
+            (belly_probes[6], belly_probes[7]) = (back, front);
         }
         for p in &mut belly_probes {
             if p.y == f32::MAX {
@@ -614,25 +628,32 @@ impl Animator {
         let mut bump = f32::MIN;
         let ground_y = if self.kind == crate::Kind::Walking && k > 0.0 {
             let feet = sum / k;
-            // Never let a bump bring the belly closer to the ground than 30% of its rest
-            // clearance.
+            // Never let a bump bring the belly closer to the ground than 35% of its rest
+            // clearance, with the body pitched as it is (a pitched body lowers one end), so
+            // that with the hip roll and the body lowered to reach it keeps 30%.
+            let pitch = Quat::from_rotation_x(self.slope_pitch);
             for p in self.belly_probes {
-                let b = base + rot * p.with_y(0.0);
-                bump = bump.max(height(ground, b.x, b.z, feet) - 0.7 * p.y);
+                let q = pitch * p;
+                let b = base + rot * q.with_y(0.0);
+                bump = bump.max(height(ground, b.x, b.z, feet) - q.y + 0.35 * p.y);
             }
             feet.max(bump)
         } else {
             height(ground, self.position.x, self.position.z, self.body_y)
         };
+        // Smoothed, but never lagging below a bump's floor.
         self.body_y += (ground_y - self.body_y) * f_body;
+        self.body_y = self.body_y.max(bump);
 
         // The gait clock: the Froude number picks the gait, a change blends phases and duties
         // over two cycles, and speed sets the frequency.
         let gaits = &c.motion.gaits;
         self.clock.advance(gaits, self.speed, self.turn, h, f_freq);
         let hopping = self.gait_name(c) == Some(GaitName::Hop);
-        // No swing shorter than the gait's shortest, blends and speed changes included.
-        let max_rate = 1.0 / gaits.shortest_swing().max(1e-3);
+        // No swing much shorter than the gait's shortest, blends and speed changes included
+        // (15% over it, so that a swing of exactly the shortest, cut into whole ticks, lands
+        // on time).
+        let max_rate = 1.15 / gaits.shortest_swing().max(1e-3);
 
         // This tick's procedural motions, applied to each joint's rest pose below.
         let size = self.scale;
@@ -714,6 +735,7 @@ impl Animator {
         drop = drop.min((self.body_y - bump).max(0.0));
         let f_drop = if drop > self.drop { f_drop_down } else { f_hang };
         self.drop += (drop - self.drop) * f_drop;
+        self.drop = self.drop.min((self.body_y - bump).max(0.0));
         let root = Transform {
             translation: Vec3::new(self.position.x, self.body_y + bob - self.drop, self.position.z),
             rotation: rot * Quat::from_rotation_x(self.slope_pitch),
@@ -805,6 +827,7 @@ impl Animator {
                         velocity,
                         moving: velocity.length() > 0.03 * self.top_speed,
                         settle: 0.1 * leg.step,
+                        search: 0.3 * leg.step,
                         tip_y: leg.rest_tip.y,
                         max_rate,
                         dt: h,
@@ -859,6 +882,15 @@ impl Animator {
                     }
                     t.y = (t.y - 1.5 * under).max(floor);
                     (knee, tip) = ik::solve_soft(hip, t, leg.l1, leg.l2, pole, 0.97);
+                }
+                // Where that is not enough (the foot held on the ground), a swinging leg's knee
+                // turns out to the side (at most 45°) rather than under its foot.
+                let f = self.feet[leg.foot];
+                if f.stepping {
+                    // Fading out over the last quarter of the swing, so the knee is back in
+                    // its plane when the foot lands.
+                    let most = KNEE_TURN * (4.0 * (1.0 - f.progress)).min(1.0);
+                    knee = ik::knee_above(hip, knee, tip, tip.y + 0.01 * (leg.l1 + leg.l2), most);
                 }
             }
             let last = self.legs[k].last;

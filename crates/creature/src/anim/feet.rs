@@ -42,6 +42,9 @@ pub struct FootInput {
     pub moving: bool,
     /// A standing foot closer than this to its target skips its swing.
     pub settle: f32,
+    /// How far from its predicted landing point a foot may land instead where that point is
+    /// out of reach, metres.
+    pub search: f32,
     /// Height of the foot joint over the ground when planted.
     pub tip_y: f32,
     /// Fastest swing progress, per second (the shortest swing's inverse): blends of phases
@@ -84,11 +87,67 @@ impl Foot {
     /// Where this foot would land with `progress` of its swing done: its rest point carried
     /// on by the rest point's velocity over the rest of the swing and half the next stance.
     /// `height(x, z)` is the ground under a point.
-    fn predict(inp: &FootInput, progress: f32, height: &mut impl FnMut(f32, f32) -> f32) -> Vec3 {
+    ///
+    /// A point the hip will not reach when the foot lands, with the stance's margin (a dip,
+    /// legs nearly straight at rest), is pulled back towards the hip's landing position; where
+    /// that is not enough, the nearest reachable point within [`FootInput::search`] of it is
+    /// taken (sixteen tries on two rings), keeping `keep` (the swing's current target) while
+    /// it stays reachable and near, so that the aim does not flicker between tries. Out of
+    /// reach everywhere (a hole under the hip), the foot aims where asked and waits over it.
+    fn predict(inp: &FootInput, progress: f32, keep: Option<Vec3>, height: &mut impl FnMut(f32, f32) -> f32) -> Vec3 {
         let rate = inp.rate.max(1e-3);
-        let ahead = ((1.0 - progress) * (1.0 - inp.duty) + 0.5 * inp.duty) / rate;
-        let p = inp.rest + inp.velocity.with_y(0.0) * ahead;
-        p.with_y(height(p.x, p.z) + inp.tip_y)
+        let v = inp.velocity.with_y(0.0);
+        let swing_left = (1.0 - progress) * (1.0 - inp.duty) / rate;
+        let ahead = swing_left + 0.5 * inp.duty / rate;
+        let p = inp.rest + v * ahead;
+        let p = p.with_y(height(p.x, p.z) + inp.tip_y);
+        let hip = inp.hip + v * swing_left;
+        // The stance's own margin (0.95 of the leg for a reach of 0.98): it lands where the
+        // rest of its stance stays within reach too.
+        let r = 0.97 * inp.reach;
+        let reachable = |q: Vec3| q.distance_squared(hip) <= r * r;
+        if reachable(p) {
+            return p;
+        }
+        // Pulled back horizontally towards the hip.
+        let mut q = p;
+        for _ in 0..2 {
+            let dy = hip.y - q.y;
+            let room = r * r - dy * dy;
+            let flat = (q - hip).with_y(0.0);
+            let d = flat.length();
+            if room <= 0.0 || d <= room.sqrt() {
+                break;
+            }
+            let c = hip + flat * (room.sqrt() / d.max(1e-9));
+            q = c.with_y(height(c.x, c.z) + inp.tip_y);
+            if reachable(q) {
+                return q;
+            }
+        }
+        let near = |a: Vec3| (a - p).with_y(0.0).length_squared() <= 1.01 * inp.search * inp.search;
+        if let Some(k) = keep
+            && reachable(k)
+            && near(k)
+        {
+            return k;
+        }
+        let mut best: Option<(f32, Vec3)> = None;
+        for ring in [0.5, 1.0] {
+            for i in 0..8 {
+                let a = std::f32::consts::TAU * (i as f32 + 0.5 * ring) / 8.0;
+                let c = p + Vec3::new(a.cos(), 0.0, a.sin()) * (ring * inp.search);
+                let c = c.with_y(height(c.x, c.z) + inp.tip_y);
+                let d = (c - p).with_y(0.0).length_squared();
+                if reachable(c) && best.is_none_or(|(b, _)| d < b) {
+                    best = Some((d, c));
+                }
+            }
+            if let Some((_, c)) = best {
+                return c;
+            }
+        }
+        if q.distance_squared(hip) < p.distance_squared(hip) { q } else { p }
     }
 
     /// Advances the foot by one tick: lifts it when its phase leaves the stance (unless it is
@@ -115,8 +174,18 @@ impl Foot {
                 self.progress = 1.0;
             }
             // Aim at where the body will be: the rest of the swing plus half a stance ahead.
-            let to = Foot::predict(inp, self.progress, height);
-            self.target = to;
+            let to = Foot::predict(inp, self.progress, Some(self.target), height);
+            // The aim moves at most a quarter of the search radius a tick along the ground
+            // (a landing point that jumps, from a dip to the nearest reachable point and
+            // back, would drag the foot with it).
+            let shift = (to - self.target).with_y(0.0);
+            let most = inp.search / 4.0;
+            self.target = if shift.length_squared() > most * most {
+                let c = self.target + shift * (most / shift.length());
+                c.with_y(height(c.x, c.z) + inp.tip_y)
+            } else {
+                to
+            };
             // A landing point out of the hip's reach (a dip) waits, the foot held over it,
             // until the body comes over it.
             if self.progress >= 1.0 - 1e-5 && self.target.distance_squared(inp.hip) <= inp.reach * inp.reach {
@@ -125,7 +194,7 @@ impl Foot {
                 self.progress = 0.0;
             }
         } else if (self.in_stance && !stance_now && d > 0.0) || self.overstretched(inp) {
-            let to = Foot::predict(inp, 0.0, height);
+            let to = Foot::predict(inp, 0.0, None, height);
             if inp.moving || to.with_y(0.0).distance(self.planted.with_y(0.0)) > inp.settle {
                 self.target = to;
                 self.progress = 0.0;
@@ -170,6 +239,7 @@ mod tests {
                 velocity: Vec3::new(0.0, 0.0, v),
                 moving: v > 0.0,
                 settle: 0.01,
+                search: 0.05,
                 tip_y: 0.0,
                 max_rate: 1.0 / 0.05,
                 dt: H,
@@ -216,6 +286,47 @@ mod tests {
     }
 
     #[test]
+    fn a_landing_point_out_of_reach_gives_a_shorter_step_on_time() {
+        // Legs nearly straight (hip 0.95 of the reach over the ground) and a ditch 0.2 deep
+        // wherever the foot would land: each foot lands when its phase wraps, within reach,
+        // on the ditch's rim or the near ground, never in the air.
+        let ditch = |_x: f32, z: f32| if z.rem_euclid(0.5) > 0.3 { -0.2 } else { 0.0 };
+        let (v, f, duty, reach) = (1.0, 2.0, 0.6, 1.0);
+        let mut foot = Foot::planted_at(Vec3::ZERO);
+        let mut phi = 0.0f32;
+        let mut landings = 0;
+        for k in 0..600 {
+            phi = (phi + f * H).fract();
+            let rest = Vec3::new(0.0, 0.0, v * H * (k + 1) as f32);
+            let inp = FootInput {
+                phase: phi,
+                duty,
+                rate: f,
+                rest,
+                velocity: Vec3::new(0.0, 0.0, v),
+                moving: true,
+                settle: 0.01,
+                search: 0.1,
+                tip_y: 0.0,
+                max_rate: 1.0 / 0.05,
+                dt: H,
+                stance_max: 10.0,
+                hip: rest + 0.95 * Vec3::Y,
+                reach,
+            };
+            let was = foot.stepping;
+            foot.update(&inp, &mut |x, z| ditch(x, z));
+            if was && !foot.stepping {
+                landings += 1;
+                assert!(phi < 2.0 * f * H, "landed late, at phase {phi}");
+                assert!(foot.planted.distance(inp.hip) <= reach, "landed out of reach");
+                assert_eq!(foot.planted.y, ditch(foot.planted.x, foot.planted.z), "on the ground");
+            }
+        }
+        assert!(landings > 15);
+    }
+
+    #[test]
     fn standing_feet_skip_their_swings() {
         let (out, _) = walk(0.0, 1.0, 0.6, 300);
         assert!(out.iter().all(|o| !o.0 && o.1 == Vec3::ZERO));
@@ -238,6 +349,7 @@ mod tests {
                 velocity: Vec3::new(0.0, 0.0, 0.6),
                 moving: true,
                 settle: 0.01,
+                search: 0.05,
                 tip_y: 0.0,
                 max_rate: 1.0 / 0.05,
                 dt: H,

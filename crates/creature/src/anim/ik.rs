@@ -50,6 +50,48 @@ pub fn solve_soft(root: Vec3, target: Vec3, upper: f32, lower: f32, pole: Vec3, 
     solve(root, root + to * (d2 / d), upper, lower, pole)
 }
 
+/// Turns a solved chain's knee about the root-to-tip axis, by the least angle but at most
+/// `max_turn` radians, until it is no lower than `floor` (bone lengths and the tip stay as they
+/// are); a knee already there, or a chain too straight to turn, is returned as it is. For legs whose foot swings far behind a forward knee (or ahead
+/// of a backward one): the knee swings out to the side rather than dropping under its foot.
+#[must_use]
+pub fn knee_above(root: Vec3, knee: Vec3, tip: Vec3, floor: f32, max_turn: f32) -> Vec3 {
+    if knee.y >= floor {
+        return knee;
+    }
+    let axis = tip - root;
+    let len2 = axis.length_squared();
+    if len2 < 1e-12 {
+        return knee;
+    }
+    let dir = axis / len2.sqrt();
+    let centre = root + dir * (knee - root).dot(dir);
+    let off = knee - centre;
+    let r = off.length();
+    if r < 1e-9 {
+        return knee;
+    }
+    let e1 = off / r;
+    let e2 = dir.cross(e1);
+    // The knee's height on its circle: centre.y + r·(cos θ·e1.y + sin θ·e2.y)
+    // = centre.y + r·amp·cos(θ − phi).
+    let amp = (e1.y * e1.y + e2.y * e2.y).sqrt();
+    let need = (floor - centre.y) / r;
+    if amp < 1e-9 {
+        return knee;
+    }
+    let phi = e2.y.atan2(e1.y);
+    // The two angles where the height is exactly `floor` (the highest point where it is out
+    // of reach); the nearer to 0 (wrapped).
+    let half = (need / amp).clamp(-1.0, 1.0).acos();
+    let wrap = |a: f32| (a + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI;
+    let (a, b) = (wrap(phi - half), wrap(phi + half));
+    let theta = if a.abs() <= b.abs() { a } else { b };
+    let theta = theta.clamp(-max_turn, max_turn);
+    let (s, c) = theta.sin_cos();
+    centre + (e1 * c + e2 * s) * r
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -85,6 +127,40 @@ mod tests {
             assert!(k.distance(last) < 0.03, "at {d}: the knee jumped {}", k.distance(last));
             last = k;
         }
+    }
+
+    #[test]
+    fn knees_turn_out_to_stay_above_their_floor() {
+        // A hip over a foot far behind it, the knee bent forward: IK puts the knee low.
+        let root = Vec3::new(0.0, 0.6, 0.0);
+        let target = Vec3::new(0.05, 0.45, -0.5);
+        let (k, tip) = solve(root, target, 0.4, 0.4, Vec3::Z);
+        assert!(k.y < tip.y, "the case needs a knee under its foot: {k} vs {tip}");
+        let k2 = knee_above(root, k, tip, tip.y, std::f32::consts::PI);
+        assert!((k2.distance(root) - 0.4).abs() < 1e-5 && (k2.distance(tip) - 0.4).abs() < 1e-5, "lengths kept");
+        assert!(k2.y >= tip.y - 1e-5, "knee {k2} above the tip {tip}");
+        // The least turn: any other point of the circle at that height or above is farther.
+        let dir = (tip - root).normalize();
+        let centre = root + dir * (k - root).dot(dir);
+        let (e1, r) = ((k - centre).normalize(), (k - centre).length());
+        let e2 = dir.cross(e1);
+        for i in 0..360 {
+            let a = (i as f32).to_radians();
+            let p = centre + (e1 * a.cos() + e2 * a.sin()) * r;
+            if p.y >= tip.y + 1e-4 {
+                assert!(p.distance(k) >= k2.distance(k) - 1e-4);
+            }
+        }
+        // Knees already above are left alone, bit for bit.
+        let (k, tip) = solve(root, Vec3::new(0.0, 0.0, 0.1), 0.4, 0.4, Vec3::Z);
+        assert_eq!(knee_above(root, k, tip, tip.y, std::f32::consts::PI), k);
+        // A capped turn goes part of the way, lengths kept.
+        let (k, tip) = solve(root, target, 0.4, 0.4, Vec3::Z);
+        let k3 = knee_above(root, k, tip, tip.y, 0.1);
+        assert!(k3.y > k.y && k3.y < k2.y && (k3.distance(root) - 0.4).abs() < 1e-5);
+        let dir = (tip - root).normalize();
+        let c = root + dir * (k - root).dot(dir);
+        assert!(((k - c).angle_between(k3 - c) - 0.1).abs() < 1e-3);
     }
 
     #[test]
