@@ -24,6 +24,8 @@ pub const MAX_TICK_TURN: f32 = 28.0 * std::f32::consts::PI / 180.0;
 
 /// The most a swinging leg's knee turns out to the side to keep above its foot, radians (45°).
 const KNEE_TURN: f32 = std::f32::consts::FRAC_PI_4;
+/// The most that turn changes in a tick, radians (14°).
+const KNEE_TICK: f32 = 0.25;
 
 /// What the creature is asked to do: the only input.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -155,6 +157,8 @@ struct Leg {
     hang: Vec3,
     /// The chain's local rotations on the previous tick (none after a reset).
     last: Option<[Quat; 3]>,
+    /// The knee's turn out of its plane on the previous tick (see [`ik::knee_above`]).
+    knee_turn: f32,
 }
 
 /// Per-creature runtime state: root motion, foot plants and steps, damped-chain state.
@@ -404,6 +408,7 @@ impl Animator {
                 rest_now: Vec3::ZERO,
                 hang: if rig.kind == LimbKind::HangingLeg { hang[rig.foot] } else { Vec3::ZERO },
                 last: None,
+                knee_turn: 0.0,
             })
             .collect();
         let body_y = height(ground, 0.0, 0.0, 0.0);
@@ -452,6 +457,7 @@ impl Animator {
             let leg = &mut self.legs[k];
             leg.rest_prev = p;
             leg.last = None;
+            leg.knee_turn = 0.0;
             match rig.kind {
                 LimbKind::HangingLeg => leg.hang = p,
                 _ => self.feet[rig.foot] = Foot::planted_at(p),
@@ -884,14 +890,22 @@ impl Animator {
                     (knee, tip) = ik::solve_soft(hip, t, leg.l1, leg.l2, pole, 0.97);
                 }
                 // Where that is not enough (the foot held on the ground), a swinging leg's knee
-                // turns out to the side (at most 45°) rather than under its foot.
+                // turns out to the side (at most 45°, at most 14° more a tick, the same way
+                // while it must) rather than under its foot.
                 let f = self.feet[leg.foot];
-                if f.stepping {
-                    // Fading out over the last quarter of the swing, so the knee is back in
-                    // its plane when the foot lands.
+                self.legs[k].knee_turn = if f.stepping {
+                    // Fading out over the last quarter of the swing, so the knee is back in its
+                    // plane when the foot lands.
                     let most = KNEE_TURN * (4.0 * (1.0 - f.progress)).min(1.0);
-                    knee = ik::knee_above(hip, knee, tip, tip.y + 0.01 * (leg.l1 + leg.l2), most);
-                }
+                    let prefer = self.legs[k].knee_turn;
+                    let turns = ((prefer - KNEE_TICK).clamp(-most, most), (prefer + KNEE_TICK).clamp(-most, most));
+                    let floor = tip.y + 0.01 * (leg.l1 + leg.l2);
+                    let (turned, turn) = ik::knee_above(hip, knee, tip, floor, turns, prefer);
+                    knee = turned;
+                    turn
+                } else {
+                    0.0
+                };
             }
             let last = self.legs[k].last;
             let now = self.aim(pose, leg, knee, tip, rot, last);

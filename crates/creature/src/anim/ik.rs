@@ -50,26 +50,28 @@ pub fn solve_soft(root: Vec3, target: Vec3, upper: f32, lower: f32, pole: Vec3, 
     solve(root, root + to * (d2 / d), upper, lower, pole)
 }
 
-/// Turns a solved chain's knee about the root-to-tip axis, by the least angle but at most
-/// `max_turn` radians, until it is no lower than `floor` (bone lengths and the tip stay as they
-/// are); a knee already there, or a chain too straight to turn, is returned as it is. For legs whose foot swings far behind a forward knee (or ahead
+/// Turns a solved chain's knee about the root-to-tip axis, by the least angle within `turns`
+/// (lowest, highest; radians, signed), until it is no lower than `floor` (bone lengths and the
+/// tip stay as they are); a knee already there, or a chain too straight to turn, is returned as it is. Returns
+/// the knee and the signed turn. A non-zero `prefer` takes the way of its sign (pass the last
+/// tick's turn, so that a knee never flips from one side to the other; 0 for the least turn). For legs whose foot swings far behind a forward knee (or ahead
 /// of a backward one): the knee swings out to the side rather than dropping under its foot.
 #[must_use]
-pub fn knee_above(root: Vec3, knee: Vec3, tip: Vec3, floor: f32, max_turn: f32) -> Vec3 {
+pub fn knee_above(root: Vec3, knee: Vec3, tip: Vec3, floor: f32, turns: (f32, f32), prefer: f32) -> (Vec3, f32) {
     if knee.y >= floor {
-        return knee;
+        return (knee, 0.0);
     }
     let axis = tip - root;
     let len2 = axis.length_squared();
     if len2 < 1e-12 {
-        return knee;
+        return (knee, 0.0);
     }
     let dir = axis / len2.sqrt();
     let centre = root + dir * (knee - root).dot(dir);
     let off = knee - centre;
     let r = off.length();
     if r < 1e-9 {
-        return knee;
+        return (knee, 0.0);
     }
     let e1 = off / r;
     let e2 = dir.cross(e1);
@@ -78,7 +80,7 @@ pub fn knee_above(root: Vec3, knee: Vec3, tip: Vec3, floor: f32, max_turn: f32) 
     let amp = (e1.y * e1.y + e2.y * e2.y).sqrt();
     let need = (floor - centre.y) / r;
     if amp < 1e-9 {
-        return knee;
+        return (knee, 0.0);
     }
     let phi = e2.y.atan2(e1.y);
     // The two angles where the height is exactly `floor` (the highest point where it is out
@@ -86,10 +88,12 @@ pub fn knee_above(root: Vec3, knee: Vec3, tip: Vec3, floor: f32, max_turn: f32) 
     let half = (need / amp).clamp(-1.0, 1.0).acos();
     let wrap = |a: f32| (a + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI;
     let (a, b) = (wrap(phi - half), wrap(phi + half));
-    let theta = if a.abs() <= b.abs() { a } else { b };
-    let theta = theta.clamp(-max_turn, max_turn);
+    let least = if a.abs() <= b.abs() { a } else { b };
+    let other = if a.abs() <= b.abs() { b } else { a };
+    let theta = if prefer != 0.0 && least.signum() != prefer.signum() { other } else { least };
+    let theta = theta.max(turns.0).min(turns.1);
     let (s, c) = theta.sin_cos();
-    centre + (e1 * c + e2 * s) * r
+    (centre + (e1 * c + e2 * s) * r, theta)
 }
 
 #[cfg(test)]
@@ -136,7 +140,7 @@ mod tests {
         let target = Vec3::new(0.05, 0.45, -0.5);
         let (k, tip) = solve(root, target, 0.4, 0.4, Vec3::Z);
         assert!(k.y < tip.y, "the case needs a knee under its foot: {k} vs {tip}");
-        let k2 = knee_above(root, k, tip, tip.y, std::f32::consts::PI);
+        let (k2, turn) = knee_above(root, k, tip, tip.y, (-std::f32::consts::PI, std::f32::consts::PI), 0.0);
         assert!((k2.distance(root) - 0.4).abs() < 1e-5 && (k2.distance(tip) - 0.4).abs() < 1e-5, "lengths kept");
         assert!(k2.y >= tip.y - 1e-5, "knee {k2} above the tip {tip}");
         // The least turn: any other point of the circle at that height or above is farther.
@@ -151,12 +155,15 @@ mod tests {
                 assert!(p.distance(k) >= k2.distance(k) - 1e-4);
             }
         }
+        // Asked to keep the other way, it turns that way, to the floor as well.
+        let (k4, turn4) = knee_above(root, k, tip, tip.y, (-std::f32::consts::PI, std::f32::consts::PI), -turn);
+        assert!(turn4.signum() == -turn.signum() && (k4.y - tip.y).abs() < 1e-4, "{turn} then {turn4}: {k4}");
         // Knees already above are left alone, bit for bit.
         let (k, tip) = solve(root, Vec3::new(0.0, 0.0, 0.1), 0.4, 0.4, Vec3::Z);
-        assert_eq!(knee_above(root, k, tip, tip.y, std::f32::consts::PI), k);
+        assert_eq!(knee_above(root, k, tip, tip.y, (-std::f32::consts::PI, std::f32::consts::PI), 0.0), (k, 0.0));
         // A capped turn goes part of the way, lengths kept.
         let (k, tip) = solve(root, target, 0.4, 0.4, Vec3::Z);
-        let k3 = knee_above(root, k, tip, tip.y, 0.1);
+        let (k3, _) = knee_above(root, k, tip, tip.y, (-0.1, 0.1), 0.0);
         assert!(k3.y > k.y && k3.y < k2.y && (k3.distance(root) - 0.4).abs() < 1e-5);
         let dir = (tip - root).normalize();
         let c = root + dir * (k - root).dot(dir);
