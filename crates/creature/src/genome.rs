@@ -185,6 +185,14 @@ pub enum GenomeError {
     /// The genome format version is not the one this crate reads.
     #[error("genome field `version` is {0}, this build reads version {GENOME_VERSION}")]
     Version(u32),
+    /// Two parents of different kinds, which [`Genome::cross`] cannot breed.
+    #[error("cannot cross a {a} genome with a {b} one; both parents must be of the same kind")]
+    CrossKinds {
+        /// The first parent's kind.
+        a: Kind,
+        /// The second parent's kind.
+        b: Kind,
+    },
     /// A kind name that is not walking, flying or swimming.
     #[error("unknown kind `{0}`; expected walking, flying or swimming")]
     UnknownKind(String),
@@ -524,8 +532,8 @@ impl Genome {
         }
     }
 
-    /// Checks every gene against its allowed range; the error names the first field that is
-    /// out of range and the range it must lie in. Every genome it accepts builds a creature
+    /// Checks every gene against its allowed range (the rows of [`Genome::ranges`]); the
+    /// error names the first field that is out of range and the range it must lie in. Every genome it accepts builds a creature
     /// that passes the rest checks of [`crate::quality::audit`] (property-tested over the
     /// whole accepted space, `tests/accepted_space.rs`).
     pub fn validate(&self) -> Result<(), GenomeError> {
@@ -539,9 +547,9 @@ impl Genome {
                 }
             }
         }
-        for (i, w) in self.weights.iter().enumerate() {
-            check(&format!("weights[{i}]"), *w, 0.0, 1.0)?;
-        }
+        self.limbs.validate(self.kind)?;
+        // Every gene against the range the walk gives it (the range table's rows).
+        crate::genes::check_body(self)?;
         let sum: f32 = self.weights.iter().sum();
         if (sum - 1.0).abs() > 1e-3 {
             return Err(GenomeError::OutOfRange {
@@ -550,38 +558,7 @@ impl Genome {
                 range: "a sum of 1 (within 0.001)".into(),
             });
         }
-        let (lo, hi) = FFD_RANGE;
-        for (name, genes) in [("ffd_x", &self.ffd_x[..]), ("ffd_y", &self.ffd_y[..]), ("ffd_z", &self.ffd_z[..])] {
-            for (i, g) in genes.iter().enumerate() {
-                check(&format!("{name}[{i}]"), *g, lo, hi)?;
-            }
-        }
-        check("ride_height", self.ride_height, 0.0, 1.0)?;
-        check("neck_bend", self.neck_bend, -1.0, 1.0)?;
-        check("tail_bend", self.tail_bend, -1.0, 1.0)?;
-        check("head_size", self.head_size, 0.6, 1.6)?;
-        check("scale", self.scale, 0.5, 2.0)?;
-        check("speed_factor", self.speed_factor, 0.5, 2.0)?;
-        for (name, c) in [
-            ("palette.back", self.palette.back),
-            ("palette.belly", self.palette.belly),
-            ("palette.accent", self.palette.accent),
-        ] {
-            for (i, v) in c.iter().enumerate() {
-                check(&format!("{name}[{i}]"), *v, 0.0, 1.0)?;
-            }
-        }
-        if self.stripes > 8 {
-            return Err(GenomeError::OutOfRange {
-                field: "stripes".into(),
-                value: self.stripes.to_string(),
-                range: "0..=8".into(),
-            });
-        }
-        check("gait.hop", self.gait.hop, 0.0, 1.0)?;
-        check("gait.bound", self.gait.bound, 0.0, 1.0)?;
-        check("gait.lead", self.gait.lead, 0.0, 1.0)?;
-        self.limbs.validate(self.kind)
+        Ok(())
     }
 
     /// The genome as pretty-printed JSON.
@@ -633,7 +610,7 @@ impl Genome {
     }
 }
 
-fn normalise3(w: [f32; 3]) -> [f32; 3] {
+pub(crate) fn normalise3(w: [f32; 3]) -> [f32; 3] {
     let sum = w[0] + w[1] + w[2];
     let a = w[0] / sum;
     let b = w[1] / sum;

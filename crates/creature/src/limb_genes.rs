@@ -326,68 +326,6 @@ impl Limbs {
                 range: format!("a {kind} plan, matching `kind`"),
             });
         }
-        match self {
-            Limbs::Walking(w) => {
-                check_legs("limbs.walking.legs", &w.legs)?;
-                check("limbs.walking.arms", w.arms, 0.0, 1.0)?;
-                check("limbs.walking.arm_length", w.arm_length, 0.3, 1.0)
-            }
-            Limbs::Flying(f) => {
-                for (i, s) in f.wing_scale.iter().enumerate() {
-                    check(&format!("limbs.flying.wing_scale[{i}]"), *s, 0.5, 2.0)?;
-                }
-                check("limbs.flying.wing_bone", f.wing_bone, 0.0, 1.0)?;
-                if !(1..=8).contains(&f.leg_pairs) {
-                    return Err(GenomeError::OutOfRange {
-                        field: "limbs.flying.leg_pairs".into(),
-                        value: f.leg_pairs.to_string(),
-                        range: "1..=8".into(),
-                    });
-                }
-                check("limbs.flying.packed_bone", f.packed_bone, 0.0, 1.0)?;
-                check("limbs.flying.leg_scale", f.leg_scale, 0.0, 1.0)?;
-                check_legs("limbs.flying.legs", &f.legs)
-            }
-            Limbs::Swimming(s) => {
-                for (name, count, max) in
-                    [("dorsal", s.dorsal.len(), MAX_DORSAL), ("pectoral", s.pectoral.len(), MAX_PECTORAL)]
-                {
-                    if count > max {
-                        return Err(GenomeError::OutOfRange {
-                            field: format!("limbs.swimming.{name}"),
-                            value: format!("{count} fins"),
-                            range: format!("at most {max}"),
-                        });
-                    }
-                }
-                for (i, f) in s.dorsal.iter().enumerate() {
-                    check_fin(&format!("limbs.swimming.dorsal[{i}]"), f.bone, &f.scale)?;
-                }
-                for (i, f) in s.pectoral.iter().enumerate() {
-                    check_fin(&format!("limbs.swimming.pectoral[{i}]"), f.bone, &f.scale)?;
-                }
-                check_fin("limbs.swimming.tail", s.tail.bone, &s.tail.scale)
-            }
-        }
+        crate::genes::check_limbs(self)
     }
-}
-
-fn check(field: &str, value: f32, lo: f32, hi: f32) -> Result<(), GenomeError> {
-    crate::genome::check(field, value, lo, hi)
-}
-
-fn check_legs(field: &str, l: &LegGenes) -> Result<(), GenomeError> {
-    check(&format!("{field}.reach"), l.reach, 0.6, 0.95)?;
-    check(&format!("{field}.upper"), l.upper, 0.3, 0.7)?;
-    check(&format!("{field}.thickness"), l.thickness, 0.5, 1.6)?;
-    check(&format!("{field}.foot"), l.foot, 0.5, 1.6)?;
-    check(&format!("{field}.splay"), l.splay, 0.0, 0.5)
-}
-
-fn check_fin(field: &str, bone: f32, scale: &[f32; 3]) -> Result<(), GenomeError> {
-    check(&format!("{field}.bone"), bone, 0.0, 1.0)?;
-    for (i, s) in scale.iter().enumerate() {
-        check(&format!("{field}.scale[{i}]"), *s, 0.5, 2.0)?;
-    }
-    Ok(())
 }

@@ -1,0 +1,138 @@
+//! Strategies over the whole space `Genome::validate` accepts, shared by the property tests.
+
+#![allow(dead_code)]
+
+use creature::genome::GaitGenes;
+use creature::limb_genes::{
+    DorsalStyle, Fin, FlyGenes, Knee, LegGenes, PectoralStyle, SwimGenes, TailStyle, WalkGenes, WingStyle,
+};
+use creature::{BaseBody, Genome, Kind, Limbs, Palette};
+use proptest::prelude::*;
+use proptest::sample::select;
+
+/// A number in `[lo, hi]`, with the two ends drawn often: the corners are where builds break.
+pub fn gene(lo: f32, hi: f32) -> impl Strategy<Value = f32> {
+    prop_oneof![1 => Just(lo), 1 => Just(hi), 6 => lo..=hi]
+}
+
+pub fn gene3(lo: f32, hi: f32) -> impl Strategy<Value = [f32; 3]> {
+    [gene(lo, hi), gene(lo, hi), gene(lo, hi)]
+}
+
+/// Blend weights: a uniform point of the simplex (two cuts of `[0, 1]`), corners included.
+fn weights() -> impl Strategy<Value = [f32; 3]> {
+    (gene(0.0, 1.0), gene(0.0, 1.0)).prop_map(|(x, y)| {
+        let (a, b) = if x <= y { (x, y) } else { (y, x) };
+        [a, b - a, 1.0 - b]
+    })
+}
+
+fn bodies() -> impl Strategy<Value = [BaseBody; 3]> {
+    proptest::sample::subsequence(BaseBody::ALL.to_vec(), 3).prop_shuffle().prop_map(|v| [v[0], v[1], v[2]])
+}
+
+fn legs() -> impl Strategy<Value = LegGenes> {
+    (
+        select(vec![Knee::Forward, Knee::Backward, Knee::Sideways]),
+        gene(0.6, 0.95),
+        gene(0.3, 0.7),
+        gene(0.5, 1.6),
+        gene(0.5, 1.6),
+        gene(0.0, 0.5),
+    )
+        .prop_map(|(knee, reach, upper, thickness, foot, splay)| LegGenes {
+            knee,
+            reach,
+            upper,
+            thickness,
+            foot,
+            splay,
+        })
+}
+
+fn fin<S: Clone + std::fmt::Debug + 'static>(styles: Vec<S>) -> impl Strategy<Value = Fin<S>> {
+    (select(styles), gene(0.0, 1.0), gene3(0.5, 2.0)).prop_map(|(style, bone, scale)| Fin { style, bone, scale })
+}
+
+/// A limb plan of `kind`, every gene over its accepted range.
+pub fn limbs(kind: Kind) -> BoxedStrategy<Limbs> {
+    match kind {
+        Kind::Walking => (legs(), gene(0.0, 1.0), gene(0.3, 1.0))
+            .prop_map(|(legs, arms, arm_length)| Limbs::Walking(WalkGenes { legs, arms, arm_length }))
+            .boxed(),
+        Kind::Flying => (
+            select(vec![WingStyle::Butterfly, WingStyle::Fly, WingStyle::Bird]),
+            gene3(0.5, 2.0),
+            gene(0.0, 1.0),
+            1..=8u8,
+            any::<bool>(),
+            gene(0.0, 1.0),
+            gene(0.0, 1.0),
+            legs(),
+        )
+            .prop_map(|(wing, wing_scale, wing_bone, leg_pairs, packed, packed_bone, leg_scale, legs)| {
+                Limbs::Flying(FlyGenes { wing, wing_scale, wing_bone, leg_pairs, packed, packed_bone, leg_scale, legs })
+            })
+            .boxed(),
+        Kind::Swimming => (
+            proptest::collection::vec(fin(vec![DorsalStyle::Shark, DorsalStyle::Sail]), 0..=3),
+            proptest::collection::vec(fin(vec![PectoralStyle::Blade, PectoralStyle::Paddle]), 0..=3),
+            fin(vec![TailStyle::Forked, TailStyle::Fan]),
+        )
+            .prop_map(|(dorsal, pectoral, tail)| Limbs::Swimming(SwimGenes { dorsal, pectoral, tail }))
+            .boxed(),
+    }
+}
+
+/// A genome of `kind` drawn from the whole accepted space.
+pub fn genome_of(kind: Kind) -> impl Strategy<Value = Genome> {
+    let body = (
+        any::<Option<u64>>(),
+        bodies(),
+        weights(),
+        proptest::array::uniform11(gene(0.3, 2.0)),
+        proptest::array::uniform11(gene(0.3, 2.0)),
+        proptest::array::uniform10(gene(0.3, 2.0)),
+    );
+    let rest = (
+        (gene(0.0, 1.0), gene(-1.0, 1.0), gene(-1.0, 1.0), gene(0.6, 1.6), gene(0.5, 2.0), gene(0.5, 2.0)),
+        (gene3(0.0, 1.0), gene3(0.0, 1.0), gene3(0.0, 1.0), 0..=8u8),
+        limbs(kind),
+        (gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0)),
+    );
+    (body, rest).prop_map(
+        move |(
+            (seed, bodies, weights, ffd_x, ffd_y, ffd_z),
+            (
+                (ride_height, neck_bend, tail_bend, head_size, scale, speed_factor),
+                (back, belly, accent, stripes),
+                limbs,
+                (hop, bound, lead),
+            ),
+        )| Genome {
+            version: creature::genome::GENOME_VERSION,
+            kind,
+            seed,
+            bodies,
+            weights,
+            ffd_x,
+            ffd_y,
+            ffd_z,
+            ride_height,
+            neck_bend,
+            tail_bend,
+            head_size,
+            scale,
+            speed_factor,
+            palette: Palette { back, belly, accent },
+            stripes,
+            limbs,
+            gait: GaitGenes { hop, bound, lead },
+        },
+    )
+}
+
+/// A genome of any kind from the whole accepted space.
+pub fn genome() -> impl Strategy<Value = Genome> {
+    prop_oneof![genome_of(Kind::Walking), genome_of(Kind::Flying), genome_of(Kind::Swimming)]
+}
