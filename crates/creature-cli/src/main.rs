@@ -96,6 +96,27 @@ enum Command {
         #[arg(long, short = 'n', default_value_t = 200)]
         count: u64,
     },
+    /// Breed children of two genome files (each gene from one parent or the other), or mutants
+    /// of one with --mutate; writes child_NNN.json and child_NNN.glb for each child, every
+    /// one valid. Child i uses seed S + i: the same parents and seed give the same children.
+    Breed {
+        /// Parent genome JSON files: two of one kind to cross, or one to mutate.
+        #[arg(required = true, num_args = 1..=2)]
+        parents: Vec<PathBuf>,
+        /// How many children.
+        #[arg(long, short = 'n', default_value_t = 4)]
+        count: u64,
+        /// Seed of the first child. Random when omitted.
+        #[arg(long, short)]
+        seed: Option<u64>,
+        /// Mutate each child: every gene changes with this probability, in [0, 1] (one
+        /// parent: required).
+        #[arg(long, short)]
+        mutate: Option<f32>,
+        /// Output directory (created if missing).
+        #[arg(long, short)]
+        out: PathBuf,
+    },
     /// Generate many creatures in parallel, one file per seed, with an index.json.
     Batch {
         /// walking, flying or swimming.
@@ -276,6 +297,7 @@ fn run(cmd: Command) -> Result<(), Failure> {
         Command::Batch { kind, count, start, out } => batch(kind, count, start, &out),
         Command::Audit { kind, count, start, thesis, motion } => audit(kind, count, start, thesis, motion),
         Command::Bench { count } => bench(count),
+        Command::Breed { parents, count, seed, mutate, out } => breed(&parents, count, seed, mutate, &out),
         Command::Gait { kind, seed, speed, output } => {
             let c = creature::build(&Genome::sample(kind, seed));
             let f = gait_svg::measure(&c, speed.unwrap_or(c.speed))?;
@@ -411,6 +433,67 @@ fn batch(kind: Kind, count: u64, start: u64, out: &Path) -> Result<(), Failure> 
         .map_err(|e| e.to_string())?;
     creature_gltf::write_atomic(&out.join("index.json"), json.as_bytes()).map_err(|e| e.to_string())?;
     emit(&format!("wrote {} creatures and index.json to {}\n", done.load(Ordering::Relaxed), out.display()))
+}
+
+/// Most children one `breed` writes.
+const MAX_CHILDREN: u64 = 10_000;
+
+fn breed(parents: &[PathBuf], count: u64, seed: Option<u64>, rate: Option<f32>, out: &Path) -> Result<(), Failure> {
+    if count == 0 || count > MAX_CHILDREN {
+        return Err(format!("--count must be between 1 and {MAX_CHILDREN}, got {count}").into());
+    }
+    if let Some(r) = rate
+        && !(0.0..=1.0).contains(&r)
+    {
+        return Err(format!("--mutate must be a rate between 0 and 1, got {r}").into());
+    }
+    let genomes: Vec<Genome> = parents.iter().map(|p| read_genome(p)).collect::<Result<_, _>>()?;
+    if genomes.len() == 1 && rate.is_none() {
+        return Err("one parent given: pass a second parent to cross, or --mutate RATE to mutate it".into());
+    }
+    if out.exists() && !out.is_dir() {
+        return Err(format!("cannot write to {}: it exists and is not a directory", out.display()).into());
+    }
+    let seed = seed.unwrap_or_else(|| {
+        let s = random_seed();
+        say(&format!("no --seed given, using seed {s}"));
+        s
+    });
+    // Every child is bred and built before anything is written.
+    let children: Vec<(Genome, Vec<u8>)> = (0..count)
+        .into_par_iter()
+        .map(|i| {
+            let s = seed.wrapping_add(i);
+            let child = match genomes.as_slice() {
+                [a, b] => Genome::cross(a, b, s),
+                [a] => Ok(a.clone()),
+                _ => unreachable!("clap takes one or two parents"),
+            };
+            let child = match (child, rate) {
+                (Ok(c), Some(r)) => c.mutate(r, s),
+                (c, _) => c,
+            }
+            .map_err(|e| e.to_string())?;
+            let c = creature::try_build(&child).map_err(|e| e.to_string())?;
+            let glb = creature_gltf::to_glb(&c);
+            Ok((child, glb))
+        })
+        .collect::<Result<_, String>>()?;
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create directory {}: {e}", out.display()))?;
+    let width = (count - 1).to_string().len().max(3);
+    for (i, (g, glb)) in children.iter().enumerate() {
+        let name = format!("child_{i:0width$}");
+        for (ext, bytes) in [("json", g.to_json().into_bytes()), ("glb", glb.clone())] {
+            let path = out.join(format!("{name}.{ext}"));
+            creature_gltf::write_atomic(&path, &bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+    }
+    let how = match (genomes.len(), rate) {
+        (2, None) => "crossed".to_owned(),
+        (2, Some(r)) => format!("crossed and mutated at rate {r}"),
+        (_, r) => format!("mutated at rate {}", r.unwrap_or(0.0)),
+    };
+    emit(&format!("wrote {count} children ({how}, seeds {seed} on) to {}\n", out.display()))
 }
 
 fn progress(count: u64, what: &str) -> indicatif::ProgressBar {
