@@ -8,7 +8,7 @@ use clap::{Parser, Subcommand};
 use creature::{Creature, Genome, Kind};
 use rayon::prelude::*;
 
-mod gait_svg;
+use creature_studio::gait_svg;
 
 #[derive(Parser)]
 #[command(
@@ -116,6 +116,20 @@ enum Command {
         /// Output directory (created if missing).
         #[arg(long, short)]
         out: PathBuf,
+    },
+    /// Start the studio: a local web page to design, breed and export creatures, with the
+    /// creature walking live (W/S speed, A/D turn). Serves until stopped with Ctrl-C.
+    Studio {
+        /// Port to listen on (0: any free port).
+        #[arg(long, short, default_value_t = 8080)]
+        port: u16,
+        /// Address to listen on; only this machine can reach the default. Use 0.0.0.0 to let
+        /// other machines in (the studio has no login).
+        #[arg(long, default_value = "127.0.0.1")]
+        host: std::net::IpAddr,
+        /// Open the page in the desktop's browser.
+        #[arg(long)]
+        open: bool,
     },
     /// Generate many creatures in parallel, one file per seed, with an index.json.
     Batch {
@@ -297,6 +311,7 @@ fn run(cmd: Command) -> Result<(), Failure> {
         Command::Batch { kind, count, start, out } => batch(kind, count, start, &out),
         Command::Audit { kind, count, start, thesis, motion } => audit(kind, count, start, thesis, motion),
         Command::Bench { count } => bench(count),
+        Command::Studio { port, host, open } => Ok(creature_studio::run(std::net::SocketAddr::new(host, port), open)?),
         Command::Breed { parents, count, seed, mutate, out } => breed(&parents, count, seed, mutate, &out),
         Command::Gait { kind, seed, speed, output } => {
             let c = creature::build(&Genome::sample(kind, seed));
