@@ -189,9 +189,9 @@ type Params = Query<std::collections::HashMap<String, String>>;
 
 fn seed_param(q: &std::collections::HashMap<String, String>) -> Result<u64, Response> {
     match q.get("seed").map(|s| s.trim()).filter(|s| !s.is_empty()) {
-        Some(s) => s.parse::<u64>().map_err(|_| {
-            bad(format!("seed must be a whole number from 0 to {}, got `{s}`", u64::MAX))
-        }),
+        Some(s) => {
+            s.parse::<u64>().map_err(|_| bad(format!("seed must be a whole number from 0 to {}, got `{s}`", u64::MAX)))
+        }
         None => Ok(random_seed()),
     }
 }

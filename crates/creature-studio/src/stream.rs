@@ -76,14 +76,22 @@ fn error_text(msg: impl std::fmt::Display) -> Message {
 }
 
 /// Handles one text message; returns a reply to send, if any.
-fn handle(text: &str, studio: &Studio, live: &mut Option<Live>, control: &mut Control, stamp: &mut f64) -> Option<Message> {
+fn handle(
+    text: &str,
+    studio: &Studio,
+    live: &mut Option<Live>,
+    control: &mut Control,
+    stamp: &mut f64,
+) -> Option<Message> {
     let v: serde_json::Value = match serde_json::from_str(text) {
         Ok(v @ serde_json::Value::Object(_)) => v,
         Ok(_) => return Some(error_text("a stream message must be a JSON object")),
         Err(e) => return Some(error_text(format!("stream message JSON is invalid: {e}"))),
     };
     if let Some(g) = v.get("genome") {
-        let built = Genome::from_json_value(g).map_err(|e| e.to_string()).and_then(|g| creature::try_build(&g).map_err(|e| e.to_string()));
+        let built = Genome::from_json_value(g)
+            .map_err(|e| e.to_string())
+            .and_then(|g| creature::try_build(&g).map_err(|e| e.to_string()));
         return Some(match built {
             Ok(c) => {
                 let animator = Animator::new(&c, &studio.terrain);

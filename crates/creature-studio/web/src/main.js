@@ -408,7 +408,7 @@ async function refreshSide(g) {
     for (const c of a.checks) {
       const li = document.createElement('li');
       li.className = c.passed ? 'pass' : 'fail';
-      li.innerHTML = `<span>${c.name.replace(/_/g, ' ')}</span><span>${c.margin.toFixed(3)}</span>`;
+      li.innerHTML = `<span>${c.name.replace(/_/g, ' ')}</span><span>${c.margin == null ? 'n/a' : c.margin.toFixed(3)}</span>`;
       list.append(li);
     }
     const f = a.figures;
