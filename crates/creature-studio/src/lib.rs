@@ -77,6 +77,7 @@ pub fn router(studio: Arc<Studio>) -> Router {
     Router::new()
         .route("/", get(index))
         .route("/assets/{name}", get(asset))
+        .route("/favicon.ico", get(|| async { StatusCode::NO_CONTENT }))
         .route("/api/ranges/{kind}", get(kind_ranges))
         .route("/api/ranges", post(genome_ranges))
         .route("/api/random", get(random))

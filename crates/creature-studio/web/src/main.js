@@ -175,7 +175,10 @@ function streamGenome(g) {
   if (socket && socket.readyState === WebSocket.OPEN) socket.send(JSON.stringify({ genome: g }));
 }
 
+let frozen = false;
+
 function applyFrame(buf) {
+  if (frozen) return;
   const dv = new DataView(buf);
   const n = dv.getUint32(4, true);
   if (buf.byteLength < 32 + 28 * n) return;
@@ -377,9 +380,20 @@ async function drain() {
   building = false;
 }
 
+/** Puts the camera a few body lengths from the model, looking at it. */
+function fitCamera() {
+  const box = new THREE.Box3().setFromObject(model, true);
+  const size = Math.max(0.3, box.getSize(new THREE.Vector3()).length());
+  const c = box.getCenter(new THREE.Vector3());
+  orbit.target.copy(c);
+  camera.position.set(c.x + 1.1 * size, c.y + 0.6 * size, c.z + 1.5 * size);
+  lastRoot.copy(c).setY(0);
+}
+
 async function load(g, { history = true, label = null, quiet = false } = {}) {
   try {
     await build(g);
+    if (!quiet) fitCamera();
     clearError();
   } catch (e) {
     showError(e.message);
@@ -582,11 +596,23 @@ $('mutate').addEventListener('click', mutate);
 // ---------------------------------------------------------------- start
 
 function frame() {
-  orbit.update();
-  renderer.render(scene, camera);
+  if (!frozen) {
+    orbit.update();
+    renderer.render(scene, camera);
+  }
   if (model && studio.frames > 0 && !studio.ready) studio.ready = true;
   requestAnimationFrame(frame);
 }
+
+// Hooks for the browser test.
+Object.assign(studio, {
+  freeze: (on) => (frozen = on),
+  render: () => renderer.render(scene, camera),
+  setModelVisible: (on) => model && (model.visible = on),
+  rootBone: () => (bones[0] ? bones[0].getWorldPosition(new THREE.Vector3()).toArray() : null),
+  meshSize: () => (model ? new THREE.Box3().setFromObject(model, true).getSize(new THREE.Vector3()).length() : 0),
+  busy: () => building || queued !== null,
+});
 
 async function start() {
   resize();
