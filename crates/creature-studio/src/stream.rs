@@ -14,8 +14,8 @@
 //! world position, `f32` its heading (yaw about `+y`), then `n` joints of `f32 × 7`: local
 //! translation `xyz` and rotation quaternion `xyzw`, in the skeleton's order (the order of
 //! the `.glb`'s joints; joint 0 is `root`, whose local transform is its world transform).
-//! That is `32 + 28 n` bytes: 1.2 KB for a 40-joint walker, where the same numbers as JSON
-//! text take about four times as much ([`frame_bytes`] and its test measure both).
+//! That is `32 + 28 n` bytes: 732 bytes for a 25-joint walker, where the same numbers as
+//! JSON text take 3,339 (4.6 times as much; [`frame_bytes`]'s test measures both).
 
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -157,5 +157,43 @@ async fn session(mut socket: WebSocket, studio: Arc<Studio>) {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use creature::Kind;
+
+    /// The frame's layout, and what the same numbers would cost as JSON text.
+    #[test]
+    fn binary_frames_are_compact_and_laid_out_as_documented() {
+        let c = creature::build(&Genome::sample(Kind::Walking, 2));
+        let ground = crate::terrain();
+        let mut a = Animator::new(&c, &ground);
+        let mut pose = Pose::rest(&c);
+        for _ in 0..90 {
+            a.tick(&c, &ground, Control { forward: c.speed, turn: 0.3 }, &mut pose);
+        }
+        let frame = frame_bytes(90, 12.5, &a, &pose);
+        let n = pose.local.len();
+        assert_eq!(frame.len(), HEADER_BYTES + 28 * n);
+        let f = |o: usize| f32::from_le_bytes(frame[o..o + 4].try_into().unwrap());
+        assert_eq!(u32::from_le_bytes(frame[0..4].try_into().unwrap()), 90);
+        assert_eq!(f64::from_le_bytes(frame[8..16].try_into().unwrap()), 12.5);
+        assert_eq!([f(16), f(20), f(24), f(28)], [a.position.x, a.position.y, a.position.z, a.yaw]);
+        let last = &pose.local[n - 1];
+        let o = HEADER_BYTES + 28 * (n - 1);
+        assert_eq!([f(o), f(o + 24)], [last.translation.x, last.rotation.w]);
+        let as_json = serde_json::json!({
+            "tick": 90, "stamp": 12.5,
+            "root": [a.position.x, a.position.y, a.position.z, a.yaw],
+            "joints": pose.local.iter().map(|t| [t.translation.x, t.translation.y, t.translation.z,
+                t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w]).collect::<Vec<_>>(),
+        })
+        .to_string();
+        let ratio = as_json.len() as f64 / frame.len() as f64;
+        println!("{n} joints: binary {} bytes, JSON {} bytes ({ratio:.1}x)", frame.len(), as_json.len());
+        assert!(ratio > 2.5, "JSON {} vs binary {}", as_json.len(), frame.len());
     }
 }
