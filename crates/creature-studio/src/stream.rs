@@ -2,9 +2,10 @@
 //! [`creature::Animator`] for the client's creature at 60 Hz on the studio's terrain.
 //!
 //! The client sends text messages, JSON objects:
-//! - `{"genome": {…}}` (re)loads the creature; the server answers
+//! - `{"genome": {…}, "keep": bool}` (re)loads the creature; the server answers
 //!   `{"ready": {"joints": [names…], "speed": m/s, "top_speed": m/s}}` or `{"error": "line"}`,
-//!   and starts the creature at the origin;
+//!   and starts the creature at rest at the origin, or with `"keep": true` where and facing
+//!   the way the previous one was (an edited gene);
 //! - `{"forward": m/s, "turn": rad/s, "stamp": number}` sets the control (forward clamped to
 //!   `[0, 2 × top speed]`, turn to `[-π, π]`, anything not a finite number read as 0); `stamp`
 //!   is echoed back in every frame from then on, so the client can time control to pose.
@@ -94,7 +95,14 @@ fn handle(
             .and_then(|g| creature::try_build(&g).map_err(|e| e.to_string()));
         return Some(match built {
             Ok(c) => {
-                let animator = Animator::new(&c, &studio.terrain);
+                let mut animator = Animator::new(&c, &studio.terrain);
+                if v.get("keep").and_then(serde_json::Value::as_bool) == Some(true)
+                    && let Some(old) = live.as_ref()
+                {
+                    animator.position = old.animator.position;
+                    animator.yaw = old.animator.yaw;
+                    animator.reset(&c, &studio.terrain);
+                }
                 let pose = Pose::rest(&c);
                 let ready = serde_json::json!({ "ready": {
                     "joints": c.skeleton.names,
@@ -102,7 +110,9 @@ fn handle(
                     "top_speed": c.motion.top_speed,
                 }});
                 *live = Some(Live { creature: c, animator, pose });
-                *control = Control::default();
+                if v.get("keep").and_then(serde_json::Value::as_bool) != Some(true) {
+                    *control = Control::default();
+                }
                 Message::Text(ready.to_string().into())
             }
             Err(e) => error_text(e),

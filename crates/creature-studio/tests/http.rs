@@ -304,6 +304,21 @@ fn the_pose_stream_walks_the_creature_it_was_sent() {
         assert!((f32_at(last, 32) - x).abs() < 1e-4 && (f32_at(last, 40) - z).abs() < 1e-4);
         // Every number of the frame is finite.
         assert!((16..last.len()).step_by(4).all(|o| f32_at(last, o).is_finite()));
+
+        // An edited genome with "keep" goes on from where the creature is; without, from the origin.
+        let mut edited = g.clone();
+        edited.scale = (g.scale * 1.2).min(2.0);
+        for (keep, near) in [(true, z1), (false, 0.0)] {
+            ws.send(Message::text(serde_json::json!({ "genome": edited, "keep": keep }).to_string())).await.unwrap();
+            assert!(next_text(&mut ws).await.get("ready").is_some());
+            let frame = loop {
+                if let Message::Binary(b) = ws.next().await.unwrap().unwrap() {
+                    break b.to_vec();
+                }
+            };
+            let z = f32_at(&frame, 24);
+            assert!((z - near).abs() < 0.2, "keep {keep}: z {z}, expected near {near}");
+        }
         ws.close(None).await.unwrap();
     });
 }

@@ -142,6 +142,7 @@ async function build(g) {
 
 let socket = null;
 let pendingGenome = null;
+let editing = false; // the last genome sent was an edit: the creature keeps walking
 let control = { forward: 0, turn: 0 };
 let lastRoot = new THREE.Vector3();
 
@@ -160,7 +161,7 @@ function connect() {
         jointNames = msg.ready.joints;
         speeds = { speed: msg.ready.speed, top: msg.ready.top_speed };
         bindBones(jointNames);
-        control.forward = 0;
+        if (!editing) control.forward = 0;
         sendControl();
       }
       return;
@@ -170,9 +171,10 @@ function connect() {
   socket.onclose = () => setTimeout(connect, 1000);
 }
 
-function streamGenome(g) {
+function streamGenome(g, keep) {
   pendingGenome = g;
-  if (socket && socket.readyState === WebSocket.OPEN) socket.send(JSON.stringify({ genome: g }));
+  editing = Boolean(keep);
+  if (socket && socket.readyState === WebSocket.OPEN) socket.send(JSON.stringify({ genome: g, keep }));
 }
 
 let frozen = false;
@@ -375,7 +377,7 @@ async function drain() {
   while (queued) {
     const { g, commit } = queued;
     queued = null;
-    await load(g, { history: commit, quiet: !commit });
+    await load(g, { history: commit, quiet: !commit, edit: true });
   }
   building = false;
 }
@@ -390,10 +392,10 @@ function fitCamera() {
   lastRoot.copy(c).setY(0);
 }
 
-async function load(g, { history = true, label = null, quiet = false } = {}) {
+async function load(g, { history = true, label = null, quiet = false, edit = false } = {}) {
   try {
     await build(g);
-    if (!quiet) fitCamera();
+    if (!edit) fitCamera();
     clearError();
   } catch (e) {
     showError(e.message);
@@ -401,7 +403,7 @@ async function load(g, { history = true, label = null, quiet = false } = {}) {
   }
   genome = g;
   studio.genome = g;
-  streamGenome(g);
+  streamGenome(g, edit);
   $('kind').value = g.kind;
   if (g.seed != null) $('seed').value = g.seed;
   try {
