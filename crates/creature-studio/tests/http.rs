@@ -333,3 +333,67 @@ where
         }
     }
 }
+
+/// Random messages to the pose stream: each gets an error or nothing, the connection stays up,
+/// and the frames stay finite whatever control numbers come in.
+#[test]
+fn random_stream_messages_leave_the_stream_working() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::TestRunner;
+    rt().block_on(async {
+        let (listener, addr) = creature_studio::bind("127.0.0.1:0".parse().unwrap()).await.unwrap();
+        tokio::spawn(creature_studio::serve(listener));
+        let (mut ws, _) = tokio_tungstenite::connect_async(format!("ws://{addr}/api/stream")).await.unwrap();
+        let g = Genome::sample(Kind::Swimming, 9);
+        ws.send(Message::text(serde_json::json!({ "genome": g }).to_string())).await.unwrap();
+        assert!(next_text(&mut ws).await.get("ready").is_some());
+        let numbers =
+            ["1e308", "-1e308", "0", "3", "-7", "1e-40", "123456789012345678901234567890", "\"fast\"", "null", "[]"];
+        let message = (
+            ".{0,40}",
+            proptest::sample::select(numbers.to_vec()),
+            proptest::sample::select(numbers.to_vec()),
+            0usize..4,
+        )
+            .prop_map(|(junk, f, t, shape)| match shape {
+                0 => junk,
+                1 => format!(r#"{{"forward": {f}, "turn": {t}, "stamp": {f}}}"#),
+                2 => format!(r#"{{"genome": {{"kind": {f}}}, "forward": {t}}}"#),
+                _ => format!(r#"{{"turn": {t}}}"#),
+            });
+        let mut runner = TestRunner::deterministic();
+        for _ in 0..300 {
+            let m = message.new_tree(&mut runner).unwrap().current();
+            ws.send(Message::text(m)).await.unwrap();
+        }
+        ws.send(Message::binary(vec![1, 2, 3])).await.unwrap();
+        // Still streaming, finite, and still taking a genome.
+        let mut seen = 0;
+        while seen < 30 {
+            if let Message::Binary(b) = ws.next().await.unwrap().unwrap() {
+                assert!(
+                    (16..b.len()).step_by(4).all(|o| f32::from_le_bytes(b[o..o + 4].try_into().unwrap()).is_finite())
+                );
+                seen += 1;
+            }
+        }
+        ws.send(Message::text(serde_json::json!({ "genome": Genome::sample(Kind::Flying, 2) }).to_string()))
+            .await
+            .unwrap();
+        assert!(next_text_ready(&mut ws).await);
+    });
+}
+
+/// Skips error replies still in flight, then whether a `ready` came.
+async fn next_text_ready<S>(ws: &mut S) -> bool
+where
+    S: futures_util::Stream<Item = Result<Message, tokio_tungstenite::tungstenite::Error>> + Unpin,
+{
+    for _ in 0..1000 {
+        let v = next_text(ws).await;
+        if v.get("ready").is_some() {
+            return true;
+        }
+    }
+    false
+}
