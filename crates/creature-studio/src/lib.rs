@@ -357,8 +357,8 @@ async fn footfall(q: Result<Params, axum::extract::rejection::QueryRejection>, b
     };
     let speed = match q.get("speed") {
         Some(s) => match s.parse::<f32>() {
-            Ok(v) => v,
-            Err(_) => return bad(format!("speed must be a number of metres per second, got `{s}`")),
+            Ok(v) if v.is_finite() && v >= 0.0 => v,
+            _ => return bad(format!("speed must be a number of metres per second, 0 or more, got `{s}`")),
         },
         None => c.speed,
     };

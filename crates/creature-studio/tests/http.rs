@@ -167,6 +167,10 @@ fn footfall_draws_walkers_and_refuses_others() {
         &request("POST", "/api/footfall?speed=fast", Genome::sample(Kind::Walking, 3).to_json()),
         "speed must be a number",
     );
+    assert_bad(
+        &request("POST", "/api/footfall?speed=-1", Genome::sample(Kind::Walking, 3).to_json()),
+        "0 or more, got `-1`",
+    );
 }
 
 #[test]
