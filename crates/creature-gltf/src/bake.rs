@@ -72,7 +72,9 @@ fn record(c: &Creature, name: &str, control: Control) -> Clip {
     let mut rotations = vec![Vec::with_capacity(2 * keys + 1); n];
     let mut root = Vec::with_capacity(2 * keys + 1);
     let start = pose.local[0];
-    let inv = start.rotation.inverse();
+    // Walkers' clips start level (their root turns only about `y` on flat ground); flyers and
+    // swimmers bank and pitch, which the clip keeps: only the heading is taken out.
+    let inv = if c.kind() == Kind::Walking { start.rotation.inverse() } else { Quat::from_rotation_y(-anim.yaw) };
     for k in 0..=2 * keys {
         for (j, r) in rotations.iter_mut().enumerate() {
             let q = if j == 0 { inv * pose.local[0].rotation } else { pose.local[j].rotation };

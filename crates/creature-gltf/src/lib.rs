@@ -18,6 +18,7 @@
 
 pub mod bake;
 mod export;
+pub mod measure;
 mod summary;
 
 pub use export::{EXTRAS_KEY, ExportError, ExportOptions, pack_glb, to_glb, to_glb_with, write_atomic, write_glb};

@@ -267,9 +267,11 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         top_speed,
         lift: 0.22 * g.speed_factor.max(1.0),
         buzzing: matches!(&g.limbs, Limbs::Flying(f) if f.wing.buzzing()),
+        swim: None,
+        fly: None,
     };
 
-    Creature {
+    let mut c = Creature {
         genome: g.clone(),
         mesh: Mesh {
             positions: asm.positions.into_iter().map(place).collect(),
@@ -292,6 +294,64 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         scale: s,
         speed,
         motion,
+    };
+    match kind {
+        Kind::Swimming => c.motion.swim = Some(swim_rig(&c)),
+        Kind::Flying => {
+            let rig = fly_rig(&c);
+            // A flapping flyer cruises at the speed its wing loading gives.
+            c.speed = rig.cruise_speed;
+            c.motion.run_speed = rig.cruise_speed;
+            c.motion.top_speed = rig.cruise_speed;
+            c.motion.fly = Some(rig);
+        }
+        Kind::Walking => {}
+    }
+    c
+}
+
+/// A swimmer's body wave: its mode from the body's fineness (length over depth) and tail,
+/// each spine joint's distance from the head, cruise at [`Creature::speed`].
+fn swim_rig(c: &Creature) -> crate::anim::swim::SwimRig {
+    let rest = c.skeleton.rest_model();
+    let head_z = c.mesh.positions[c.head_vertex].z;
+    let mut stations: Vec<f32> = c.spine.iter().map(|&j| head_z - rest[j].translation.z).collect();
+    // The last bone ends at the tail's end of the spine: as far behind the last joint as the
+    // bones are long.
+    let n = stations.len();
+    let last = if n >= 2 { 2.0 * stations[n - 1] - stations[n - 2] } else { c.body_length };
+    stations.push(last.min(c.body_length));
+    let depth = c.part("body").map_or(c.body_length, |b| {
+        let v = &c.mesh.positions[b.vertices.clone()];
+        let (lo, hi) = v.iter().fold((f32::MAX, f32::MIN), |(l, h), p| (l.min(p.y), h.max(p.y)));
+        hi - lo
+    });
+    let forked = matches!(&c.genome.limbs, Limbs::Swimming(s) if s.tail.style == crate::limb_genes::TailStyle::Forked);
+    let mode = crate::anim::swim::SwimRig::mode_for(c.body_length, depth, forked);
+    crate::anim::swim::SwimRig::new(mode, c.body_length, c.speed, &stations)
+}
+
+/// A flyer's wings and wingbeat: span between the wing tips, wing area from the wings' top
+/// view, the tip's reach from the shoulder, mass from the wing area
+/// ([`crate::anim::fly::isometric_mass`]). Buzzers keep the speed they were built with.
+fn fly_rig(c: &Creature) -> crate::anim::fly::FlyRig {
+    let wings: Vec<&crate::Limb> = c.limbs.iter().filter(|l| l.kind == LimbKind::Wing).collect();
+    let (lo, hi) = wings.iter().fold((0.0f32, 0.0f32), |(l, h), w| (l.min(w.tip.x), h.max(w.tip.x)));
+    let span = hi - lo;
+    let mut area = 0.0;
+    for w in &wings {
+        for t in &c.mesh.triangles[c.parts[w.part].triangles.clone()] {
+            let [a, b, p] = t.map(|i| c.mesh.positions[i as usize]);
+            // Both faces of a thin wing: half of the top view's area.
+            area += 0.25 * (b - a).cross(p - a).y.abs();
+        }
+    }
+    let reach = wings.iter().map(|w| (w.tip.x - w.root.x).abs()).fold(0.0, f32::max);
+    let mass = crate::anim::fly::isometric_mass(area);
+    if c.motion.buzzing {
+        crate::anim::fly::FlyRig::buzzing(mass, span, area, reach, c.speed, c.body_length)
+    } else {
+        crate::anim::fly::FlyRig::flapping(mass, span, area, reach, c.body_length)
     }
 }
 

@@ -195,6 +195,12 @@ pub struct Motion {
     pub lift: f32,
     /// Wings that buzz (fast, rigid) rather than flap.
     pub buzzing: bool,
+    /// A swimmer's body wave: mode, cruise frequency and amplitude, each spine bone's place
+    /// on the wave (see [`crate::anim::swim`]); `None` for other kinds.
+    pub swim: Option<crate::anim::swim::SwimRig>,
+    /// A flyer's mass, wings, wingbeat and cruise speed (see [`crate::anim::fly`]); `None`
+    /// for other kinds.
+    pub fly: Option<crate::anim::fly::FlyRig>,
 }
 
 impl Creature {

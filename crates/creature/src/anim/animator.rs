@@ -6,8 +6,10 @@ use glam::{Affine3A, Quat, Vec3};
 use super::clock::Clock;
 use super::damped;
 use super::feet::{Foot, FootInput};
+use super::fly::{self, FlyState};
 use super::gait::{self, Beat, GaitName};
 use super::ik;
+use super::swim::{self, SwimState};
 use crate::creature::{Creature, LimbKind};
 use crate::ground::Ground;
 use crate::rig::Transform;
@@ -94,8 +96,10 @@ struct Moves {
     flap: Option<f32>,
     /// Neck or tail: bends towards a turn.
     bend: bool,
-    /// A swimmer's spine behind the first bone: bends half as much the other way.
-    counter: bool,
+    /// A swimmer's spine bone: its place on the body wave (an index into the tick's angles).
+    swim: Option<u16>,
+    /// A pectoral fin root: sculls, this sign (left `1`, right `-1`).
+    scull: Option<f32>,
 }
 
 /// One joint's constants and state, side by side so that a tick walks one array.
@@ -207,13 +211,17 @@ pub struct Animator {
     /// The lowest of `belly_probes`' heights (at least 0): the body never drops by more than
     /// 30% of it.
     belly_clearance: f32,
-    buzzing: bool,
     /// A walker with no legs slithers: a wave of side-to-side bends runs down its spine.
     slither: bool,
     kind: crate::Kind,
     body_length: f32,
     top_speed: f32,
-    scale: f32,
+    /// A swimmer's body wave, fast start, C bend and bank.
+    swim: SwimState,
+    /// Scratch: each spine bone's local yaw from the body wave this tick.
+    swim_angles: Vec<f32>,
+    /// A flyer's wingbeat phase, bank and pitch.
+    fly: FlyState,
 }
 
 /// The ground's height under `(x, z)`, or `fallback` where it has none: a miss, or a height
@@ -267,7 +275,6 @@ impl Animator {
         let damp_joint = |j: usize, tau: f32, max_lag: f32, joints: &mut Vec<Joint>| {
             joints[j].mode = Mode::Damped { tau, max_lag };
         };
-        let buzzing = c.motion.buzzing;
         match c.kind() {
             crate::Kind::Flying => {
                 // Damped transforms on every other bone from the middle to the tail tip.
@@ -278,8 +285,12 @@ impl Animator {
                 }
             }
             crate::Kind::Swimming => {
-                for &j in c.spine.iter().skip(1) {
-                    damp_joint(j, 0.09, 0.6, &mut joints);
+                // The body wave sets every spine bone directly; fins lag through damped bones.
+                for (k, &j) in c.spine.iter().enumerate() {
+                    joints[j].moves.swim = Some(u16::try_from(k).expect("spines are short"));
+                }
+                for l in c.limbs.iter().filter(|l| l.kind == LimbKind::PectoralFin) {
+                    joints[l.joints[0]].moves.scull = Some(if l.side == Some(crate::Side::Right) { -1.0 } else { 1.0 });
                 }
             }
             crate::Kind::Walking => {}
@@ -335,8 +346,11 @@ impl Animator {
                 LimbKind::Wing => {
                     let sign = if l.side == Some(crate::Side::Right) { -1.0 } else { 1.0 };
                     joints[l.joints[0]].moves.flap = Some(sign);
+                    // Flapping wings bend a little behind the stroke: a lag of a quarter radian
+                    // of the beat (ω·τ = 0.25), so the tip keeps most of the stroke.
+                    let tau = c.motion.fly.map_or(0.06, |f| 0.25 / (std::f32::consts::TAU * f.freq));
                     for &j in &l.joints[1..] {
-                        damp_joint(j, 0.06, 0.5, &mut joints);
+                        damp_joint(j, tau, 0.5, &mut joints);
                     }
                 }
                 LimbKind::DorsalFin | LimbKind::PectoralFin | LimbKind::TailFin => {
@@ -359,11 +373,6 @@ impl Animator {
         }
         for &j in neck.iter().chain(&tail) {
             joints[j].moves.bend = true;
-        }
-        if c.kind() == crate::Kind::Swimming {
-            for &j in c.spine.iter().skip(1) {
-                joints[j].moves.counter = true;
-            }
         }
         let mut belly_probes = [Vec3::new(0.0, f32::MAX, 0.0); 6];
         if let Some(b) = c.part("body") {
@@ -416,12 +425,13 @@ impl Animator {
             spine0,
             belly_probes,
             belly_clearance: belly_probes.iter().map(|p| p.y).fold(f32::MAX, f32::min).max(0.0),
-            buzzing,
             slither,
             kind: c.kind(),
             body_length: c.body_length,
             top_speed: c.speed.max(1e-3),
-            scale: c.scale,
+            swim: SwimState::default(),
+            swim_angles: vec![0.0; c.motion.swim.as_ref().map_or(0, |r| r.segments.len())],
+            fly: FlyState::default(),
         };
         a.reset(c, ground);
         a
@@ -457,6 +467,8 @@ impl Animator {
         self.drop = 0.0;
         self.pitch = 0.0;
         self.slope_pitch = 0.0;
+        self.swim = SwimState::default();
+        self.fly = FlyState::default();
         self.clock.reset(&c.motion.gaits);
     }
 
@@ -635,8 +647,10 @@ impl Animator {
         let max_rate = 1.0 / gaits.shortest_swing().max(1e-3);
 
         // This tick's procedural motions, applied to each joint's rest pose below.
-        let size = self.scale;
-        let (mut breath, mut wave, mut flap, mut sway, mut bob) = (0.0, None, None, 0.0, 0.0);
+        let (mut breath, mut wave, mut flap, mut bob) = (0.0, None, None, 0.0);
+        // Flyers' wing sweep, swimmers' head offset and pectoral sculling, and both kinds'
+        // bank and pitch of the body.
+        let (mut sweep, mut head_offset, mut scull, mut bank, mut body_pitch) = (0.0, 0.0, (0.0, 0.0), 0.0, 0.0);
         let mut period: f32;
         match self.kind {
             crate::Kind::Walking => {
@@ -663,35 +677,27 @@ impl Animator {
                 }
             }
             crate::Kind::Flying => {
-                let (freq, amp) = if self.buzzing { (12.0, 0.6) } else { (2.2 / size.sqrt(), 0.75) };
-                let phase = std::f32::consts::TAU * freq * t;
-                flap = Some(amp * phase.sin());
-                period = 1.0 / freq;
-                bob = if self.buzzing {
-                    // Buzzing flyers hover in place and hold still when they move forward; the
-                    // bob is a thirteenth of the buzz, so a hover loops on thirteen beats.
-                    if pace < 1.0 {
-                        period = 13.0 / freq;
-                    }
-                    0.04 * len * (std::f32::consts::TAU * freq / 13.0 * t).sin() * (1.0 - pace.min(1.0))
-                } else {
-                    // Flapping flyers rise on each down-stroke.
-                    -0.035 * len * phase.cos()
-                };
+                period = 1.0;
+                if let Some(rig) = &c.motion.fly {
+                    let o = fly::tick(rig, &mut self.fly, self.speed, self.turn, self.body_y, h);
+                    (flap, sweep, bob, bank, body_pitch, period) =
+                        (Some(o.flap), o.sweep, o.bob, o.bank, o.pitch, o.period);
+                }
             }
             crate::Kind::Swimming => {
-                let freq = 0.45 + 1.1 * pace;
-                period = 1.0 / freq;
-                let amp = 0.06 + 0.22 * pace.min(1.2);
-                sway = amp * (std::f32::consts::TAU * freq * t).sin();
+                period = 1.0;
+                if let Some(rig) = &c.motion.swim {
+                    let o = swim::tick(rig, &mut self.swim, self.speed, want, self.turn, h, &mut self.swim_angles);
+                    (head_offset, scull, bank, body_pitch, period) =
+                        (o.head_offset, o.scull, o.bank, o.pitch, o.period);
+                }
             }
         }
         self.period = period;
-        // Turning bends neck and tail towards the turn, more for longer spines; a swimmer's
-        // spine bends half as much the other way.
+        // Turning bends neck and tail towards the turn, more for longer spines (a swimmer's
+        // whole spine bends into a C with its body wave).
         let bend = self.turn.clamp(-1.5, 1.5) * 0.07;
         let q_bend = (bend != 0.0).then(|| Quat::from_rotation_y(bend));
-        let q_counter = (bend != 0.0 && self.kind == crate::Kind::Swimming).then(|| Quat::from_rotation_y(-0.5 * bend));
         // Lower the body where a planted foot would otherwise pull its leg past 96% of its
         // length (a long stance, a foot in a dip), at most a quarter of the hip's height.
         let mut drop = 0.0f32;
@@ -714,9 +720,20 @@ impl Animator {
         drop = drop.min((self.body_y - bump).max(0.0));
         let f_drop = if drop > self.drop { f_drop_down } else { f_hang };
         self.drop += (drop - self.drop) * f_drop;
+        // A swimmer's head sways with the body wave: the whole chain hangs from it, so the root
+        // carries the sway (periodic, so root motion stays on its path on average).
+        let mut translation = Vec3::new(self.position.x, self.body_y + bob - self.drop, self.position.z);
+        if self.kind == crate::Kind::Swimming {
+            translation += rot * Vec3::new(head_offset, 0.0, 0.0);
+        }
         let root = Transform {
-            translation: Vec3::new(self.position.x, self.body_y + bob - self.drop, self.position.z),
-            rotation: rot * Quat::from_rotation_x(self.slope_pitch),
+            translation,
+            rotation: if self.kind == crate::Kind::Walking {
+                rot * Quat::from_rotation_x(self.slope_pitch)
+            } else {
+                // Flyers and swimmers bank about their heading and pitch with climb.
+                rot * Quat::from_rotation_z(bank) * Quat::from_rotation_x(self.slope_pitch + body_pitch)
+            },
         };
 
         // One pass over the joints, parents first: each joint's local transform is its rest
@@ -731,8 +748,7 @@ impl Animator {
                         local.translation.y += breath;
                         local.rotation *= Quat::from_rotation_z(self.roll) * Quat::from_rotation_x(self.pitch);
                     }
-                    crate::Kind::Swimming => local.rotation *= Quat::from_rotation_y(sway),
-                    crate::Kind::Flying => {}
+                    crate::Kind::Flying | crate::Kind::Swimming => {}
                 }
             }
             if let (Some((freq, amp)), Some(w)) = (wave, j.moves.wave) {
@@ -740,12 +756,16 @@ impl Animator {
                 local.rotation *= Quat::from_rotation_y(amp * phase.sin());
             }
             if let (Some(flap), Some(sign)) = (flap, j.moves.flap) {
-                local.rotation *= Quat::from_rotation_z(sign * flap);
+                // Sweep forward (about `y`), then flap up (about `z`).
+                local.rotation *= Quat::from_rotation_y(-sign * sweep) * Quat::from_rotation_z(sign * flap);
+            }
+            if let Some(k) = j.moves.swim {
+                local.rotation *= Quat::from_rotation_y(self.swim_angles[usize::from(k)]);
+            }
+            if let Some(sign) = j.moves.scull {
+                local.rotation *= Quat::from_rotation_z(sign * scull.0) * Quat::from_rotation_y(-sign * scull.1);
             }
             if let (Some(q), true) = (q_bend, j.moves.bend) {
-                local.rotation *= q;
-            }
-            if let (Some(q), true) = (q_counter, j.moves.counter) {
                 local.rotation *= q;
             }
             if i == 0 {
@@ -786,7 +806,9 @@ impl Animator {
             self.legs[k].rest_prev = rest;
             let target = match leg.kind {
                 LimbKind::HangingLeg => {
-                    let p = self.legs[k].hang;
+                    // The damped foot rides along with the body (a flyer cruises at tens of
+                    // body lengths a second) and lags only the body's bob and turns.
+                    let p = self.legs[k].hang + (rest - rest_prev);
                     let next = p + (rest - p) * f_hang;
                     self.legs[k].hang = next;
                     next

@@ -7,16 +7,22 @@
 //!   (ray cast), swing feet arc to a target predicted for their next mid-stance ([`feet`]);
 //!   each leg is solved with two-bone IK, roll their hips over the lifted foot, breathe, and bend
 //!   neck and tail into turns.
-//! - Flyers flap (buzzing wings fast, flapping wings slower and bending through damped
-//!   bones), bob in the air, trail a damped tail, and let their legs hang by IK towards
-//!   damped targets.
-//! - Swimmers sway their head and let a damped chain carry the ripple to the tail and fins.
+//! - Flyers ([`fly`]) flap at Pennycuick's wingbeat frequency for their size and cruise at
+//!   the speed their wing loading gives, the stroke sized for a Strouhal number of 0.3
+//!   (buzzing wings beat fast and rigid), bob in the air, bank into turns, pitch with climb,
+//!   trail a damped tail, and let their legs hang by IK towards damped targets.
+//! - Swimmers ([`swim`]) send a travelling wave from head to tail (anguilliform,
+//!   carangiform or thunniform from their shape), its frequency and amplitude from speed and
+//!   size for a Strouhal number of 0.27–0.36 at cruise; fins lag through damped bones,
+//!   pectorals scull when hovering, and turns bend the body into a C.
 
 pub mod animator;
 pub mod clock;
 pub mod damped;
 pub mod feet;
+pub mod fly;
 pub mod gait;
 pub mod ik;
+pub mod swim;
 
 pub use animator::{Animator, Control, DEFAULT_STEP, Pose};
