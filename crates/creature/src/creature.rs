@@ -175,7 +175,8 @@ pub struct Creature {
     pub scale: f32,
     /// Forward speed, metres per second: the cruising speed of the `walk` clip and of the
     /// motion audit. For walkers at most the speed of Froude number
-    /// [`crate::anim::gait::CRUISE_FR`] and within what their legs can do.
+    /// [`crate::anim::gait::CRUISE_FR`] and within what their legs can do; for flapping
+    /// flyers the speed their wing loading gives ([`crate::anim::fly::cruise_speed`]).
     pub speed: f32,
     /// What the animator needs, computed here so that a tick reads no genome and no names.
     pub motion: Motion,

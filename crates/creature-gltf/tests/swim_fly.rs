@@ -1,0 +1,85 @@
+//! Swimmers' and flyers' motion read back from the exported `.glb` (`creature_gltf::measure`
+//! composes every clip's keys into world transforms with the `gltf` crate): Strouhal numbers
+//! at cruise, the swimmers' tail-tip amplitude and head-to-tail wave, the flyers' bank in
+//! turns, no joint turning more than 30° a tick, seams, and no fin or wing inside the body.
+//! `cargo run --release -p creature-gltf --example motion_figures` reports the same over
+//! 10,000 seeds.
+
+use creature::{Genome, Kind};
+use creature_gltf::measure::{ClipFigures, clip_figures};
+
+const SEEDS: u64 = 60;
+
+fn figures(kind: Kind, seed: u64) -> (creature::Creature, Vec<ClipFigures>) {
+    let c = creature::build(&Genome::sample(kind, seed));
+    let f = clip_figures(&c, &creature_gltf::to_glb(&c)).expect("the export reads back");
+    (c, f)
+}
+
+fn common(kind: Kind, seed: u64, figs: &[ClipFigures]) {
+    assert!(figs.len() >= 4, "{kind} {seed}: {} clips", figs.len());
+    for f in figs {
+        assert!(
+            f.max_tick_turn_deg <= 30.0,
+            "{kind} {seed} {}: a joint turns {:.1}° in a tick",
+            f.name,
+            f.max_tick_turn_deg
+        );
+        assert!(f.seam_deg < 0.5, "{kind} {seed} {}: seam {}°", f.name, f.seam_deg);
+        assert_eq!(f.through_body, 0, "{kind} {seed} {}: a fin or wing joint inside the body", f.name);
+    }
+}
+
+#[test]
+fn swimmers_cruise_at_a_strouhal_number_of_0_2_to_0_4_with_a_wave_from_head_to_tail() {
+    let mut in_range = 0;
+    for seed in 0..SEEDS {
+        let (c, figs) = figures(Kind::Swimming, seed);
+        common(Kind::Swimming, seed, &figs);
+        let swim = figs.iter().find(|f| f.name == "swim").expect("a swim clip");
+        in_range += u32::from((0.2..=0.4).contains(&swim.strouhal));
+        let a = swim.amplitude / c.body_length;
+        assert!((0.15..=0.25).contains(&a), "seed {seed}: tail tip swings {a:.3} L");
+        assert!(swim.phase_monotonic, "seed {seed}: the wave's phase does not lag head to tail");
+        // The wave runs faster than the swimmer: slip U/V below 1.
+        let r = c.motion.swim.as_ref().unwrap();
+        let slip = swim.speed / (swim.freq * r.wavelength);
+        assert!((0.5..0.9).contains(&slip), "seed {seed}: slip {slip}");
+        // Hovering: a slower, smaller wave.
+        let idle = figs.iter().find(|f| f.name == "idle").unwrap();
+        assert!(idle.freq < swim.freq && idle.amplitude < 0.5 * swim.amplitude, "seed {seed}: idle {idle:?}");
+    }
+    assert!(f64::from(in_range) >= 0.95 * SEEDS as f64, "St in range for {in_range} of {SEEDS}");
+}
+
+#[test]
+fn flappers_cruise_at_a_strouhal_number_of_0_2_to_0_4_and_bank_into_turns() {
+    let (mut flappers, mut in_range) = (0, 0);
+    for seed in 0..SEEDS {
+        let (c, figs) = figures(Kind::Flying, seed);
+        common(Kind::Flying, seed, &figs);
+        if !c.motion.buzzing {
+            flappers += 1;
+            let fly = figs.iter().find(|f| f.name == "fly").expect("a fly clip");
+            in_range += u32::from((0.2..=0.4).contains(&fly.strouhal));
+            // The beat read from the file is the rig's.
+            let rig = c.motion.fly.unwrap();
+            assert!((fly.freq - rig.freq).abs() < 0.05 * rig.freq, "seed {seed}: {} Hz, rig {} Hz", fly.freq, rig.freq);
+        }
+        for turn in figs.iter().filter(|f| f.name.starts_with("turn_")) {
+            assert!(turn.turn.abs() > 0.5, "seed {seed} {}: turns at {}", turn.name, turn.turn);
+            let err = (turn.bank - turn.coordinated_bank).abs().to_degrees();
+            assert!(
+                err <= 5.0,
+                "seed {seed} {}: bank {:.1}°, tan φ = vω/g gives {:.1}°",
+                turn.name,
+                turn.bank.to_degrees(),
+                turn.coordinated_bank.to_degrees()
+            );
+            // Into the turn: a left turn drops the left wing.
+            assert!(turn.bank * turn.turn < 0.0, "seed {seed} {}: banks out of the turn", turn.name);
+        }
+    }
+    assert!(flappers > 10, "{flappers} flappers");
+    assert!(f64::from(in_range) >= 0.95 * f64::from(flappers), "St in range for {in_range} of {flappers}");
+}
