@@ -90,16 +90,14 @@ const NO_PARENT: u32 = u32::MAX;
 /// Which of a tick's procedural motions move a joint, on top of its rest pose.
 #[derive(Clone, Copy, Debug, Default)]
 struct Moves {
-    /// Place along the spine, front to back, for a slithering walker's travelling wave.
+    /// Place along the spine, front to back, for a slithering walker's travelling wave or a
+    /// swimmer's body wave.
     wave: Option<u16>,
-    /// A wing root: flaps about `z`, this sign.
+    /// A wing root (or a swimmer's pectoral fin root, which sculls): sweeps about `y` and
+    /// flaps about `z`, this sign (left `1`, right `-1`).
     flap: Option<f32>,
     /// Neck or tail: bends towards a turn.
     bend: bool,
-    /// A swimmer's spine bone: its place on the body wave (an index into the tick's angles).
-    swim: Option<u16>,
-    /// A pectoral fin root: sculls, this sign (left `1`, right `-1`).
-    scull: Option<f32>,
 }
 
 /// One joint's constants and state, side by side so that a tick walks one array.
@@ -287,10 +285,10 @@ impl Animator {
             crate::Kind::Swimming => {
                 // The body wave sets every spine bone directly; fins lag through damped bones.
                 for (k, &j) in c.spine.iter().enumerate() {
-                    joints[j].moves.swim = Some(u16::try_from(k).expect("spines are short"));
+                    joints[j].moves.wave = Some(u16::try_from(k).expect("spines are short"));
                 }
                 for l in c.limbs.iter().filter(|l| l.kind == LimbKind::PectoralFin) {
-                    joints[l.joints[0]].moves.scull = Some(if l.side == Some(crate::Side::Right) { -1.0 } else { 1.0 });
+                    joints[l.joints[0]].moves.flap = Some(if l.side == Some(crate::Side::Right) { -1.0 } else { 1.0 });
                 }
             }
             crate::Kind::Walking => {}
@@ -648,9 +646,9 @@ impl Animator {
 
         // This tick's procedural motions, applied to each joint's rest pose below.
         let (mut breath, mut wave, mut flap, mut bob) = (0.0, None, None, 0.0);
-        // Flyers' wing sweep, swimmers' head offset and pectoral sculling, and both kinds'
-        // bank and pitch of the body.
-        let (mut sweep, mut head_offset, mut scull, mut bank, mut body_pitch) = (0.0, 0.0, (0.0, 0.0), 0.0, 0.0);
+        // Flyers' wing sweep (swimmers' pectoral feathering), swimmers' head offset, and both
+        // kinds' bank and pitch of the body.
+        let (mut sweep, mut head_offset, mut bank, mut body_pitch) = (0.0, 0.0, 0.0, 0.0);
         let mut period: f32;
         match self.kind {
             crate::Kind::Walking => {
@@ -688,8 +686,8 @@ impl Animator {
                 period = 1.0;
                 if let Some(rig) = &c.motion.swim {
                     let o = swim::tick(rig, &mut self.swim, self.speed, want, self.turn, h, &mut self.swim_angles);
-                    (head_offset, scull, bank, body_pitch, period) =
-                        (o.head_offset, o.scull, o.bank, o.pitch, o.period);
+                    (head_offset, flap, sweep, bank, body_pitch, period) =
+                        (o.head_offset, Some(o.scull.0), o.scull.1, o.bank, o.pitch, o.period);
                 }
             }
         }
@@ -728,7 +726,7 @@ impl Animator {
         }
         let root = Transform {
             translation,
-            rotation: if self.kind == crate::Kind::Walking {
+            rotation: if self.kind == crate::Kind::Walking || (bank == 0.0 && body_pitch == 0.0) {
                 rot * Quat::from_rotation_x(self.slope_pitch)
             } else {
                 // Flyers and swimmers bank about their heading and pitch with climb.
@@ -751,19 +749,23 @@ impl Animator {
                     crate::Kind::Flying | crate::Kind::Swimming => {}
                 }
             }
-            if let (Some((freq, amp)), Some(w)) = (wave, j.moves.wave) {
-                let phase = std::f32::consts::TAU * freq * t - 0.9 * f32::from(w);
-                local.rotation *= Quat::from_rotation_y(amp * phase.sin());
+            if let Some(w) = j.moves.wave {
+                let yaw = match wave {
+                    Some((freq, amp)) => {
+                        let phase = std::f32::consts::TAU * freq * t - 0.9 * f32::from(w);
+                        amp * phase.sin()
+                    }
+                    // A swimmer's body wave.
+                    None => self.swim_angles.get(usize::from(w)).copied().unwrap_or(0.0),
+                };
+                local.rotation *= Quat::from_rotation_y(yaw);
             }
             if let (Some(flap), Some(sign)) = (flap, j.moves.flap) {
                 // Sweep forward (about `y`), then flap up (about `z`).
-                local.rotation *= Quat::from_rotation_y(-sign * sweep) * Quat::from_rotation_z(sign * flap);
-            }
-            if let Some(k) = j.moves.swim {
-                local.rotation *= Quat::from_rotation_y(self.swim_angles[usize::from(k)]);
-            }
-            if let Some(sign) = j.moves.scull {
-                local.rotation *= Quat::from_rotation_z(sign * scull.0) * Quat::from_rotation_y(-sign * scull.1);
+                if sweep != 0.0 {
+                    local.rotation *= Quat::from_rotation_y(-sign * sweep);
+                }
+                local.rotation *= Quat::from_rotation_z(sign * flap);
             }
             if let (Some(q), true) = (q_bend, j.moves.bend) {
                 local.rotation *= q;

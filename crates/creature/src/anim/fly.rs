@@ -158,6 +158,8 @@ pub struct FlyState {
     pub pitch: f32,
     /// Body height on the previous tick (for the climb rate), if any.
     pub last_y: Option<f32>,
+    /// The time step the follow factors (bank, pitch) were computed for, and the factors.
+    pub factors: (f32, [f32; 2]),
 }
 
 /// One tick's flight motion.
@@ -186,16 +188,20 @@ fn follow(dt: f32, tau: f32) -> f32 {
 pub fn tick(rig: &FlyRig, state: &mut FlyState, speed: f32, turn: f32, y: f32, dt: f32) -> FlyOut {
     let (freq, amp) = rig.stroke(speed);
     state.phase = (state.phase + freq * dt).fract();
+    if state.factors.0 != dt {
+        state.factors = (dt, [follow(dt, 0.2), follow(dt, 0.3)]);
+    }
+    let [f_bank, f_pitch] = state.factors.1;
     let u = (speed / rig.cruise_speed).clamp(0.0, 1.0);
     let slow = 1.0 - u;
     // Coordinated bank: tan φ = v·ω/g; positive turn (left) drops the left wing.
     let want_bank = -(speed * turn / G).atan();
-    state.bank += (want_bank - state.bank) * follow(dt, 0.2);
+    state.bank += (want_bank - state.bank) * f_bank;
     let climb = state.last_y.map_or(0.0, |l| (y - l) / dt);
     state.last_y = Some(y);
-    let path = -climb.atan2(speed.max(0.3 * rig.cruise_speed));
+    let path = if climb == 0.0 { 0.0 } else { -climb.atan2(speed.max(0.3 * rig.cruise_speed)) };
     let want_pitch = path - if rig.buzzing { 0.0 } else { 0.35 * slow };
-    state.pitch += (want_pitch - state.pitch) * follow(dt, 0.3);
+    state.pitch += (want_pitch - state.pitch) * f_pitch;
     let theta = TAU * state.phase;
     let (s, c) = theta.sin_cos();
     let (flap, sweep, bob, period) = if rig.buzzing {

@@ -99,6 +99,8 @@ pub struct Segment {
     /// The spine's length from its first joint to the bone's middle, over the spine's
     /// length (for the C bend).
     pub along: f32,
+    /// The wave's phase lag at the middle, radians: `2π·s/λ`.
+    pub lag: f32,
 }
 
 /// What a swimmer's tick needs, computed once from the creature by [`SwimRig::new`].
@@ -161,7 +163,8 @@ impl SwimRig {
                 let mid = 0.5 * (w[0] + w[1]) / length;
                 let (env, env_slope) = mode.envelope(mid);
                 let along = (0.5 * (w[0] + w[1]) - stations[0]) / span;
-                Segment { mid, env, env_slope, along }
+                let lag = TAU * mid / mode.wavelength();
+                Segment { mid, env, env_slope, along, lag }
             })
             .collect();
         let x0 = stations[0] / length;
@@ -223,6 +226,9 @@ pub struct SwimState {
     pub burst: f32,
     /// Bank, radians (positive rolls the left side up).
     pub bank: f32,
+    /// The time step the follow factors were computed for, and the factors: the fast
+    /// start's rise and fall, the C bend, the bank.
+    pub factors: (f32, [f32; 4]),
 }
 
 /// One tick's swimming motion.
@@ -243,6 +249,17 @@ pub struct SwimOut {
     pub freq: f32,
     /// Tail tip amplitude, peak to peak, metres.
     pub amp: f32,
+}
+
+/// `atan(x)`: a degree-9 odd polynomial within 2e-5 radians for `|x| ≤ 1` (Abramowitz &
+/// Stegun 4.4.49's form; the body wave's slopes stay under 1), the library's beyond.
+#[inline]
+fn atan(x: f32) -> f32 {
+    if x.abs() > 1.0 {
+        return x.atan();
+    }
+    let x2 = x * x;
+    x * (0.999_866 + x2 * (-0.330_299_5 + x2 * (0.180_141 + x2 * (-0.085_133 + x2 * 0.020_835_1))))
 }
 
 /// Follow factor of a first-order lag of `tau` seconds over `dt`.
@@ -266,28 +283,33 @@ pub fn tick(
     let (f0, a0) = rig.stroke(speed);
     // A fast start: while the speed lags what is asked by more than a fifth of cruise, beat
     // up to 60% faster and 30% wider.
+    if state.factors.0 != dt {
+        state.factors = (dt, [follow(dt, 0.05), follow(dt, 0.3), follow(dt, 0.2), follow(dt, 0.25)]);
+    }
+    let [f_rise, f_fall, f_bend, f_bank] = state.factors.1;
     let lag = ((want - speed) / rig.cruise_speed - 0.2).clamp(0.0, 1.0);
-    state.burst += (lag - state.burst) * follow(dt, if lag > state.burst { 0.05 } else { 0.3 });
+    state.burst += (lag - state.burst) * if lag > state.burst { f_rise } else { f_fall };
     let freq = f0 * (1.0 + 0.6 * state.burst);
     let amp = (a0 * (1.0 + 0.3 * state.burst)).min(1.15 * rig.cruise_amp);
     state.phase = (state.phase + freq * dt).fract();
     // The C bend: the path's curvature over the body (speed at least a third of cruise), eased.
     let u = speed.max(rig.cruise_speed / 3.0);
     let want_bend = (turn * rig.length / u).clamp(-1.0, 1.0);
-    state.bend += (want_bend - state.bend) * follow(dt, 0.2);
-    let want_bank = -(speed * turn / G).atan() / 3.0;
-    state.bank += (want_bank - state.bank) * follow(dt, 0.25);
+    state.bend += (want_bend - state.bend) * f_bend;
+    let want_bank = if turn == 0.0 { 0.0 } else { -(speed * turn / G).atan() / 3.0 };
+    state.bank += (want_bank - state.bank) * f_bank;
 
     let a = 0.5 * amp * rig.gain;
     let k = TAU / rig.wavelength;
     let theta0 = TAU * state.phase;
+    let (a_s, a_c) = (a / rig.length, a * k);
     let mut prev = 0.0f32;
     for (seg, out) in rig.segments.iter().zip(angles.iter_mut()) {
-        let (s, c) = (theta0 - k * seg.mid * rig.length).sin_cos();
+        let (s, c) = (theta0 - seg.lag).sin_cos();
         // dy/ds = a·(E'(x)/L·sin θ − E(x)·k·cos θ).
-        let slope = a * (seg.env_slope / rig.length * s - seg.env * k * c);
+        let slope = a_s * seg.env_slope * s - a_c * seg.env * c;
         // World heading of the bone (relative to the root): along the wave, and around the C.
-        let yaw = -slope.atan() - state.bend * seg.along;
+        let yaw = -atan(slope) - state.bend * seg.along;
         *out = yaw - prev;
         prev = yaw;
     }
@@ -413,6 +435,14 @@ mod tests {
             out = tick(&r, &mut st, 0.2, 2.0 * r.cruise_speed, 0.0, 1.0 / 60.0, &mut angles);
         }
         assert!(out.freq > 1.3 * steady.freq && out.amp > steady.amp);
+    }
+
+    #[test]
+    fn the_fast_arc_tangent_is_within_two_hundred_thousandths_of_a_radian() {
+        for i in -2000..=2000 {
+            let x = i as f32 / 1000.0;
+            assert!((atan(x) - x.atan()).abs() < 2e-5, "{x}: {} vs {}", atan(x), x.atan());
+        }
     }
 
     #[test]
