@@ -56,7 +56,7 @@ pub fn cruise_speed(m: f32, s: f32) -> f32 {
     (2.0 * m * G / (AIR_DENSITY * s * CRUISE_LIFT)).sqrt()
 }
 
-/// What a flyer's tick needs, computed once by [`FlyRig::new`].
+/// What a flyer's tick needs, computed once by [`FlyRig::flapping`] or [`FlyRig::buzzing`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FlyRig {
     /// Wings buzz (fast, rigid, hovering) rather than flap.
