@@ -31,6 +31,10 @@ fn main() {
             (0u32, 0u32, 0u32, 0u32, 0u32, 0u32, 0u32, 0u32);
         let mut flappers = 0u32;
         let mut sts = Vec::new();
+        // Frequencies (Hz) and speeds (body lengths a second) in the moving clip; swimmers'
+        // modes.
+        let (mut freqs, mut speeds) = (Vec::new(), Vec::new());
+        let mut modes = std::collections::BTreeMap::new();
         let mut worst_turn = (0.0f32, 0u64, String::new());
         let mut worst_bank = (0.0f32, 0u64);
         for seed in 0..seeds {
@@ -51,7 +55,12 @@ fn main() {
             }
             let m = figs.iter().find(|f| f.name == moving).expect("a moving clip");
             let counts = kind == Kind::Swimming || !c.motion.buzzing;
+            if let Some(r) = &c.motion.swim {
+                *modes.entry(format!("{:?}", r.mode)).or_insert(0u32) += 1;
+            }
             if counts {
+                freqs.push(m.freq);
+                speeds.push(m.speed / c.body_length);
                 flappers += 1;
                 sts.push(m.strouhal);
                 st_ok += u32::from((0.2..=0.4).contains(&m.strouhal));
@@ -80,7 +89,13 @@ fn main() {
             body_ok += u32::from(figs.iter().all(|f| f.through_body == 0));
         }
         sts.sort_by(f32::total_cmp);
+        freqs.sort_by(f32::total_cmp);
+        speeds.sort_by(f32::total_cmp);
         let q = |p: f32| sts.get(((sts.len() as f32 - 1.0) * p) as usize).copied().unwrap_or(0.0);
+        let range = |v: &[f32]| {
+            let at = |p: f32| v.get(((v.len() as f32 - 1.0) * p) as usize).copied().unwrap_or(0.0);
+            format!("{:.2}–{:.2} (median {:.2})", at(0.0), at(1.0), at(0.5))
+        };
         let pct = |k: u32, of: u32| 100.0 * f64::from(k) / f64::from(of.max(1));
         println!("{kind}: {n} seeds");
         println!(
@@ -92,7 +107,9 @@ fn main() {
             q(0.95),
             q(1.0)
         );
+        println!("  `{moving}` frequency {} Hz, speed {} L/s", range(&freqs), range(&speeds));
         if kind == Kind::Swimming {
+            println!("  modes: {modes:?}");
             println!("  tail-tip amplitude 0.15–0.25 L: {:.2}%", pct(amp_ok, n));
             println!("  wave phase lag monotonic head to tail: {:.2}%", pct(phase_ok, n));
         } else {
