@@ -25,6 +25,8 @@ pub(crate) struct Assembly {
     pub weights: Vec<[f32; INFLUENCES]>,
     pub parts: Vec<Part>,
     pub limbs: Vec<Limb>,
+    /// A colour for each triangle that its part painted itself.
+    pub paint: Vec<Option<[f32; 3]>>,
 }
 
 impl Assembly {
@@ -36,6 +38,11 @@ impl Assembly {
         self.triangles.extend(mesh.triangles.iter().map(|t| t.map(|i| i + v0 as u32)));
         self.joints.extend_from_slice(&mesh.joints);
         self.weights.extend_from_slice(&mesh.weights);
+        if mesh.colours.len() == mesh.triangles.len() {
+            self.paint.extend(mesh.colours.iter().map(|c| Some(*c)));
+        } else {
+            self.paint.extend(std::iter::repeat_n(None, mesh.triangles.len()));
+        }
         self.parts.push(Part { name, anchor, vertices: v0..self.positions.len(), triangles: t0..self.triangles.len() });
         self.parts.len() - 1
     }

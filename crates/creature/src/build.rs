@@ -9,9 +9,9 @@ use crate::attach::Station;
 use crate::attach::walking::Fixes;
 use crate::body::base;
 use crate::body::ffd::{self, CREATURE_DEGREE, Lattice};
-use crate::body::head;
 use crate::creature::{Creature, LimbKind, Mesh, Motion, Part};
 use crate::genome::{Genome, GenomeError, Kind};
+use crate::head;
 use crate::limb_genes::Limbs;
 use crate::parts::PartMesh;
 use crate::rig::autorig::{self, SPINE_INSET};
@@ -25,6 +25,13 @@ pub const BASE_SPEED: f32 = 1.0;
 
 /// Largest total bend of the neck or the tail; each bone may bend `2 × MAX_CHAIN_BEND / bones`.
 pub const MAX_CHAIN_BEND_DEG: f32 = 100.0;
+
+/// The furthest a neck bends down, as a fraction of the per-bone limit (the genome's
+/// `neck_bend` below `-NECK_DOWN` acts as `-NECK_DOWN`).
+pub const NECK_DOWN: f32 = 0.35;
+
+/// A standing walker's cranium centre clears its shoulders by this much, in body lengths.
+const HEAD_ABOVE: f32 = 0.005;
 
 /// Skin falloff: distances below this fraction of the body length count as "on the bone".
 const SKIN_FALLOFF: f32 = 0.03;
@@ -100,16 +107,60 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         p.iter().map(|v| skin::weigh(*v, &rig.bones, falloff)).unzip();
     let straight_body = p.clone();
 
-    // 4.1.4: bend neck and tail through the rig, then bake the bent pose as the rest pose.
+    // The head's size: length from the body (allometry), width bounded by the neck's base
+    // and the body.
+    let c = n / 2;
+    let neck_width = if c >= 1 && hip_widths[c - 1] > 0.0 {
+        hip_widths[c - 1]
+    } else {
+        hip_widths.iter().copied().fold(0.0, f32::max)
+    };
+    let body_width = hip_widths.iter().copied().fold(0.0, f32::max);
+    let beak = matches!(&g.limbs, Limbs::Flying(f) if !f.wing.buzzing());
+    let insect = matches!(&g.limbs, Limbs::Flying(f) if f.wing.buzzing());
+    let head_size = head::HeadSize::new(&g.head, g.head_size, beak, insect, length, neck_width, body_width);
+
+    // 4.1.4: bend neck and tail through the rig, then bake the bent pose as the rest pose. A
+    // standing walker's neck bends up as far as it must to carry the head's centre no lower
+    // than the highest side socket of the body's front half (its shoulders), unless it grazes.
     let mut skeleton = rig.skeleton.clone();
     let per_bone = (2.0 * MAX_CHAIN_BEND_DEG / n as f32).to_radians();
+    let straight = rig.skeleton.rest_model();
+    let straight_sockets = sockets.clone();
+    let neck_tip = |skeleton: &crate::Skeleton| {
+        let bent = skeleton.rest_model();
+        let tip = *rig.neck.last().expect("centre-rooted rigs have a neck");
+        let m = bent[tip] * straight[tip].inverse();
+        let frame =
+            head::HeadFrame::facing(m.transform_point3(rig.points[0]), m.transform_vector3((front - back).normalize()));
+        let shoulder = straight_sockets
+            .iter()
+            .filter(|s| s.side != crate::Side::Top && s.spine_index <= c)
+            .map(|s| (bent[s.joint] * straight[s.joint].inverse()).transform_point3(s.position).y)
+            .fold(f32::MIN, f32::max);
+        (frame, shoulder)
+    };
+    // A neck bends down no further than [`NECK_DOWN`] of the limit, so that even a grazer's
+    // head stays ahead of its front legs.
+    let mut neck_bend = g.neck_bend.max(-NECK_DOWN);
     for &j in &rig.neck {
-        skeleton.rest[j].rotation = Quat::from_rotation_x(-g.neck_bend * per_bone);
+        skeleton.rest[j].rotation = Quat::from_rotation_x(-neck_bend * per_bone);
+    }
+    if kind == Kind::Walking && !g.head.grazes() {
+        loop {
+            let (frame, shoulder) = neck_tip(&skeleton);
+            if frame.at(head_size.cranium_centre()).y >= shoulder + HEAD_ABOVE * length || neck_bend >= 1.0 {
+                break;
+            }
+            neck_bend = (neck_bend + 0.05).min(1.0);
+            for &j in &rig.neck {
+                skeleton.rest[j].rotation = Quat::from_rotation_x(-neck_bend * per_bone);
+            }
+        }
     }
     for &j in &rig.tail {
         skeleton.rest[j].rotation = Quat::from_rotation_x(g.tail_bend * per_bone);
     }
-    let straight = rig.skeleton.rest_model();
     let bent = skeleton.rest_model();
     let skin_mats: Vec<Affine3A> = bent.iter().zip(&straight).map(|(b, s)| *b * s.inverse()).collect();
     for (v, (j, w)) in p.iter_mut().zip(joints.iter().zip(&weights)) {
@@ -130,32 +181,77 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         weights: Vec::new(),
         parts: Vec::new(),
         limbs: Vec::new(),
+        paint: Vec::new(),
     };
-    asm.add_part("body".into(), PartMesh { positions: p, triangles: tris, joints, weights }, None);
+    asm.add_part("body".into(), PartMesh { positions: p, triangles: tris, joints, weights, colours: Vec::new() }, None);
 
-    // The spherical head at the neck tip, sized from the second neck bone's socket width.
-    if kind.centre_rooted() {
-        let c = n / 2;
+    // The head: a procedural head at the neck tip, or a fish head on the body's front.
+    let pal = g.palette;
+    let colours = head::HeadColours {
+        skin: lerp3(pal.back, pal.accent, 0.12),
+        jaw: pal.belly,
+        dark: lerp3(pal.back, [0.02; 3], 0.8),
+        accent: lerp3(pal.accent, pal.back, 0.3),
+    };
+    let mut head_parts = Vec::new();
+    let (head_info, eyes) = if kind.centre_rooted() {
         let tip = *rig.neck.last().expect("centre-rooted rigs have a neck");
-        let tip_pos = skin_mats[tip].transform_point3(rig.points[0]);
-        let dir = skin_mats[tip].transform_vector3((front - back).normalize());
-        let width = if c >= 2 && hip_widths[c - 2] > 0.0 {
-            hip_widths[c - 2]
-        } else {
-            hip_widths.iter().copied().fold(0.0, f32::max)
+        let (mut frame, _) = neck_tip(&asm.skeleton);
+        // The shoulders from the sockets as they sit on the bent skin.
+        let shoulder = sockets
+            .iter()
+            .filter(|s| s.side != crate::Side::Top && s.spine_index <= c)
+            .map(|s| s.position.y)
+            .fold(f32::MIN, f32::max);
+        // A head sunk in a bulging chest moves forward out of it.
+        let (body_p, body_t) = (&asm.positions[..], &asm.triangles[..]);
+        let inside = |frame: &head::HeadFrame| {
+            let cc = head_size.cranium_centre();
+            crate::geometry::contains(frame.at(cc), body_p, body_t)
+                || head::eye_places(&g.head, kind, beak, &head_size, frame)
+                    .iter()
+                    .any(|(c, r, d)| !head::seen(*c + *d * (1.1 * r), d.x.signum(), body_p, body_t, 4.0 * length))
         };
-        let radius = 0.42 * width * g.head_size;
-        let centre = tip_pos + dir * (0.35 * radius);
-        let head_joint = asm.skeleton.push_at(&mut asm.model, "head", tip, centre);
-        let (hp, ht) = head::sphere(centre, dir, radius);
-        let count = hp.len();
-        let head = PartMesh {
-            positions: hp,
-            triangles: ht,
-            joints: vec![[head_joint as u16, 0, 0, 0]; count],
-            weights: vec![[1.0, 0.0, 0.0, 0.0]; count],
+        for _ in 0..60 {
+            if !inside(&frame) {
+                break;
+            }
+            frame.origin += frame.forward * (0.01 * length);
+        }
+        // A neck bent all it may and still too low lifts the head on its tip.
+        if kind == Kind::Walking && !g.head.grazes() {
+            let short = shoulder + HEAD_ABOVE * length - frame.at(head_size.cranium_centre()).y;
+            frame.origin.y += short.max(0.0);
+        }
+        let built = head::grow(
+            &g.head,
+            kind,
+            beak,
+            &head_size,
+            &frame,
+            tip,
+            &mut asm.skeleton,
+            &mut asm.model,
+            &colours,
+            &mut head_parts,
+        );
+        let info = crate::HeadInfo {
+            joint: built.head.expect("walkers and flyers have a head joint"),
+            jaw: built.jaw,
+            length: head_size.length,
+            width: head_size.width,
+            neck_width,
+            centre: frame.at(head_size.cranium_centre()),
+            shoulder,
+            grazes: g.head.grazes(),
         };
-        asm.add_part("head".into(), head, Some(tip_pos));
+        (Some((info, frame.origin)), built.eyes)
+    } else {
+        (None, Vec::new())
+    };
+    for (name, mesh) in head_parts {
+        let anchor = if name == "head" { head_info.as_ref().map(|h| h.1) } else { None };
+        asm.add_part(name, mesh, anchor);
     }
 
     // Ride height: the belly clears the ground by the genome's gap, raised if the bend or the
@@ -203,13 +299,43 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             None
         }
     };
+    // A fish head goes on the body's front once the fins that could hide its eyes are on.
+    let eyes = if kind.centre_rooted() {
+        eyes
+    } else {
+        let (bp, bt) = (asm.positions.clone(), asm.triangles.clone());
+        let body = &asm.parts[0];
+        let fish = head::FishBody {
+            positions: &bp[body.vertices.clone()],
+            triangles: &bt[body.triangles.clone()],
+            nose: bp[head_vertex],
+            length,
+            occluders: (&bp, &bt),
+        };
+        let skin_at = |v: Vec3| skin::weigh(v, &rig.bones, falloff);
+        let mut fish_parts = Vec::new();
+        let built = head::grow_fish(
+            &g.head,
+            &fish,
+            rig.spine[0],
+            &mut asm.skeleton,
+            &mut asm.model,
+            &colours,
+            &skin_at,
+            &mut fish_parts,
+        );
+        for (name, mesh) in fish_parts {
+            asm.add_part(name, mesh, None);
+        }
+        built.eyes
+    };
     if !matches!(kind, Kind::Walking) {
         // Hanging legs and fins may reach lower than the body: lift the creature over them.
         let lowest = asm.positions.iter().map(|v| v.y).fold(f32::MAX, f32::min);
         ride = ride.max(-lowest + 0.002 * length);
     }
 
-    let face_colors = colour_faces(g, &straight_body, &asm.positions, &asm.triangles, &asm.parts);
+    let face_colors = colour_faces(g, &straight_body, &asm.positions, &asm.triangles, &asm.parts, &asm.paint);
 
     // Scale and place on the ground: model = scale × (body + ride height).
     let s = g.scale;
@@ -292,6 +418,15 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         scale: s,
         speed,
         motion,
+        head: head_info.map(|(h, _)| crate::HeadInfo {
+            length: h.length * s,
+            width: h.width * s,
+            neck_width: h.neck_width * s,
+            centre: place(h.centre),
+            shoulder: s * (h.shoulder + ride),
+            ..h
+        }),
+        eyes: eyes.into_iter().map(|(c, r, d)| crate::Eye { centre: place(c), radius: r * s, direction: d }).collect(),
     }
 }
 
@@ -339,7 +474,14 @@ fn lerp3(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {
 /// the back, a little per-face variation for the faceted look. The head shades the same way,
 /// tinted towards the accent; legs and arms are a darker back colour, wings a pale accent,
 /// fins the accent.
-fn colour_faces(g: &Genome, straight: &[Vec3], bent: &[Vec3], tris: &[[u32; 3]], parts: &[Part]) -> Vec<[f32; 3]> {
+fn colour_faces(
+    g: &Genome,
+    straight: &[Vec3],
+    bent: &[Vec3],
+    tris: &[[u32; 3]],
+    parts: &[Part],
+    paint: &[Option<[f32; 3]>],
+) -> Vec<[f32; 3]> {
     let pal = g.palette;
     let centroid = |p: &[Vec3], t: &[u32; 3]| (p[t[0] as usize] + p[t[1] as usize] + p[t[2] as usize]) / 3.0;
     let mut out = vec![[0.0; 3]; tris.len()];
@@ -352,27 +494,31 @@ fn colour_faces(g: &Genome, straight: &[Vec3], bent: &[Vec3], tris: &[[u32; 3]],
         let size = (hi - lo).max(Vec3::splat(1e-6));
         for i in part.triangles.clone() {
             let t = &tris[i];
-            let c = match part.name.as_str() {
-                "body" => {
-                    let cs = centroid(straight, t);
-                    let up = ((cs.y - lo.y) / size.y).clamp(0.0, 1.0);
-                    let u = (cs.z - lo.z) / size.z;
-                    if g.stripes > 0 && up > 0.55 && (u * f32::from(g.stripes) + 0.25).fract() < 0.3 {
-                        pal.accent
-                    } else {
-                        lerp3(pal.belly, pal.back, smoothstep(0.2, 0.6, up))
+            let c = if let Some(c) = paint[i] {
+                c
+            } else {
+                match part.name.as_str() {
+                    "body" => {
+                        let cs = centroid(straight, t);
+                        let up = ((cs.y - lo.y) / size.y).clamp(0.0, 1.0);
+                        let u = (cs.z - lo.z) / size.z;
+                        if g.stripes > 0 && up > 0.55 && (u * f32::from(g.stripes) + 0.25).fract() < 0.3 {
+                            pal.accent
+                        } else {
+                            lerp3(pal.belly, pal.back, smoothstep(0.2, 0.6, up))
+                        }
                     }
+                    "head" => {
+                        let up = ((centroid(bent, t).y - lo.y) / size.y).clamp(0.0, 1.0);
+                        lerp3(lerp3(pal.belly, pal.back, smoothstep(0.15, 0.55, up)), pal.accent, 0.15)
+                    }
+                    name if name.starts_with("leg") || name.starts_with("arm") => {
+                        let up = ((centroid(bent, t).y - lo.y) / size.y).clamp(0.0, 1.0);
+                        pal.back.map(|x| x * (0.55 + 0.25 * up))
+                    }
+                    name if name.starts_with("wing") => lerp3(pal.accent, pal.belly, 0.45),
+                    _ => lerp3(pal.accent, pal.back, 0.25),
                 }
-                "head" => {
-                    let up = ((centroid(bent, t).y - lo.y) / size.y).clamp(0.0, 1.0);
-                    lerp3(lerp3(pal.belly, pal.back, smoothstep(0.15, 0.55, up)), pal.accent, 0.15)
-                }
-                name if name.starts_with("leg") || name.starts_with("arm") => {
-                    let up = ((centroid(bent, t).y - lo.y) / size.y).clamp(0.0, 1.0);
-                    pal.back.map(|x| x * (0.55 + 0.25 * up))
-                }
-                name if name.starts_with("wing") => lerp3(pal.accent, pal.belly, 0.45),
-                _ => lerp3(pal.accent, pal.back, 0.25),
             };
             // A deterministic hash of the face index gives ±4% shade.
             let h = ((i as u32).wrapping_mul(2_654_435_761) >> 16) as f32 / 65_536.0;

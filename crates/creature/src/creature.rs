@@ -179,6 +179,42 @@ pub struct Creature {
     pub speed: f32,
     /// What the animator needs, computed here so that a tick reads no genome and no names.
     pub motion: Motion,
+    /// The head's size and place (walkers and flyers; fish heads are the body's front).
+    pub head: Option<HeadInfo>,
+    /// The eyes, left first.
+    pub eyes: Vec<Eye>,
+}
+
+/// A head's measures, model space at rest.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeadInfo {
+    /// Joint `head`.
+    pub joint: usize,
+    /// Joint `jaw`.
+    pub jaw: usize,
+    /// Back of the cranium to the tip of the snout or beak, metres.
+    pub length: f32,
+    /// Cranium width, metres.
+    pub width: f32,
+    /// Width of the neck's base (the body's width at the first neck bone), metres.
+    pub neck_width: f32,
+    /// Cranium centre.
+    pub centre: Vec3,
+    /// The highest side socket of the body's front half (the shoulders' height bound), `y`.
+    pub shoulder: f32,
+    /// Whether the genome lets the head hang below the shoulders (grazing).
+    pub grazes: bool,
+}
+
+/// One eye, model space at rest.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Eye {
+    /// Centre of the eyeball.
+    pub centre: Vec3,
+    /// Eyeball radius.
+    pub radius: f32,
+    /// Unit direction it looks in (through the pupil).
+    pub direction: Vec3,
 }
 
 /// Motion data of a creature, computed by [`crate::build()`].

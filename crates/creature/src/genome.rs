@@ -161,6 +161,9 @@ pub struct Genome {
     /// How it walks, for walkers (ignored by other kinds).
     #[serde(default)]
     pub gait: GaitGenes,
+    /// The head's shape, eyes and ornaments.
+    #[serde(default)]
+    pub head: crate::head::HeadGenes,
 }
 
 /// A gene out of range, or an input that cannot be read as a genome.
@@ -501,6 +504,9 @@ impl Genome {
         // Gait genes come from a stream of their own, so adding them changed no other gene.
         let mut gait_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(17) ^ 0x6761_6974);
         let gait = GaitGenes { hop: gait_rng.random(), bound: gait_rng.random(), lead: gait_rng.random() };
+        // So do the head genes.
+        let mut head_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(23) ^ 0x6865_6164);
+        let head = crate::head::HeadGenes::sample(kind, &mut head_rng);
 
         Genome {
             version: GENOME_VERSION,
@@ -521,6 +527,7 @@ impl Genome {
             stripes,
             limbs,
             gait,
+            head,
         }
     }
 
@@ -581,6 +588,7 @@ impl Genome {
         check("gait.hop", self.gait.hop, 0.0, 1.0)?;
         check("gait.bound", self.gait.bound, 0.0, 1.0)?;
         check("gait.lead", self.gait.lead, 0.0, 1.0)?;
+        self.head.validate()?;
         self.limbs.validate(self.kind)
     }
 

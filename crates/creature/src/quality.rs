@@ -117,7 +117,7 @@ impl Check {
 }
 
 /// Names of the checks [`audit`] runs, in its order.
-pub const CHECKS: [&str; 9] = [
+pub const CHECKS: [&str; 12] = [
     "finite",
     "ground",
     "part_roots",
@@ -127,7 +127,69 @@ pub const CHECKS: [&str; 9] = [
     "reach",
     "knee_height",
     "limb_fold",
+    "head_size",
+    "head_height",
+    "eyes_visible",
 ];
+
+/// How far a head is inside its allometric bounds: length within
+/// [`crate::head::LENGTH_RANGE`] of the body length, width at most
+/// [`crate::head::WIDTH_FACTOR`] times the neck's base, as a fraction of body length
+/// (infinite for fish, whose head is the body's front).
+#[must_use]
+pub fn head_size_margin(c: &Creature) -> f32 {
+    let Some(h) = &c.head else { return f32::INFINITY };
+    let (lo, hi) = crate::head::LENGTH_RANGE;
+    let l = c.body_length;
+    (h.length / l - lo).min(hi - h.length / l).min((crate::head::WIDTH_FACTOR * h.neck_width - h.width) / l)
+}
+
+/// How far a standing walker's cranium centre is above its shoulders (the highest side socket
+/// of the body's front half, where front legs hang), as a fraction of body length; infinite
+/// for other kinds and grazers.
+#[must_use]
+pub fn head_height_margin(c: &Creature) -> f32 {
+    let Some(h) = &c.head else { return f32::INFINITY };
+    if c.kind() != crate::Kind::Walking || h.grazes {
+        return f32::INFINITY;
+    }
+    let centre = c.spine.len() / 2;
+    let shoulder = c
+        .sockets
+        .iter()
+        .filter(|s| s.side != crate::Side::Top && s.spine_index <= centre)
+        .map(|s| s.position.y)
+        .fold(f32::MIN, f32::max);
+    (h.centre.y - shoulder) / c.body_length
+}
+
+/// Whether every eye can be seen: a ray from a camera at the eye's side or from one in front
+/// (looking along the body's axis) reaches the front of its pupil without meeting any other
+/// part. Returns the number of eyes hidden from both (0 passes).
+#[must_use]
+pub fn hidden_eyes(c: &Creature) -> usize {
+    let m = &c.mesh;
+    let own: Vec<std::ops::Range<usize>> =
+        c.parts.iter().filter(|p| p.name.starts_with("eye_")).map(|p| p.triangles.clone()).collect();
+    let far = 4.0 * c.body_length;
+    let blocked = |q: Vec3, cam: Vec3| {
+        let from = q + cam * far;
+        m.triangles.iter().enumerate().any(|(i, t)| {
+            if own.iter().any(|r| r.contains(&i)) {
+                return false;
+            }
+            let [a, b, d] = t.map(|k| m.positions[k as usize]);
+            geometry::ray_triangle(from, -cam, a, b, d).is_some_and(|t| t < far - 1e-4 * c.body_length)
+        })
+    };
+    c.eyes
+        .iter()
+        .filter(|e| {
+            let q = e.centre + e.direction * (1.1 * e.radius);
+            blocked(q, Vec3::X * e.direction.x.signum()) && blocked(q, Vec3::Z)
+        })
+        .count()
+}
 
 /// Centre of mass of the whole mesh, from the volume of its closed parts.
 #[must_use]
@@ -259,7 +321,7 @@ pub fn worst_root_offset(c: &Creature) -> f32 {
 /// Every believability check of one creature at rest. Checks that do not apply to its kind
 /// (balance for a fish) pass with an infinite margin.
 #[must_use]
-pub fn audit(c: &Creature) -> [Check; 9] {
+pub fn audit(c: &Creature) -> [Check; 12] {
     let walker = c.kind() == crate::Kind::Walking;
     let na = f32::INFINITY;
     let finite = if all_finite(c) { na } else { -1.0 };
@@ -277,6 +339,9 @@ pub fn audit(c: &Creature) -> [Check; 9] {
         Check { name: CHECKS[6], margin: if walker { or_na(reach_margin(c)) } else { na } },
         Check { name: CHECKS[7], margin: knee_margin(c) },
         Check { name: CHECKS[8], margin: fold_margin(c) },
+        Check { name: CHECKS[9], margin: head_size_margin(c) },
+        Check { name: CHECKS[10], margin: head_height_margin(c) },
+        Check { name: CHECKS[11], margin: if hidden_eyes(c) == 0 { na } else { -(hidden_eyes(c) as f32) } },
     ]
 }
 

@@ -5,7 +5,7 @@ use creature::genome::GaitGenes;
 use creature::limb_genes::{
     DorsalStyle, Fin, FlyGenes, Knee, LegGenes, PectoralStyle, SwimGenes, TailStyle, WalkGenes, WingStyle,
 };
-use creature::{BaseBody, Genome, Kind, Limbs, Palette, quality};
+use creature::{BaseBody, Genome, HeadGenes, Kind, Limbs, Palette, quality};
 use proptest::prelude::*;
 use proptest::sample::select;
 
@@ -83,6 +83,32 @@ pub fn limbs(kind: Kind) -> BoxedStrategy<Limbs> {
     }
 }
 
+/// Head genes, every one over its accepted range.
+fn head() -> impl Strategy<Value = HeadGenes> {
+    (proptest::array::uniform16(gene(0.0, 1.0)), gene3(0.0, 1.0), gene3(0.0, 1.0), gene3(0.0, 1.0)).prop_map(
+        |(u, eye, pupil, keratin)| HeadGenes {
+            snout: u[0],
+            taper: u[1],
+            jaw: u[2],
+            dome: u[3],
+            eye_size: u[4],
+            eye_front: u[5],
+            ears: u[6],
+            ear_size: u[7],
+            horns: u[8],
+            horn_length: u[9],
+            horn_curve: u[10],
+            horn_twist: u[11],
+            antennae: u[12],
+            crest: u[13],
+            graze: u[14],
+            eye,
+            pupil,
+            keratin,
+        },
+    )
+}
+
 /// A genome of `kind` drawn from the whole accepted space.
 pub fn genome_of(kind: Kind) -> impl Strategy<Value = Genome> {
     let body = (
@@ -98,6 +124,7 @@ pub fn genome_of(kind: Kind) -> impl Strategy<Value = Genome> {
         (gene3(0.0, 1.0), gene3(0.0, 1.0), gene3(0.0, 1.0), 0..=8u8),
         limbs(kind),
         (gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0)),
+        head(),
     );
     (body, rest).prop_map(
         move |(
@@ -107,6 +134,7 @@ pub fn genome_of(kind: Kind) -> impl Strategy<Value = Genome> {
                 (back, belly, accent, stripes),
                 limbs,
                 (hop, bound, lead),
+                head,
             ),
         )| Genome {
             version: creature::genome::GENOME_VERSION,
@@ -127,6 +155,7 @@ pub fn genome_of(kind: Kind) -> impl Strategy<Value = Genome> {
             stripes,
             limbs,
             gait: GaitGenes { hop, bound, lead },
+            head,
         },
     )
 }

@@ -30,6 +30,8 @@ pub struct PartMesh {
     pub joints: Vec<[u16; INFLUENCES]>,
     /// Weights per vertex.
     pub weights: Vec<[f32; INFLUENCES]>,
+    /// One linear RGB colour per triangle, or empty for the part's default colouring.
+    pub colours: Vec<[f32; 3]>,
 }
 
 /// A rigid influence: all weight on one joint.
@@ -68,6 +70,53 @@ pub fn along_chain(chain: &[usize], s: f32) -> ([u16; INFLUENCES], [f32; INFLUEN
 }
 
 impl PartMesh {
+    /// Gives every triangle from `from` on the colour `c` (filling earlier ones with `fill`).
+    pub fn paint_from(&mut self, from: usize, c: [f32; 3], fill: [f32; 3]) {
+        self.colours.resize(from, fill);
+        self.colours.resize(self.triangles.len(), c);
+    }
+
+    /// A closed tube through `rings` (each the same number of points, in order around the
+    /// tube) capped by fans to `start` and `end`, every vertex with influences `skin`. The
+    /// triangles are wound outward whichever way the rings turn.
+    pub fn loft(&mut self, start: Vec3, rings: &[Vec<Vec3>], end: Vec3, skin: ([u16; INFLUENCES], [f32; INFLUENCES])) {
+        let t0 = self.triangles.len();
+        let m = rings[0].len();
+        let s = self.push(start, skin);
+        let ids: Vec<Vec<u32>> = rings.iter().map(|r| r.iter().map(|p| self.push(*p, skin)).collect()).collect();
+        let e = self.push(end, skin);
+        for i in 0..m {
+            let j = (i + 1) % m;
+            self.triangles.push([s, ids[0][j], ids[0][i]]);
+            for k in 0..rings.len() - 1 {
+                let (a, b) = (&ids[k], &ids[k + 1]);
+                self.triangles.push([a[i], a[j], b[j]]);
+                self.triangles.push([a[i], b[j], b[i]]);
+            }
+            self.triangles.push([e, ids[rings.len() - 1][i], ids[rings.len() - 1][j]]);
+        }
+        self.orient_from(t0);
+    }
+
+    /// Flips the triangles from `t0` on if they enclose a negative volume (wound inward).
+    pub fn orient_from(&mut self, t0: usize) {
+        let tris = &self.triangles[t0..];
+        let n = tris.len() as f32 * 3.0;
+        let c = tris.iter().flatten().map(|&i| self.positions[i as usize]).sum::<Vec3>() / n.max(1.0);
+        let vol: f32 = tris
+            .iter()
+            .map(|t| {
+                let [a, b, d] = t.map(|i| self.positions[i as usize] - c);
+                a.dot(b.cross(d))
+            })
+            .sum();
+        if vol < 0.0 {
+            for t in &mut self.triangles[t0..] {
+                t.swap(1, 2);
+            }
+        }
+    }
+
     fn push(&mut self, p: Vec3, skin: ([u16; INFLUENCES], [f32; INFLUENCES])) -> u32 {
         self.positions.push(p);
         self.joints.push(skin.0);
