@@ -38,6 +38,9 @@ enum Command {
         /// a device or FIFO such as /dev/null is written to directly.
         #[arg(long, short)]
         output: PathBuf,
+        /// Shading: lowpoly (flat facets) or smooth (smooth normals).
+        #[arg(long, default_value = "lowpoly")]
+        style: creature::Style,
     },
     /// Print the genome JSON of a kind and seed.
     Genome {
@@ -110,6 +113,9 @@ enum Command {
         /// Output directory (created if missing).
         #[arg(long, short)]
         out: PathBuf,
+        /// Shading: lowpoly (flat facets) or smooth (smooth normals).
+        #[arg(long, default_value = "lowpoly")]
+        style: creature::Style,
     },
 }
 
@@ -250,7 +256,7 @@ fn read_limited(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
 
 fn run(cmd: Command) -> Result<(), Failure> {
     match cmd {
-        Command::New { kind, seed, genome, output } => {
+        Command::New { kind, seed, genome, output, style } => {
             let genome = match genome {
                 Some(path) => read_genome(&path)?,
                 None => {
@@ -263,7 +269,8 @@ fn run(cmd: Command) -> Result<(), Failure> {
                 }
             };
             let c = creature::try_build(&genome).map_err(|e| e.to_string())?;
-            creature_gltf::write_glb(&c, &output).map_err(|e| e.to_string())?;
+            let options = creature_gltf::ExportOptions { style, ..Default::default() };
+            creature_gltf::write_glb_with(&c, &output, options).map_err(|e| e.to_string())?;
             emit(&format!("{}\n", one_line(&c, &output)))
         }
         Command::Genome { kind, seed } => emit(&format!("{}\n", Genome::sample(kind, seed).to_json())),
@@ -273,7 +280,7 @@ fn run(cmd: Command) -> Result<(), Failure> {
             let s = creature_gltf::read_summary(&bytes).map_err(|e| format!("{}: {e}", file.display()))?;
             emit(&inspect_text(&file, &s))
         }
-        Command::Batch { kind, count, start, out } => batch(kind, count, start, &out),
+        Command::Batch { kind, count, start, out, style } => batch(kind, count, start, &out, style),
         Command::Audit { kind, count, start, thesis, motion } => audit(kind, count, start, thesis, motion),
         Command::Bench { count } => bench(count),
         Command::Gait { kind, seed, speed, output } => {
@@ -380,7 +387,7 @@ fn inspect_text(file: &Path, s: &creature_gltf::Summary) -> String {
     o
 }
 
-fn batch(kind: Kind, count: u64, start: u64, out: &Path) -> Result<(), Failure> {
+fn batch(kind: Kind, count: u64, start: u64, out: &Path, style: creature::Style) -> Result<(), Failure> {
     last_seed(start, count)?;
     if out.exists() && !out.is_dir() {
         return Err(format!("cannot write to {}: it exists and is not a directory", out.display()).into());
@@ -395,7 +402,8 @@ fn batch(kind: Kind, count: u64, start: u64, out: &Path) -> Result<(), Failure> 
             let seed = start + i;
             let c = creature::try_build(&Genome::sample(kind, seed)).map_err(|e| format!("seed {seed}: {e}"))?;
             let name = format!("{kind}_{seed:06}.glb");
-            let r = creature_gltf::write_glb(&c, &out.join(&name)).map_err(|e| e.to_string());
+            let options = creature_gltf::ExportOptions { style, ..Default::default() };
+            let r = creature_gltf::write_glb_with(&c, &out.join(&name), options).map_err(|e| e.to_string());
             done.fetch_add(1, Ordering::Relaxed);
             bar.inc(1);
             r.map(|()| (seed, name))

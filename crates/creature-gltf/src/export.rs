@@ -75,11 +75,13 @@ pub struct ExportOptions {
     /// Bake and write the kind's clips (idle, move, turn left, turn right). The default is
     /// `true`.
     pub clips: bool,
+    /// Shading: flat facets (the default) or smooth normals.
+    pub style: creature::Style,
 }
 
 impl Default for ExportOptions {
     fn default() -> Self {
-        ExportOptions { clips: true }
+        ExportOptions { clips: true, style: creature::Style::Lowpoly }
     }
 }
 
@@ -101,7 +103,7 @@ pub fn to_glb_with(c: &Creature, options: ExportOptions) -> Vec<u8> {
     let mut col = Vec::with_capacity(n);
     let mut jnt = Vec::with_capacity(n * 4);
     let mut wgt = Vec::with_capacity(n * 4);
-    for k in m.corners() {
+    for k in m.styled_corners(options.style) {
         pos.push(k.position);
         nor.push(k.normal);
         col.push(k.colour);
@@ -352,4 +354,9 @@ fn temp_file(dir: &Path) -> std::io::Result<(std::path::PathBuf, std::fs::File)>
 /// Writes the creature as a `.glb` file, atomically (see [`to_glb`]).
 pub fn write_glb(c: &Creature, path: &Path) -> Result<(), ExportError> {
     write_atomic(path, &to_glb(c))
+}
+
+/// Writes the creature's `.glb` with the given options, as [`write_glb`] does.
+pub fn write_glb_with(c: &Creature, path: &Path, options: ExportOptions) -> Result<(), ExportError> {
+    write_atomic(path, &to_glb_with(c, options))
 }

@@ -20,5 +20,7 @@ pub mod bake;
 mod export;
 mod summary;
 
-pub use export::{EXTRAS_KEY, ExportError, ExportOptions, pack_glb, to_glb, to_glb_with, write_atomic, write_glb};
+pub use export::{
+    EXTRAS_KEY, ExportError, ExportOptions, pack_glb, to_glb, to_glb_with, write_atomic, write_glb, write_glb_with,
+};
 pub use summary::{MAX_ERROR_CHARS, Summary, read_summary};

@@ -176,3 +176,47 @@ fn write_is_atomic_and_reports_the_path() {
     assert_eq!(leftovers.len(), 1, "no temporary file left: {leftovers:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn smooth_style_shares_normals_at_vertices_and_keeps_the_geometry() {
+    use creature::Style;
+    for kind in Kind::ALL {
+        let c = creature::build(&Genome::sample(kind, 9));
+        let flat = creature_gltf::to_glb(&c);
+        let opts = creature_gltf::ExportOptions { style: Style::Smooth, ..Default::default() };
+        let smooth = creature_gltf::to_glb_with(&c, opts);
+        assert_ne!(flat, smooth);
+        let read = |bytes: &[u8]| {
+            let g = gltf::Gltf::from_slice(bytes).unwrap();
+            let blob = g.blob.clone().unwrap();
+            let prim = g.document.meshes().next().unwrap().primitives().next().unwrap();
+            let r = prim.reader(|_| Some(&blob));
+            let pos: Vec<Vec3> = r.read_positions().unwrap().map(Vec3::from).collect();
+            let nor: Vec<Vec3> = r.read_normals().unwrap().map(Vec3::from).collect();
+            (pos, nor)
+        };
+        let (fp, fnor) = read(&flat);
+        let (sp, snor) = read(&smooth);
+        assert_eq!(fp, sp, "{kind}: the style changes normals only");
+        // Unit normals, never facing more than the crease angle away from their face.
+        let crease = creature::creature::CREASE_DEG.to_radians().cos() - 1e-4;
+        let mut differ = 0;
+        for (f, s) in fnor.iter().zip(&snor) {
+            assert!((s.length() - 1.0).abs() < 1e-4);
+            assert!(s.dot(*f) >= crease, "{kind}: smooth normal past the crease");
+            differ += usize::from(s.dot(*f) < 0.9999);
+        }
+        assert!(differ > fnor.len() / 2, "{kind}: only {differ} of {} normals smoothed", fnor.len());
+        // Corners of one vertex share its normal where no crease splits them: the body's
+        // corners at each welded vertex agree.
+        let body = c.part("body").unwrap();
+        let mut at: std::collections::HashMap<u32, Vec<Vec3>> = Default::default();
+        for (t, tri) in c.mesh.triangles.iter().enumerate().take(body.triangles.end) {
+            for k in 0..3 {
+                at.entry(tri[k]).or_default().push(snor[3 * t + k]);
+            }
+        }
+        let shared = at.values().filter(|ns| ns.iter().all(|n| n.dot(ns[0]) > 0.9999)).count();
+        assert!(shared * 10 > at.len() * 8, "{kind}: {shared} of {} body vertices smooth", at.len());
+    }
+}

@@ -25,6 +25,50 @@ pub struct Mesh {
     pub weights: Vec<[f32; INFLUENCES]>,
 }
 
+/// How a mesh is shaded when it is drawn or exported.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Style {
+    /// Flat facets: every corner carries its face's normal (the default).
+    #[default]
+    Lowpoly,
+    /// Smooth shading: vertex normals averaged over the faces around each vertex, hard only
+    /// across creases sharper than [`CREASE_DEG`].
+    Smooth,
+}
+
+/// Faces meeting at more than this angle, in degrees, keep a hard edge in [`Style::Smooth`].
+pub const CREASE_DEG: f32 = 65.0;
+
+impl Style {
+    /// The lowercase name used on the command line.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Style::Lowpoly => "lowpoly",
+            Style::Smooth => "smooth",
+        }
+    }
+}
+
+impl std::fmt::Display for Style {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Style {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.to_ascii_lowercase().as_str() {
+            "lowpoly" | "low-poly" | "flat" => Ok(Style::Lowpoly),
+            "smooth" => Ok(Style::Smooth),
+            _ => Err(format!("unknown style `{}`; expected smooth or lowpoly", s.chars().take(40).collect::<String>())),
+        }
+    }
+}
+
 /// One corner of a triangle in the flat-shaded (unwelded) mesh, as exporters and engines
 /// draw it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -53,6 +97,43 @@ impl Mesh {
                 Corner { position: self.positions[i], normal, colour, joints: self.joints[i], weights: self.weights[i] }
             })
         })
+    }
+
+    /// Every triangle's three corners as [`Mesh::corners`] gives them, with normals for
+    /// `style`: the face's normal ([`Style::Lowpoly`]) or the vertex's smooth normal
+    /// ([`Style::Smooth`]: the area-weighted mean of the normals of the faces around it,
+    /// falling back to the face's normal across creases sharper than [`CREASE_DEG`]).
+    pub fn styled_corners(&self, style: Style) -> Vec<Corner> {
+        let mut out: Vec<Corner> = self.corners().collect();
+        if style == Style::Smooth {
+            let smooth = self.smooth_normals();
+            let crease = CREASE_DEG.to_radians().cos();
+            for (k, t) in out.chunks_mut(3).zip(&self.triangles) {
+                for (corner, &i) in k.iter_mut().zip(t) {
+                    let n = smooth[i as usize];
+                    if n.dot(corner.normal) >= crease {
+                        corner.normal = n;
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// One unit normal per vertex: the area-weighted mean of its faces' normals (`+y` where
+    /// they cancel out).
+    #[must_use]
+    pub fn smooth_normals(&self) -> Vec<Vec3> {
+        let mut n = vec![Vec3::ZERO; self.positions.len()];
+        for t in &self.triangles {
+            let [a, b, c] = t.map(|i| self.positions[i as usize]);
+            // The cross product's length is twice the area: area weighting for free.
+            let f = (b - a).cross(c - a);
+            for &i in t {
+                n[i as usize] += f;
+            }
+        }
+        n.into_iter().map(|v| v.try_normalize().unwrap_or(Vec3::Y)).collect()
     }
 
     /// Axis-aligned bounds `(min, max)`.

@@ -62,7 +62,7 @@ pub mod text;
 pub use anim::{Animator, Control, Pose};
 pub use body::BaseBody;
 pub use build::{build, try_build};
-pub use creature::{Corner, Creature, Eye, HeadInfo, Limb, LimbKind, Mesh, Motion, Part};
+pub use creature::{Corner, Creature, Eye, HeadInfo, Limb, LimbKind, Mesh, Motion, Part, Style};
 pub use genome::{Genome, GenomeError, Kind, Palette};
 pub use ground::{Flat, Ground, HeightField};
 pub use head::HeadGenes;
