@@ -122,7 +122,8 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
 
     // 4.1.4: bend neck and tail through the rig, then bake the bent pose as the rest pose. A
     // standing walker's neck bends up as far as it must to carry the head's centre no lower
-    // than the highest side socket of the body's front half (its shoulders), unless it grazes.
+    // than the highest side socket of the body's front half (its shoulders); a grazing head
+    // is a pose for the animator, not the rest shape.
     let mut skeleton = rig.skeleton.clone();
     let per_bone = (2.0 * MAX_CHAIN_BEND_DEG / n as f32).to_radians();
     let straight = rig.skeleton.rest_model();
@@ -146,7 +147,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     for &j in &rig.neck {
         skeleton.rest[j].rotation = Quat::from_rotation_x(-neck_bend * per_bone);
     }
-    if kind == Kind::Walking && !g.head.grazes() {
+    if kind == Kind::Walking {
         loop {
             let (frame, shoulder) = neck_tip(&skeleton);
             if frame.at(head_size.cranium_centre()).y >= shoulder + HEAD_ABOVE * length || neck_bend >= 1.0 {
@@ -193,8 +194,10 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         dark: lerp3(pal.back, [0.02; 3], 0.8),
         accent: lerp3(pal.accent, pal.back, 0.3),
     };
-    let mut head_parts = Vec::new();
-    let (head_info, eyes) = if kind.centre_rooted() {
+    // A walker's head goes on before its legs (its weight moves the centre of mass they are
+    // placed under); a flyer's after its wings and legs, so that it can move clear of them.
+    let grow_head = |asm: &mut Assembly| {
+        let mut head_parts = Vec::new();
         let tip = *rig.neck.last().expect("centre-rooted rigs have a neck");
         let (mut frame, _) = neck_tip(&asm.skeleton);
         // The shoulders from the sockets as they sit on the bent skin.
@@ -219,7 +222,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             frame.origin += frame.forward * (0.01 * length);
         }
         // A neck bent all it may and still too low lifts the head on its tip.
-        if kind == Kind::Walking && !g.head.grazes() {
+        if kind == Kind::Walking {
             let short = shoulder + HEAD_ABOVE * length - frame.at(head_size.cranium_centre()).y;
             frame.origin.y += short.max(0.0);
         }
@@ -243,15 +246,16 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             neck_width,
             centre: frame.at(head_size.cranium_centre()),
             shoulder,
-            grazes: g.head.grazes(),
         };
-        (Some((info, frame.origin)), built.eyes)
-    } else {
-        (None, Vec::new())
+        for (name, mesh) in head_parts {
+            let anchor = if name == "head" { Some(frame.origin) } else { None };
+            asm.add_part(name, mesh, anchor);
+        }
+        (Some(info), built.eyes)
     };
-    for (name, mesh) in head_parts {
-        let anchor = if name == "head" { head_info.as_ref().map(|h| h.1) } else { None };
-        asm.add_part(name, mesh, anchor);
+    let (mut head_info, mut eyes) = (None, Vec::new());
+    if kind == Kind::Walking {
+        (head_info, eyes) = grow_head(&mut asm);
     }
 
     // Ride height: the belly clears the ground by the genome's gap, raised if the bend or the
@@ -299,6 +303,9 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             None
         }
     };
+    if kind == Kind::Flying {
+        (head_info, eyes) = grow_head(&mut asm);
+    }
     // A fish head goes on the body's front once the fins that could hide its eyes are on.
     let eyes = if kind.centre_rooted() {
         eyes
@@ -335,6 +342,8 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         ride = ride.max(-lowest + 0.002 * length);
     }
 
+    // 4× the body's triangles, so that patterns show.
+    let straight_body = refine_body(&mut asm, &straight_body);
     let face_colors = colour_faces(g, &straight_body, &asm.positions, &asm.triangles, &asm.parts, &asm.paint);
 
     // Scale and place on the ground: model = scale × (body + ride height).
@@ -418,7 +427,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         scale: s,
         speed,
         motion,
-        head: head_info.map(|(h, _)| crate::HeadInfo {
+        head: head_info.map(|h| crate::HeadInfo {
             length: h.length * s,
             width: h.width * s,
             neck_width: h.neck_width * s,
@@ -454,6 +463,40 @@ fn gait_set(g: &Genome, limbs: &[crate::Limb], skeleton: &crate::Skeleton) -> Ga
         Vec::new()
     };
     GaitSet::for_legs(&legs, GaitChoice { hop: g.gait.hop, bound: g.gait.bound, lead: g.gait.lead })
+}
+
+/// Replaces the body (part 0) with its midpoint subdivision, moving the other parts' indices
+/// along; returns the subdivided straight body.
+fn refine_body(asm: &mut Assembly, straight: &[Vec3]) -> Vec<Vec3> {
+    let body = asm.parts[0].clone();
+    let (nv, nt) = (body.vertices.end, body.triangles.end);
+    let fine = crate::paint::subdivide(&crate::paint::Fine {
+        positions: asm.positions[..nv].to_vec(),
+        straight: straight.to_vec(),
+        triangles: asm.triangles[..nt].to_vec(),
+        joints: asm.joints[..nv].to_vec(),
+        weights: asm.weights[..nv].to_vec(),
+    });
+    let dv = fine.positions.len() - nv;
+    let dt = fine.triangles.len() - nt;
+    let shift = dv as u32;
+    asm.positions.splice(..nv, fine.positions);
+    asm.joints.splice(..nv, fine.joints);
+    asm.weights.splice(..nv, fine.weights);
+    let rest: Vec<[u32; 3]> = asm.triangles[nt..].iter().map(|t| t.map(|i| i + shift)).collect();
+    asm.triangles = fine.triangles;
+    asm.triangles.extend(rest);
+    asm.paint.splice(..nt, std::iter::repeat_n(None, nt + dt));
+    for (k, part) in asm.parts.iter_mut().enumerate() {
+        if k == 0 {
+            part.vertices = 0..nv + dv;
+            part.triangles = 0..nt + dt;
+        } else {
+            part.vertices = part.vertices.start + dv..part.vertices.end + dv;
+            part.triangles = part.triangles.start + dt..part.triangles.end + dt;
+        }
+    }
+    fine.straight
 }
 
 fn blend_point(mats: &[Affine3A], j: &[u16; INFLUENCES], w: &[f32; INFLUENCES], v: Vec3) -> Vec3 {
@@ -500,13 +543,8 @@ fn colour_faces(
                 match part.name.as_str() {
                     "body" => {
                         let cs = centroid(straight, t);
-                        let up = ((cs.y - lo.y) / size.y).clamp(0.0, 1.0);
-                        let u = (cs.z - lo.z) / size.z;
-                        if g.stripes > 0 && up > 0.55 && (u * f32::from(g.stripes) + 0.25).fract() < 0.3 {
-                            pal.accent
-                        } else {
-                            lerp3(pal.belly, pal.back, smoothstep(0.2, 0.6, up))
-                        }
+                        let rel = ((cs - lo) / size).clamp(Vec3::ZERO, Vec3::ONE);
+                        crate::paint::body_colour(&g.paint, &pal, g.stripes, rel, cs, size.z)
                     }
                     "head" => {
                         let up = ((centroid(bent, t).y - lo.y) / size.y).clamp(0.0, 1.0);

@@ -283,8 +283,6 @@ pub struct HeadInfo {
     pub centre: Vec3,
     /// The highest side socket of the body's front half (the shoulders' height bound), `y`.
     pub shoulder: f32,
-    /// Whether the genome lets the head hang below the shoulders (grazing).
-    pub grazes: bool,
 }
 
 /// One eye, model space at rest.

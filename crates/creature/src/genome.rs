@@ -164,6 +164,9 @@ pub struct Genome {
     /// The head's shape, eyes and ornaments.
     #[serde(default)]
     pub head: crate::head::HeadGenes,
+    /// The skin's patterns.
+    #[serde(default)]
+    pub paint: crate::paint::PaintGenes,
 }
 
 /// A gene out of range, or an input that cannot be read as a genome.
@@ -507,6 +510,8 @@ impl Genome {
         // So do the head genes.
         let mut head_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(23) ^ 0x6865_6164);
         let head = crate::head::HeadGenes::sample(kind, &mut head_rng);
+        let mut paint_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(29) ^ 0x7061_696e);
+        let paint = crate::paint::PaintGenes::sample(&mut paint_rng);
 
         Genome {
             version: GENOME_VERSION,
@@ -528,6 +533,7 @@ impl Genome {
             limbs,
             gait,
             head,
+            paint,
         }
     }
 
@@ -589,6 +595,7 @@ impl Genome {
         check("gait.bound", self.gait.bound, 0.0, 1.0)?;
         check("gait.lead", self.gait.lead, 0.0, 1.0)?;
         self.head.validate()?;
+        self.paint.validate()?;
         self.limbs.validate(self.kind)
     }
 

@@ -146,11 +146,11 @@ pub fn head_size_margin(c: &Creature) -> f32 {
 
 /// How far a standing walker's cranium centre is above its shoulders (the highest side socket
 /// of the body's front half, where front legs hang), as a fraction of body length; infinite
-/// for other kinds and grazers.
+/// for other kinds.
 #[must_use]
 pub fn head_height_margin(c: &Creature) -> f32 {
     let Some(h) = &c.head else { return f32::INFINITY };
-    if c.kind() != crate::Kind::Walking || h.grazes {
+    if c.kind() != crate::Kind::Walking {
         return f32::INFINITY;
     }
     let centre = c.spine.len() / 2;

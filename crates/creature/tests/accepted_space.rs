@@ -5,7 +5,7 @@ use creature::genome::GaitGenes;
 use creature::limb_genes::{
     DorsalStyle, Fin, FlyGenes, Knee, LegGenes, PectoralStyle, SwimGenes, TailStyle, WalkGenes, WingStyle,
 };
-use creature::{BaseBody, Genome, HeadGenes, Kind, Limbs, Palette, quality};
+use creature::{BaseBody, Genome, HeadGenes, Kind, Limbs, PaintGenes, Palette, quality};
 use proptest::prelude::*;
 use proptest::sample::select;
 
@@ -85,7 +85,7 @@ pub fn limbs(kind: Kind) -> BoxedStrategy<Limbs> {
 
 /// Head genes, every one over its accepted range.
 fn head() -> impl Strategy<Value = HeadGenes> {
-    (proptest::array::uniform16(gene(0.0, 1.0)), gene3(0.0, 1.0), gene3(0.0, 1.0), gene3(0.0, 1.0)).prop_map(
+    (proptest::array::uniform15(gene(0.0, 1.0)), gene3(0.0, 1.0), gene3(0.0, 1.0), gene3(0.0, 1.0)).prop_map(
         |(u, eye, pupil, keratin)| HeadGenes {
             snout: u[0],
             taper: u[1],
@@ -101,7 +101,6 @@ fn head() -> impl Strategy<Value = HeadGenes> {
             horn_twist: u[11],
             antennae: u[12],
             crest: u[13],
-            graze: u[14],
             eye,
             pupil,
             keratin,
@@ -125,6 +124,7 @@ pub fn genome_of(kind: Kind) -> impl Strategy<Value = Genome> {
         limbs(kind),
         (gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0)),
         head(),
+        (gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0)),
     );
     (body, rest).prop_map(
         move |(
@@ -135,6 +135,7 @@ pub fn genome_of(kind: Kind) -> impl Strategy<Value = Genome> {
                 limbs,
                 (hop, bound, lead),
                 head,
+                (countershade, spots, bands, mottle, offset),
             ),
         )| Genome {
             version: creature::genome::GENOME_VERSION,
@@ -156,6 +157,7 @@ pub fn genome_of(kind: Kind) -> impl Strategy<Value = Genome> {
             limbs,
             gait: GaitGenes { hop, bound, lead },
             head,
+            paint: PaintGenes { countershade, spots, bands, mottle, offset },
         },
     )
 }

@@ -39,21 +39,15 @@ fn every_head_has_a_jaw_and_two_seen_eyes() {
 
 #[test]
 fn a_standing_walkers_head_is_not_below_its_shoulders() {
-    let mut grazers = 0;
     for seed in 0..300 {
         let c = creature::build(&Genome::sample(Kind::Walking, seed));
         let h = c.head.as_ref().expect("walkers have heads");
-        if h.grazes {
-            grazers += 1;
-            continue;
-        }
         let front = c.limbs.iter().filter(|l| l.kind == creature::LimbKind::Leg && l.pair == 0);
         for leg in front.filter(|l| l.spine_index <= c.spine.len() / 2) {
             assert!(h.centre.y >= leg.root.y, "seed {seed}: head {} below shoulder {}", h.centre.y, leg.root.y);
         }
         assert!(quality::head_height_margin(&c) >= 0.0, "seed {seed}");
     }
-    assert!(grazers > 0 && grazers < 60, "grazers: {grazers}");
 }
 
 #[test]

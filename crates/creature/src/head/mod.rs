@@ -59,8 +59,6 @@ pub struct HeadGenes {
     pub antennae: f32,
     /// A crest along the top of the head above 0.7.
     pub crest: f32,
-    /// A walker grazes, its head allowed below its shoulders, above 0.92.
-    pub graze: f32,
     /// Eyeball colour, linear RGB.
     pub eye: [f32; 3],
     /// Pupil colour, linear RGB.
@@ -86,7 +84,6 @@ impl Default for HeadGenes {
             horn_twist: 0.5,
             antennae: 0.0,
             crest: 0.0,
-            graze: 0.0,
             eye: [0.8, 0.7, 0.35],
             pupil: [0.02, 0.02, 0.02],
             keratin: [0.55, 0.45, 0.3],
@@ -108,7 +105,6 @@ impl HeadGenes {
         let (horns, horn_length, horn_curve, horn_twist) = (u(), u(), u(), u());
         let antennae = u();
         let crest = u();
-        let graze = u();
         let eye_hue = u();
         let eye = [
             [0.85, 0.75, 0.3],
@@ -137,7 +133,6 @@ impl HeadGenes {
             horn_twist,
             antennae,
             crest,
-            graze,
             eye,
             pupil: [pupil_dark; 3],
             keratin,
@@ -166,7 +161,6 @@ impl HeadGenes {
             ("head.horn_twist", self.horn_twist),
             ("head.antennae", self.antennae),
             ("head.crest", self.crest),
-            ("head.graze", self.graze),
         ] {
             check(name, v, 0.0, 1.0)?;
         }
@@ -176,12 +170,6 @@ impl HeadGenes {
             }
         }
         Ok(())
-    }
-
-    /// Whether a walker may carry its head below its shoulders.
-    #[must_use]
-    pub fn grazes(&self) -> bool {
-        self.graze > 0.92
     }
 }
 

@@ -1,0 +1,303 @@
+//! The paint stage: patterns beyond colour changes, chosen by genes — countershading, spots,
+//! bands along the body's length and noise mottling — on a body surface made fine enough to
+//! show them by one step of midpoint subdivision (four triangles for each, same shape).
+
+use std::collections::HashMap;
+
+use glam::Vec3;
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::genome::{GenomeError, check};
+use crate::rig::skin::INFLUENCES;
+
+/// Pattern genes, each in `[0, 1]`. Genomes written before patterns had genes read as
+/// [`PaintGenes::default`]: countershading only.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaintGenes {
+    /// How much lighter the belly is than the back.
+    pub countershade: f32,
+    /// Spots on the back and sides above 0.55; more of them, smaller, as it rises.
+    pub spots: f32,
+    /// A band along each flank, from behind the head to the tail, above 0.7.
+    pub bands: f32,
+    /// Noise mottling of the skin's shade.
+    pub mottle: f32,
+    /// Where in the noise the pattern is taken from (two creatures with the same genes but
+    /// another offset have other spots).
+    pub offset: f32,
+}
+
+impl Default for PaintGenes {
+    fn default() -> Self {
+        PaintGenes { countershade: 0.5, spots: 0.0, bands: 0.0, mottle: 0.0, offset: 0.0 }
+    }
+}
+
+impl PaintGenes {
+    /// Draws pattern genes from `rng`.
+    pub fn sample(rng: &mut impl Rng) -> PaintGenes {
+        PaintGenes {
+            countershade: rng.random(),
+            spots: rng.random(),
+            bands: rng.random(),
+            mottle: rng.random(),
+            offset: rng.random(),
+        }
+    }
+
+    /// Checks every gene's range, naming the first field out of range.
+    pub fn validate(&self) -> Result<(), GenomeError> {
+        for (name, v) in [
+            ("paint.countershade", self.countershade),
+            ("paint.spots", self.spots),
+            ("paint.bands", self.bands),
+            ("paint.mottle", self.mottle),
+            ("paint.offset", self.offset),
+        ] {
+            check(name, v, 0.0, 1.0)?;
+        }
+        Ok(())
+    }
+}
+
+/// A triangle mesh with skin, and a second set of positions (the straight body) carried along.
+pub(crate) struct Fine {
+    pub positions: Vec<Vec3>,
+    pub straight: Vec<Vec3>,
+    pub triangles: Vec<[u32; 3]>,
+    pub joints: Vec<[u16; INFLUENCES]>,
+    pub weights: Vec<[f32; INFLUENCES]>,
+}
+
+/// The four influences of the mean of two vertices' skins: the largest four of the merged
+/// weights, renormalised.
+fn mix(
+    ja: [u16; INFLUENCES],
+    wa: [f32; INFLUENCES],
+    jb: [u16; INFLUENCES],
+    wb: [f32; INFLUENCES],
+) -> ([u16; 4], [f32; 4]) {
+    let mut acc: Vec<(u16, f32)> = Vec::with_capacity(8);
+    for (j, w) in ja.iter().zip(wa).chain(jb.iter().zip(wb)) {
+        if w <= 0.0 {
+            continue;
+        }
+        match acc.iter_mut().find(|(k, _)| k == j) {
+            Some(e) => e.1 += 0.5 * w,
+            None => acc.push((*j, 0.5 * w)),
+        }
+    }
+    acc.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    acc.truncate(INFLUENCES);
+    let sum: f32 = acc.iter().map(|e| e.1).sum();
+    let mut j = [0u16; INFLUENCES];
+    let mut w = [0f32; INFLUENCES];
+    for (k, (jj, ww)) in acc.iter().enumerate() {
+        j[k] = *jj;
+        w[k] = ww / sum;
+    }
+    // The weights sum to 1 exactly: the rounding goes to the largest.
+    let s: f32 = w.iter().sum();
+    w[0] += 1.0 - s;
+    (j, w)
+}
+
+/// One step of midpoint subdivision: every triangle into four, each edge's midpoint shared by
+/// the triangles on both sides (the surface stays closed), its skin the mean of the edge's ends.
+pub(crate) fn subdivide(m: &Fine) -> Fine {
+    let mut out = Fine {
+        positions: m.positions.clone(),
+        straight: m.straight.clone(),
+        triangles: Vec::with_capacity(4 * m.triangles.len()),
+        joints: m.joints.clone(),
+        weights: m.weights.clone(),
+    };
+    let mut mid: HashMap<(u32, u32), u32> = HashMap::with_capacity(3 * m.triangles.len() / 2);
+    let mut midpoint = |a: u32, b: u32, out: &mut Fine| -> u32 {
+        let key = if a < b { (a, b) } else { (b, a) };
+        *mid.entry(key).or_insert_with(|| {
+            let (ia, ib) = (a as usize, b as usize);
+            out.positions.push(0.5 * (m.positions[ia] + m.positions[ib]));
+            out.straight.push(0.5 * (m.straight[ia] + m.straight[ib]));
+            let (j, w) = mix(m.joints[ia], m.weights[ia], m.joints[ib], m.weights[ib]);
+            out.joints.push(j);
+            out.weights.push(w);
+            (out.positions.len() - 1) as u32
+        })
+    };
+    for &[a, b, c] in &m.triangles {
+        let ab = midpoint(a, b, &mut out);
+        let bc = midpoint(b, c, &mut out);
+        let ca = midpoint(c, a, &mut out);
+        out.triangles.extend([[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
+    }
+    out
+}
+
+fn hash3(x: i32, y: i32, z: i32, salt: u32) -> f32 {
+    let mut h = (x as u32).wrapping_mul(0x8da6_b343)
+        ^ (y as u32).wrapping_mul(0xd816_3841)
+        ^ (z as u32).wrapping_mul(0xcb1a_b31f)
+        ^ salt;
+    h ^= h >> 13;
+    h = h.wrapping_mul(0x5bd1_e995);
+    h ^= h >> 15;
+    (h >> 8) as f32 / 16_777_216.0
+}
+
+/// Smooth value noise in `[0, 1]`.
+fn value_noise(p: Vec3, salt: u32) -> f32 {
+    let f = p.floor();
+    let t = p - f;
+    let s = t * t * (Vec3::splat(3.0) - 2.0 * t);
+    let (x, y, z) = (f.x as i32, f.y as i32, f.z as i32);
+    let mut acc = 0.0;
+    for dz in 0..2 {
+        for dy in 0..2 {
+            for dx in 0..2 {
+                let w = (if dx == 1 { s.x } else { 1.0 - s.x })
+                    * (if dy == 1 { s.y } else { 1.0 - s.y })
+                    * (if dz == 1 { s.z } else { 1.0 - s.z });
+                acc += w * hash3(x + dx, y + dy, z + dz, salt);
+            }
+        }
+    }
+    acc
+}
+
+/// Distance from `p` to the nearest of one jittered point per unit cell (Worley noise).
+fn cell_distance(p: Vec3, salt: u32) -> f32 {
+    let f = p.floor();
+    let (x, y, z) = (f.x as i32, f.y as i32, f.z as i32);
+    let mut best = f32::MAX;
+    for dz in -1..=1 {
+        for dy in -1..=1 {
+            for dx in -1..=1 {
+                let (cx, cy, cz) = (x + dx, y + dy, z + dz);
+                let q = Vec3::new(
+                    cx as f32 + hash3(cx, cy, cz, salt),
+                    cy as f32 + hash3(cx, cy, cz, salt ^ 0x9e37),
+                    cz as f32 + hash3(cx, cy, cz, salt ^ 0x7f4a),
+                );
+                best = best.min(q.distance_squared(p));
+            }
+        }
+    }
+    best.sqrt()
+}
+
+fn lerp3(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {
+    std::array::from_fn(|i| a[i] + (b[i] - a[i]) * t)
+}
+
+fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
+    let t = ((x - a) / (b - a)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// The body colour at a point of the straight body: `rel` is its place in the body's bounds
+/// (`0..1` on each axis), `p` the point itself, `length` the body length.
+pub(crate) fn body_colour(
+    g: &PaintGenes,
+    pal: &crate::Palette,
+    stripes: u8,
+    rel: Vec3,
+    p: Vec3,
+    length: f32,
+) -> [f32; 3] {
+    let up = rel.y;
+    let u = rel.z;
+    // Countershading: the belly colour underneath, shading into the back.
+    let lo = 0.2 + 0.25 * (1.0 - g.countershade);
+    let mut c = lerp3(pal.belly, pal.back, smoothstep(lo - 0.15, lo + 0.3, up));
+    let back = smoothstep(0.35, 0.55, up);
+    if stripes > 0 && up > 0.55 && (u * f32::from(stripes) + 0.25).fract() < 0.3 {
+        c = pal.accent;
+    }
+    let q = p / length + Vec3::splat(13.0 * g.offset);
+    if g.bands > 0.7 {
+        // A band along each flank, fading out at the ends.
+        let centre = 0.58 + 0.1 * (g.bands - 0.7) / 0.3;
+        let half = 0.05 + 0.03 * g.offset;
+        let ends = smoothstep(0.05, 0.15, u) * (1.0 - smoothstep(0.85, 0.95, u));
+        if (up - centre).abs() < half && ends > 0.5 {
+            c = lerp3(c, pal.accent, 0.85);
+        }
+    }
+    if g.spots > 0.55 && back > 0.0 {
+        let density = 7.0 + 16.0 * (g.spots - 0.55) / 0.45;
+        let d = cell_distance(q * density, 0x5107);
+        if d < 0.3 {
+            c = lerp3(c, lerp3(pal.accent, pal.back, 0.25), back);
+        }
+    }
+    if g.mottle > 0.0 {
+        let n = value_noise(q * 9.0, 0x3011) * 0.65 + value_noise(q * 23.0, 0x3012) * 0.35;
+        let shade = 1.0 + 0.45 * g.mottle * (n - 0.5);
+        c = c.map(|x| x * shade);
+    }
+    c.map(|x| x.clamp(0.0, 1.0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn subdivision_keeps_the_surface_closed_and_the_skins_valid() {
+        let (p, t) = crate::body::head::sphere(Vec3::ZERO, Vec3::Z, 1.0);
+        let n = p.len();
+        let m = Fine {
+            positions: p.clone(),
+            straight: p,
+            triangles: t.clone(),
+            joints: (0..n)
+                .map(|i| if i % 2 == 0 { [(i % 3) as u16, 5, 0, 0] } else { [(i % 3) as u16, 0, 0, 0] })
+                .collect(),
+            weights: (0..n).map(|i| if i % 2 == 0 { [0.7, 0.3, 0.0, 0.0] } else { [1.0, 0.0, 0.0, 0.0] }).collect(),
+        };
+        let f = subdivide(&m);
+        assert_eq!(f.triangles.len(), 4 * t.len());
+        let mut edges = std::collections::HashSet::new();
+        for tri in &f.triangles {
+            for e in 0..3 {
+                assert!(edges.insert((tri[e], tri[(e + 1) % 3])), "edge used twice");
+            }
+        }
+        for &(a, b) in &edges {
+            assert!(edges.contains(&(b, a)), "open edge");
+        }
+        for (j, w) in f.joints.iter().zip(&f.weights) {
+            assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-6);
+            for k in 0..4 {
+                assert!(w[k] >= 0.0 && (w[k] > 0.0 || j[k] == 0));
+            }
+        }
+        // Same volume: midpoints of flat triangles change no shape.
+        let vol = |pos: &[Vec3], tris: &[[u32; 3]]| crate::geometry::volume_centroid(pos, tris).0;
+        assert!((vol(&f.positions, &f.triangles) - vol(&m.positions, &m.triangles)).abs() < 1e-5);
+    }
+
+    #[test]
+    fn patterns_change_the_colours_they_claim_to() {
+        let pal = crate::Palette { back: [0.5, 0.3, 0.2], belly: [0.9, 0.85, 0.8], accent: [0.1, 0.1, 0.1] };
+        let plain = PaintGenes::default();
+        let spotted = PaintGenes { spots: 0.9, ..plain };
+        let (mut spot_faces, mut n) = (0, 0);
+        for i in 0..400 {
+            let rel = Vec3::new(0.5, 0.8, i as f32 / 400.0);
+            let p = Vec3::new(0.1, 0.2, i as f32 / 400.0);
+            n += 1;
+            if body_colour(&spotted, &pal, 0, rel, p, 1.0) != body_colour(&plain, &pal, 0, rel, p, 1.0) {
+                spot_faces += 1;
+            }
+        }
+        assert!(spot_faces > n / 20 && spot_faces < n * 9 / 10, "spots on {spot_faces} of {n}");
+        // Countershading: the belly is lighter than the back.
+        let belly = body_colour(&plain, &pal, 0, Vec3::new(0.5, 0.05, 0.5), Vec3::ZERO, 1.0);
+        let back = body_colour(&plain, &pal, 0, Vec3::new(0.5, 0.95, 0.5), Vec3::ZERO, 1.0);
+        assert!(belly.iter().sum::<f32>() > back.iter().sum::<f32>());
+    }
+}
