@@ -21,5 +21,7 @@ mod export;
 pub mod measure;
 mod summary;
 
-pub use export::{EXTRAS_KEY, ExportError, ExportOptions, pack_glb, to_glb, to_glb_with, write_atomic, write_glb};
+pub use export::{
+    EXTRAS_KEY, ExportError, ExportOptions, pack_glb, to_glb, to_glb_with, write_atomic, write_glb, write_glb_with,
+};
 pub use summary::{MAX_ERROR_CHARS, Summary, read_summary};

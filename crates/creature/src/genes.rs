@@ -183,7 +183,7 @@ impl Gene<'_> {
 }
 
 /// Calls `f` with every gene of `g`, its path and its range, in a fixed order: bodies,
-/// weights, the lattice, the body genes, colours, stripes, gait, then the limb plan.
+/// weights, the lattice, the body genes, colours, stripes, gait, head, paint, then the limb plan.
 pub fn walk(g: &mut Genome, f: &mut dyn FnMut(&str, Gene<'_>)) {
     for (i, b) in g.bodies.iter_mut().enumerate() {
         f(&format!("bodies[{i}]"), Gene::Choice(b));
@@ -210,6 +210,38 @@ pub fn walk(g: &mut Genome, f: &mut dyn FnMut(&str, Gene<'_>)) {
     f("gait.hop", Gene::Number(&mut g.gait.hop, 0.0, 1.0));
     f("gait.bound", Gene::Number(&mut g.gait.bound, 0.0, 1.0));
     f("gait.lead", Gene::Number(&mut g.gait.lead, 0.0, 1.0));
+    let h = &mut g.head;
+    for (name, v) in [
+        ("head.snout", &mut h.snout),
+        ("head.taper", &mut h.taper),
+        ("head.jaw", &mut h.jaw),
+        ("head.dome", &mut h.dome),
+        ("head.eye_size", &mut h.eye_size),
+        ("head.eye_front", &mut h.eye_front),
+        ("head.ears", &mut h.ears),
+        ("head.ear_size", &mut h.ear_size),
+        ("head.horns", &mut h.horns),
+        ("head.horn_length", &mut h.horn_length),
+        ("head.horn_curve", &mut h.horn_curve),
+        ("head.horn_twist", &mut h.horn_twist),
+        ("head.antennae", &mut h.antennae),
+        ("head.crest", &mut h.crest),
+    ] {
+        f(name, Gene::Number(v, 0.0, 1.0));
+    }
+    f("head.eye", Gene::Colour(&mut h.eye));
+    f("head.pupil", Gene::Colour(&mut h.pupil));
+    f("head.keratin", Gene::Colour(&mut h.keratin));
+    let p = &mut g.paint;
+    for (name, v) in [
+        ("paint.countershade", &mut p.countershade),
+        ("paint.spots", &mut p.spots),
+        ("paint.bands", &mut p.bands),
+        ("paint.mottle", &mut p.mottle),
+        ("paint.offset", &mut p.offset),
+    ] {
+        f(name, Gene::Number(v, 0.0, 1.0));
+    }
     walk_limbs(&mut g.limbs, f);
 }
 

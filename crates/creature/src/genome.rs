@@ -161,6 +161,12 @@ pub struct Genome {
     /// How it walks, for walkers (ignored by other kinds).
     #[serde(default)]
     pub gait: GaitGenes,
+    /// The head's shape, eyes and ornaments.
+    #[serde(default)]
+    pub head: crate::head::HeadGenes,
+    /// The skin's patterns.
+    #[serde(default)]
+    pub paint: crate::paint::PaintGenes,
 }
 
 /// A gene out of range, or an input that cannot be read as a genome.
@@ -509,6 +515,11 @@ impl Genome {
         // Gait genes come from a stream of their own, so adding them changed no other gene.
         let mut gait_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(17) ^ 0x6761_6974);
         let gait = GaitGenes { hop: gait_rng.random(), bound: gait_rng.random(), lead: gait_rng.random() };
+        // So do the head genes.
+        let mut head_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(23) ^ 0x6865_6164);
+        let head = crate::head::HeadGenes::sample(kind, &mut head_rng);
+        let mut paint_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(29) ^ 0x7061_696e);
+        let paint = crate::paint::PaintGenes::sample(&mut paint_rng);
 
         Genome {
             version: GENOME_VERSION,
@@ -529,6 +540,8 @@ impl Genome {
             stripes,
             limbs,
             gait,
+            head,
+            paint,
         }
     }
 
