@@ -91,7 +91,10 @@ pub fn plan(stations: &[Station], centre: usize, body_length: f32, g: &FlyGenes)
         let share =
             super::unfolded_share(g.legs.upper, g.legs.reach, super::MIN_KNEE_ALONG, 1.0 - super::MIN_KNEE_ALONG);
         let upper = share * length;
-        let radius = (g.legs.thickness * 0.06 * length).min(0.3 * s.width).max(0.003 * body_length);
+        // No thicker than leaves the left and right leg of the pair apart (they hang
+        // straight down from hips `hip_x` either side of the middle).
+        let radius =
+            (g.legs.thickness * 0.06 * length).min(0.3 * s.width).max(0.003 * body_length).min(0.9 * s.hip_x.abs());
         let dir = Vec3::new(g.legs.splay, -0.85, -0.4).normalize();
         let foot = dir * (g.legs.reach * length);
         let p = pole(g.legs.knee);

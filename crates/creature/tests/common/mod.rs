@@ -85,9 +85,9 @@ pub fn limbs(kind: Kind) -> BoxedStrategy<Limbs> {
 }
 
 /// Head genes, every one over its accepted range.
-fn head() -> impl Strategy<Value = HeadGenes> {
-    (proptest::array::uniform14(gene(0.0, 1.0)), gene3(0.0, 1.0), gene3(0.0, 1.0), gene3(0.0, 1.0)).prop_map(
-        |(u, eye, pupil, keratin)| HeadGenes {
+fn head() -> BoxedStrategy<HeadGenes> {
+    (proptest::array::uniform14(gene(0.0, 1.0)), gene3(0.0, 1.0), gene3(0.0, 1.0), gene3(0.0, 1.0))
+        .prop_map(|(u, eye, pupil, keratin)| HeadGenes {
             snout: u[0],
             taper: u[1],
             jaw: u[2],
@@ -105,12 +105,12 @@ fn head() -> impl Strategy<Value = HeadGenes> {
             eye,
             pupil,
             keratin,
-        },
-    )
+        })
+        .boxed()
 }
 
 /// A genome of `kind` drawn from the whole accepted space.
-pub fn genome_of(kind: Kind) -> impl Strategy<Value = Genome> {
+pub fn genome_of(kind: Kind) -> BoxedStrategy<Genome> {
     let body = (
         any::<Option<u64>>(),
         bodies(),
@@ -119,6 +119,9 @@ pub fn genome_of(kind: Kind) -> impl Strategy<Value = Genome> {
         proptest::array::uniform11(gene(0.3, 2.0)),
         proptest::array::uniform10(gene(0.3, 2.0)),
     );
+    // Boxed in parts: one unboxed tuple of every gene's strategy overflows the test thread's
+    // stack.
+    let body = body.boxed();
     let rest = (
         (gene(0.0, 1.0), gene(-1.0, 1.0), gene(-1.0, 1.0), gene(0.6, 1.6), gene(0.5, 2.0), gene(0.5, 2.0)),
         (gene3(0.0, 1.0), gene3(0.0, 1.0), gene3(0.0, 1.0), 0..=8u8),
@@ -126,41 +129,44 @@ pub fn genome_of(kind: Kind) -> impl Strategy<Value = Genome> {
         (gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0)),
         head(),
         (gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0)),
-    );
-    (body, rest).prop_map(
-        move |(
-            (seed, bodies, weights, ffd_x, ffd_y, ffd_z),
-            (
-                (ride_height, neck_bend, tail_bend, head_size, scale, speed_factor),
-                (back, belly, accent, stripes),
-                limbs,
-                (hop, bound, lead),
-                head,
-                (countershade, spots, bands, mottle, offset),
-            ),
-        )| Genome {
-            version: creature::genome::GENOME_VERSION,
-            kind,
-            seed,
-            bodies,
-            weights,
-            ffd_x,
-            ffd_y,
-            ffd_z,
-            ride_height,
-            neck_bend,
-            tail_bend,
-            head_size,
-            scale,
-            speed_factor,
-            palette: Palette { back, belly, accent },
-            stripes,
-            limbs,
-            gait: GaitGenes { hop, bound, lead },
-            head,
-            paint: PaintGenes { countershade, spots, bands, mottle, offset },
-        },
     )
+        .boxed();
+    (body, rest)
+        .prop_map(
+            move |(
+                (seed, bodies, weights, ffd_x, ffd_y, ffd_z),
+                (
+                    (ride_height, neck_bend, tail_bend, head_size, scale, speed_factor),
+                    (back, belly, accent, stripes),
+                    limbs,
+                    (hop, bound, lead),
+                    head,
+                    (countershade, spots, bands, mottle, offset),
+                ),
+            )| Genome {
+                version: creature::genome::GENOME_VERSION,
+                kind,
+                seed,
+                bodies,
+                weights,
+                ffd_x,
+                ffd_y,
+                ffd_z,
+                ride_height,
+                neck_bend,
+                tail_bend,
+                head_size,
+                scale,
+                speed_factor,
+                palette: Palette { back, belly, accent },
+                stripes,
+                limbs,
+                gait: GaitGenes { hop, bound, lead },
+                head,
+                paint: PaintGenes { countershade, spots, bands, mottle, offset },
+            },
+        )
+        .boxed()
 }
 
 /// A genome of any kind from the whole accepted space.
