@@ -11,7 +11,7 @@ use glam::{Affine3A, Vec2, Vec3};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::genome::{GenomeError, Kind, check};
+use crate::genome::Kind;
 use crate::parts::{Outline, PartMesh, rigid};
 use crate::rig::Skeleton;
 use crate::rig::skin::INFLUENCES;
@@ -142,34 +142,6 @@ impl HeadGenes {
             g.horns = 0.0;
         }
         g
-    }
-
-    /// Checks every gene's range, naming the first field out of range.
-    pub fn validate(&self) -> Result<(), GenomeError> {
-        for (name, v) in [
-            ("head.snout", self.snout),
-            ("head.taper", self.taper),
-            ("head.jaw", self.jaw),
-            ("head.dome", self.dome),
-            ("head.eye_size", self.eye_size),
-            ("head.eye_front", self.eye_front),
-            ("head.ears", self.ears),
-            ("head.ear_size", self.ear_size),
-            ("head.horns", self.horns),
-            ("head.horn_length", self.horn_length),
-            ("head.horn_curve", self.horn_curve),
-            ("head.horn_twist", self.horn_twist),
-            ("head.antennae", self.antennae),
-            ("head.crest", self.crest),
-        ] {
-            check(name, v, 0.0, 1.0)?;
-        }
-        for (name, c) in [("head.eye", self.eye), ("head.pupil", self.pupil), ("head.keratin", self.keratin)] {
-            for (i, v) in c.iter().enumerate() {
-                check(&format!("{name}[{i}]"), *v, 0.0, 1.0)?;
-            }
-        }
-        Ok(())
     }
 }
 

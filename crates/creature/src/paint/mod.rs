@@ -8,7 +8,6 @@ use glam::Vec3;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::genome::{GenomeError, check};
 use crate::rig::skin::INFLUENCES;
 
 /// Pattern genes, each in `[0, 1]`. Genomes written before patterns had genes read as
@@ -45,20 +44,6 @@ impl PaintGenes {
             mottle: rng.random(),
             offset: rng.random(),
         }
-    }
-
-    /// Checks every gene's range, naming the first field out of range.
-    pub fn validate(&self) -> Result<(), GenomeError> {
-        for (name, v) in [
-            ("paint.countershade", self.countershade),
-            ("paint.spots", self.spots),
-            ("paint.bands", self.bands),
-            ("paint.mottle", self.mottle),
-            ("paint.offset", self.offset),
-        ] {
-            check(name, v, 0.0, 1.0)?;
-        }
-        Ok(())
     }
 }
 
