@@ -94,8 +94,11 @@ fn build_page(web: &Path, out: &Path) -> Result<Vec<(String, String, PathBuf)>, 
         "esbuild",
     )?;
     let mut list = vec![("app.js".to_owned(), "text/javascript".to_owned(), dist.join("app.js"))];
+    // Copied beside the bundle, so that the embedded paths all lie in OUT_DIR (a source path
+    // recorded by an earlier build in another checkout would go stale).
     for (name, mime) in STATIC {
-        list.push(((*name).to_owned(), (*mime).to_owned(), web.join(name)));
+        std::fs::copy(web.join(name), dist.join(name)).map_err(|e| format!("web/{name}: {e}"))?;
+        list.push(((*name).to_owned(), (*mime).to_owned(), dist.join(name)));
     }
     Ok(list)
 }
