@@ -8,7 +8,7 @@ use clap::{Parser, Subcommand};
 use creature::{Creature, Genome, Kind};
 use rayon::prelude::*;
 
-use creature_studio::gait_svg;
+use creature_studio::{gait_svg, random_seed};
 
 #[derive(Parser)]
 #[command(
@@ -340,15 +340,6 @@ fn last_seed(start: u64, count: u64) -> Result<u64, String> {
     start
         .checked_add(count - 1)
         .ok_or_else(|| format!("--start {start} plus --count {count} runs past the largest seed, {}", u64::MAX))
-}
-
-fn random_seed() -> u64 {
-    let t = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos() as u64);
-    // SplitMix64 finaliser: nearby times give unrelated seeds.
-    let mut z = t.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    (z ^ (z >> 31)) % 1_000_000_000
 }
 
 fn read_genome(path: &Path) -> Result<Genome, String> {

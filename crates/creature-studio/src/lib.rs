@@ -145,6 +145,11 @@ fn genome_of(body: &[u8]) -> Result<Genome, Response> {
     Genome::from_json(text).map_err(bad)
 }
 
+/// The creature a request body's genome describes, or the 400 naming what is wrong.
+fn creature_of(body: &[u8]) -> Result<creature::Creature, Response> {
+    creature::try_build(&genome_of(body)?).map_err(bad)
+}
+
 fn kind_of(name: &str) -> Result<Kind, Response> {
     name.parse::<Kind>().map_err(bad)
 }
@@ -197,8 +202,11 @@ fn seed_param(q: &std::collections::HashMap<String, String>) -> Result<u64, Resp
     }
 }
 
-/// A seed from the clock, for "new random" without a seed.
-fn random_seed() -> u64 {
+/// A seed from the clock, for "new random" without a seed: nearby times give unrelated seeds
+/// (SplitMix64's finaliser), below 10⁹ so that it is short to type. Not deterministic; the CLI
+/// uses it too.
+#[must_use]
+pub fn random_seed() -> u64 {
     let t = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos() as u64);
     let mut z = t.wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -221,13 +229,9 @@ async fn random(q: Result<Params, axum::extract::rejection::QueryRejection>) -> 
 }
 
 async fn build(body: Bytes) -> Response {
-    let g = match genome_of(&body) {
-        Ok(g) => g,
-        Err(r) => return r,
-    };
-    match creature::try_build(&g) {
+    match creature_of(&body) {
         Ok(c) => ([(header::CONTENT_TYPE, "model/gltf-binary")], creature_gltf::to_glb(&c)).into_response(),
-        Err(e) => bad(e),
+        Err(r) => r,
     }
 }
 
@@ -240,13 +244,9 @@ struct CheckRow {
 }
 
 async fn audit(body: Bytes) -> Response {
-    let g = match genome_of(&body) {
-        Ok(g) => g,
-        Err(r) => return r,
-    };
-    let c = match creature::try_build(&g) {
+    let c = match creature_of(&body) {
         Ok(c) => c,
-        Err(e) => return bad(e),
+        Err(r) => return r,
     };
     let checks: Vec<CheckRow> = creature::quality::audit(&c)
         .iter()
@@ -347,13 +347,9 @@ async fn footfall(q: Result<Params, axum::extract::rejection::QueryRejection>, b
     let Ok(Query(q)) = q else {
         return bad("the query string is not valid: expected speed=V");
     };
-    let g = match genome_of(&body) {
-        Ok(g) => g,
-        Err(r) => return r,
-    };
-    let c = match creature::try_build(&g) {
+    let c = match creature_of(&body) {
         Ok(c) => c,
-        Err(e) => return bad(e),
+        Err(r) => return r,
     };
     let speed = match q.get("speed") {
         Some(s) => match s.parse::<f32>() {
