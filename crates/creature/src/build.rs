@@ -404,6 +404,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         buzzing: matches!(&g.limbs, Limbs::Flying(f) if f.wing.buzzing()),
         swim: None,
         fly: None,
+        rig: crate::anim::rig::MotionRig::empty(kind),
     };
 
     let mut c = Creature {
@@ -451,6 +452,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         }
         Kind::Walking => {}
     }
+    c.motion.rig = crate::anim::rig::MotionRig::of(&c);
     c
 }
 

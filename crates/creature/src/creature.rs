@@ -317,6 +317,9 @@ pub struct Motion {
     /// A flyer's mass, wings, wingbeat and cruise speed (see [`crate::anim::fly`]); `None`
     /// for other kinds.
     pub fly: Option<crate::anim::fly::FlyRig>,
+    /// Everything the runtime reads (joints' motions, limb chains, body constants), found
+    /// once from the rest (see [`crate::anim::rig`]).
+    pub rig: crate::anim::rig::MotionRig,
 }
 
 impl Creature {

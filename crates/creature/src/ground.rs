@@ -107,6 +107,24 @@ impl HeightField {
         Ok(HeightField { origin, cell, nx, nz, heights })
     }
 
+    /// A height field of `nx × nz` samples `cell` apart from `origin`, sample `(i, j)` at
+    /// `f(x, z)` for its world `(x, z)`: a ramp, a staircase, any terrain given as a function.
+    ///
+    /// # Errors
+    /// As [`HeightField::new`]: too few samples, a cell size that is not positive, or a
+    /// height that is not finite.
+    pub fn from_fn(
+        origin: (f32, f32),
+        cell: f32,
+        nx: usize,
+        nz: usize,
+        f: impl Fn(f32, f32) -> f32,
+    ) -> Result<Self, HeightFieldError> {
+        let heights =
+            (0..nx * nz).map(|k| f(origin.0 + (k % nx) as f32 * cell, origin.1 + (k / nx) as f32 * cell)).collect();
+        HeightField::new(origin, cell, nx, nz, heights)
+    }
+
     /// Rolling terrain made of a few sine waves, `size` metres square, centred on the origin,
     /// with bumps up to `amplitude` high. Deterministic.
     #[must_use]

@@ -23,6 +23,10 @@ pub mod feet;
 pub mod fly;
 pub mod gait;
 pub mod ik;
+mod legs;
+mod pass;
+pub mod rig;
+pub mod root;
 pub mod swim;
 
 pub use animator::{Animator, Control, DEFAULT_STEP, Pose};

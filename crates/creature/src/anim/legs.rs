@@ -1,0 +1,396 @@
+//! The limbs' phase of a tick: each leg's foot steps on the gait clock ([`super::feet`]),
+//! arms swing with it, hanging legs trail the body; then every chain is solved by two-bone
+//! IK, its knee kept above its foot, and aimed without turning a joint more than
+//! [`MAX_TICK_TURN`] in a tick. Inputs: the gait clock's beats, this tick's hips (from the
+//! forward pass) and the ground; outputs: the chains' local and world transforms, the feet.
+
+use glam::{Affine3A, Quat, Vec3};
+
+use super::animator::{BREATH_HZ, MAX_TICK_TURN, Pose};
+use super::feet::{Foot, FootInput};
+use super::gait::{self, Beat};
+use super::ik;
+use super::pass::Joint;
+use super::rig::LegRig;
+use crate::creature::LimbKind;
+use crate::ground::Ground;
+
+/// The most a swinging leg's knee turns out to the side to keep above its foot, radians (45°).
+pub const KNEE_TURN: f32 = std::f32::consts::FRAC_PI_4;
+/// The most that turn changes in a tick, radians (14°).
+pub const KNEE_TICK: f32 = 0.25;
+
+/// The ground's height under `(x, z)`, or `fallback` where it has none: a miss, or a height
+/// that is not finite (also from a [`Ground::height_or`] of the ground's own).
+#[inline]
+pub(crate) fn height<G: Ground + ?Sized>(ground: &G, x: f32, z: f32, fallback: f32) -> f32 {
+    let y = ground.height_or(x, z, fallback);
+    if y.is_finite() { y } else { fallback }
+}
+
+/// One limb's rig and state.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Leg {
+    pub rig: LegRig,
+    /// Rest point on the previous tick, for its velocity.
+    pub rest_prev: Vec3,
+    /// Rest point this tick (set by the body-height phase).
+    pub rest_now: Vec3,
+    /// Hanging legs: the damped foot target (world).
+    pub hang: Vec3,
+    /// The chain's local rotations on the previous tick (none after a reset).
+    pub last: Option<[Quat; 3]>,
+    /// The knee's turn out of its plane on the previous tick (see [`ik::knee_above`]).
+    pub knee_turn: f32,
+}
+
+impl Leg {
+    pub fn new(rig: LegRig) -> Leg {
+        Leg {
+            rig,
+            rest_prev: Vec3::ZERO,
+            rest_now: Vec3::ZERO,
+            hang: if rig.kind == LimbKind::HangingLeg { rig.rest_tip } else { Vec3::ZERO },
+            last: None,
+            knee_turn: 0.0,
+        }
+    }
+}
+
+/// What the limbs' phase reads besides the limbs.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LegsInput<'a> {
+    /// The tick's length and the time at its end, seconds.
+    pub h: f32,
+    pub t: f32,
+    /// Heading.
+    pub rot: Quat,
+    /// The body's ground height (the fallback where the ground has none).
+    pub body_y: f32,
+    /// Speed over cruise speed, at most 2; and cruise speed.
+    pub pace: f32,
+    pub pace_speed: f32,
+    /// The gait clock: each leg's beat, the phase and cycles per second.
+    pub beats: &'a [Beat],
+    pub phase: f32,
+    pub frequency: f32,
+    /// Each foot's longest stance travel.
+    pub stance_max: &'a [f32],
+    /// Fastest swing progress per second.
+    pub max_rate: f32,
+    /// Follow factor of hanging feet for this step.
+    pub f_hang: f32,
+}
+
+/// What the limbs' phase tells the body.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct LegsOutput {
+    /// The first leg's swing progress (a hop's flight).
+    pub flight: f32,
+    /// Legs' feet over their rest heights, left minus right, summed; and how many legs.
+    pub lift_sum: f32,
+    pub count: f32,
+}
+
+/// Steps and solves every limb; `joints` holds this tick's world rotations from the forward
+/// pass (the chains' parents').
+pub(crate) fn solve<G: Ground + ?Sized>(
+    legs: &mut [Leg],
+    feet: &mut [Foot],
+    joints: &[Joint],
+    pose: &mut Pose,
+    ground: &G,
+    inp: &LegsInput,
+) -> LegsOutput {
+    let mut out = LegsOutput::default();
+    let h = inp.h;
+    for (k, state) in legs.iter_mut().enumerate() {
+        let Leg { rig: leg, rest_now, rest_prev, .. } = *state;
+        let hip = pose.world[leg.parent].transform_point3(pose.local[leg.upper].translation);
+        let mut rest = rest_now;
+        if leg.kind != LimbKind::Leg {
+            rest.y = inp.body_y + leg.rest_tip.y;
+        }
+        state.rest_prev = rest;
+        let target = match leg.kind {
+            LimbKind::HangingLeg => {
+                // The damped foot rides along with the body (a flyer cruises at tens of body
+                // lengths a second) and lags only the body's bob and turns.
+                let p = state.hang + (rest - rest_prev);
+                let next = p + (rest - p) * inp.f_hang;
+                state.hang = next;
+                next
+            }
+            LimbKind::Leg => {
+                let b = inp.beats[leg.beat];
+                let phase = gait::foot_phase(b, leg.rate, inp.phase);
+                // Each foot goes by its own rest point's speed: turning on the spot moves the
+                // outer feet while the body stands.
+                let velocity = ((rest - rest_prev) / h).with_y(0.0);
+                let input = FootInput {
+                    phase,
+                    duty: b.duty,
+                    rate: leg.rate * inp.frequency,
+                    rest,
+                    velocity,
+                    moving: velocity.length() > 0.03 * inp.pace_speed,
+                    settle: 0.1 * leg.step,
+                    search: 0.3 * leg.step,
+                    tip_y: leg.rest_tip.y,
+                    max_rate: inp.max_rate,
+                    dt: h,
+                    stance_max: inp.stance_max[leg.beat],
+                    hip,
+                    reach: 0.98 * (leg.l1 + leg.l2),
+                };
+                let body_y = inp.body_y;
+                let mut f = feet[leg.foot];
+                f.update(&input, &mut |x, z| height(ground, x, z, body_y));
+                feet[leg.foot] = f;
+                let mut p = f.position(leg.lift);
+                if f.stepping {
+                    // A swinging foot never dips into the ground (a step's edge).
+                    p.y = p.y.max(height(ground, p.x, p.z, body_y) + leg.rest_tip.y);
+                    if leg.beat == 0 {
+                        out.flight = f.progress;
+                    }
+                }
+                p
+            }
+            LimbKind::Arm => {
+                // Arms keep off the ground and swing with the gait clock, the two half a cycle
+                // apart, more the faster the creature goes; standing, they sway.
+                let side = if leg.beat == 0 { 0.0 } else { 0.5 };
+                let (s, co) = (std::f32::consts::TAU * (inp.phase + side)).sin_cos();
+                let amount = inp.pace.min(1.0);
+                let mut p =
+                    rest + inp.rot * Vec3::new(0.0, 0.25 * leg.lift * amount * (1.0 - co), 0.3 * leg.step * amount * s);
+                p.y += (1.0 - amount) * 0.04 * leg.l1 * (std::f32::consts::TAU * BREATH_HZ * inp.t + k as f32).sin();
+                feet[leg.foot] = Foot::planted_at(p);
+                p
+            }
+            _ => rest,
+        };
+        let pole = inp.rot * leg.pole;
+        let (mut knee, tip) = ik::solve_soft(hip, target, leg.l1, leg.l2, pole, 0.97);
+        let mut tip = tip;
+        if leg.kind == LimbKind::Leg {
+            (knee, tip) = knee_over_foot(hip, target, knee, tip, pole, &leg, ground, inp.body_y);
+            let f = feet[leg.foot];
+            state.knee_turn = if f.stepping {
+                // Where holding the foot lower is not enough (the foot held on the ground), a
+                // swinging leg's knee turns out to the side (at most 45°, at most 14° more a
+                // tick, the same way while it must) rather than under its foot; fading out
+                // over the last quarter of the swing, so the knee is back in its plane when
+                // the foot lands.
+                let most = KNEE_TURN * (4.0 * (1.0 - f.progress)).min(1.0);
+                let prefer = state.knee_turn;
+                let turns = ((prefer - KNEE_TICK).clamp(-most, most), (prefer + KNEE_TICK).clamp(-most, most));
+                let floor = tip.y + 0.01 * (leg.l1 + leg.l2);
+                let (turned, turn) = ik::knee_above(hip, knee, tip, floor, turns, prefer);
+                knee = turned;
+                turn
+            } else {
+                0.0
+            };
+        }
+        let now = aim(pose, joints, &leg, knee, tip, inp.rot, state.last);
+        state.last = Some(now);
+        if leg.kind == LimbKind::Leg {
+            let sign = if leg.foot.is_multiple_of(2) { 1.0 } else { -1.0 };
+            out.lift_sum += sign * (tip.y - rest.y);
+            out.count += 1.0;
+        }
+    }
+    out
+}
+
+/// A swinging foot far ahead of a backward knee (or behind a forward one) would lift above
+/// its knee: holds the target lower (twice at most), never below the ground under it.
+/// Returns the knee and tip solved for the lowered target.
+#[allow(clippy::too_many_arguments)]
+fn knee_over_foot<G: Ground + ?Sized>(
+    hip: Vec3,
+    target: Vec3,
+    mut knee: Vec3,
+    mut tip: Vec3,
+    pole: Vec3,
+    leg: &LegRig,
+    ground: &G,
+    body_y: f32,
+) -> (Vec3, Vec3) {
+    let mut t = target;
+    let mut floor = None;
+    for _ in 0..2 {
+        let under = tip.y - knee.y;
+        if under <= 0.0 {
+            break;
+        }
+        let floor = *floor.get_or_insert_with(|| height(ground, target.x, target.z, body_y) + leg.rest_tip.y);
+        if t.y <= floor {
+            break;
+        }
+        t.y = (t.y - 1.5 * under).max(floor);
+        (knee, tip) = ik::solve_soft(hip, t, leg.l1, leg.l2, pole, 0.97);
+    }
+    (knee, tip)
+}
+
+/// Rotates a two-bone chain so its knee and tip land where IK put them, and keeps the foot
+/// (or hand) level with the body's heading. With `last` (the chain's local rotations on the
+/// previous tick), no joint turns more than [`MAX_TICK_TURN`] from it: the chain lags its
+/// target by the rest for a tick (a landing near full stretch, where two-bone IK swings the
+/// knee fast). Returns the local rotations written.
+pub(crate) fn aim(
+    pose: &mut Pose,
+    joints: &[Joint],
+    leg: &LegRig,
+    knee: Vec3,
+    tip: Vec3,
+    heading: Quat,
+    last: Option<[Quat; 3]>,
+) -> [Quat; 3] {
+    // |dot| of unit quaternions is cos(angle / 2): compared first, so the usual tick takes no
+    // arc cosine.
+    let cos_half = (0.5 * MAX_TICK_TURN).cos();
+    let limit = |i: usize, q: Quat| match last {
+        Some(l) if l[i].dot(q).abs() < cos_half => {
+            let a = l[i].angle_between(q);
+            l[i].slerp(q, MAX_TICK_TURN / a).normalize()
+        }
+        _ => q,
+    };
+    // World rotations and positions are known here, so each joint's world matrix is built
+    // directly rather than composed from its parent's (unit quaternions multiplied a few times
+    // per tick, from rest each tick, need no renormalising).
+    let parent = pose.world[leg.parent];
+    let prot = joints[leg.parent].rot;
+    let hip = parent.transform_point3(pose.local[leg.upper].translation);
+    let w_upper_rest = prot * pose.local[leg.upper].rotation;
+    // IK keeps bone lengths exactly, so dividing by them normalises.
+    let d_rest = w_upper_rest * leg.dir_upper;
+    let q_upper = Quat::from_rotation_arc(d_rest, (knee - hip) / leg.l1) * w_upper_rest;
+    // Positions by forward kinematics from the (limited) local rotations, so the world
+    // matrices always agree with the locals that clips and engines replay.
+    let l_upper = limit(0, prot.inverse() * q_upper);
+    let (q_upper, knee) = if last.is_some() {
+        let q = prot * l_upper;
+        (q, hip + q * pose.local[leg.lower].translation)
+    } else {
+        (q_upper, knee)
+    };
+    pose.local[leg.upper].rotation = l_upper;
+    pose.world[leg.upper] = Affine3A::from_rotation_translation(q_upper, hip);
+
+    let w_lower_rest = q_upper * pose.local[leg.lower].rotation;
+    let d_rest = w_lower_rest * leg.dir_lower;
+    let q_lower = Quat::from_rotation_arc(d_rest, (tip - knee).normalize_or(d_rest)) * w_lower_rest;
+    let l_lower = limit(1, q_upper.inverse() * q_lower);
+    let (q_lower, tip) = if last.is_some() {
+        let q = q_upper * l_lower;
+        (q, knee + q * pose.local[leg.tip].translation)
+    } else {
+        (q_lower, tip)
+    };
+    pose.local[leg.lower].rotation = l_lower;
+    pose.world[leg.lower] = Affine3A::from_rotation_translation(q_lower, knee);
+
+    let l_tip = limit(2, q_lower.inverse() * heading);
+    pose.local[leg.tip].rotation = l_tip;
+    pose.world[leg.tip] = Affine3A::from_rotation_translation(q_lower * l_tip, tip);
+    [l_upper, l_lower, l_tip]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::anim::clock::Clock;
+    use crate::anim::pass::{self, Motions};
+    use crate::ground::Flat;
+    use crate::{Creature, Genome, Kind, build};
+
+    /// A creature's joints after the forward pass at rest, its limbs and planted feet.
+    fn at_rest(c: &Creature) -> (Vec<Joint>, Pose, Vec<Leg>, Vec<Foot>) {
+        let mut joints: Vec<Joint> = c.motion.rig.joints.iter().map(Joint::new).collect();
+        let mut pose = Pose::rest(c);
+        let m = Motions {
+            t: 0.0,
+            spine: None,
+            wave: None,
+            swim_angles: &[],
+            flap: None,
+            sweep: 0.0,
+            bend: None,
+            root: c.skeleton.rest[0],
+        };
+        pass::forward(&mut joints, &m, &mut pose);
+        let mut legs: Vec<Leg> = c.motion.rig.legs.iter().map(|&r| Leg::new(r)).collect();
+        for l in &mut legs {
+            l.rest_now = l.rig.rest_tip;
+            l.rest_prev = l.rig.rest_tip;
+        }
+        let feet = legs
+            .iter()
+            .filter(|l| l.rig.kind != LimbKind::HangingLeg)
+            .map(|l| Foot::planted_at(l.rig.rest_tip))
+            .collect();
+        (joints, pose, legs, feet)
+    }
+
+    #[test]
+    fn standing_feet_stay_planted_under_their_knees() {
+        for seed in 0..20 {
+            let c = build(&Genome::sample(Kind::Walking, seed));
+            let (joints, mut pose, mut legs, mut feet) = at_rest(&c);
+            let clock = Clock::new(&c.motion.gaits);
+            let inp = LegsInput {
+                h: 1.0 / 60.0,
+                t: 0.0,
+                rot: Quat::IDENTITY,
+                body_y: 0.0,
+                pace: 0.0,
+                pace_speed: c.motion.rig.pace_speed,
+                beats: clock.beats(),
+                phase: 0.0,
+                frequency: 0.0,
+                stance_max: &c.motion.gaits.stance_max,
+                max_rate: 10.0,
+                f_hang: 0.1,
+            };
+            let out = solve(&mut legs, &mut feet, &joints, &mut pose, &Flat::default(), &inp);
+            assert_eq!(out.count as usize, legs.iter().filter(|l| l.rig.kind == LimbKind::Leg).count());
+            for l in legs.iter().filter(|l| l.rig.kind == LimbKind::Leg) {
+                let f = feet[l.rig.foot];
+                assert!(!f.stepping, "seed {seed}: a standing foot lifted");
+                let tip = pose.world[l.rig.tip].translation;
+                let knee = pose.world[l.rig.lower].translation;
+                assert!((Vec3::from(tip) - l.rig.rest_tip).length() < 1e-3, "seed {seed}: the foot left its rest");
+                assert!(knee.y >= tip.y, "seed {seed}: knee under its foot");
+            }
+        }
+    }
+
+    #[test]
+    fn aim_reaches_the_solution_and_limits_a_tick() {
+        let c = build(&Genome::sample(Kind::Walking, 5));
+        let (joints, mut pose, legs, _) = at_rest(&c);
+        let leg = legs.iter().find(|l| l.rig.kind == LimbKind::Leg).unwrap().rig;
+        let hip = Vec3::from(pose.world[leg.upper].translation);
+        let pole = leg.pole;
+        // A reachable target ahead: with no last tick, the chain lands exactly on IK's knee
+        // and tip.
+        let target = leg.rest_tip + Vec3::new(0.0, 0.2 * leg.l2, 0.4 * leg.l1);
+        let (knee, tip) = ik::solve_soft(hip, target, leg.l1, leg.l2, pole, 0.97);
+        let rest = aim(&mut pose, &joints, &leg, knee, tip, Quat::IDENTITY, None);
+        assert!((Vec3::from(pose.world[leg.lower].translation) - knee).length() < 1e-4);
+        assert!((Vec3::from(pose.world[leg.tip].translation) - tip).length() < 1e-4);
+        // From there, a target far behind: no joint turns more than the tick's limit.
+        let target = leg.rest_tip + Vec3::new(0.0, 0.0, -0.9 * (leg.l1 + leg.l2));
+        let (knee, tip) = ik::solve_soft(hip, target, leg.l1, leg.l2, pole, 0.97);
+        let now = aim(&mut pose, &joints, &leg, knee, tip, Quat::IDENTITY, Some(rest));
+        for (a, b) in rest.iter().zip(&now) {
+            assert!(a.angle_between(*b) <= MAX_TICK_TURN + 1e-3, "{}", a.angle_between(*b));
+        }
+        assert!(rest.iter().zip(&now).any(|(a, b)| a.angle_between(*b) > 0.5 * MAX_TICK_TURN), "it moved");
+    }
+}

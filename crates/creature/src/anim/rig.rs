@@ -1,0 +1,389 @@
+//! The runtime's rig: everything a tick needs from the creature, found once by
+//! [`crate::build()`] and kept in [`crate::Motion::rig`], so that the [`super::Animator`]
+//! reads no genome, looks up no joint by name and walks no mesh while it runs.
+//!
+//! It holds each joint's rest transform, parent and how the tick moves it ([`JointRig`]), each
+//! limb's two-bone chain with its lengths, pole and stepping constants ([`LegRig`]), and the
+//! body's constants (its lowest points, for bumps; the spine joint that breathes and rolls).
+
+use glam::{Quat, Vec3};
+
+use crate::creature::{Creature, LimbKind};
+use crate::rig::Transform;
+use crate::{Kind, Side};
+
+/// Damped tail bones of a flyer: lag, seconds, and the most they trail their parent, radians.
+pub const FLY_TAIL_DAMPING: (f32, f32) = (0.12, 0.5);
+/// Damped fin bones (dorsal, pectoral, tail fins): lag, seconds, and the most they trail.
+pub const FIN_DAMPING: (f32, f32) = (0.07, 0.6);
+/// The most a flapping wing's outer bones trail their parent, radians; their lag is a quarter
+/// radian of the wing beat (ω·τ = 0.25), so the tip keeps most of the stroke.
+pub const WING_MAX_LAG: f32 = 0.5;
+/// A wing's outer bones' lag where the creature has no wing beat, seconds.
+pub const WING_DEFAULT_LAG: f32 = 0.06;
+/// Swing height of feet at most this share of the hip's height, so a knee never folds under
+/// its foot.
+pub const MAX_LIFT_OF_HIP: f32 = 0.3;
+
+/// How a joint's rotation is set each tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum JointMode {
+    /// Its rest pose moved by the tick's motions (see [`JointMoves`]), composed with its
+    /// parent's.
+    Rigid,
+    /// Follows its parent with lag: `tau` seconds, at most `max_lag` radians behind.
+    Damped {
+        /// The lag's time constant, seconds.
+        tau: f32,
+        /// The most it trails its parent, radians.
+        max_lag: f32,
+    },
+    /// Set by IK after the forward pass (legs, arms): skipped there.
+    Ik,
+}
+
+/// Which of a tick's procedural motions move a joint, on top of its rest pose.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct JointMoves {
+    /// Place along the spine, front to back, for a slithering walker's travelling wave or a
+    /// swimmer's body wave.
+    pub wave: Option<u16>,
+    /// A wing root (or a swimmer's pectoral fin root, which sculls): sweeps about `y` and
+    /// flaps about `z`, this sign (left `1`, right `-1`).
+    pub flap: Option<f32>,
+    /// Neck or tail: bends towards a turn.
+    pub bend: bool,
+}
+
+/// One joint's constants.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointRig {
+    /// Rest transform, parent-relative.
+    pub rest: Transform,
+    /// Rest rotation in model space (damped joints start from it).
+    pub rest_rotation: Quat,
+    /// Its parent joint, `None` for the root.
+    pub parent: Option<u32>,
+    /// How the tick sets it.
+    pub mode: JointMode,
+    /// The tick's motions that move it.
+    pub moves: JointMoves,
+}
+
+/// One leg's, arm's or hanging leg's two-bone chain and its stepping constants.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LegRig {
+    /// Leg, arm or hanging leg.
+    pub kind: LimbKind,
+    /// The upper bone's joint (hip or shoulder).
+    pub upper: usize,
+    /// The lower bone's joint (knee or elbow).
+    pub lower: usize,
+    /// The tip joint (ankle or wrist).
+    pub tip: usize,
+    /// The upper joint's parent.
+    pub parent: usize,
+    /// Upper and lower bone lengths.
+    pub l1: f32,
+    /// See `l1`.
+    pub l2: f32,
+    /// Which way the knee bends, model space.
+    pub pole: Vec3,
+    /// Unit direction of the upper bone in its own joint's frame.
+    pub dir_upper: Vec3,
+    /// Unit direction of the lower bone in its own joint's frame.
+    pub dir_lower: Vec3,
+    /// Rest position of the tip joint, model space (ground at 0).
+    pub rest_tip: Vec3,
+    /// Rest position of the hip (or shoulder), model space.
+    pub rest_hip: Vec3,
+    /// Step length.
+    pub step: f32,
+    /// Swing height: the creature's lift per unit of limb length, at most
+    /// [`MAX_LIFT_OF_HIP`] of the hip's height, halved for arms.
+    pub lift: f32,
+    /// Index of its foot state (legs and arms) or hanging target (hanging legs).
+    pub foot: usize,
+    /// Legs: index of its beat in the gait; arms: 0 (left) or 1 (right).
+    pub beat: usize,
+    /// Legs: cycles per gait cycle.
+    pub rate: f32,
+}
+
+/// Everything the runtime reads from a creature (see the [module](self)).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotionRig {
+    /// Per joint, in skeleton order (parents first).
+    pub joints: Vec<JointRig>,
+    /// Legs, arms and hanging legs, in [`Creature::limbs`] order.
+    pub legs: Vec<LegRig>,
+    /// How many foot states the legs and arms use.
+    pub feet: usize,
+    /// The first spine joint: it breathes, rolls over the feet and pitches with hops.
+    pub spine0: usize,
+    /// The lowest body vertex in each of six slices along the body and its two ends, at rest
+    /// (model space): the ground is checked under them so bumps do not pierce the belly.
+    pub belly_probes: [Vec3; 8],
+    /// The lowest of `belly_probes`' heights (at least 0): the body never drops by more than
+    /// 30% of it.
+    pub belly_clearance: f32,
+    /// A walker with no legs slithers: a wave of side-to-side bends runs down its spine.
+    pub slither: bool,
+    /// The creature's kind.
+    pub kind: Kind,
+    /// Body length, m.
+    pub body_length: f32,
+    /// The speed the runtime measures its pace against (the creature's cruise, at least
+    /// 1 mm/s), m/s.
+    pub pace_speed: f32,
+}
+
+impl MotionRig {
+    /// A rig that moves nothing, for a creature being built.
+    pub(crate) fn empty(kind: Kind) -> MotionRig {
+        MotionRig {
+            joints: Vec::new(),
+            legs: Vec::new(),
+            feet: 0,
+            spine0: 0,
+            belly_probes: [Vec3::ZERO; 8],
+            belly_clearance: 0.0,
+            slither: false,
+            kind,
+            body_length: 0.0,
+            pace_speed: 1e-3,
+        }
+    }
+
+    /// The rig of `c`, from its skeleton, limbs, spine, body mesh and motion data (the
+    /// flyer's wing beat sets its wings' lag, so [`crate::Motion::fly`] is set first).
+    #[must_use]
+    pub fn of(c: &Creature) -> MotionRig {
+        let sk = &c.skeleton;
+        let n = sk.len();
+        let spine0 = sk.find("spine_00").unwrap_or(0);
+        let names_with = |p: &str| -> Vec<usize> { (0..n).filter(|&i| sk.names[i].starts_with(p)).collect() };
+        // Turns bend the neck and tail; for walkers only beyond the legs, so that hips stay
+        // put over planted feet.
+        let legs_on: Vec<usize> = c.limbs.iter().filter(|l| l.kind == LimbKind::Leg).map(|l| l.spine_index).collect();
+        let (front_leg, back_leg) = (legs_on.iter().copied().min(), legs_on.iter().copied().max());
+        let spine_index = |j: usize| c.spine.iter().position(|&s| s == j);
+        let neck: Vec<usize> = names_with("neck_")
+            .into_iter()
+            .filter(|&j| front_leg.is_none_or(|f| spine_index(j).is_some_and(|k| k < f)))
+            .collect();
+        let tail: Vec<usize> = names_with("tail_")
+            .into_iter()
+            .filter(|&j| back_leg.is_none_or(|b| spine_index(j).is_some_and(|k| k > b)))
+            .collect();
+        let rest = sk.rest_model();
+        let pos = |j: usize| Vec3::from(rest[j].translation);
+
+        let mut joints: Vec<JointRig> = (0..n)
+            .map(|i| JointRig {
+                rest: sk.rest[i],
+                rest_rotation: rest[i].to_scale_rotation_translation().1,
+                parent: sk.parents[i].map(|p| u32::try_from(p).expect("skeletons are small")),
+                mode: JointMode::Rigid,
+                moves: JointMoves::default(),
+            })
+            .collect();
+        let damped = |(tau, max_lag): (f32, f32)| JointMode::Damped { tau, max_lag };
+        match c.kind() {
+            Kind::Flying => {
+                // Damped transforms on every other bone from the middle to the tail tip.
+                for (k, &j) in tail.iter().enumerate() {
+                    if k % 2 == 1 || k + 1 == tail.len() {
+                        joints[j].mode = damped(FLY_TAIL_DAMPING);
+                    }
+                }
+            }
+            Kind::Swimming => {
+                // The body wave sets every spine bone directly; fins lag through damped bones.
+                for (k, &j) in c.spine.iter().enumerate() {
+                    joints[j].moves.wave = Some(u16::try_from(k).expect("spines are short"));
+                }
+                for l in c.limbs.iter().filter(|l| l.kind == LimbKind::PectoralFin) {
+                    joints[l.joints[0]].moves.flap = Some(if l.side == Some(Side::Right) { -1.0 } else { 1.0 });
+                }
+            }
+            Kind::Walking => {}
+        }
+        let mut legs = Vec::new();
+        let (mut feet, mut hanging, mut beat) = (0, 0, 0);
+        for l in &c.limbs {
+            match l.kind {
+                LimbKind::Leg | LimbKind::Arm | LimbKind::HangingLeg => {
+                    let left = l.side == Some(Side::Left);
+                    let counter = if l.kind == LimbKind::HangingLeg { &mut hanging } else { &mut feet };
+                    let foot = *counter;
+                    *counter += 1;
+                    let (my_beat, rate) = if l.kind == LimbKind::Leg {
+                        beat += 1;
+                        (beat - 1, c.motion.gaits.rates.get(beat - 1).map_or(1.0, |&r| f32::from(r)))
+                    } else {
+                        (usize::from(!left), 1.0)
+                    };
+                    let hip_y = pos(l.joints[0]).y;
+                    let lift = (c.motion.lift * l.length()).min(MAX_LIFT_OF_HIP * hip_y);
+                    legs.push(LegRig {
+                        kind: l.kind,
+                        upper: l.joints[0],
+                        lower: l.joints[1],
+                        tip: l.joints[2],
+                        parent: sk.parents[l.joints[0]].unwrap_or(0),
+                        l1: l.lengths[0],
+                        l2: l.lengths[1],
+                        pole: l.pole,
+                        dir_upper: sk.rest[l.joints[1]].translation.normalize_or(Vec3::NEG_Y),
+                        dir_lower: sk.rest[l.joints[2]].translation.normalize_or(Vec3::NEG_Y),
+                        rest_tip: pos(l.joints[2]),
+                        rest_hip: pos(l.joints[0]),
+                        step: l.step,
+                        lift: if l.kind == LimbKind::Arm { 0.5 * lift } else { lift },
+                        foot,
+                        beat: my_beat,
+                        rate,
+                    });
+                }
+                LimbKind::Wing => {
+                    let sign = if l.side == Some(Side::Right) { -1.0 } else { 1.0 };
+                    joints[l.joints[0]].moves.flap = Some(sign);
+                    let tau = c.motion.fly.map_or(WING_DEFAULT_LAG, |f| 0.25 / (std::f32::consts::TAU * f.freq));
+                    for &j in &l.joints[1..] {
+                        joints[j].mode = damped((tau, WING_MAX_LAG));
+                    }
+                }
+                LimbKind::DorsalFin | LimbKind::PectoralFin | LimbKind::TailFin => {
+                    for &j in &l.joints[1..] {
+                        joints[j].mode = damped(FIN_DAMPING);
+                    }
+                }
+            }
+        }
+        for leg in &legs {
+            for j in [leg.upper, leg.lower, leg.tip] {
+                joints[j].mode = JointMode::Ik;
+            }
+        }
+        let slither = c.kind() == Kind::Walking && !c.limbs.iter().any(|l| l.kind == LimbKind::Leg);
+        if slither {
+            for (i, &j) in c.spine.iter().enumerate() {
+                joints[j].moves.wave = Some(u16::try_from(i).expect("spines are short"));
+            }
+        }
+        for &j in neck.iter().chain(&tail) {
+            joints[j].moves.bend = true;
+        }
+        let belly_probes = belly_probes(c);
+        MotionRig {
+            joints,
+            legs,
+            feet,
+            spine0,
+            belly_probes,
+            belly_clearance: belly_probes.iter().map(|p| p.y).fold(f32::MAX, f32::min).max(0.0),
+            slither,
+            kind: c.kind(),
+            body_length: c.body_length,
+            pace_speed: c.speed.max(1e-3),
+        }
+    }
+}
+
+/// The lowest body vertex in each of six slices along the body, then the body's two ends
+/// (which a pitch or a bend lowers most); height 0 for an empty slice.
+fn belly_probes(c: &Creature) -> [Vec3; 8] {
+    let mut probes = [Vec3::new(0.0, f32::MAX, 0.0); 8];
+    if let Some(b) = c.part("body") {
+        let verts = &c.mesh.positions[b.vertices.clone()];
+        let (lo, hi) = verts.iter().fold((f32::MAX, f32::MIN), |(l, h), p| (l.min(p.z), h.max(p.z)));
+        let (mut back, mut front) = (Vec3::new(0.0, 0.0, f32::MAX), Vec3::new(0.0, 0.0, f32::MIN));
+        for p in verts {
+            let k = (((p.z - lo) / (hi - lo).max(1e-6)) * 6.0) as usize;
+            let slot = &mut probes[k.min(5)];
+            if p.y < slot.y {
+                *slot = *p;
+            }
+            if p.z < back.z {
+                back = *p;
+            }
+            if p.z > front.z {
+                front = *p;
+            }
+        }
+        (probes[6], probes[7]) = (back, front);
+    }
+    for p in &mut probes {
+        if p.y == f32::MAX {
+            p.y = 0.0;
+        }
+    }
+    probes
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Genome, build};
+
+    fn creature(kind: Kind, seed: u64) -> Creature {
+        build(&Genome::sample(kind, seed))
+    }
+
+    #[test]
+    fn chains_follow_the_skeleton() {
+        for kind in [Kind::Walking, Kind::Flying, Kind::Swimming] {
+            for seed in 0..20 {
+                let c = creature(kind, seed);
+                let r = &c.motion.rig;
+                assert_eq!(r.joints.len(), c.skeleton.len());
+                let rest = c.skeleton.rest_model();
+                for leg in &r.legs {
+                    // upper → lower → tip is a parent chain, and the lengths are the bones'.
+                    assert_eq!(c.skeleton.parents[leg.lower], Some(leg.upper));
+                    assert_eq!(c.skeleton.parents[leg.tip], Some(leg.lower));
+                    let (h, k, t) =
+                        (rest[leg.upper].translation, rest[leg.lower].translation, rest[leg.tip].translation);
+                    assert!((Vec3::from(h - k).length() - leg.l1).abs() < 1e-4, "{kind:?} {seed}");
+                    assert!((Vec3::from(k - t).length() - leg.l2).abs() < 1e-4, "{kind:?} {seed}");
+                    for j in [leg.upper, leg.lower, leg.tip] {
+                        assert_eq!(r.joints[j].mode, JointMode::Ik);
+                    }
+                }
+                // Every foot state and beat is used once.
+                let mut feet: Vec<usize> =
+                    r.legs.iter().filter(|l| l.kind != LimbKind::HangingLeg).map(|l| l.foot).collect();
+                feet.sort_unstable();
+                assert_eq!(feet, (0..r.feet).collect::<Vec<_>>());
+                let beats = r.legs.iter().filter(|l| l.kind == LimbKind::Leg).count();
+                if !c.motion.gaits.is_empty() {
+                    assert_eq!(beats, c.motion.gaits.rates.len());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn motions_by_kind() {
+        for seed in 0..20 {
+            let w = creature(Kind::Walking, seed);
+            let r = &w.motion.rig;
+            // Walkers bend only neck and tail joints, beyond the legs; none flaps.
+            assert!(r.joints.iter().all(|j| j.moves.flap.is_none()));
+            for (j, jr) in r.joints.iter().enumerate() {
+                if jr.moves.bend {
+                    let name = &w.skeleton.names[j];
+                    assert!(name.starts_with("neck_") || name.starts_with("tail_"), "{name}");
+                }
+            }
+            assert!(r.belly_clearance >= 0.0 && r.belly_clearance <= w.ride_height + 1e-4);
+            let f = creature(Kind::Flying, seed);
+            let flaps = f.motion.rig.joints.iter().filter(|j| j.moves.flap.is_some()).count();
+            assert_eq!(flaps, f.limbs.iter().filter(|l| l.kind == LimbKind::Wing).count());
+            let s = creature(Kind::Swimming, seed);
+            let waves = s.motion.rig.joints.iter().filter(|j| j.moves.wave.is_some()).count();
+            assert_eq!(waves, s.spine.len());
+        }
+    }
+}

@@ -1,0 +1,277 @@
+//! Root motion and body height, the first phase of a tick.
+//!
+//! - [`RootMotion::advance`]: speed and turn rate ease towards the [`Control`], the root moves
+//!   along its heading.
+//! - [`follow_ground`]: each foot's rest point is found on the ground; the body's height
+//!   follows the ground under the feet (under the body for flyers, swimmers and slitherers),
+//!   never so low that a bump under the belly pierces it, and pitches to the line fitted
+//!   through the ground under the feet.
+//! - [`lowering`]: how far to lower the body so that planted legs keep within reach.
+
+use glam::{Quat, Vec3};
+
+use super::animator::Control;
+use super::feet::Foot;
+use super::legs::{Leg, height};
+use crate::creature::LimbKind;
+use crate::ground::Ground;
+
+/// The body pitches by this share of the ground's slope under its feet…
+pub const SLOPE_PITCH_SHARE: f32 = 0.5;
+/// …at most this much, radians (15°).
+pub const MAX_SLOPE_PITCH: f32 = 0.26;
+/// A bump never brings the belly closer to the ground than this share of its rest clearance
+/// (with the body pitched as it is), so that with the hip roll and the body lowered to reach
+/// it keeps [`MIN_BELLY_SHARE`].
+pub const BUMP_BELLY_SHARE: f32 = 0.35;
+/// The body is never lowered by more than this share of the belly's rest clearance.
+pub const MIN_BELLY_SHARE: f32 = 0.3;
+/// Planted legs are kept within this share of their length by lowering the body…
+pub const REACH_SHARE: f32 = 0.96;
+/// …by at most this share of the hip's height.
+pub const MAX_DROP_OF_HIP: f32 = 0.25;
+
+/// The root's motion state: speed and turn rate, eased towards the control.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RootMotion {
+    /// Forward speed, m/s.
+    pub speed: f32,
+    /// Turn rate, rad/s.
+    pub turn: f32,
+}
+
+impl RootMotion {
+    /// Eases speed and turn towards `control` by the follow factors of this step, turns
+    /// `yaw` and moves `position` along the new heading for `h` seconds. Returns the
+    /// heading's rotation and the control's forward speed (at least 0).
+    pub fn advance(
+        &mut self,
+        control: Control,
+        (h, f_speed, f_turn): (f32, f32, f32),
+        position: &mut Vec3,
+        yaw: &mut f32,
+    ) -> (Quat, f32) {
+        let want = control.forward.max(0.0);
+        self.speed += (want - self.speed) * f_speed;
+        self.turn += (control.turn - self.turn) * f_turn;
+        *yaw += self.turn * h;
+        let dir = Vec3::new(yaw.sin(), 0.0, yaw.cos());
+        *position += dir * (self.speed * h);
+        (Quat::from_rotation_y(*yaw), want)
+    }
+}
+
+/// The body's height state.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Body {
+    /// Height of the ground the body follows.
+    pub y: f32,
+    /// Pitch following the ground's slope under the feet, radians.
+    pub slope_pitch: f32,
+    /// How far the body is lowered so that planted legs keep within reach.
+    pub drop: f32,
+}
+
+/// What [`follow_ground`] reads besides the body and the legs.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct GroundInput<'a> {
+    /// The root on the ground plane, and the heading.
+    pub base: Vec3,
+    pub rot: Quat,
+    /// Walkers' body follows the ground under their feet and clears bumps.
+    pub walking: bool,
+    pub body_length: f32,
+    pub belly_probes: &'a [Vec3; 8],
+    /// Follow factor of the body's height and pitch for this step.
+    pub f_body: f32,
+}
+
+/// Sets each leg's rest point for this tick and moves the body's height and slope pitch
+/// (see the [module](self)). Returns the floor a bump sets under the body (`f32::MIN` where
+/// there is none).
+pub(crate) fn follow_ground<G: Ground + ?Sized>(
+    body: &mut Body,
+    legs: &mut [Leg],
+    ground: &G,
+    inp: &GroundInput,
+) -> f32 {
+    let (base, rot) = (inp.base, inp.rot);
+    let mut sum = 0.0;
+    let mut k = 0.0f32;
+    // A line fitted through the ground under the feet along the body (z, height): the body
+    // pitches to follow it.
+    let (mut sz, mut szz, mut sg, mut szg) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+    for leg in legs.iter_mut() {
+        let b = base + rot * leg.rig.rest_tip.with_y(0.0);
+        leg.rest_now = if leg.rig.kind == LimbKind::Leg {
+            let g = height(ground, b.x, b.z, body.y);
+            sum += g;
+            k += 1.0;
+            let z = leg.rig.rest_tip.z;
+            (sz, szz, sg, szg) = (sz + z, szz + z * z, sg + g, szg + z * g);
+            b.with_y(g + leg.rig.rest_tip.y)
+        } else {
+            b
+        };
+    }
+    let var = szz - sz * sz / k.max(1.0);
+    let slope = if k > 0.0 && var > 1e-4 * inp.body_length * inp.body_length { (szg - sz * sg / k) / var } else { 0.0 };
+    let want_pitch = -(SLOPE_PITCH_SHARE * slope.atan()).clamp(-MAX_SLOPE_PITCH, MAX_SLOPE_PITCH);
+    body.slope_pitch += (want_pitch - body.slope_pitch) * inp.f_body;
+    let mut bump = f32::MIN;
+    let ground_y = if inp.walking && k > 0.0 {
+        let feet = sum / k;
+        let pitch = Quat::from_rotation_x(body.slope_pitch);
+        for &p in inp.belly_probes {
+            let q = pitch * p;
+            let b = base + rot * q.with_y(0.0);
+            bump = bump.max(height(ground, b.x, b.z, feet) - q.y + BUMP_BELLY_SHARE * p.y);
+        }
+        feet.max(bump)
+    } else {
+        height(ground, base.x, base.z, body.y)
+    };
+    // Smoothed, but never lagging below a bump's floor.
+    body.y += (ground_y - body.y) * inp.f_body;
+    body.y = body.y.max(bump);
+    bump
+}
+
+/// How far to lower the body so that no planted foot (nor a landing one, weighted by its
+/// swing's progress squared) pulls its leg past [`REACH_SHARE`] of its length: at most
+/// [`MAX_DROP_OF_HIP`] of the hip's height, [`MIN_BELLY_SHARE`] of the belly's clearance, and
+/// never below a bump's floor.
+pub(crate) fn lowering(
+    legs: &[Leg],
+    feet: &[Foot],
+    (position, body_y, rot): (Vec3, f32, Quat),
+    belly_clearance: f32,
+    bump: f32,
+) -> f32 {
+    let mut drop = 0.0f32;
+    for leg in legs {
+        if leg.rig.kind != LimbKind::Leg {
+            continue;
+        }
+        let f = feet[leg.rig.foot];
+        let foot = if f.stepping { f.target } else { f.planted };
+        let hip = Vec3::new(position.x, body_y, position.z) + rot * leg.rig.rest_hip;
+        let reach = REACH_SHARE * (leg.rig.l1 + leg.rig.l2);
+        let flat2 = (hip - foot).with_y(0.0).length_squared();
+        let up = (reach * reach - flat2).max(0.0).sqrt();
+        let weight = if f.stepping { f.progress * f.progress } else { 1.0 };
+        drop = drop.max(weight * (hip.y - foot.y - up).clamp(0.0, MAX_DROP_OF_HIP * leg.rig.rest_hip.y));
+    }
+    drop = drop.min(MIN_BELLY_SHARE * belly_clearance);
+    drop.min((body_y - bump).max(0.0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ground::{Flat, HeightField};
+    use crate::{Genome, Kind, build};
+
+    #[test]
+    fn root_eases_in_and_moves_along_its_heading() {
+        let mut r = RootMotion::default();
+        let (mut p, mut yaw) = (Vec3::ZERO, 0.0);
+        let c = Control { forward: 2.0, turn: 0.0 };
+        let mut last = 0.0;
+        for _ in 0..200 {
+            let (rot, want) = r.advance(c, (1.0 / 60.0, 0.1, 0.1), &mut p, &mut yaw);
+            assert_eq!(want, 2.0);
+            assert!(r.speed >= last && r.speed <= 2.0, "speed rises towards the control");
+            last = r.speed;
+            assert!((rot * Vec3::Z - Vec3::Z).length() < 1e-6);
+        }
+        assert!((r.speed - 2.0).abs() < 1e-3 && last > 1.0);
+        assert!(p.x.abs() < 1e-6 && p.z > 0.0, "moves along +z facing +z: {p}");
+        // Turning left turns the heading counter-clockwise seen from above.
+        let c = Control { forward: 0.0, turn: 1.0 };
+        for _ in 0..120 {
+            r.advance(c, (1.0 / 60.0, 0.1, 0.1), &mut p, &mut yaw);
+        }
+        assert!(yaw > 0.5, "{yaw}");
+        // Negative speed is standing.
+        let (_, want) = r.advance(Control { forward: -3.0, turn: 0.0 }, (1.0 / 60.0, 0.1, 0.1), &mut p, &mut yaw);
+        assert_eq!(want, 0.0);
+    }
+
+    fn legs_of(c: &crate::Creature) -> Vec<Leg> {
+        c.motion.rig.legs.iter().map(|&r| Leg::new(r)).collect()
+    }
+
+    #[test]
+    fn body_follows_a_raised_floor_and_clears_a_bump() {
+        let c = build(&Genome::sample(Kind::Walking, 7));
+        let rig = &c.motion.rig;
+        let mut legs = legs_of(&c);
+        let inp = GroundInput {
+            base: Vec3::ZERO,
+            rot: Quat::IDENTITY,
+            walking: true,
+            body_length: rig.body_length,
+            belly_probes: &rig.belly_probes,
+            f_body: 0.2,
+        };
+        // Flat ground 0.3 m up: the body settles at 0.3, level.
+        let mut body = Body::default();
+        for _ in 0..300 {
+            follow_ground(&mut body, &mut legs, &Flat { height: 0.3 }, &inp);
+        }
+        assert!((body.y - 0.3).abs() < 1e-3 && body.slope_pitch.abs() < 1e-4, "{body:?}");
+        for leg in legs.iter().filter(|l| l.rig.kind == LimbKind::Leg) {
+            assert!((leg.rest_now.y - 0.3 - leg.rig.rest_tip.y).abs() < 1e-5);
+        }
+        // A bump higher than the belly's clearance under the body but not under the feet: the
+        // body's height rises at once (no lag) so that the belly keeps 35% of its clearance.
+        // (A ridge along the middle, between the feet.)
+        let clear = rig.belly_clearance;
+        let foot_x = legs.iter().map(|l| l.rig.rest_tip.x.abs()).fold(f32::MAX, f32::min);
+        assert!(clear > 1e-3 && foot_x > 1e-3, "{clear} {foot_x}");
+        let cell = foot_x / 8.0;
+        let ridge = HeightField::from_fn((-64.0 * cell, -64.0 * cell), cell, 129, 129, |x, _| {
+            if x.abs() < 0.6 * foot_x { 0.9 * clear } else { 0.0 }
+        })
+        .unwrap();
+        let mut body = Body::default();
+        let bump = follow_ground(&mut body, &mut legs, &ridge, &inp);
+        assert!(bump > 0.2 * clear && body.y >= bump, "{body:?} {bump} {clear}");
+        assert!(body.y < 0.9 * clear, "the feet's ground is lower: {body:?}");
+        // A ramp rising forwards: the body pitches nose up (negative about x), at most 15°.
+        let ramp = HeightField::from_fn((-3.2, -3.2), 0.05, 129, 129, |_, z| 0.5 * z).unwrap();
+        let mut body = Body::default();
+        for _ in 0..300 {
+            follow_ground(&mut body, &mut legs, &ramp, &inp);
+        }
+        if legs.iter().filter(|l| l.rig.kind == LimbKind::Leg).count() >= 4 {
+            assert!(body.slope_pitch < -0.1 && body.slope_pitch >= -MAX_SLOPE_PITCH, "{body:?}");
+        }
+    }
+
+    #[test]
+    fn lowering_keeps_planted_legs_in_reach() {
+        let c = build(&Genome::sample(Kind::Walking, 11));
+        let rig = &c.motion.rig;
+        let legs = legs_of(&c);
+        let mut feet: Vec<Foot> = legs
+            .iter()
+            .filter(|l| l.rig.kind != LimbKind::HangingLeg)
+            .map(|l| Foot::planted_at(l.rig.rest_tip))
+            .collect();
+        // Feet at rest: no lowering needed.
+        let d0 = lowering(&legs, &feet, (Vec3::ZERO, 0.0, Quat::IDENTITY), rig.belly_clearance, f32::MIN);
+        assert!(d0 < 1e-3, "{d0}");
+        // One foot far out: the body lowers, within its bounds.
+        let leg = legs.iter().find(|l| l.rig.kind == LimbKind::Leg).unwrap();
+        feet[leg.rig.foot].planted = leg.rig.rest_tip + Vec3::new(0.0, 0.0, 0.9 * (leg.rig.l1 + leg.rig.l2));
+        let d = lowering(&legs, &feet, (Vec3::ZERO, 0.0, Quat::IDENTITY), rig.belly_clearance, f32::MIN);
+        assert!(d > d0, "{d} {d0}");
+        assert!(d <= MIN_BELLY_SHARE * rig.belly_clearance + 1e-6);
+        assert!(d <= MAX_DROP_OF_HIP * leg.rig.rest_hip.y + 1e-6);
+        // Never below a bump's floor.
+        let d = lowering(&legs, &feet, (Vec3::ZERO, 0.0, Quat::IDENTITY), rig.belly_clearance, -0.001);
+        assert!(d <= 0.001 + 1e-6);
+    }
+}
