@@ -130,10 +130,13 @@ impl creature::Ground for Course {
 }
 
 /// Walkers climb a 30° ramp and stairs with risers of 40% of their legs: nothing breaks and
-/// every walker gets to the top. Not yet asserted (issue 10, open, printed here): a foot
-/// landing on a step's edge can end up in the riser or hover, and the knees of front legs
-/// climbing a high step can fold below their foot, for a tick or a few at a step's edge; the
-/// body pitches with the slope under its feet but does not roll.
+/// every walker gets to the top. Not yet asserted (issue 10, open, printed here): over 300
+/// sampled walkers, a foot ends up more than 2% of the body length inside the ground at some
+/// tick for 88 (174 before swings learnt to rise over a step's edge: [`creature::anim::feet`]),
+/// mostly a swinging foot that IK cannot lift fast enough at a high step; the knee of a leg
+/// folds below its foot for 112 (on the ramp, a strongly bent leg); a planted foot hovers more
+/// than 2% over the ground for 35 (out of reach); 4 eight-legged walkers do not reach the top
+/// in a minute. The body pitches with the slope under its feet but does not roll.
 #[test]
 fn walkers_climb_a_ramp_and_stairs() {
     let mut climbed = 0;

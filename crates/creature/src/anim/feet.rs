@@ -8,6 +8,10 @@ use glam::Vec3;
 
 use super::gait::wrap;
 
+/// The share of a swing over which a foot rises to the height it must clear (and, at its end,
+/// comes down from it).
+pub const CLIMB_SHARE: f32 = 0.4;
+
 /// One foot's state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Foot {
@@ -23,6 +27,13 @@ pub struct Foot {
     pub phase: f32,
     /// Whether `phase` was in the stance part of the cycle on the last tick.
     pub in_stance: bool,
+    /// The height the current swing must clear: the ground along its way (the foot's rest
+    /// height over it) and both its ends. A swing rises to it early and comes down from it
+    /// late, so that a foot stepping up or down a step clears the edge.
+    pub top: f32,
+    /// How far the ground on the current swing's way rises above the straight line between
+    /// its ends (a step's edge; about 0 on a ramp).
+    pub bulge: f32,
 }
 
 /// What a foot needs each tick.
@@ -66,22 +77,73 @@ impl Foot {
     /// A foot planted at `at`, in the stance part of its cycle.
     #[must_use]
     pub fn planted_at(at: Vec3) -> Foot {
-        Foot { planted: at, target: at, progress: 0.0, stepping: false, phase: 0.0, in_stance: true }
+        Foot {
+            planted: at,
+            target: at,
+            progress: 0.0,
+            stepping: false,
+            phase: 0.0,
+            in_stance: true,
+            top: at.y,
+            bulge: 0.0,
+        }
     }
 
-    /// Where the foot is now: planted, or on its swing arc `lift` high (higher by half the
-    /// climb when the target is above or below the lift-off point), eased in and out
-    /// (smoothstep along, `sin²` up) so it leaves and lands at rest.
+    /// Where the foot is now: planted, or on its swing arc `lift` high, eased in and out
+    /// (smoothstep along, `sin²` up) so it leaves and lands at rest, higher by half the climb
+    /// where its ends differ. Where the ground on its way rises well above the line between
+    /// its ends ([`Foot::bulge`], by more than half the lift: a step, not a bump or a ramp),
+    /// the arc rides on [`Foot::top`] instead: the
+    /// foot rises to it over the first [`CLIMB_SHARE`] of the swing and comes down from it
+    /// over the last, and its travel along the ground waits for the rise and ends before the
+    /// descent (by up to a quarter of the swing each), so that it clears a step's edge going
+    /// up or down.
     #[must_use]
     pub fn position(&self, lift: f32) -> Vec3 {
         if !self.stepping {
             return self.planted;
         }
         let s = self.progress;
-        let e = s * s * (3.0 - 2.0 * s);
-        let climb = (self.target.y - self.planted.y).abs();
+        let smooth = |x: f32| {
+            let x = x.clamp(0.0, 1.0);
+            x * x * (3.0 - 2.0 * x)
+        };
         let arc = (std::f32::consts::PI * s).sin();
-        self.planted.lerp(self.target, e) + Vec3::Y * ((lift + 0.5 * climb) * arc * arc)
+        let (up, down) = ((self.top - self.planted.y).max(0.0), (self.top - self.target.y).max(0.0));
+        // Ground that rises above the line between the ends by less than half the lift (rough
+        // ground, a ramp) keeps the plain arc; from there to one and a half lifts the arc
+        // turns into the step's.
+        let k = smooth((self.bulge - 0.5 * lift) / lift.max(1e-6));
+        if k <= 0.0 {
+            let e = smooth(s);
+            let climb = (self.target.y - self.planted.y).abs();
+            return self.planted.lerp(self.target, e) + Vec3::Y * ((lift + 0.5 * climb) * arc * arc);
+        }
+        let wait = |rise: f32| k * 0.25 * rise / (rise + lift.max(1e-6));
+        let (w0, w1) = (wait(up), wait(down));
+        let along = ((s - w0) / (1.0 - w0 - w1)).clamp(0.0, 1.0);
+        let e = smooth(along);
+        let plain = self.planted.y
+            + (self.target.y - self.planted.y) * e
+            + (lift + 0.5 * (self.target.y - self.planted.y).abs()) * arc * arc;
+        let step = (self.planted.y + up * smooth(s / CLIMB_SHARE))
+            .min(self.target.y + down * smooth((1.0 - s) / CLIMB_SHARE))
+            + lift * arc * arc;
+        self.planted.lerp(self.target, e).with_y(plain + (step - plain) * k)
+    }
+
+    /// The height a swing from `from` to `to` must clear (the ground at three points between,
+    /// plus `tip_y`, and both ends) and how far that ground rises above the line between the
+    /// ends: `(top, bulge)`.
+    fn path_top(from: Vec3, to: Vec3, tip_y: f32, height: &mut impl FnMut(f32, f32) -> f32) -> (f32, f32) {
+        let (mut top, mut bulge) = (from.y.max(to.y), 0.0f32);
+        for s in [0.25, 0.5, 0.75] {
+            let p = from.lerp(to, s);
+            let g = height(p.x, p.z) + tip_y;
+            top = top.max(g);
+            bulge = bulge.max(g - p.y);
+        }
+        (top, bulge)
     }
 
     /// Where this foot would land with `progress` of its swing done: its rest point carried
@@ -186,6 +248,7 @@ impl Foot {
             } else {
                 to
             };
+            (self.top, self.bulge) = Foot::path_top(self.planted, self.target, inp.tip_y, height);
             // A landing point out of the hip's reach (a dip) waits, the foot held over it,
             // until the body comes over it.
             if self.progress >= 1.0 - 1e-5 && self.target.distance_squared(inp.hip) <= inp.reach * inp.reach {
@@ -197,6 +260,7 @@ impl Foot {
             let to = Foot::predict(inp, 0.0, None, height);
             if inp.moving || to.with_y(0.0).distance(self.planted.with_y(0.0)) > inp.settle {
                 self.target = to;
+                (self.top, self.bulge) = Foot::path_top(self.planted, to, inp.tip_y, height);
                 self.progress = 0.0;
                 self.stepping = true;
             }
@@ -252,6 +316,35 @@ mod tests {
             rests.push(rest);
         }
         (out, rests)
+    }
+
+    /// A swing up a step whose edge lies early on its way, and down one whose edge lies
+    /// late, stays above the ground all the way (the plain arc would cut the edge).
+    #[test]
+    fn swings_clear_a_step_edge() {
+        let (lift, riser, tread) = (0.1f32, 0.2f32, 1.0f32);
+        for (up, edge, cuts) in [(true, 0.12f32, true), (true, 0.3, false), (false, 0.88, true), (false, 0.7, false)] {
+            let ground = |z: f32| if (z >= edge) == up { riser } else { 0.0 };
+            let from = Vec3::new(0.0, ground(0.0), 0.0);
+            let to = Vec3::new(0.0, ground(tread), tread);
+            let mut foot = Foot::planted_at(from);
+            (foot.top, foot.bulge) = Foot::path_top(from, to, 0.0, &mut |_, z| ground(z));
+            assert!(foot.bulge > 0.0, "{up} {edge}: {}", foot.bulge);
+            foot.target = to;
+            foot.stepping = true;
+            let mut plain_cuts = false;
+            for i in 0..=100 {
+                foot.progress = i as f32 / 100.0;
+                let p = foot.position(lift);
+                assert!(p.y >= ground(p.z) - 1e-5, "{up} {edge}: at {} the foot is at {p}", foot.progress);
+                // The plain arc (no bulge) for comparison.
+                let plain = Foot { bulge: 0.0, ..foot }.position(lift);
+                plain_cuts |= plain.y < ground(plain.z) - 1e-3;
+            }
+            assert!(plain_cuts || !cuts, "{up} {edge}: the plain arc would have cleared it too");
+            foot.progress = 1.0;
+            assert!((foot.position(lift) - to).length() < 1e-5, "it lands on its target");
+        }
     }
 
     #[test]
