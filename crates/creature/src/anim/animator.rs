@@ -218,6 +218,7 @@ impl Animator {
         self.body.drop = 0.0;
         self.pitch = 0.0;
         self.body.slope_pitch = 0.0;
+        self.body.slope_roll = 0.0;
         self.swim = SwimState::default();
         self.fly = FlyState::default();
         self.clock.reset(&c.motion.gaits);
@@ -380,7 +381,7 @@ impl Animator {
         let root = Transform {
             translation,
             rotation: if walking || (r.bank == 0.0 && r.body_pitch == 0.0) {
-                rot * Quat::from_rotation_x(self.body.slope_pitch)
+                rot * self.body.tilt()
             } else {
                 // Flyers and swimmers bank about their heading and pitch with climb.
                 rot * Quat::from_rotation_z(r.bank) * Quat::from_rotation_x(self.body.slope_pitch + r.body_pitch)

@@ -68,8 +68,20 @@ pub struct Body {
     pub y: f32,
     /// Pitch following the ground's slope under the feet, radians.
     pub slope_pitch: f32,
+    /// Roll following the ground's slope across the feet, radians (positive about the body's
+    /// forward axis, `+z`).
+    pub slope_roll: f32,
     /// How far the body is lowered so that planted legs keep within reach.
     pub drop: f32,
+}
+
+impl Body {
+    /// The body's tilt over the ground's slope: pitch, then roll (none on level ground).
+    #[must_use]
+    pub fn tilt(&self) -> Quat {
+        let pitch = Quat::from_rotation_x(self.slope_pitch);
+        if self.slope_roll == 0.0 { pitch } else { pitch * Quat::from_rotation_z(self.slope_roll) }
+    }
 }
 
 /// What [`follow_ground`] reads besides the body and the legs.
@@ -98,9 +110,11 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
     let (base, rot) = (inp.base, inp.rot);
     let mut sum = 0.0;
     let mut k = 0.0f32;
-    // A line fitted through the ground under the feet along the body (z, height): the body
-    // pitches to follow it.
+    // A plane fitted through the ground under the feet (height over the body's z and x; the
+    // two fitted apart, as left and right feet pair up so that x and z do not correlate): the
+    // body pitches and rolls to follow it.
     let (mut sz, mut szz, mut sg, mut szg) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+    let (mut sx, mut sxx, mut sxg) = (0.0f32, 0.0f32, 0.0f32);
     for leg in legs.iter_mut() {
         let b = base + rot * leg.rig.rest_tip.with_y(0.0);
         leg.rest_now = if leg.rig.kind == LimbKind::Leg {
@@ -109,6 +123,8 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
             k += 1.0;
             let z = leg.rig.rest_tip.z;
             (sz, szz, sg, szg) = (sz + z, szz + z * z, sg + g, szg + z * g);
+            let x = leg.rig.rest_tip.x;
+            (sx, sxx, sxg) = (sx + x, sxx + x * x, sxg + x * g);
             b.with_y(g + leg.rig.rest_tip.y)
         } else {
             b
@@ -118,10 +134,16 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
     let slope = if k > 0.0 && var > 1e-4 * inp.body_length * inp.body_length { (szg - sz * sg / k) / var } else { 0.0 };
     let want_pitch = -(SLOPE_PITCH_SHARE * slope.atan()).clamp(-MAX_SLOPE_PITCH, MAX_SLOPE_PITCH);
     body.slope_pitch += (want_pitch - body.slope_pitch) * inp.f_body;
+    let var_x = sxx - sx * sx / k.max(1.0);
+    let side =
+        if k > 0.0 && var_x > 1e-4 * inp.body_length * inp.body_length { (sxg - sx * sg / k) / var_x } else { 0.0 };
+    // Ground rising to the left (+x) tilts the body's up towards the right: a roll about +z.
+    let want_roll = (SLOPE_PITCH_SHARE * side.atan()).clamp(-MAX_SLOPE_PITCH, MAX_SLOPE_PITCH);
+    body.slope_roll += (want_roll - body.slope_roll) * inp.f_body;
     let mut bump = f32::MIN;
     let ground_y = if inp.walking && k > 0.0 {
         let feet = sum / k;
-        let pitch = Quat::from_rotation_x(body.slope_pitch);
+        let pitch = body.tilt();
         for &p in inp.belly_probes {
             let q = pitch * p;
             let b = base + rot * q.with_y(0.0);
@@ -248,6 +270,37 @@ mod tests {
         if legs.iter().filter(|l| l.rig.kind == LimbKind::Leg).count() >= 4 {
             assert!(body.slope_pitch < -0.1 && body.slope_pitch >= -MAX_SLOPE_PITCH, "{body:?}");
         }
+    }
+
+    #[test]
+    fn body_rolls_with_a_side_slope() {
+        let c = build(&Genome::sample(Kind::Walking, 7));
+        let rig = &c.motion.rig;
+        let mut legs = legs_of(&c);
+        let inp = GroundInput {
+            base: Vec3::ZERO,
+            rot: Quat::IDENTITY,
+            walking: true,
+            body_length: rig.body_length,
+            belly_probes: &rig.belly_probes,
+            f_body: 0.2,
+        };
+        // Rising to the left (+x) at 20°: the body rolls about +z (its up tilts to the right,
+        // towards the slope's normal), by half the slope, level in pitch.
+        let slope = 20f32.to_radians();
+        let side = HeightField::from_fn((-3.2, -3.2), 0.05, 129, 129, |x, _| slope.tan() * x).unwrap();
+        let mut body = Body::default();
+        for _ in 0..300 {
+            follow_ground(&mut body, &mut legs, &side, &inp);
+        }
+        assert!((body.slope_roll - SLOPE_PITCH_SHARE * slope).abs() < 0.02, "{body:?}");
+        assert!(body.slope_pitch.abs() < 0.02, "{body:?}");
+        let up = body.tilt() * Vec3::Y;
+        assert!(up.x < 0.0, "{up}");
+        // Flat ground: no roll at all (so level ground's poses keep their bits).
+        let mut body = Body::default();
+        follow_ground(&mut body, &mut legs, &Flat::default(), &inp);
+        assert_eq!(body.slope_roll, 0.0);
     }
 
     #[test]
