@@ -18,7 +18,7 @@ pub const FPS: f32 = 30.0;
 #[derive(Clone, Debug, PartialEq)]
 pub struct Clip {
     /// Name: `idle`, `walk`, `run` (or the gait it is: `trot`, `gallop`, `bound`, `hop`),
-    /// `fly`, `swim`, `turn_left`, `turn_right`.
+    /// `fly`, `swim`, `turn_left`, `turn_right`, `takeoff`, `land`.
     pub name: String,
     /// Key times, seconds, from 0.
     pub times: Vec<f32>,
@@ -34,6 +34,9 @@ pub struct Clip {
     /// For walkers' leg feet, in limb order: their names and whether each is planted at each
     /// key.
     pub contacts: Vec<(String, Vec<bool>)>,
+    /// Whether the clip loops (every clip but flyers' one-shot `takeoff` and `land`, which
+    /// have no seam and span no whole periods: `seam_deg` and `cycles` are 0).
+    pub looping: bool,
 }
 
 impl Clip {
@@ -110,9 +113,67 @@ fn record(c: &Creature, name: &str, control: Control) -> Clip {
         seam_deg: 0.0,
         cycles: cycles as u32,
         contacts,
+        looping: true,
     };
     close_seam(&mut clip);
     clip
+}
+
+/// A flyer's one-shot clip: `takeoff` from standing (wings folded) to flight at its cruise
+/// speed, or `land` from cruising flight to standing, wings folded; keys at [`FPS`] from the
+/// request to a moment after the motion settles.
+fn record_flight(c: &Creature, take_off: bool) -> Clip {
+    use creature::anim::fly::{LAND_S, TAKE_OFF_S, WING_OPEN_S};
+    let ground = Flat::default();
+    let mut anim = Animator::new(c, &ground);
+    let mut pose = Pose::rest(c);
+    let control = Control { forward: c.speed, turn: 0.0 };
+    if take_off {
+        anim.land_now(c, &ground);
+        for _ in 0..30 {
+            anim.tick(c, &ground, control, &mut pose);
+        }
+        anim.take_off();
+    } else {
+        for _ in 0..240 {
+            anim.tick(c, &ground, control, &mut pose);
+        }
+        anim.land();
+    }
+    let span = if take_off { WING_OPEN_S + TAKE_OFF_S + 0.5 } else { LAND_S + WING_OPEN_S + 0.3 };
+    let ticks_per_key = 2;
+    anim.step = 1.0 / (FPS * ticks_per_key as f32);
+    let keys = (span * FPS).ceil() as usize;
+    let n = c.skeleton.len();
+    let mut rotations = vec![Vec::with_capacity(keys + 1); n];
+    let mut root = Vec::with_capacity(keys + 1);
+    let start = pose.local[0];
+    let inv = Quat::from_rotation_y(-anim.yaw);
+    for k in 0..=keys {
+        for (j, r) in rotations.iter_mut().enumerate() {
+            let q = if j == 0 { inv * pose.local[0].rotation } else { pose.local[j].rotation };
+            let q = q.normalize();
+            // Neighbouring keys in the same hemisphere, so interpolation takes the short way.
+            r.push(if r.last().is_some_and(|p: &Quat| p.dot(q) < 0.0) { -q } else { q });
+        }
+        root.push(inv * (pose.local[0].translation - start.translation.with_y(0.0)));
+        if k < keys {
+            for _ in 0..ticks_per_key {
+                anim.tick(c, &ground, control, &mut pose);
+            }
+        }
+    }
+    let key_dt = anim.step * ticks_per_key as f32;
+    Clip {
+        name: if take_off { "takeoff" } else { "land" }.to_owned(),
+        times: (0..=keys).map(|i| i as f32 * key_dt).collect(),
+        rotations,
+        root_translation: root,
+        seam_deg: 0.0,
+        cycles: 0,
+        contacts: Vec::new(),
+        looping: false,
+    }
 }
 
 /// Measures the seam (the largest joint-rotation difference between the first and last
@@ -156,8 +217,9 @@ fn run_name(c: &Creature) -> &'static str {
 
 /// Bakes the clips of a creature's kind: walkers `idle`, `walk`, their fast gait (`run`,
 /// `trot`, `gallop`, `bound` or `hop`, where their legs go faster than they cruise),
-/// `turn_left`, `turn_right`; flyers `idle`, `fly`, …; swimmers `idle`, `swim`, …. Each is a
-/// whole number of its motion's periods.
+/// `turn_left`, `turn_right`; flyers `idle`, `fly`, `turn_left`, `turn_right` and the one-shot
+/// `takeoff` and `land`; swimmers `idle`, `swim`, `turn_left`, `turn_right`. Each looping clip
+/// is a whole number of its motion's periods.
 #[must_use]
 pub fn bake(c: &Creature) -> Vec<Clip> {
     let v = c.speed;
@@ -173,7 +235,12 @@ pub fn bake(c: &Creature) -> Vec<Clip> {
     }
     clips.push(("turn_left", Control { forward: 0.5 * v, turn: 0.9 }));
     clips.push(("turn_right", Control { forward: 0.5 * v, turn: -0.9 }));
-    clips.iter().map(|&(name, control)| record(c, name, control)).collect()
+    let mut out: Vec<Clip> = clips.iter().map(|&(name, control)| record(c, name, control)).collect();
+    if c.kind() == Kind::Flying {
+        out.push(record_flight(c, true));
+        out.push(record_flight(c, false));
+    }
+    out
 }
 
 #[cfg(test)]
@@ -190,6 +257,10 @@ mod tests {
                 assert!(clips.len() >= 4);
                 for clip in &clips {
                     assert!(clip.times.len() >= 9, "{kind} {}: {} keys", clip.name, clip.times.len());
+                    if !clip.looping {
+                        assert_eq!(kind, Kind::Flying, "{}", clip.name);
+                        continue;
+                    }
                     assert!(clip.seam_deg < 0.5, "{kind} {seed} {}: raw seam {}°", clip.name, clip.seam_deg);
                     for rot in clip.rotations.iter().skip(1) {
                         assert!(rot[0].angle_between(*rot.last().unwrap()) < 1e-3, "{kind} {}: closed", clip.name);
@@ -198,6 +269,16 @@ mod tests {
                 let walk = &clips[1];
                 let travelled = walk.root_translation.last().unwrap().z - walk.root_translation[0].z;
                 assert!(travelled > 0.3 * c.speed * walk.duration(), "{kind}: root moves forward");
+                if kind == Kind::Flying {
+                    // Taking off rises, landing comes down, by the flyer's standing drop.
+                    let names: Vec<&str> = clips.iter().map(|c| c.name.as_str()).collect();
+                    assert_eq!(names[names.len() - 2..], ["takeoff", "land"]);
+                    let drop = c.motion.rig.land_drop;
+                    let (up, down) = (&clips[clips.len() - 2], &clips[clips.len() - 1]);
+                    let rise = |c: &Clip| c.root_translation.last().unwrap().y - c.root_translation[0].y;
+                    assert!((rise(up) - drop).abs() < 0.1 * drop + 1e-3, "takeoff rises {} of {drop}", rise(up));
+                    assert!((rise(down) + drop).abs() < 0.1 * drop + 1e-3, "land comes down {} of {drop}", rise(down));
+                }
             }
         }
     }

@@ -231,7 +231,7 @@ fn animation(bin: &mut Bin, clip: &crate::bake::Clip) -> Value {
         "channels": channels,
         "extras": {
             "seam_deg": clip.seam_deg,
-            "loop": true,
+            "loop": clip.looping,
             "cycles": clip.cycles,
             // Per leg foot: 1 where it is planted at that key, 0 in the air.
             "contacts": clip.contacts.iter().map(|(name, on)| (name.clone(), json!(on.iter().map(|&p| u8::from(p)).collect::<Vec<u8>>()))).collect::<serde_json::Map<String, Value>>(),

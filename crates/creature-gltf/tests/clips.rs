@@ -146,6 +146,9 @@ fn clips_loop_and_limbs_turn_smoothly_in_the_file() {
                 .flat_map(|l| l.joints.iter().map(|&j| &c.skeleton.names[j]))
                 .collect();
             for clip in &clips {
+                // Flyers' one-shot `takeoff` and `land` do not loop: their turns are checked.
+                let looping = clip.extras["loop"].as_bool().unwrap();
+                assert_eq!(looping, !["takeoff", "land"].contains(&clip.name.as_str()), "{}", clip.name);
                 let seam = clip.extras["seam_deg"].as_f64().unwrap();
                 assert!(seam < 0.5, "{kind} {seed} {}: seam {seam}°", clip.name);
                 let last = clip.local_rot.len() - 1;
@@ -161,7 +164,7 @@ fn clips_loop_and_limbs_turn_smoothly_in_the_file() {
                         turn.to_degrees()
                     );
                     let ends = clip.local_rot[0][*name].angle_between(clip.local_rot[last][*name]);
-                    assert!(ends < 1e-3, "{kind} {seed} {} {name}: does not loop", clip.name);
+                    assert!(ends < 1e-3 || !looping, "{kind} {seed} {} {name}: does not loop", clip.name);
                 }
             }
         }

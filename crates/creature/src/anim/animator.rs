@@ -154,6 +154,8 @@ struct Rhythm {
     body_pitch: f32,
     /// The period of the slowest rhythm, seconds.
     period: f32,
+    /// How far a flyer is lowered towards standing.
+    lower: f32,
 }
 
 impl Animator {
@@ -222,6 +224,42 @@ impl Animator {
         self.swim = SwimState::default();
         self.fly = FlyState::default();
         self.clock.reset(&c.motion.gaits);
+    }
+
+    /// Asks a flyer to land: it comes down over [`fly::LAND_S`] onto its hanging legs (or its
+    /// belly) on the ground under it, slowing to a stop, then folds its wings. No effect on
+    /// other kinds.
+    pub fn land(&mut self) {
+        self.fly.aloft = false;
+    }
+
+    /// Asks a flyer to take off: it opens its wings, then rises over [`fly::TAKE_OFF_S`] to
+    /// its flying height, picking up the asked speed as it rises. No effect on other kinds;
+    /// a new animator's flyer is already flying.
+    pub fn take_off(&mut self) {
+        self.fly.aloft = true;
+    }
+
+    /// Puts a flyer down at once: standing, wings folded, feet on the ground under them (as
+    /// after a landing). No effect on other kinds.
+    pub fn land_now<G: Ground + ?Sized>(&mut self, c: &Creature, ground: &G) {
+        if c.kind() != crate::Kind::Flying {
+            return;
+        }
+        self.fly = FlyState::landed();
+        let rot = Quat::from_rotation_y(self.yaw);
+        for leg in self.legs.iter_mut().filter(|l| l.rig.kind == LimbKind::HangingLeg) {
+            let b = self.position.with_y(0.0) + rot * leg.rig.rest_tip.with_y(0.0);
+            let g = height(ground, b.x, b.z, self.body.y);
+            leg.hang = b.with_y(g + super::rig::STAND_FOOT * (leg.rig.l1 + leg.rig.l2));
+            leg.last = None;
+        }
+    }
+
+    /// How far a flyer is between standing (0) and flying (1); 1 for other kinds.
+    #[must_use]
+    pub fn airborne(&self) -> f32 {
+        self.fly.air
     }
 
     /// The current gait's name (`None` for creatures without legs).
@@ -338,8 +376,15 @@ impl Animator {
         }
         let [f_speed, f_turn, f_body, f_hang, f_roll, f_drop_down, f_freq] = self.factors.1;
 
-        // 1. Root motion, with the control smoothed so starts and stops ease in; the body's
-        // height over the ground.
+        // 1. Root motion, with the control smoothed so starts and stops ease in (a flyer
+        // goes only as fast as it is off the ground); the body's height over the ground.
+        let control = if rig.kind == crate::Kind::Flying && self.fly.air < 1.0 {
+            let forward = control.forward.max(0.0) * self.fly.height_share();
+            self.root.speed = self.root.speed.min(forward);
+            Control { forward, ..control }
+        } else {
+            control
+        };
         let (rot, want) = self.root.advance(control, (h, f_speed, f_turn), &mut self.position, &mut self.yaw);
         let pace = (self.root.speed / rig.pace_speed).min(2.0);
         let walking = rig.kind == crate::Kind::Walking;
@@ -420,6 +465,7 @@ impl Animator {
             stance_max: &gaits.stance_max,
             max_rate,
             f_hang,
+            lower: r.lower,
         };
         let out = legs::solve(&mut self.legs, &mut self.feet, &self.joints, pose, ground, &inp);
         if out.count > 0.0 {
@@ -465,9 +511,14 @@ impl Animator {
             }
             crate::Kind::Flying => {
                 if let Some(fr) = &c.motion.fly {
-                    let o = fly::tick(fr, &mut self.fly, self.root.speed, self.root.turn, self.body.y, h);
+                    // Taking off or landing, the body is lowered towards standing (and the
+                    // climb pitches it).
+                    let lower = if self.fly.air < 1.0 { rig.land_drop * (1.0 - self.fly.height_share()) } else { 0.0 };
+                    let o = fly::tick(fr, &mut self.fly, self.root.speed, self.root.turn, self.body.y - lower, h);
+                    let lower = if self.fly.air < 1.0 { rig.land_drop * (1.0 - self.fly.height_share()) } else { 0.0 };
                     (r.flap, r.sweep, r.bob, r.bank, r.body_pitch, r.period) =
-                        (Some(o.flap), o.sweep, o.bob, o.bank, o.pitch, o.period);
+                        (Some(o.flap), o.sweep, o.bob - lower, o.bank, o.pitch, o.period);
+                    r.lower = lower;
                 }
             }
             crate::Kind::Swimming => {

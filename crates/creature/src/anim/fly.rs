@@ -145,8 +145,21 @@ impl FlyRig {
     }
 }
 
+/// Seconds a take-off takes, from standing to flying height (the wings open first, over
+/// [`WING_OPEN_S`]).
+pub const TAKE_OFF_S: f32 = 1.0;
+/// Seconds a landing takes, from flying height to standing (the wings fold after, over
+/// [`WING_OPEN_S`]).
+pub const LAND_S: f32 = 1.4;
+/// Seconds the wings take to open before a take-off and to fold after a landing.
+pub const WING_OPEN_S: f32 = 0.3;
+/// Folded wings: swept back (about the vertical) by this much, radians…
+pub const FOLD_SWEEP: f32 = -1.35;
+/// …and raised (about the body's long axis) by this much, so they lie along the back.
+pub const FOLD_FLAP: f32 = 0.1;
+
 /// A flyer's state between ticks.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FlyState {
     /// Wingbeat phase, cycles in `[0, 1)`.
     pub phase: f32,
@@ -160,6 +173,61 @@ pub struct FlyState {
     pub last_y: Option<f32>,
     /// The time step the follow factors (bank, pitch) were computed for, and the factors.
     pub factors: (f32, [f32; 2]),
+    /// How far between standing (0) and flying height (1) the flyer is.
+    pub air: f32,
+    /// How open its wings are: 0 folded, 1 beating.
+    pub wings: f32,
+    /// Whether it is asked to fly (`true`) or to land.
+    pub aloft: bool,
+}
+
+impl Default for FlyState {
+    /// Flying, wings beating.
+    fn default() -> FlyState {
+        FlyState {
+            phase: 0.0,
+            bob_phase: 0.0,
+            bank: 0.0,
+            pitch: 0.0,
+            last_y: None,
+            factors: (0.0, [0.0; 2]),
+            air: 1.0,
+            wings: 1.0,
+            aloft: true,
+        }
+    }
+}
+
+impl FlyState {
+    /// Standing, wings folded (and asked to stay so).
+    #[must_use]
+    pub fn landed() -> FlyState {
+        FlyState { air: 0.0, wings: 0.0, aloft: false, ..FlyState::default() }
+    }
+
+    /// Moves towards flying or standing by one tick of `dt`: a take-off opens the wings, then
+    /// rises over [`TAKE_OFF_S`]; a landing comes down over [`LAND_S`], then folds them.
+    pub fn advance_flight(&mut self, dt: f32) {
+        if self.aloft {
+            if self.wings < 1.0 {
+                self.wings = (self.wings + dt / WING_OPEN_S).min(1.0);
+            } else {
+                self.air = (self.air + dt / TAKE_OFF_S).min(1.0);
+            }
+        } else if self.air > 0.0 {
+            self.air = (self.air - dt / LAND_S).max(0.0);
+        } else {
+            self.wings = (self.wings - dt / WING_OPEN_S).max(0.0);
+        }
+    }
+
+    /// The share of flying height the body is at, eased (smoothstep of [`FlyState::air`]): 0
+    /// standing, 1 flying.
+    #[must_use]
+    pub fn height_share(&self) -> f32 {
+        let a = self.air.clamp(0.0, 1.0);
+        a * a * (3.0 - 2.0 * a)
+    }
 }
 
 /// One tick's flight motion.
@@ -187,6 +255,7 @@ fn follow(dt: f32, tau: f32) -> f32 {
 /// `y` (m): advances `state`, returns the wings', bob's and body's motion.
 pub fn tick(rig: &FlyRig, state: &mut FlyState, speed: f32, turn: f32, y: f32, dt: f32) -> FlyOut {
     let (freq, amp) = rig.stroke(speed);
+    state.advance_flight(dt);
     state.phase = (state.phase + freq * dt).fract();
     if state.factors.0 != dt {
         state.factors = (dt, [follow(dt, 0.2), follow(dt, 0.3)]);
@@ -219,7 +288,19 @@ pub fn tick(rig: &FlyRig, state: &mut FlyState, speed: f32, turn: f32, y: f32, d
         // The body rises on each down-stroke.
         (amp * s, 0.35 * slow * c, -0.035 * rig.length * c, 1.0 / freq)
     };
-    FlyOut { flap, sweep, bob, bank: state.bank, pitch: state.pitch, period }
+    if state.wings >= 1.0 {
+        return FlyOut { flap, sweep, bob, bank: state.bank, pitch: state.pitch, period };
+    }
+    // Opening or folding: the beat fades into the folded pose; standing, no bob, no bank.
+    let w = state.wings * state.wings * (3.0 - 2.0 * state.wings);
+    FlyOut {
+        flap: FOLD_FLAP + (flap - FOLD_FLAP) * w,
+        sweep: FOLD_SWEEP + (sweep - FOLD_SWEEP) * w,
+        bob: bob * w,
+        bank: state.bank * w,
+        pitch: state.pitch * w,
+        period,
+    }
 }
 
 #[cfg(test)]

@@ -11,7 +11,7 @@ use super::feet::{Foot, FootInput};
 use super::gait::{self, Beat};
 use super::ik;
 use super::pass::Joint;
-use super::rig::LegRig;
+use super::rig::{LegRig, STAND_FOOT};
 use crate::creature::LimbKind;
 use crate::ground::Ground;
 
@@ -80,6 +80,9 @@ pub(crate) struct LegsInput<'a> {
     pub max_rate: f32,
     /// Follow factor of hanging feet for this step.
     pub f_hang: f32,
+    /// How far a flyer's body is lowered towards standing: its hanging feet come down with
+    /// it, to the ground.
+    pub lower: f32,
 }
 
 /// What the limbs' phase tells the body.
@@ -117,7 +120,10 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                 // The damped foot rides along with the body (a flyer cruises at tens of body
                 // lengths a second) and lags only the body's bob and turns.
                 let p = state.hang + (rest - rest_prev);
-                let next = p + (rest - p) * inp.f_hang;
+                let mut next = p + (rest.with_y(rest.y - inp.lower) - p) * inp.f_hang;
+                // Never into the ground: a standing flyer's feet rest on it.
+                let floor = height(ground, next.x, next.z, inp.body_y) + STAND_FOOT * (leg.l1 + leg.l2);
+                next.y = next.y.max(floor);
                 state.hang = next;
                 next
             }
@@ -356,6 +362,7 @@ mod tests {
                 stance_max: &c.motion.gaits.stance_max,
                 max_rate: 10.0,
                 f_hang: 0.1,
+                lower: 0.0,
             };
             let out = solve(&mut legs, &mut feet, &joints, &mut pose, &Flat::default(), &inp);
             assert_eq!(out.count as usize, legs.iter().filter(|l| l.rig.kind == LimbKind::Leg).count());

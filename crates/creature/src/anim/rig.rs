@@ -21,6 +21,10 @@ pub const FIN_DAMPING: (f32, f32) = (0.07, 0.6);
 pub const WING_MAX_LAG: f32 = 0.5;
 /// A wing's outer bones' lag where the creature has no wing beat, seconds.
 pub const WING_DEFAULT_LAG: f32 = 0.06;
+/// A standing flyer's hanging feet rest this share of their leg's length over the ground…
+pub const STAND_FOOT: f32 = 0.05;
+/// …and its body comes down this share of the leg's length further, so the legs bend.
+pub const STAND_BEND: f32 = 0.1;
 /// Swing height of feet at most this share of the hip's height, so a knee never folds under
 /// its foot.
 pub const MAX_LIFT_OF_HIP: f32 = 0.3;
@@ -136,6 +140,10 @@ pub struct MotionRig {
     /// The speed the runtime measures its pace against (the creature's cruise, at least
     /// 1 mm/s), m/s.
     pub pace_speed: f32,
+    /// How far a flyer's root comes down from its flying height to stand: on its hanging
+    /// legs, bent a little ([`STAND_FOOT`], [`STAND_BEND`]), or on its belly where it has
+    /// none (or they are too long to stand on without the belly touching); 0 for other kinds.
+    pub land_drop: f32,
 }
 
 impl MotionRig {
@@ -152,6 +160,7 @@ impl MotionRig {
             kind,
             body_length: 0.0,
             pace_speed: 1e-3,
+            land_drop: 0.0,
         }
     }
 
@@ -276,17 +285,29 @@ impl MotionRig {
             joints[j].moves.bend = true;
         }
         let belly_probes = belly_probes(c);
+        let belly_clearance = belly_probes.iter().map(|p| p.y).fold(f32::MAX, f32::min).max(0.0);
+        let land_drop = if c.kind() == Kind::Flying {
+            let stand = legs
+                .iter()
+                .filter(|l| l.kind == LimbKind::HangingLeg)
+                .map(|l| l.rest_tip.y - (STAND_FOOT - STAND_BEND) * (l.l1 + l.l2))
+                .fold(f32::MAX, f32::min);
+            stand.min(belly_clearance).max(0.0)
+        } else {
+            0.0
+        };
         MotionRig {
             joints,
             legs,
             feet,
             spine0,
             belly_probes,
-            belly_clearance: belly_probes.iter().map(|p| p.y).fold(f32::MAX, f32::min).max(0.0),
+            belly_clearance,
             slither,
             kind: c.kind(),
             body_length: c.body_length,
             pace_speed: c.speed.max(1e-3),
+            land_drop,
         }
     }
 }
