@@ -23,6 +23,9 @@ pub struct CreatureControl {
     /// Turn rate in radians per second, positive to the left (counter-clockwise seen from
     /// above). The default is 0.
     pub turn: f32,
+    /// Flyers: land (wings fold once down) while `true`, take off again when it turns `false`
+    /// (see [`Animator::land`]). Other kinds ignore it. The default is `false`: flying.
+    pub land: bool,
 }
 
 /// A control that is not a finite number (NaN, infinite) counts as 0.
@@ -301,6 +304,11 @@ pub fn tick_creatures<G: Ground + Sync + ?Sized>(ground: &G, step: f32, ticks: &
     ticks.gather_new();
     let interpolate = ticks.interpolation.as_ref().is_some_and(|i| i.enabled);
     ticks.creatures.par_iter_mut().for_each(|(mut anim, control, mut transform)| {
+        if control.land {
+            anim.animator.land();
+        } else {
+            anim.animator.take_off();
+        }
         anim.tick(ground, (*control).into(), step, interpolate);
         if !interpolate
             && (transform.translation != anim.entity.translation || transform.rotation != anim.entity.rotation)
@@ -436,7 +444,8 @@ mod tests {
                 let at = Transform::from_xyz(3.0 * seed as f32, 0.0, 3.0 * k as f32);
                 let e = world.spawn((CreatureGenome::sample(kind, seed), at)).id();
                 let speed = world.get::<CreatureRig>(e).unwrap().creature.speed;
-                *world.get_mut::<CreatureControl>(e).unwrap() = CreatureControl { forward: 0.7 * speed, turn: 0.3 };
+                *world.get_mut::<CreatureControl>(e).unwrap() =
+                    CreatureControl { forward: 0.7 * speed, turn: 0.3, land: false };
                 spawned.push(e);
             }
         }
@@ -469,9 +478,9 @@ mod tests {
 
     #[test]
     fn non_finite_controls_count_as_zero() {
-        let c: Control = CreatureControl { forward: f32::NAN, turn: f32::NEG_INFINITY }.into();
+        let c: Control = CreatureControl { forward: f32::NAN, turn: f32::NEG_INFINITY, land: false }.into();
         assert_eq!(c, Control::default());
-        let c: Control = CreatureControl { forward: 1.5, turn: -0.5 }.into();
+        let c: Control = CreatureControl { forward: 1.5, turn: -0.5, land: false }.into();
         assert_eq!(c, Control { forward: 1.5, turn: -0.5 });
     }
 
