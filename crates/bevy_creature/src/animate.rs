@@ -26,6 +26,9 @@ pub struct CreatureControl {
     /// Flyers: land (wings fold once down) while `true`, take off again when it turns `false`
     /// (see [`Animator::land`]). Other kinds ignore it. The default is `false`: flying.
     pub land: bool,
+    /// A point (world) for the head to turn towards, as far as a neck allows (see
+    /// [`Animator::look_at`]); `None` (the default) looks ahead, and around while standing.
+    pub look_at: Option<Vec3>,
 }
 
 /// A control that is not a finite number (NaN, infinite) counts as 0.
@@ -309,6 +312,7 @@ pub fn tick_creatures<G: Ground + Sync + ?Sized>(ground: &G, step: f32, ticks: &
         } else {
             anim.animator.take_off();
         }
+        anim.animator.look_at(control.look_at);
         anim.tick(ground, (*control).into(), step, interpolate);
         if !interpolate
             && (transform.translation != anim.entity.translation || transform.rotation != anim.entity.rotation)
@@ -445,7 +449,7 @@ mod tests {
                 let e = world.spawn((CreatureGenome::sample(kind, seed), at)).id();
                 let speed = world.get::<CreatureRig>(e).unwrap().creature.speed;
                 *world.get_mut::<CreatureControl>(e).unwrap() =
-                    CreatureControl { forward: 0.7 * speed, turn: 0.3, land: false };
+                    CreatureControl { forward: 0.7 * speed, turn: 0.3, land: false, look_at: None };
                 spawned.push(e);
             }
         }
@@ -478,9 +482,10 @@ mod tests {
 
     #[test]
     fn non_finite_controls_count_as_zero() {
-        let c: Control = CreatureControl { forward: f32::NAN, turn: f32::NEG_INFINITY, land: false }.into();
+        let c: Control =
+            CreatureControl { forward: f32::NAN, turn: f32::NEG_INFINITY, land: false, look_at: None }.into();
         assert_eq!(c, Control::default());
-        let c: Control = CreatureControl { forward: 1.5, turn: -0.5, land: false }.into();
+        let c: Control = CreatureControl { forward: 1.5, turn: -0.5, land: false, look_at: None }.into();
         assert_eq!(c, Control { forward: 1.5, turn: -0.5 });
     }
 

@@ -163,7 +163,7 @@ fn joint_transforms_equal_the_core_pose() {
         let c = rig(&app, e).creature;
         let control = Control { forward: 0.7 * c.speed, turn: 0.4 };
         *app.world_mut().get_mut::<CreatureControl>(e).unwrap() =
-            CreatureControl { forward: control.forward, turn: control.turn, land: false };
+            CreatureControl { forward: control.forward, turn: control.turn, land: false, look_at: None };
         for _ in 0..150 {
             app.update();
         }

@@ -121,7 +121,7 @@ impl Driver {
             let r = self.rng.range(0.0, 1.0);
             let forward = if r < 0.2 { 0.0 } else { self.rng.range(0.0, 1.2 * self.speed) };
             let turn = if self.rng.range(0.0, 1.0) < 0.4 { 0.0 } else { self.rng.range(-1.5, 1.5) };
-            self.control = CreatureControl { forward, turn, land: false };
+            self.control = CreatureControl { forward, turn, land: false, look_at: None };
         }
         let mut c = self.control;
         // Heading away from the centre beyond the leash: turn back towards it.

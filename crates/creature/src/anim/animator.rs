@@ -108,8 +108,9 @@ pub struct Animator {
     /// Real time not yet simulated, in ticks.
     accumulator: f64,
     /// Smoothing factors for the current step, recomputed when `step` changes:
-    /// speed, turn, body height, hanging feet, hip roll, lowering the body, gait frequency.
-    factors: (f32, [f32; 7]),
+    /// speed, turn, body height, hanging feet, hip roll, lowering the body, gait frequency,
+    /// the head's look.
+    factors: (f32, [f32; 8]),
     ticks: u64,
     /// Root position on the ground plane (its `y` follows the ground).
     pub position: Vec3,
@@ -133,6 +134,11 @@ pub struct Animator {
     swim_angles: Vec<f32>,
     /// A flyer's wingbeat phase, bank and pitch.
     fly: FlyState,
+    /// Where the head is asked to look (world), if anywhere.
+    look_at: Option<Vec3>,
+    /// The head's turn from the body's heading: yaw (left positive), pitch (nose down
+    /// positive), radians.
+    look: glam::Vec2,
 }
 
 /// The rhythm of a creature's kind in one tick (see [`Animator::rhythm`]).
@@ -166,7 +172,7 @@ impl Animator {
         let mut a = Animator {
             step: DEFAULT_STEP,
             accumulator: 0.0,
-            factors: (0.0, [0.0; 7]),
+            factors: (0.0, [0.0; 8]),
             ticks: 0,
             position: Vec3::ZERO,
             yaw: 0.0,
@@ -187,6 +193,8 @@ impl Animator {
             swim: SwimState::default(),
             swim_angles: vec![0.0; c.motion.swim.as_ref().map_or(0, |r| r.segments.len())],
             fly: FlyState::default(),
+            look_at: None,
+            look: glam::Vec2::ZERO,
         };
         a.reset(c, ground);
         a
@@ -223,6 +231,7 @@ impl Animator {
         self.body.slope_roll = 0.0;
         self.swim = SwimState::default();
         self.fly = FlyState::default();
+        self.look = glam::Vec2::ZERO;
         self.clock.reset(&c.motion.gaits);
     }
 
@@ -367,14 +376,14 @@ impl Animator {
         self.ticks += 1;
         let t = self.time() as f32;
         if self.factors.0 != h {
-            self.factors = (h, [0.25, 0.2, 0.08, 0.15, 0.1, 0.03, 0.15].map(|tau| damped::follow_factor(h, tau)));
+            self.factors = (h, [0.25, 0.2, 0.08, 0.15, 0.1, 0.03, 0.15, 0.2].map(|tau| damped::follow_factor(h, tau)));
             for j in &mut self.joints {
                 if let JointMode::Damped { tau, .. } = j.mode {
                     j.damp_factor = damped::follow_factor(h, tau);
                 }
             }
         }
-        let [f_speed, f_turn, f_body, f_hang, f_roll, f_drop_down, f_freq] = self.factors.1;
+        let [f_speed, f_turn, f_body, f_hang, f_roll, f_drop_down, f_freq, f_look] = self.factors.1;
 
         // 1. Root motion, with the control smoothed so starts and stops ease in (a flyer
         // goes only as fast as it is off the ground); the body's height over the ground.
@@ -433,6 +442,8 @@ impl Animator {
             },
         };
 
+        let head = self.head_motion(rig, t, pace, rot, f_look, pose);
+
         // 3. Local to world.
         let motions = Motions {
             t,
@@ -447,6 +458,7 @@ impl Animator {
             flap: r.flap,
             sweep: r.sweep,
             bend: q_bend,
+            head,
             root,
         };
         pass::forward(&mut self.joints, &motions, pose);
@@ -476,6 +488,66 @@ impl Animator {
         }
         // Hopping pitches the body: nose up as it takes off, down as it lands.
         self.pitch = if hopping { -0.12 * (std::f32::consts::TAU * out.flight).sin() } else { 0.0 };
+    }
+
+    /// The head's motion this tick: it turns towards [`Animator::look_at`]'s point (read
+    /// from last tick's pose, at most 70° aside and 35° up or down), or, for a standing walker,
+    /// looks around, breathes through its jaw and blinks, all on its breath, so an idle loops
+    /// on one breath; walking without a point to look at, it looks ahead and nothing moves.
+    fn head_motion(
+        &mut self,
+        rig: &super::rig::MotionRig,
+        t: f32,
+        pace: f32,
+        rot: Quat,
+        f_look: f32,
+        pose: &Pose,
+    ) -> Option<[(Quat, Vec3); 4]> {
+        use std::f32::consts::{PI, TAU};
+        let hr = rig.head.as_ref()?;
+        let still = if rig.kind == crate::Kind::Walking { (1.0 - 4.0 * pace).clamp(0.0, 1.0) } else { 0.0 };
+        let breath = TAU * BREATH_HZ * t;
+        let want = if let Some(p) = self.look_at {
+            let d = rot.inverse() * (p - Vec3::from(pose.world[hr.head].translation));
+            let flat = d.with_y(0.0).length();
+            if flat + d.y.abs() < 1e-6 {
+                glam::Vec2::ZERO
+            } else {
+                glam::Vec2::new(d.x.atan2(d.z).clamp(-1.2, 1.2), (-d.y).atan2(flat).clamp(-0.6, 0.6))
+            }
+        } else if still > 0.0 {
+            // Holds a look to one side, then the other, turning quickly between.
+            let hold = (3.0 * (breath + 0.7).sin()).tanh() / 3f32.tanh();
+            glam::Vec2::new(0.5 * hold, 0.12 * (2.0 * breath).sin()) * still
+        } else {
+            glam::Vec2::ZERO
+        };
+        self.look += (want - self.look) * f_look;
+        if want == glam::Vec2::ZERO && self.look.length_squared() < 1e-8 {
+            self.look = glam::Vec2::ZERO;
+        }
+        if self.look == glam::Vec2::ZERO && still == 0.0 {
+            return None;
+        }
+        let mut out = [(Quat::IDENTITY, Vec3::ZERO); 4];
+        out[0].0 = Quat::from_axis_angle(hr.up, self.look.x) * Quat::from_axis_angle(hr.side, self.look.y);
+        // The jaw opens a little with each breath in; the eyes close once a breath.
+        if let Some((_, axis)) = hr.jaw {
+            out[1].0 = Quat::from_axis_angle(axis, still * 0.07 * (0.5 - 0.5 * breath.cos()));
+        }
+        let u = (BREATH_HZ * t).fract();
+        let blink = if (0.62..0.68).contains(&u) { (PI * (u - 0.62) / 0.06).sin() } else { 0.0 };
+        for (slot, &(_, inward)) in out[2..].iter_mut().zip(&hr.eyes) {
+            slot.1 = inward * (1.3 * still * blink);
+        }
+        Some(out)
+    }
+
+    /// Turns the head towards `target` (world) while it is `Some`, as far as a neck allows
+    /// (70° aside, 35° up or down); `None` lets it look ahead (and look around while it
+    /// stands).
+    pub fn look_at(&mut self, target: Option<Vec3>) {
+        self.look_at = target.filter(|p| p.is_finite());
     }
 
     /// This tick's rhythm of the creature's kind: a walker breathes standing, slithers

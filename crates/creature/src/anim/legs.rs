@@ -327,6 +327,7 @@ mod tests {
             flap: None,
             sweep: 0.0,
             bend: None,
+            head: None,
             root: c.skeleton.rest[0],
         };
         pass::forward(&mut joints, &m, &mut pose);

@@ -67,6 +67,9 @@ pub(crate) struct Motions<'a> {
     pub sweep: f32,
     /// Neck and tail bend into a turn.
     pub bend: Option<Quat>,
+    /// The head's motion: per slot (head, jaw, the eyes) a turn and a shift of its local
+    /// transform.
+    pub head: Option<[(Quat, glam::Vec3); 4]>,
     /// The root joint's transform.
     pub root: Transform,
 }
@@ -100,6 +103,11 @@ pub(crate) fn forward(joints: &mut [Joint], m: &Motions, pose: &mut Pose) {
         }
         if let (Some(q), true) = (m.bend, j.moves.bend) {
             local.rotation *= q;
+        }
+        if let (Some(h), Some(k)) = (&m.head, j.moves.head) {
+            let (q, t) = h[usize::from(k)];
+            local.rotation *= q;
+            local.translation += t;
         }
         if i == 0 {
             local = m.root;
@@ -148,6 +156,7 @@ mod tests {
                     flap: None,
                     sweep: 0.0,
                     bend: None,
+                    head: None,
                     root: c.skeleton.rest[0],
                 };
                 // Damped joints start at their rest world rotation, as `Animator::reset` sets.
@@ -185,6 +194,7 @@ mod tests {
             flap: None,
             sweep: 0.0,
             bend: None,
+            head: None,
             root: c.skeleton.rest[0],
         };
         forward(&mut joints, &m, &mut a);

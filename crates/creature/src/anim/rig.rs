@@ -57,6 +57,9 @@ pub struct JointMoves {
     pub flap: Option<f32>,
     /// Neck or tail: bends towards a turn.
     pub bend: bool,
+    /// Head, jaw or eye: moved by the tick's head motion ([`HeadRig`]), this slot of it
+    /// (0 head, 1 jaw, 2 and 3 the eyes).
+    pub head: Option<u8>,
 }
 
 /// One joint's constants.
@@ -114,6 +117,25 @@ pub struct LegRig {
     pub rate: f32,
 }
 
+/// The head's joints and the axes its motions turn about, in each joint's own frame: the
+/// head looks around (yaw about `up`, pitch about `side`), the jaw opens about its hinge, the
+/// eyes close by sinking into the head.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeadRig {
+    /// The `head` joint, and its up and left axes in its own frame.
+    pub head: usize,
+    /// See `head`.
+    pub up: Vec3,
+    /// See `head`.
+    pub side: Vec3,
+    /// The `jaw` joint and its hinge axis (the body's left) in its own frame; positive turns
+    /// about it open the jaw.
+    pub jaw: Option<(usize, Vec3)>,
+    /// Each eye's joint and the way into the head in its parent's frame, as long as the
+    /// eyeball's radius.
+    pub eyes: Vec<(usize, Vec3)>,
+}
+
 /// Everything the runtime reads from a creature (see the [module](self)).
 #[derive(Clone, Debug, PartialEq)]
 pub struct MotionRig {
@@ -144,6 +166,8 @@ pub struct MotionRig {
     /// legs, bent a little ([`STAND_FOOT`], [`STAND_BEND`]), or on its belly where it has
     /// none (or they are too long to stand on without the belly touching); 0 for other kinds.
     pub land_drop: f32,
+    /// The head's joints, where it has a `head` joint.
+    pub head: Option<HeadRig>,
 }
 
 impl MotionRig {
@@ -161,6 +185,7 @@ impl MotionRig {
             body_length: 0.0,
             pace_speed: 1e-3,
             land_drop: 0.0,
+            head: None,
         }
     }
 
@@ -284,6 +309,16 @@ impl MotionRig {
         for &j in neck.iter().chain(&tail) {
             joints[j].moves.bend = true;
         }
+        let head = head_rig(c, &rest);
+        if let Some(h) = &head {
+            joints[h.head].moves.head = Some(0);
+            if let Some((j, _)) = h.jaw {
+                joints[j].moves.head = Some(1);
+            }
+            for (k, &(j, _)) in h.eyes.iter().enumerate() {
+                joints[j].moves.head = Some(2 + k as u8);
+            }
+        }
         let belly_probes = belly_probes(c);
         let belly_clearance = belly_probes.iter().map(|p| p.y).fold(f32::MAX, f32::min).max(0.0);
         let land_drop = if c.kind() == Kind::Flying {
@@ -308,8 +343,29 @@ impl MotionRig {
             body_length: c.body_length,
             pace_speed: c.speed.max(1e-3),
             land_drop,
+            head,
         }
     }
+}
+
+/// The head's joints by their names (`head`, `jaw`, `eye_L`, `eye_R`), with the axes of their
+/// motions brought into their own frames.
+fn head_rig(c: &Creature, rest: &[glam::Affine3A]) -> Option<HeadRig> {
+    let sk = &c.skeleton;
+    let head = sk.find("head")?;
+    let rot = |j: usize| rest[j].to_scale_rotation_translation().1;
+    let local = |j: usize, v: Vec3| (rot(j).inverse() * v).normalize_or(v);
+    let jaw = sk.find("jaw").filter(|&j| j != 0).map(|j| (j, local(j, Vec3::X)));
+    let eyes = ["eye_L", "eye_R"]
+        .iter()
+        .zip(&c.eyes)
+        .filter_map(|(name, eye)| {
+            let j = sk.find(name)?;
+            let parent = sk.parents[j]?;
+            Some((j, rot(parent).inverse() * (-eye.direction * eye.radius)))
+        })
+        .collect();
+    Some(HeadRig { head, up: local(head, Vec3::Y), side: local(head, Vec3::X), jaw, eyes })
 }
 
 /// The lowest body vertex in each of six slices along the body, then the body's two ends
