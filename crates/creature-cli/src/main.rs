@@ -41,6 +41,11 @@ enum Command {
         /// Shading: lowpoly (flat facets) or smooth (smooth normals).
         #[arg(long, default_value = "lowpoly")]
         style: creature::Style,
+        /// How numbers are stored: quantized (smallest; KHR_mesh_quantization, which Blender
+        /// and three.js read and Bevy 0.19 does not), compact (core glTF 2.0, 16-bit rotation
+        /// keys, float positions) or precise (32-bit floats throughout).
+        #[arg(long, default_value = "quantized")]
+        encoding: creature_gltf::Encoding,
     },
     /// Print the genome JSON of a kind and seed.
     Genome {
@@ -119,6 +124,10 @@ enum Command {
         /// Output directory (created if missing).
         #[arg(long, short)]
         out: PathBuf,
+        /// How the children's .glb files store numbers: quantized, compact or precise (as
+        /// for `new`).
+        #[arg(long, default_value = "quantized")]
+        encoding: creature_gltf::Encoding,
     },
     /// Start the studio: a local web page to design, breed and export creatures, with the
     /// creature walking live (W/S speed, A/D turn). Serves until stopped with Ctrl-C.
@@ -151,6 +160,11 @@ enum Command {
         /// Shading: lowpoly (flat facets) or smooth (smooth normals).
         #[arg(long, default_value = "lowpoly")]
         style: creature::Style,
+        /// How numbers are stored: quantized (smallest; KHR_mesh_quantization, which Blender
+        /// and three.js read and Bevy 0.19 does not), compact (core glTF 2.0, 16-bit rotation
+        /// keys, float positions) or precise (32-bit floats throughout).
+        #[arg(long, default_value = "quantized")]
+        encoding: creature_gltf::Encoding,
     },
 }
 
@@ -291,7 +305,7 @@ fn read_limited(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
 
 fn run(cmd: Command) -> Result<(), Failure> {
     match cmd {
-        Command::New { kind, seed, genome, output, style } => {
+        Command::New { kind, seed, genome, output, style, encoding } => {
             let genome = match genome {
                 Some(path) => read_genome(&path)?,
                 None => {
@@ -304,7 +318,7 @@ fn run(cmd: Command) -> Result<(), Failure> {
                 }
             };
             let c = creature::try_build(&genome).map_err(|e| e.to_string())?;
-            let options = creature_gltf::ExportOptions { style, ..Default::default() };
+            let options = creature_gltf::ExportOptions { style, encoding, ..Default::default() };
             creature_gltf::write_glb_with(&c, &output, options).map_err(|e| e.to_string())?;
             emit(&format!("{}\n", one_line(&c, &output)))
         }
@@ -315,11 +329,13 @@ fn run(cmd: Command) -> Result<(), Failure> {
             let s = creature_gltf::read_summary(&bytes).map_err(|e| format!("{}: {e}", file.display()))?;
             emit(&inspect_text(&file, &s))
         }
-        Command::Batch { kind, count, start, out, style } => batch(kind, count, start, &out, style),
+        Command::Batch { kind, count, start, out, style, encoding } => batch(kind, count, start, &out, style, encoding),
         Command::Audit { kind, count, start, thesis, motion } => audit(kind, count, start, thesis, motion),
         Command::Bench { count } => bench(count),
         Command::Studio { port, host, open } => Ok(creature_studio::run(std::net::SocketAddr::new(host, port), open)?),
-        Command::Breed { parents, count, seed, mutate, out } => breed(&parents, count, seed, mutate, &out),
+        Command::Breed { parents, count, seed, mutate, out, encoding } => {
+            breed(&parents, count, seed, mutate, &out, encoding)
+        }
         Command::Gait { kind, seed, speed, output } => {
             let c = creature::build(&Genome::sample(kind, seed));
             let f = gait_svg::measure(&c, speed.unwrap_or(c.speed))?;
@@ -415,7 +431,14 @@ fn inspect_text(file: &Path, s: &creature_gltf::Summary) -> String {
     o
 }
 
-fn batch(kind: Kind, count: u64, start: u64, out: &Path, style: creature::Style) -> Result<(), Failure> {
+fn batch(
+    kind: Kind,
+    count: u64,
+    start: u64,
+    out: &Path,
+    style: creature::Style,
+    encoding: creature_gltf::Encoding,
+) -> Result<(), Failure> {
     last_seed(start, count)?;
     if out.exists() && !out.is_dir() {
         return Err(format!("cannot write to {}: it exists and is not a directory", out.display()).into());
@@ -430,7 +453,7 @@ fn batch(kind: Kind, count: u64, start: u64, out: &Path, style: creature::Style)
             let seed = start + i;
             let c = creature::try_build(&Genome::sample(kind, seed)).map_err(|e| format!("seed {seed}: {e}"))?;
             let name = format!("{kind}_{seed:06}.glb");
-            let options = creature_gltf::ExportOptions { style, ..Default::default() };
+            let options = creature_gltf::ExportOptions { style, encoding, ..Default::default() };
             let r = creature_gltf::write_glb_with(&c, &out.join(&name), options).map_err(|e| e.to_string());
             done.fetch_add(1, Ordering::Relaxed);
             bar.inc(1);
@@ -452,7 +475,14 @@ fn batch(kind: Kind, count: u64, start: u64, out: &Path, style: creature::Style)
 /// Most children one `breed` writes.
 const MAX_CHILDREN: u64 = 10_000;
 
-fn breed(parents: &[PathBuf], count: u64, seed: Option<u64>, rate: Option<f32>, out: &Path) -> Result<(), Failure> {
+fn breed(
+    parents: &[PathBuf],
+    count: u64,
+    seed: Option<u64>,
+    rate: Option<f32>,
+    out: &Path,
+    encoding: creature_gltf::Encoding,
+) -> Result<(), Failure> {
     if count == 0 || count > MAX_CHILDREN {
         return Err(format!("--count must be between 1 and {MAX_CHILDREN}, got {count}").into());
     }
@@ -489,7 +519,7 @@ fn breed(parents: &[PathBuf], count: u64, seed: Option<u64>, rate: Option<f32>, 
             }
             .map_err(|e| e.to_string())?;
             let c = creature::try_build(&child).map_err(|e| e.to_string())?;
-            let glb = creature_gltf::to_glb(&c);
+            let glb = creature_gltf::to_glb_with(&c, creature_gltf::ExportOptions::default().with_encoding(encoding));
             Ok((child, glb))
         })
         .collect::<Result<_, String>>()?;

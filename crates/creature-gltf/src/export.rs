@@ -31,10 +31,23 @@ pub enum ExportError {
 }
 
 const ARRAY_BUFFER: u32 = 34962;
-const FLOAT: u32 = 5126;
+const BYTE: u32 = 5120;
+const UNSIGNED_BYTE: u32 = 5121;
+const SHORT: u32 = 5122;
 const UNSIGNED_SHORT: u32 = 5123;
+const FLOAT: u32 = 5126;
+
+/// The glTF extension that lets mesh attributes be stored as 8- and 16-bit integers; a file
+/// in [`Encoding::Quantized`] names it in `extensionsUsed` and `extensionsRequired`.
+pub const KHR_MESH_QUANTIZATION: &str = "KHR_mesh_quantization";
+
+/// A joint whose rotation stays within this angle (radians) of one value over a clip is
+/// written with one key; one that stays this close to its rest rotation in every clip gets no
+/// rotation channel at all.
+const STILL_RAD: f32 = 1e-5;
 
 /// Binary chunk under construction: views appended 4-byte aligned.
+#[derive(Default)]
 struct Bin {
     data: Vec<u8>,
     views: Vec<Value>,
@@ -42,7 +55,7 @@ struct Bin {
 }
 
 impl Bin {
-    fn view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
+    fn view(&mut self, bytes: &[u8], target: Option<u32>, stride: Option<usize>) -> usize {
         while !self.data.len().is_multiple_of(4) {
             self.data.push(0);
         }
@@ -50,18 +63,38 @@ impl Bin {
         if let Some(t) = target {
             v["target"] = t.into();
         }
+        if let Some(s) = stride {
+            v["byteStride"] = s.into();
+        }
         self.data.extend_from_slice(bytes);
         self.views.push(v);
         self.views.len() - 1
     }
 
-    fn accessor(&mut self, view: usize, component: u32, count: usize, ty: &str, extra: Value) -> usize {
+    /// An accessor at `offset` bytes into `view`; `extra` adds `min`, `max`, `normalized`.
+    fn accessor(&mut self, view: usize, offset: usize, component: u32, count: usize, ty: &str, extra: Value) -> usize {
         let mut a = json!({ "bufferView": view, "componentType": component, "count": count, "type": ty });
+        if offset != 0 {
+            a["byteOffset"] = offset.into();
+        }
         if let (Value::Object(a), Value::Object(e)) = (&mut a, extra) {
             a.extend(e);
         }
         self.accessors.push(a);
         self.accessors.len() - 1
+    }
+
+    /// A vertex attribute: `values` of `width` bytes each, padded to a stride of a multiple of 4.
+    fn attribute(&mut self, values: &[&[u8]], component: u32, ty: &str, extra: Value) -> usize {
+        let width = values.first().map_or(4, |v| v.len());
+        let stride = width.div_ceil(4) * 4;
+        let mut bytes = Vec::with_capacity(values.len() * stride);
+        for v in values {
+            bytes.extend_from_slice(v);
+            bytes.resize(bytes.len() + stride - v.len(), 0);
+        }
+        let view = self.view(&bytes, Some(ARRAY_BUFFER), (stride != width).then_some(stride));
+        self.accessor(view, 0, component, values.len(), ty, extra)
     }
 }
 
@@ -69,7 +102,86 @@ fn f32_bytes(values: impl IntoIterator<Item = f32>) -> Vec<u8> {
     values.into_iter().flat_map(f32::to_le_bytes).collect()
 }
 
-/// What to write besides the rigged mesh.
+/// How the numbers of a `.glb` are stored: a trade of file size against precision and
+/// against which loaders read the file.
+///
+/// | | [`Precise`](Encoding::Precise) | [`Compact`](Encoding::Compact) | [`Quantized`](Encoding::Quantized) (default) |
+/// |---|---|---|---|
+/// | rotation keys | float | normalized `i16` | normalized `i16` |
+/// | positions | float | float | `i16` (`KHR_mesh_quantization`) |
+/// | normals | float | float | normalized `i8` (`KHR_mesh_quantization`) |
+/// | colours | float | normalized `u8` | normalized `u8` |
+/// | skin weights | float | normalized `u16` | normalized `u16` |
+/// | joint indices | `u16` | `u8` | `u8` |
+///
+/// (Joint indices stay `u16` for a skeleton of more than 256 joints.) Whatever the
+/// encoding, a joint that no clip moves gets no channel, and a channel that holds still
+/// through a clip is written with one key.
+///
+/// `Quantized` is the default: the smallest files, within 0.01° of the baked rotations and a
+/// small fraction of a millimetre of the float geometry (see [`crate::error::measure`]), and
+/// loaded by Blender, three.js and other loaders that implement `KHR_mesh_quantization`.
+/// Loaders that do not (Bevy 0.19's among them) refuse such a file: for them, `Compact` keeps
+/// to core glTF 2.0 and is still about half the size of `Precise`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Encoding {
+    /// Every attribute, key and matrix as a 32-bit float.
+    Precise,
+    /// Core glTF 2.0 only: quantized rotation keys, colours, skin weights and joint indices,
+    /// float positions and normals.
+    Compact,
+    /// `Compact` plus `KHR_mesh_quantization` positions (16-bit integers, the dequantizing
+    /// scale and offset folded into the skin's inverse bind matrices, as the extension
+    /// prescribes for skinned meshes) and normals (normalized 8-bit).
+    #[default]
+    Quantized,
+}
+
+impl Encoding {
+    /// Every encoding, smallest files last.
+    pub const ALL: [Encoding; 3] = [Encoding::Precise, Encoding::Compact, Encoding::Quantized];
+
+    /// The lowercase name used on the command line.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Encoding::Precise => "precise",
+            Encoding::Compact => "compact",
+            Encoding::Quantized => "quantized",
+        }
+    }
+}
+
+impl std::fmt::Display for Encoding {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Encoding {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.to_ascii_lowercase().as_str() {
+            "precise" | "float" | "f32" => Ok(Encoding::Precise),
+            "compact" => Ok(Encoding::Compact),
+            "quantized" | "quantised" => Ok(Encoding::Quantized),
+            _ => Err(format!(
+                "unknown encoding `{}`; expected quantized, compact or precise",
+                s.chars().take(40).collect::<String>()
+            )),
+        }
+    }
+}
+
+/// What to write besides the rigged mesh, and how.
+///
+/// ```
+/// use creature_gltf::{Encoding, ExportOptions};
+/// let opts = ExportOptions::default().with_encoding(Encoding::Compact).with_clips(false);
+/// assert_eq!(opts.encoding, Encoding::Compact);
+/// assert_eq!(ExportOptions::default().encoding, Encoding::Quantized);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ExportOptions {
     /// Bake and write the kind's clips (idle, move, turn left, turn right). The default is
@@ -77,16 +189,38 @@ pub struct ExportOptions {
     pub clips: bool,
     /// Shading: flat facets (the default) or smooth normals.
     pub style: creature::Style,
+    /// How numbers are stored (the default: [`Encoding::Quantized`]).
+    pub encoding: Encoding,
 }
 
 impl Default for ExportOptions {
     fn default() -> Self {
-        ExportOptions { clips: true, style: creature::Style::Lowpoly }
+        ExportOptions { clips: true, style: creature::Style::Lowpoly, encoding: Encoding::default() }
     }
 }
 
-/// The creature as `.glb` bytes, with its baked clips. The same creature always gives the
-/// same bytes.
+impl ExportOptions {
+    /// These options with clips on or off.
+    #[must_use]
+    pub fn with_clips(self, clips: bool) -> Self {
+        ExportOptions { clips, ..self }
+    }
+
+    /// These options with the given shading style.
+    #[must_use]
+    pub fn with_style(self, style: creature::Style) -> Self {
+        ExportOptions { style, ..self }
+    }
+
+    /// These options with the given encoding.
+    #[must_use]
+    pub fn with_encoding(self, encoding: Encoding) -> Self {
+        ExportOptions { encoding, ..self }
+    }
+}
+
+/// The creature as `.glb` bytes, with its baked clips, in the default encoding. The same
+/// creature always gives the same bytes.
 #[must_use]
 pub fn to_glb(c: &Creature) -> Vec<u8> {
     to_glb_with(c, ExportOptions::default())
@@ -95,40 +229,95 @@ pub fn to_glb(c: &Creature) -> Vec<u8> {
 /// The creature as `.glb` bytes, with the given options.
 #[must_use]
 pub fn to_glb_with(c: &Creature, options: ExportOptions) -> Vec<u8> {
-    let m = &c.mesh;
-    // Unweld: three vertices per triangle, each with the face's normal and colour.
-    let n = m.triangles.len() * 3;
-    let mut pos = Vec::with_capacity(n);
-    let mut nor = Vec::with_capacity(n);
-    let mut col = Vec::with_capacity(n);
-    let mut jnt = Vec::with_capacity(n * 4);
-    let mut wgt = Vec::with_capacity(n * 4);
-    for k in m.styled_corners(options.style) {
-        pos.push(k.position);
-        nor.push(k.normal);
-        col.push(k.colour);
-        jnt.extend(k.joints);
-        wgt.extend(k.weights);
-    }
-    let (lo, hi) = pos.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(l, h), p| (l.min(*p), h.max(*p)));
+    let clips = if options.clips { crate::bake::bake(c) } else { Vec::new() };
+    glb_from_clips(c, &clips, options)
+}
 
-    let mut bin = Bin { data: Vec::new(), views: Vec::new(), accessors: Vec::new() };
-    let v = bin.view(&f32_bytes(pos.iter().flat_map(|p| p.to_array())), Some(ARRAY_BUFFER));
-    let a_pos = bin.accessor(v, FLOAT, n, "VEC3", json!({ "min": lo.to_array(), "max": hi.to_array() }));
-    let v = bin.view(&f32_bytes(nor.iter().flat_map(|p| p.to_array())), Some(ARRAY_BUFFER));
-    let a_nor = bin.accessor(v, FLOAT, n, "VEC3", json!({}));
-    let v = bin.view(&f32_bytes(col.iter().flatten().copied()), Some(ARRAY_BUFFER));
-    let a_col = bin.accessor(v, FLOAT, n, "VEC3", json!({}));
-    let jbytes: Vec<u8> = jnt.iter().flat_map(|j| j.to_le_bytes()).collect();
-    let v = bin.view(&jbytes, Some(ARRAY_BUFFER));
-    let a_jnt = bin.accessor(v, UNSIGNED_SHORT, n, "VEC4", json!({}));
-    let v = bin.view(&f32_bytes(wgt.iter().copied()), Some(ARRAY_BUFFER));
-    let a_wgt = bin.accessor(v, FLOAT, n, "VEC4", json!({}));
+/// The `.glb` of a creature with clips already baked (see [`crate::bake::bake`]): for callers
+/// that also need the clips, such as the quantization error report.
+///
+/// # Panics
+/// If a clip was baked from a creature with another skeleton (fewer joints than `c`).
+#[must_use]
+pub fn glb_from_clips(c: &Creature, clips: &[crate::bake::Clip], options: ExportOptions) -> Vec<u8> {
+    use crate::quant;
+    let enc = options.encoding;
+    let small = enc != Encoding::Precise;
+    let corners = c.mesh.styled_corners(options.style);
+    let n = corners.len();
+    let (lo, hi) = corners
+        .iter()
+        .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(l, h), k| (l.min(k.position), h.max(k.position)));
 
+    let mut bin = Bin::default();
+    let (a_pos, dequantize) = if enc == Encoding::Quantized {
+        let (q, dequantize) = quant::positions(corners.iter().map(|k| k.position), lo, hi);
+        let (qlo, qhi) = q.iter().fold(([i16::MAX; 3], [i16::MIN; 3]), |(mut l, mut h), p| {
+            for a in 0..3 {
+                l[a] = l[a].min(p[a]);
+                h[a] = h[a].max(p[a]);
+            }
+            (l, h)
+        });
+        let bytes: Vec<Vec<u8>> = q.iter().map(|p| p.iter().flat_map(|x| x.to_le_bytes()).collect()).collect();
+        let refs: Vec<&[u8]> = bytes.iter().map(Vec::as_slice).collect();
+        (bin.attribute(&refs, SHORT, "VEC3", json!({ "min": qlo, "max": qhi })), dequantize)
+    } else {
+        let v = bin.view(&f32_bytes(corners.iter().flat_map(|k| k.position.to_array())), Some(ARRAY_BUFFER), None);
+        (bin.accessor(v, 0, FLOAT, n, "VEC3", json!({ "min": lo.to_array(), "max": hi.to_array() })), Mat4::IDENTITY)
+    };
+    let a_nor = if enc == Encoding::Quantized {
+        let bytes: Vec<[u8; 3]> =
+            corners.iter().map(|k| quant::normal_snorm8(k.normal).map(|x| x.to_le_bytes()[0])).collect();
+        let refs: Vec<&[u8]> = bytes.iter().map(|b| b.as_slice()).collect();
+        bin.attribute(&refs, BYTE, "VEC3", json!({ "normalized": true }))
+    } else {
+        let v = bin.view(&f32_bytes(corners.iter().flat_map(|k| k.normal.to_array())), Some(ARRAY_BUFFER), None);
+        bin.accessor(v, 0, FLOAT, n, "VEC3", json!({}))
+    };
+    let a_col = if small {
+        let bytes: Vec<[u8; 3]> = corners.iter().map(|k| k.colour.map(quant::unorm8)).collect();
+        let refs: Vec<&[u8]> = bytes.iter().map(|b| b.as_slice()).collect();
+        bin.attribute(&refs, UNSIGNED_BYTE, "VEC3", json!({ "normalized": true }))
+    } else {
+        let v = bin.view(&f32_bytes(corners.iter().flat_map(|k| k.colour)), Some(ARRAY_BUFFER), None);
+        bin.accessor(v, 0, FLOAT, n, "VEC3", json!({}))
+    };
+    let (a_jnt, a_wgt) = if small {
+        let weights: Vec<[u16; 4]> = corners.iter().map(|k| quant::weights_unorm16(k.weights)).collect();
+        // An influence whose weight rounds to 0 names joint 0 (the validator's
+        // ACCESSOR_JOINTS_USED_ZERO_WEIGHT).
+        let joints: Vec<[u16; 4]> = corners
+            .iter()
+            .zip(&weights)
+            .map(|(k, w)| std::array::from_fn(|i| if w[i] == 0 { 0 } else { k.joints[i] }))
+            .collect();
+        let a_jnt = if c.skeleton.len() <= 256 {
+            let bytes: Vec<[u8; 4]> = joints.iter().map(|j| j.map(|x| x as u8)).collect();
+            let refs: Vec<&[u8]> = bytes.iter().map(|b| b.as_slice()).collect();
+            bin.attribute(&refs, UNSIGNED_BYTE, "VEC4", json!({}))
+        } else {
+            let bytes: Vec<u8> = joints.iter().flatten().flat_map(|j| j.to_le_bytes()).collect();
+            let v = bin.view(&bytes, Some(ARRAY_BUFFER), None);
+            bin.accessor(v, 0, UNSIGNED_SHORT, n, "VEC4", json!({}))
+        };
+        let bytes: Vec<u8> = weights.iter().flatten().flat_map(|w| w.to_le_bytes()).collect();
+        let v = bin.view(&bytes, Some(ARRAY_BUFFER), None);
+        (a_jnt, bin.accessor(v, 0, UNSIGNED_SHORT, n, "VEC4", json!({ "normalized": true })))
+    } else {
+        let bytes: Vec<u8> = corners.iter().flat_map(|k| k.joints).flat_map(|j| j.to_le_bytes()).collect();
+        let v = bin.view(&bytes, Some(ARRAY_BUFFER), None);
+        let a_jnt = bin.accessor(v, 0, UNSIGNED_SHORT, n, "VEC4", json!({}));
+        let v = bin.view(&f32_bytes(corners.iter().flat_map(|k| k.weights)), Some(ARRAY_BUFFER), None);
+        (a_jnt, bin.accessor(v, 0, FLOAT, n, "VEC4", json!({})))
+    };
+
+    // Quantized positions are integers: the dequantizing transform comes first in every
+    // inverse bind matrix (a skinned mesh ignores its node's transform).
     let rest = c.skeleton.rest_model();
-    let ibm = f32_bytes(rest.iter().flat_map(|a| Mat4::from(a.inverse()).to_cols_array()));
-    let v = bin.view(&ibm, None);
-    let a_ibm = bin.accessor(v, FLOAT, rest.len(), "MAT4", json!({}));
+    let ibm = f32_bytes(rest.iter().flat_map(|a| (Mat4::from(a.inverse()) * dequantize).to_cols_array()));
+    let v = bin.view(&ibm, None, None);
+    let a_ibm = bin.accessor(v, 0, FLOAT, rest.len(), "MAT4", json!({}));
 
     // Nodes: the joints first (same indices as the skeleton), then sockets, then the mesh.
     let joints = c.skeleton.len();
@@ -164,8 +353,7 @@ pub fn to_glb_with(c: &Creature, options: ExportOptions) -> Vec<u8> {
     let mesh_node = nodes.len();
     nodes.push(json!({ "name": "creature", "mesh": 0, "skin": 0 }));
 
-    let clips = if options.clips { crate::bake::bake(c) } else { Vec::new() };
-    let animations: Vec<Value> = clips.iter().map(|clip| animation(&mut bin, clip)).collect();
+    let animations = Animations::new(c, clips, enc).write(&mut bin, clips);
 
     let extras = json!({ EXTRAS_KEY: {
         "genome": serde_json::to_value(&c.genome).expect("a genome always serialises"),
@@ -174,7 +362,7 @@ pub fn to_glb_with(c: &Creature, options: ExportOptions) -> Vec<u8> {
         "scale": c.scale,
         "speed": c.speed,
     }});
-    let root = json!({
+    let mut root = json!({
         "asset": {
             "version": "2.0",
             "generator": concat!("creature ", env!("CARGO_PKG_VERSION")),
@@ -199,44 +387,114 @@ pub fn to_glb_with(c: &Creature, options: ExportOptions) -> Vec<u8> {
         "bufferViews": bin.views,
         "buffers": [{ "byteLength": bin.data.len() }],
     });
+    if enc == Encoding::Quantized {
+        root["extensionsUsed"] = json!([KHR_MESH_QUANTIZATION]);
+        root["extensionsRequired"] = json!([KHR_MESH_QUANTIZATION]);
+    }
     pack_glb(&serde_json::to_vec(&root).expect("JSON always serialises"), bin.data)
 }
 
-/// Writes one clip's keys and returns its glTF animation: a rotation channel for every joint
-/// that moves, and the root's translation (root motion).
-fn animation(bin: &mut Bin, clip: &crate::bake::Clip) -> Value {
-    let keys = clip.times.len();
-    let v = bin.view(&f32_bytes(clip.times.iter().copied()), None);
-    let t_max = clip.times.last().copied().unwrap_or(0.0);
-    let input = bin.accessor(v, FLOAT, keys, "SCALAR", json!({ "min": [0.0], "max": [t_max] }));
-    let mut samplers = Vec::new();
-    let mut channels = Vec::new();
-    for (joint, rot) in clip.rotations.iter().enumerate() {
-        let still = rot.iter().all(|q| q.angle_between(rot[0]) < 1e-5);
-        if still && joint != 0 {
-            continue;
-        }
-        let v = bin.view(&f32_bytes(rot.iter().flat_map(|q| q.normalize().to_array())), None);
-        let out = bin.accessor(v, FLOAT, keys, "VEC4", json!({}));
-        samplers.push(json!({ "input": input, "output": out, "interpolation": "LINEAR" }));
-        channels.push(json!({ "sampler": samplers.len() - 1, "target": { "node": joint, "path": "rotation" } }));
+/// Which channels the clips need, decided over all of them: a joint that some clip turns
+/// gets a rotation channel in every clip (one key where it holds still), so that playing one
+/// clip after another never leaves a joint where the last clip put it.
+struct Animations {
+    encoding: Encoding,
+    rotated: Vec<bool>,
+    translated: bool,
+    /// The shared one-key input accessor, once written.
+    one_key: Option<usize>,
+}
+
+impl Animations {
+    fn new(c: &Creature, clips: &[crate::bake::Clip], encoding: Encoding) -> Self {
+        let rotated = (0..c.skeleton.len())
+            .map(|j| {
+                let rest = c.skeleton.rest[j].rotation.normalize();
+                clips.iter().any(|k| k.rotations[j].iter().any(|q| q.angle_between(rest) > STILL_RAD))
+            })
+            .collect();
+        let rest = c.skeleton.rest[0].translation;
+        let translated = clips.iter().any(|k| k.root_translation.iter().any(|t| t.distance(rest) > 1e-6));
+        Animations { encoding, rotated, translated, one_key: None }
     }
-    let v = bin.view(&f32_bytes(clip.root_translation.iter().flat_map(|p| p.to_array())), None);
-    let out = bin.accessor(v, FLOAT, keys, "VEC3", json!({}));
-    samplers.push(json!({ "input": input, "output": out, "interpolation": "LINEAR" }));
-    channels.push(json!({ "sampler": samplers.len() - 1, "target": { "node": 0, "path": "translation" } }));
-    json!({
-        "name": clip.name,
-        "samplers": samplers,
-        "channels": channels,
-        "extras": {
-            "seam_deg": clip.seam_deg,
-            "loop": true,
-            "cycles": clip.cycles,
-            // Per leg foot: 1 where it is planted at that key, 0 in the air.
-            "contacts": clip.contacts.iter().map(|(name, on)| (name.clone(), json!(on.iter().map(|&p| u8::from(p)).collect::<Vec<u8>>()))).collect::<serde_json::Map<String, Value>>(),
-        },
-    })
+
+    fn write(mut self, bin: &mut Bin, clips: &[crate::bake::Clip]) -> Vec<Value> {
+        clips.iter().map(|clip| self.animation(bin, clip)).collect()
+    }
+
+    fn one_key(&mut self, bin: &mut Bin) -> usize {
+        *self.one_key.get_or_insert_with(|| {
+            let v = bin.view(&f32_bytes([0.0]), None, None);
+            bin.accessor(v, 0, FLOAT, 1, "SCALAR", json!({ "min": [0.0], "max": [0.0] }))
+        })
+    }
+
+    /// Writes one clip's keys and returns its glTF animation: a rotation channel for every
+    /// joint that moves in some clip, and the root's translation (root motion).
+    fn animation(&mut self, bin: &mut Bin, clip: &crate::bake::Clip) -> Value {
+        let keys = clip.times.len();
+        let v = bin.view(&f32_bytes(clip.times.iter().copied()), None, None);
+        let t_max = clip.times.last().copied().unwrap_or(0.0);
+        let input = bin.accessor(v, 0, FLOAT, keys, "SCALAR", json!({ "min": [0.0], "max": [t_max] }));
+        let small = self.encoding != Encoding::Precise;
+        // All rotation outputs of the clip in one buffer view.
+        let mut bytes = Vec::new();
+        let mut outputs = Vec::new();
+        for (joint, rot) in clip.rotations.iter().enumerate() {
+            if !self.rotated[joint] {
+                continue;
+            }
+            let still = rot.iter().all(|q| q.angle_between(rot[0]) <= STILL_RAD);
+            let used = if still { &rot[..1] } else { &rot[..] };
+            outputs.push((joint, bytes.len(), used.len()));
+            for q in used {
+                let q = q.normalize();
+                if small {
+                    bytes.extend(crate::quant::quat_snorm16(q).iter().flat_map(|x| x.to_le_bytes()));
+                } else {
+                    bytes.extend(f32_bytes(q.to_array()));
+                }
+            }
+        }
+        let mut samplers = Vec::new();
+        let mut channels = Vec::new();
+        if !outputs.is_empty() {
+            let view = bin.view(&bytes, None, None);
+            for (joint, offset, count) in outputs {
+                let out = if small {
+                    bin.accessor(view, offset, SHORT, count, "VEC4", json!({ "normalized": true }))
+                } else {
+                    bin.accessor(view, offset, FLOAT, count, "VEC4", json!({}))
+                };
+                let input = if count == 1 { self.one_key(bin) } else { input };
+                samplers.push(json!({ "input": input, "output": out, "interpolation": "LINEAR" }));
+                channels
+                    .push(json!({ "sampler": samplers.len() - 1, "target": { "node": joint, "path": "rotation" } }));
+            }
+        }
+        if self.translated {
+            let t = &clip.root_translation;
+            let still = t.iter().all(|p| p.distance(t[0]) <= 1e-6);
+            let used = if still { &t[..1] } else { &t[..] };
+            let v = bin.view(&f32_bytes(used.iter().flat_map(|p| p.to_array())), None, None);
+            let out = bin.accessor(v, 0, FLOAT, used.len(), "VEC3", json!({}));
+            let input = if still { self.one_key(bin) } else { input };
+            samplers.push(json!({ "input": input, "output": out, "interpolation": "LINEAR" }));
+            channels.push(json!({ "sampler": samplers.len() - 1, "target": { "node": 0, "path": "translation" } }));
+        }
+        json!({
+            "name": clip.name,
+            "samplers": samplers,
+            "channels": channels,
+            "extras": {
+                "seam_deg": clip.seam_deg,
+                "loop": true,
+                "cycles": clip.cycles,
+                // Per leg foot: 1 where it is planted at that key, 0 in the air.
+                "contacts": clip.contacts.iter().map(|(name, on)| (name.clone(), json!(on.iter().map(|&p| u8::from(p)).collect::<Vec<u8>>()))).collect::<serde_json::Map<String, Value>>(),
+            },
+        })
+    }
 }
 
 /// Packs a JSON chunk and a binary chunk into a GLB container (version 2), padding the JSON

@@ -17,11 +17,15 @@
 //! ```
 
 pub mod bake;
+pub mod error;
 mod export;
 pub mod measure;
+mod quant;
+pub mod read;
 mod summary;
 
 pub use export::{
-    EXTRAS_KEY, ExportError, ExportOptions, pack_glb, to_glb, to_glb_with, write_atomic, write_glb, write_glb_with,
+    EXTRAS_KEY, Encoding, ExportError, ExportOptions, KHR_MESH_QUANTIZATION, glb_from_clips, pack_glb, to_glb,
+    to_glb_with, write_atomic, write_glb, write_glb_with,
 };
 pub use summary::{MAX_ERROR_CHARS, Summary, read_summary};

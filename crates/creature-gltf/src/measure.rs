@@ -1,5 +1,5 @@
-//! Motion figures measured from an exported `.glb`, read with the `gltf` crate as an engine
-//! would: every clip's keys composed into world transforms, then the swimmers' Strouhal
+//! Motion figures measured from an exported `.glb`, read back as an engine would
+//! ([`crate::read`]): every clip's keys composed into world transforms, then the swimmers' Strouhal
 //! number, tail-tip amplitude and body-wave phase, the flyers' Strouhal number and bank, the
 //! fastest joint turn and the seam. The creature supplies only rest geometry (which joints are
 //! fins, where a wing's tip sits beyond its last joint, the body's cross-sections).
@@ -58,75 +58,20 @@ struct Keys {
 }
 
 fn read(bytes: &[u8]) -> Result<(Vec<String>, Vec<Keys>), String> {
-    let g = gltf::Gltf::from_slice(bytes).map_err(|e| e.to_string())?;
-    let blob = g.blob.as_deref().ok_or("no binary chunk")?;
-    let doc = &g.document;
-    let nodes: Vec<gltf::Node> = doc.nodes().collect();
-    let mut parent = vec![None; nodes.len()];
-    for n in &nodes {
-        for ch in n.children() {
-            parent[ch.index()] = Some(n.index());
-        }
-    }
-    // Parents first, so one pass composes world transforms.
-    let mut order = Vec::with_capacity(nodes.len());
-    let mut placed = vec![false; nodes.len()];
-    while order.len() < nodes.len() {
-        let before = order.len();
-        for i in 0..nodes.len() {
-            if !placed[i] && parent[i].is_none_or(|p| placed[p]) {
-                placed[i] = true;
-                order.push(i);
-            }
-        }
-        if order.len() == before {
-            return Err("node cycle".into());
-        }
-    }
-    let names = nodes.iter().map(|n| n.name().unwrap_or("").to_owned()).collect();
-    let mut clips = Vec::new();
-    for anim in doc.animations() {
-        let mut rot: Vec<Option<Vec<Quat>>> = vec![None; nodes.len()];
-        let mut trans: Vec<Option<Vec<Vec3>>> = vec![None; nodes.len()];
-        let mut times = Vec::new();
-        for ch in anim.channels() {
-            let r = ch.reader(|_| Some(blob));
-            times = r.read_inputs().ok_or("no key times")?.collect();
-            let node = ch.target().node().index();
-            match r.read_outputs().ok_or("no key values")? {
-                gltf::animation::util::ReadOutputs::Rotations(q) => {
-                    rot[node] = Some(q.into_f32().map(Quat::from_array).collect());
-                }
-                gltf::animation::util::ReadOutputs::Translations(t) => {
-                    trans[node] = Some(t.map(Vec3::from).collect());
-                }
-                _ => {}
-            }
-        }
-        let mut world = Vec::with_capacity(times.len());
-        let mut local_rot = Vec::with_capacity(times.len());
-        for k in 0..times.len() {
-            let mut w = vec![Mat4::IDENTITY; nodes.len()];
-            let mut lr = vec![Quat::IDENTITY; nodes.len()];
-            for &i in &order {
-                let (t, r, s) = nodes[i].transform().decomposed();
-                let r = rot[i].as_ref().map_or(Quat::from_array(r), |v| v[k]);
-                let t = trans[i].as_ref().map_or(Vec3::from(t), |v| v[k]);
-                lr[i] = r;
-                let m = Mat4::from_scale_rotation_translation(Vec3::from(s), r, t);
-                w[i] = parent[i].map_or(m, |p| w[p] * m);
-            }
-            world.push(w);
-            local_rot.push(lr);
-        }
-        let seam = anim
-            .extras()
-            .as_ref()
-            .and_then(|e| serde_json::from_str::<serde_json::Value>(e.get()).ok())
-            .and_then(|v| v["seam_deg"].as_f64())
-            .unwrap_or(0.0) as f32;
-        clips.push(Keys { name: anim.name().unwrap_or("").to_owned(), times, world, local_rot, seam });
-    }
+    let g = crate::read::read_glb(bytes)?;
+    let names = g.nodes.iter().map(|n| n.name.clone()).collect();
+    let clips = g
+        .clips
+        .iter()
+        .enumerate()
+        .map(|(ci, k)| Keys {
+            name: k.name.clone(),
+            times: k.times.clone(),
+            world: (0..k.times.len()).map(|i| g.world(Some(ci), i)).collect(),
+            local_rot: (0..k.times.len()).map(|i| g.local_rotations(Some(ci), i)).collect(),
+            seam: k.extras["seam_deg"].as_f64().unwrap_or(0.0) as f32,
+        })
+        .collect();
     Ok((names, clips))
 }
 

@@ -41,7 +41,10 @@ pub struct Summary {
 pub fn read_summary(bytes: &[u8]) -> Result<Summary, ExportError> {
     let bin = if bytes.starts_with(b"glTF") { Some(check_container(bytes)?) } else { None };
     let g = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| parse_error(&e.to_string()))?;
-    let root = g.document.into_json();
+    let mut root = g.document.into_json();
+    // The `gltf` crate refuses any required extension it does not implement; this reader
+    // counts, and `KHR_mesh_quantization` changes no count.
+    root.extensions_required.retain(|e| e != crate::export::KHR_MESH_QUANTIZATION);
     // The `gltf` crate's validation indexes the accessors with a POSITION attribute's index
     // unchecked (a panic on a bad index): check those indices first.
     for (m, mesh) in root.meshes.iter().enumerate() {

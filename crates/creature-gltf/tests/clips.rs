@@ -17,73 +17,31 @@ struct Sampled {
 }
 
 fn sample(bytes: &[u8]) -> Vec<Sampled> {
-    let g = gltf::Gltf::from_slice(bytes).unwrap();
-    let blob = g.blob.as_deref().unwrap();
-    let doc = &g.document;
-    let mut parent: HashMap<usize, usize> = HashMap::new();
-    for n in doc.nodes() {
-        for ch in n.children() {
-            parent.insert(ch.index(), n.index());
-        }
-    }
-    let nodes: Vec<gltf::Node> = doc.nodes().collect();
-    let mut out = Vec::new();
-    for anim in doc.animations() {
-        let mut rot: HashMap<usize, Vec<Quat>> = HashMap::new();
-        let mut trans: HashMap<usize, Vec<Vec3>> = HashMap::new();
-        let mut keys = 0;
-        for ch in anim.channels() {
-            let r = ch.reader(|_| Some(blob));
-            keys = r.read_inputs().unwrap().count();
-            let node = ch.target().node().index();
-            match r.read_outputs().unwrap() {
-                gltf::animation::util::ReadOutputs::Rotations(q) => {
-                    rot.insert(node, q.into_f32().map(Quat::from_array).collect());
-                }
-                gltf::animation::util::ReadOutputs::Translations(t) => {
-                    trans.insert(node, t.map(Vec3::from).collect());
-                }
-                _ => {}
-            }
-        }
-        let mut world = Vec::new();
-        let mut local_rot = Vec::new();
-        let mut root = Vec::new();
-        for k in 0..keys {
-            let mut locals: Vec<Mat4> = Vec::with_capacity(nodes.len());
-            let mut rots = HashMap::new();
-            for n in &nodes {
-                let (t, r, s) = n.transform().decomposed();
-                let r = rot.get(&n.index()).map_or(Quat::from_array(r), |v| v[k]);
-                let t = trans.get(&n.index()).map_or(Vec3::from(t), |v| v[k]);
-                if let Some(v) = trans.get(&n.index()) {
-                    root.push(v[k]);
-                }
-                rots.insert(n.name().unwrap_or("").to_owned(), r);
-                locals.push(Mat4::from_scale_rotation_translation(Vec3::from(s), r, t));
-            }
-            let mut w = HashMap::new();
-            for n in &nodes {
-                let mut m = locals[n.index()];
-                let mut i = n.index();
-                while let Some(&p) = parent.get(&i) {
-                    m = locals[p] * m;
-                    i = p;
-                }
-                w.insert(n.name().unwrap_or("").to_owned(), m);
-            }
-            world.push(w);
-            local_rot.push(rots);
-        }
-        out.push(Sampled {
-            name: anim.name().unwrap_or("").to_owned(),
-            world,
-            local_rot,
-            root,
-            extras: serde_json::from_str(anim.extras().as_ref().map_or("{}", |e| e.get())).unwrap(),
-        });
-    }
-    out
+    let g = creature_gltf::read::read_glb(bytes).unwrap();
+    let named = |values: Vec<Mat4>| -> HashMap<String, Mat4> {
+        g.nodes.iter().zip(values).map(|(n, m)| (n.name.clone(), m)).collect()
+    };
+    g.clips
+        .iter()
+        .enumerate()
+        .map(|(ci, k)| Sampled {
+            name: k.name.clone(),
+            world: (0..k.times.len()).map(|i| named(g.world(Some(ci), i))).collect(),
+            local_rot: (0..k.times.len())
+                .map(|i| g.nodes.iter().map(|n| n.name.clone()).zip(g.local_rotations(Some(ci), i)).collect())
+                .collect(),
+            root: k.translations.iter().find_map(Clone::clone).unwrap_or_default(),
+            extras: k.extras.clone(),
+        })
+        .collect()
+}
+
+/// The angle between two rotations, radians, accurate near zero (`Quat::angle_between` takes
+/// an `acos` of a dot product, which reads two equal quaternions of length `1 - 1e-7` as
+/// 0.001 rad apart).
+fn angle(a: Quat, b: Quat) -> f32 {
+    let d = a.inverse() * b;
+    2.0 * d.xyz().length().atan2(d.w.abs())
 }
 
 const WALKERS: u64 = 24;
@@ -105,12 +63,20 @@ fn planted_feet_stay_put_in_every_exported_clip() {
                     contacts[&l.name].as_array().unwrap().iter().map(|v| v.as_u64() == Some(1)).collect();
                 assert_eq!(on.len(), clip.world.len(), "a contact per key");
                 let foot = &c.skeleton.names[l.joints[2]];
-                let mut slide = 0.0;
-                for k in 1..on.len() {
-                    if on[k] && on[k - 1] {
+                let (mut slide, mut drift, mut step) = (0.0, 0.0f32, 0.0f32);
+                let mut planted_at = None;
+                for k in 0..on.len() {
+                    let b = clip.world[k][foot].w_axis.truncate();
+                    if !on[k] {
+                        planted_at = None;
+                        continue;
+                    }
+                    let at = *planted_at.get_or_insert(b);
+                    drift = drift.max((b - at).with_y(0.0).length());
+                    if k > 0 && on[k - 1] {
                         let a = clip.world[k - 1][foot].w_axis.truncate();
-                        let b = clip.world[k][foot].w_axis.truncate();
                         slide += (b - a).with_y(0.0).length();
+                        step = step.max((b - a).with_y(0.0).length());
                     }
                 }
                 if travel > 1e-3 {
@@ -123,7 +89,16 @@ fn planted_feet_stay_put_in_every_exported_clip() {
                     }
                     assert!(share <= 0.02, "seed {seed} {} {}: slide {share}", clip.name, l.name);
                 } else {
-                    assert!(slide < 1e-3 * c.body_length, "seed {seed} {}: a standing foot moves", clip.name);
+                    // Standing: the foot stays within 0.1% of the body length of where it was
+                    // planted, and never moves more than 0.1 mm from one key to the next (the
+                    // file's 16-bit rotation keys jitter a foot at the end of a leg by a few
+                    // hundredths of a millimetre a key: summed over the clip, that is no slide).
+                    assert!(
+                        drift < 1e-3 * c.body_length && step < 1e-4,
+                        "seed {seed} {}: a standing foot moves {drift} m (steps up to {step} m, {slide} m in all), body {}",
+                        clip.name,
+                        c.body_length
+                    );
                 }
             }
         }
@@ -152,7 +127,7 @@ fn clips_loop_and_limbs_turn_smoothly_in_the_file() {
                 for name in &limb_joints {
                     let mut turn = 0.0f32;
                     for k in 1..=last {
-                        turn = turn.max(clip.local_rot[k - 1][*name].angle_between(clip.local_rot[k][*name]));
+                        turn = turn.max(angle(clip.local_rot[k - 1][*name], clip.local_rot[k][*name]));
                     }
                     assert!(
                         turn.to_degrees() <= 60.0,
@@ -160,7 +135,7 @@ fn clips_loop_and_limbs_turn_smoothly_in_the_file() {
                         clip.name,
                         turn.to_degrees()
                     );
-                    let ends = clip.local_rot[0][*name].angle_between(clip.local_rot[last][*name]);
+                    let ends = angle(clip.local_rot[0][*name], clip.local_rot[last][*name]);
                     assert!(ends < 1e-3, "{kind} {seed} {} {name}: does not loop", clip.name);
                 }
             }

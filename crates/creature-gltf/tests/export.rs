@@ -1,7 +1,8 @@
 //! The exported .glb read back with the `gltf` crate: structure, skin, determinism, extras.
 
 use creature::{Genome, Kind};
-use glam::{Mat4, Quat, Vec3};
+use creature_gltf::{Encoding, ExportOptions};
+use glam::{Mat4, Vec3};
 
 fn glb(kind: Kind, seed: u64) -> (creature::Creature, Vec<u8>) {
     let c = creature::build(&Genome::sample(kind, seed));
@@ -43,59 +44,74 @@ fn golden_hashes() {
     assert_eq!(now, want, "output changed; if on purpose, regenerate with CREATURE_BLESS=1");
 }
 
-fn node_matrix(n: &gltf::Node) -> Mat4 {
-    let (t, r, s) = n.transform().decomposed();
-    Mat4::from_scale_rotation_translation(Vec3::from(s), Quat::from_array(r), Vec3::from(t))
+fn encoded(c: &creature::Creature, encoding: Encoding) -> Vec<u8> {
+    creature_gltf::to_glb_with(c, ExportOptions::default().with_encoding(encoding))
+}
+
+/// Largest distance a position may move in `encoding`, metres: quantized positions lie on a
+/// grid of 65,535 steps over the creature's largest extent, at most half a step's diagonal
+/// (0.87 step) from where they were.
+fn position_tolerance(c: &creature::Creature, encoding: Encoding) -> f32 {
+    let (lo, hi) = c.mesh.bounds();
+    if encoding == Encoding::Quantized { 0.87 * (hi - lo).max_element() / 65534.0 + 1e-5 } else { 1e-5 }
 }
 
 #[test]
 fn skin_matches_the_skeleton_and_inverse_binds_invert_the_rest_pose() {
     for kind in Kind::ALL {
-        for seed in 0..20 {
-            let (c, bytes) = glb(kind, seed);
-            let g = gltf::Gltf::from_slice(&bytes).unwrap();
-            let blob = g.blob.as_deref().unwrap();
-            let doc = &g.document;
-            let skin = doc.skins().next().unwrap();
-            let joints: Vec<gltf::Node> = skin.joints().collect();
-            let names: Vec<&str> = joints.iter().map(|j| j.name().unwrap()).collect();
-            assert_eq!(names, c.skeleton.names.iter().map(String::as_str).collect::<Vec<_>>());
+        for seed in 0..12 {
+            let c = creature::build(&Genome::sample(kind, seed));
+            for encoding in Encoding::ALL {
+                let g = creature_gltf::read::read_glb(&encoded(&c, encoding)).unwrap();
+                let mesh = g.mesh.as_ref().unwrap();
+                let names: Vec<&str> = mesh.joint_nodes.iter().map(|&j| g.nodes[j].name.as_str()).collect();
+                assert_eq!(names, c.skeleton.names.iter().map(String::as_str).collect::<Vec<_>>());
 
-            // World matrices from the file's own node hierarchy.
-            let mut parent = vec![None; doc.nodes().len()];
-            for n in doc.nodes() {
-                for ch in n.children() {
-                    parent[ch.index()] = Some(n.index());
+                // World matrices from the file's own node hierarchy: each joint's rest world
+                // matrix times its inverse bind is one and the same matrix, the identity but
+                // for quantized positions, where it is their dequantizing transform: a uniform
+                // scale (normals keep their direction) and an offset.
+                let world = g.world(None, 0);
+                let first = world[mesh.joint_nodes[0]] * mesh.inverse_binds[0];
+                for (&j, inv) in mesh.joint_nodes.iter().zip(&mesh.inverse_binds) {
+                    let m = world[j] * *inv;
+                    let scale = first.x_axis.length();
+                    assert!(
+                        m.abs_diff_eq(first, 1e-4 * scale.max(1.0)),
+                        "{kind} {seed} {encoding} {}: {m}",
+                        g.nodes[j].name
+                    );
                 }
-            }
-            let world = |mut i: usize| {
-                let nodes: Vec<gltf::Node> = doc.nodes().collect();
-                let mut m = node_matrix(&nodes[i]);
-                while let Some(p) = parent[i] {
-                    m = node_matrix(&nodes[p]) * m;
-                    i = p;
+                let (s, r, _) = first.to_scale_rotation_translation();
+                assert!(
+                    r.angle_between(glam::Quat::IDENTITY) < 1e-4
+                        && (s - Vec3::splat(s.x)).abs().max_element() < 1e-6 * s.x
+                );
+                if encoding != Encoding::Quantized {
+                    assert!(first.abs_diff_eq(Mat4::IDENTITY, 1e-4), "{kind} {seed} {encoding}: {first}");
                 }
-                m
-            };
-            let reader = skin.reader(|_| Some(blob));
-            let ibm: Vec<Mat4> =
-                reader.read_inverse_bind_matrices().unwrap().map(|m| Mat4::from_cols_array_2d(&m)).collect();
-            assert_eq!(ibm.len(), joints.len());
-            for (j, inv) in joints.iter().zip(&ibm) {
-                let id = world(j.index()) * *inv;
-                assert!(id.abs_diff_eq(Mat4::IDENTITY, 1e-4), "{kind} {seed} {}: {id}", j.name().unwrap());
-            }
+                // Skinned at rest, the file's positions are the creature's.
+                let rest = g.skin_positions(&world).unwrap();
+                let corners = c.mesh.styled_corners(creature::Style::Lowpoly);
+                for (p, k) in rest.iter().zip(&corners) {
+                    assert!(
+                        p.distance(k.position) <= position_tolerance(&c, encoding),
+                        "{kind} {seed} {encoding}: {p} vs {}",
+                        k.position
+                    );
+                }
 
-            // The skinned mesh node sits at the scene root (no NODE_SKINNED_MESH_NON_ROOT).
-            let scene = doc.default_scene().unwrap();
-            assert!(scene.nodes().any(|n| n.skin().is_some() && n.mesh().is_some()));
+                // The skinned mesh node sits at the scene root (no NODE_SKINNED_MESH_NON_ROOT).
+                let node = g.node("creature").unwrap();
+                assert_eq!(g.nodes[node].parent, None);
 
-            // Sockets: named nodes under their bone, at the socket's rest position.
-            for s in &c.sockets {
-                let n = doc.nodes().find(|n| n.name() == Some(s.name.as_str())).unwrap();
-                assert_eq!(parent[n.index()], Some(s.joint));
-                let p = world(n.index()).transform_point3(Vec3::ZERO);
-                assert!(p.distance(s.position) < 1e-4, "{kind} {seed} {}", s.name);
+                // Sockets: named nodes under their bone, at the socket's rest position.
+                for s in &c.sockets {
+                    let n = g.node(&s.name).unwrap();
+                    assert_eq!(g.nodes[n].parent, Some(s.joint));
+                    let p = world[n].transform_point3(Vec3::ZERO);
+                    assert!(p.distance(s.position) < 1e-4, "{kind} {seed} {}", s.name);
+                }
             }
         }
     }
@@ -104,37 +120,40 @@ fn skin_matches_the_skeleton_and_inverse_binds_invert_the_rest_pose() {
 #[test]
 fn mesh_is_flat_shaded_with_valid_attributes() {
     for kind in Kind::ALL {
-        let (c, bytes) = glb(kind, 5);
-        let g = gltf::Gltf::from_slice(&bytes).unwrap();
-        let blob = g.blob.as_deref().unwrap();
-        let prim = g.document.meshes().next().unwrap().primitives().next().unwrap();
-        assert!(prim.indices().is_none(), "unwelded: no index buffer");
-        let r = prim.reader(|_| Some(blob));
-        let pos: Vec<Vec3> = r.read_positions().unwrap().map(Vec3::from).collect();
-        let nor: Vec<Vec3> = r.read_normals().unwrap().map(Vec3::from).collect();
-        let col: Vec<[f32; 4]> = r.read_colors(0).unwrap().into_rgba_f32().collect();
-        let w: Vec<[f32; 4]> = r.read_weights(0).unwrap().into_f32().collect();
-        let j: Vec<[u16; 4]> = r.read_joints(0).unwrap().into_u16().collect();
-        assert_eq!(pos.len(), 3 * c.mesh.triangles.len());
-        for t in 0..pos.len() / 3 {
-            let (a, b, cc) = (pos[3 * t], pos[3 * t + 1], pos[3 * t + 2]);
-            let face = (b - a).cross(cc - a).normalize();
-            for k in 0..3 {
-                assert!((nor[3 * t + k].length() - 1.0).abs() < 1e-5);
-                assert!(nor[3 * t + k].dot(face) > 0.999, "face normal");
-                assert_eq!(col[3 * t + k], col[3 * t], "one colour per face");
+        let c = creature::build(&Genome::sample(kind, 5));
+        for encoding in Encoding::ALL {
+            let bytes = encoded(&c, encoding);
+            let g = creature_gltf::read::read_glb(&bytes).unwrap();
+            let m = g.mesh.as_ref().unwrap();
+            let j = gltf::Gltf::from_slice_without_validation(&bytes).unwrap();
+            let prim = j.document.meshes().next().unwrap().primitives().next().unwrap();
+            assert!(prim.indices().is_none(), "unwelded: no index buffer");
+            let pos = g.skin_positions(&g.world(None, 0)).unwrap();
+            assert_eq!(pos.len(), 3 * c.mesh.triangles.len());
+            // Normals within their encoding's precision of unit length and of the face's
+            // normal (taken from the float mesh: a tiny face's own quantized corners tilt it).
+            let (len_tol, dot_min) = if encoding == Encoding::Quantized { (0.005, 0.9995) } else { (1e-5, 0.99999) };
+            for (t, tri) in c.mesh.triangles.iter().enumerate() {
+                let [a, b, cc] = tri.map(|i| c.mesh.positions[i as usize]);
+                let face = (b - a).cross(cc - a).try_normalize().unwrap_or(Vec3::Y);
+                for k in 0..3 {
+                    let n = m.normals[3 * t + k];
+                    assert!((n.length() - 1.0).abs() <= len_tol, "{kind} {encoding}: |n| = {}", n.length());
+                    assert!(n.normalize().dot(face) > dot_min, "{kind} {encoding}: face normal");
+                    assert_eq!(m.colours[3 * t + k], m.colours[3 * t], "one colour per face");
+                }
             }
-        }
-        assert!(col.iter().flatten().all(|x| (0.0..=1.0).contains(x)));
-        for (w, j) in w.iter().zip(&j) {
-            assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-6);
-            for k in 0..4 {
-                assert!(w[k] >= 0.0);
-                assert!(w[k] > 0.0 || j[k] == 0);
-                assert!((j[k] as usize) < c.skeleton.len());
+            assert!(m.colours.iter().flatten().all(|x| (0.0..=1.0).contains(x)));
+            for (w, j) in m.weights.iter().zip(&m.joints) {
+                assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-6, "{kind} {encoding}: weights sum {w:?}");
+                for k in 0..4 {
+                    assert!(w[k] >= 0.0);
+                    assert!(w[k] > 0.0 || j[k] == 0);
+                    assert!((j[k] as usize) < c.skeleton.len());
+                }
             }
+            assert!(pos.iter().all(|p| p.y >= -position_tolerance(&c, encoding)));
         }
-        assert!(pos.iter().all(|p| p.y >= 0.0));
     }
 }
 
@@ -182,18 +201,14 @@ fn smooth_style_shares_normals_at_vertices_and_keeps_the_geometry() {
     use creature::Style;
     for kind in Kind::ALL {
         let c = creature::build(&Genome::sample(kind, 9));
-        let flat = creature_gltf::to_glb(&c);
-        let opts = creature_gltf::ExportOptions { style: Style::Smooth, ..Default::default() };
-        let smooth = creature_gltf::to_glb_with(&c, opts);
+        // The style's own property, in floats (the encodings are tested above).
+        let precise = ExportOptions::default().with_encoding(Encoding::Precise);
+        let flat = creature_gltf::to_glb_with(&c, precise);
+        let smooth = creature_gltf::to_glb_with(&c, precise.with_style(Style::Smooth));
         assert_ne!(flat, smooth);
         let read = |bytes: &[u8]| {
-            let g = gltf::Gltf::from_slice(bytes).unwrap();
-            let blob = g.blob.clone().unwrap();
-            let prim = g.document.meshes().next().unwrap().primitives().next().unwrap();
-            let r = prim.reader(|_| Some(&blob));
-            let pos: Vec<Vec3> = r.read_positions().unwrap().map(Vec3::from).collect();
-            let nor: Vec<Vec3> = r.read_normals().unwrap().map(Vec3::from).collect();
-            (pos, nor)
+            let m = creature_gltf::read::read_glb(bytes).unwrap().mesh.unwrap();
+            (m.positions, m.normals)
         };
         let (fp, fnor) = read(&flat);
         let (sp, snor) = read(&smooth);

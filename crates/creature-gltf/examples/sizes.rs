@@ -1,0 +1,34 @@
+//! File sizes of exported `.glb` files with all clips, per kind and encoding: min, median and
+//! max over seeds `0..N`, with the worst quantization errors read back from the files.
+//!     cargo run --release -p creature-gltf --example sizes -- 50
+use creature_gltf::{Encoding, ExportOptions, bake, error, glb_from_clips};
+
+fn main() {
+    let n: u64 = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(50);
+    for kind in creature::Kind::ALL {
+        let mut sizes = vec![Vec::new(); Encoding::ALL.len()];
+        let mut worst = vec![(0.0f32, 0.0f32); Encoding::ALL.len()];
+        for seed in 0..n {
+            let c = creature::build(&creature::Genome::sample(kind, seed));
+            let clips = bake::bake(&c);
+            for (e, enc) in Encoding::ALL.iter().enumerate() {
+                let glb = glb_from_clips(&c, &clips, ExportOptions::default().with_encoding(*enc));
+                sizes[e].push(glb.len());
+                let r = error::measure(&c, &clips, creature::Style::Lowpoly, &glb).expect("reads back");
+                worst[e] = (worst[e].0.max(r.rotation_deg), worst[e].1.max(r.position_mm));
+            }
+        }
+        for (e, enc) in Encoding::ALL.iter().enumerate() {
+            let s = &mut sizes[e];
+            s.sort_unstable();
+            println!(
+                "{kind:9} {enc:9} n {n}  min {:6.1} KB  median {:6.1} KB  max {:6.1} KB  worst rotation {:.4}°  worst vertex {:.4} mm",
+                s[0] as f64 / 1000.0,
+                s[s.len() / 2] as f64 / 1000.0,
+                s[s.len() - 1] as f64 / 1000.0,
+                worst[e].0,
+                worst[e].1
+            );
+        }
+    }
+}

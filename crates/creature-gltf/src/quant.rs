@@ -1,0 +1,140 @@
+//! Float to integer conversions for [`crate::Encoding::Compact`] and
+//! [`crate::Encoding::Quantized`], by the equations of `KHR_mesh_quantization` (normalized
+//! signed values decode as `max(c / 127, -1)` or `max(c / 32767, -1)`, unsigned ones as
+//! `c / 255`).
+
+use glam::{Mat4, Quat, Vec3};
+
+/// Largest magnitude of a signed 16-bit code (−32767 keeps the range symmetric).
+const I16_MAX: f32 = 32767.0;
+
+/// A unit quaternion as four normalized `i16`.
+pub(crate) fn quat_snorm16(q: Quat) -> [i16; 4] {
+    q.to_array().map(|x| (x.clamp(-1.0, 1.0) * I16_MAX).round() as i16)
+}
+
+/// `x` in `[0, 1]` as a normalized `u8`.
+pub(crate) fn unorm8(x: f32) -> u8 {
+    (x.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+/// A unit normal as three normalized `i8`: of the codes around the rounded one, the one
+/// whose direction is nearest `n`, among those within 0.5% of unit length (what a validator
+/// takes for a unit vector) where there are any.
+pub(crate) fn normal_snorm8(n: Vec3) -> [i8; 3] {
+    let base = (n.clamp(Vec3::splat(-1.0), Vec3::splat(1.0)) * 127.0).round();
+    let mut best: Option<([i8; 3], bool, f32)> = None;
+    for dx in -1..=1 {
+        for dy in -1..=1 {
+            for dz in -1..=1 {
+                let c =
+                    (base + Vec3::new(dx as f32, dy as f32, dz as f32)).clamp(Vec3::splat(-127.0), Vec3::splat(127.0));
+                let len = c.length() / 127.0;
+                if len == 0.0 {
+                    continue;
+                }
+                let unit = (len - 1.0).abs() <= 0.005;
+                let dot = c.dot(n) / (127.0 * len);
+                let better = match best {
+                    None => true,
+                    Some((_, u, d)) => (unit && !u) || (unit == u && dot > d),
+                };
+                if better {
+                    best = Some(([c.x as i8, c.y as i8, c.z as i8], unit, dot));
+                }
+            }
+        }
+    }
+    best.map_or([0, 127, 0], |b| b.0)
+}
+
+/// Skin weights as four normalized `u16` that sum to exactly 65535: each rounded down, the
+/// remainder given to the largest fractions (ties to the first slot). (Eight bits are not
+/// enough: a bending swimmer's vertices, weighted over four bones, move up to a millimetre
+/// from where float weights put them.)
+pub(crate) fn weights_unorm16(w: [f32; 4]) -> [u16; 4] {
+    const FULL: u32 = 65535;
+    let w = w.map(|x| if x.is_finite() { f64::from(x.max(0.0)) } else { 0.0 });
+    let total: f64 = w.iter().sum();
+    if total <= 0.0 {
+        return [u16::MAX, 0, 0, 0];
+    }
+    let scaled = w.map(|x| x / total * f64::from(FULL));
+    let mut out = scaled.map(|x| (x.floor() as u32).min(FULL));
+    let mut left = FULL.saturating_sub(out.iter().sum::<u32>());
+    let mut order = [0usize, 1, 2, 3];
+    order.sort_by(|&a, &b| (scaled[b] - scaled[b].floor()).total_cmp(&(scaled[a] - scaled[a].floor())).then(a.cmp(&b)));
+    for &i in order.iter().cycle() {
+        if left == 0 {
+            break;
+        }
+        if out[i] < FULL {
+            out[i] += 1;
+            left -= 1;
+        }
+    }
+    out.map(|x| x as u16)
+}
+
+/// Positions as `i16` codes on a uniform grid over the box `lo..hi` (uniform, so that normals
+/// keep their direction), and the transform that takes a code back to model space.
+pub(crate) fn positions(points: impl Iterator<Item = Vec3>, lo: Vec3, hi: Vec3) -> (Vec<[i16; 3]>, Mat4) {
+    let centre = 0.5 * (lo + hi);
+    let step = ((0.5 * (hi - lo)).max_element() / I16_MAX).max(1e-9);
+    let codes = points
+        .map(|p| {
+            ((p - centre) / step)
+                .round()
+                .clamp(Vec3::splat(-I16_MAX), Vec3::splat(I16_MAX))
+                .to_array()
+                .map(|x| x as i16)
+        })
+        .collect();
+    (codes, Mat4::from_translation(centre) * Mat4::from_scale(Vec3::splat(step)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weights_sum_to_one_exactly_and_stay_within_a_code() {
+        for w in
+            [[1.0, 0.0, 0.0, 0.0], [0.5, 0.5, 0.0, 0.0], [0.333, 0.333, 0.334, 0.0], [0.4, 0.3, 0.2, 0.1], [0.0; 4]]
+        {
+            let q = weights_unorm16(w);
+            assert_eq!(q.iter().map(|&x| u32::from(x)).sum::<u32>(), 65535, "{w:?} → {q:?}");
+            for i in 0..4 {
+                assert!(
+                    (f32::from(q[i]) / 65535.0 - w[i]).abs() <= 1.0 / 65535.0 + 1e-6 || w == [0.0; 4],
+                    "{w:?} → {q:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn normals_decode_near_their_direction_and_unit_length() {
+        let mut worst = 0.0f32;
+        for i in 0..2000 {
+            let t = i as f32 * 0.618_034;
+            let n = Vec3::new((t * 7.1).sin(), (t * 3.3).cos(), (t * 1.7).sin() * 0.5).normalize();
+            let c = normal_snorm8(n);
+            let d = Vec3::new(f32::from(c[0]), f32::from(c[1]), f32::from(c[2])) / 127.0;
+            assert!((d.length() - 1.0).abs() <= 0.005, "{n} → {c:?}");
+            worst = worst.max(d.normalize().angle_between(n).to_degrees());
+        }
+        assert!(worst < 1.0, "worst normal error {worst}°");
+    }
+
+    #[test]
+    fn position_codes_come_back_within_half_a_step() {
+        let pts = [Vec3::new(-0.4, 0.0, -1.2), Vec3::new(0.3, 0.9, 1.1), Vec3::new(0.01, 0.5, 0.0)];
+        let (codes, back) = positions(pts.iter().copied(), Vec3::new(-0.4, 0.0, -1.2), Vec3::new(0.3, 0.9, 1.1));
+        let step = 1.15 / I16_MAX;
+        for (p, c) in pts.iter().zip(&codes) {
+            let q = back.transform_point3(Vec3::new(f32::from(c[0]), f32::from(c[1]), f32::from(c[2])));
+            assert!(q.distance(*p) <= 0.87 * step + 1e-6, "{p} → {q}");
+        }
+    }
+}
