@@ -65,6 +65,41 @@ fn new_is_deterministic_and_genome_file_regenerates_it() {
     std::fs::remove_dir_all(&d).unwrap();
 }
 
+/// `--encoding` picks how the file stores numbers: quantized (the default, declaring
+/// `KHR_mesh_quantization`), compact and precise (core glTF 2.0), each larger than the last;
+/// `inspect` reads all three alike; a bad value is a one-line error that names the choices.
+#[test]
+fn encoding_flag_picks_the_encoding_and_a_bad_one_is_refused() {
+    let d = tmpdir("encoding");
+    let mut sizes = Vec::new();
+    for enc in ["default", "quantized", "compact", "precise"] {
+        let out = d.join(format!("{enc}.glb"));
+        let mut args = vec!["new", "-k", "swimming", "-s", "5", "-o", s(&out)];
+        if enc != "default" {
+            args.extend(["--encoding", enc]);
+        }
+        assert!(creature(&args).status.success(), "{enc}");
+        let glb = std::fs::read(&out).unwrap();
+        let (json, _) = split_glb(&glb);
+        let required = json["extensionsRequired"].as_array().cloned().unwrap_or_default();
+        assert_eq!(!required.is_empty(), matches!(enc, "default" | "quantized"), "{enc}: {required:?}");
+        let i = creature(&["inspect", s(&out)]);
+        assert!(i.status.success(), "{enc}: {}", stderr(&i));
+        assert!(String::from_utf8_lossy(&i.stdout).contains("kind         swimming"));
+        sizes.push(glb.len());
+    }
+    assert_eq!(sizes[0], sizes[1], "quantized is the default");
+    assert!(sizes[1] < sizes[2] && sizes[2] < sizes[3], "{sizes:?}");
+    let b = d.join("batch");
+    assert!(creature(&["batch", "-k", "flying", "-n", "2", "--out", s(&b), "--encoding", "compact"]).status.success());
+    let (json, _) = split_glb(&std::fs::read(b.join("flying_000001.glb")).unwrap());
+    assert!(json.get("extensionsRequired").is_none());
+    let o = creature(&["new", "-s", "1", "-o", s(&d.join("x.glb")), "--encoding", "zip"]);
+    assert_bounded_error(&o, 2, "expected quantized, compact or precise");
+    assert!(!d.join("x.glb").exists());
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
 #[test]
 fn batch_writes_one_file_per_seed_and_an_index() {
     let d = tmpdir("batch");

@@ -399,6 +399,8 @@ pub fn glb_from_clips(c: &Creature, clips: &[crate::bake::Clip], options: Export
 /// clip after another never leaves a joint where the last clip put it.
 struct Animations {
     encoding: Encoding,
+    parents: Vec<Option<usize>>,
+    rest: Vec<glam::Quat>,
     rotated: Vec<bool>,
     translated: bool,
     /// The shared one-key input accessor, once written.
@@ -415,11 +417,70 @@ impl Animations {
             .collect();
         let rest = c.skeleton.rest[0].translation;
         let translated = clips.iter().any(|k| k.root_translation.iter().any(|t| t.distance(rest) > 1e-6));
-        Animations { encoding, rotated, translated, one_key: None }
+        Animations {
+            encoding,
+            parents: c.skeleton.parents.clone(),
+            rest: c.skeleton.rest.iter().map(|t| t.rotation.normalize()).collect(),
+            rotated,
+            translated,
+            one_key: None,
+        }
     }
 
     fn write(mut self, bin: &mut Bin, clips: &[crate::bake::Clip]) -> Vec<Value> {
         clips.iter().map(|clip| self.animation(bin, clip)).collect()
+    }
+
+    /// The clip's rotation keys as normalized `i16`, joint by joint down each chain: each
+    /// joint's key is the local rotation that puts it, under its parent as the file has it
+    /// (quantized), nearest its float world rotation. Rounding errors then do not add up
+    /// along a chain: a wing tip or tail tip is as close as a hip. A joint that holds still
+    /// through the clip gets one key, likewise chosen for the first key.
+    fn rotation_codes(&self, clip: &crate::bake::Clip) -> Vec<Vec<[i16; 4]>> {
+        use crate::quant::{quat_from_snorm16, quat_snorm16};
+        let keys = clip.times.len();
+        let n = clip.rotations.len();
+        let mut float_world: Vec<Vec<glam::Quat>> = Vec::with_capacity(n);
+        let mut file_world: Vec<Vec<glam::Quat>> = Vec::with_capacity(n);
+        let mut codes = vec![Vec::new(); n];
+        for (j, rot) in clip.rotations.iter().enumerate() {
+            let parent = self.parents[j];
+            let of = |w: &Vec<Vec<glam::Quat>>, k: usize| parent.map_or(glam::Quat::IDENTITY, |p| w[p][k]);
+            let fw: Vec<glam::Quat> = (0..keys).map(|k| (of(&float_world, k) * rot[k]).normalize()).collect();
+            let still = rot.iter().all(|q| q.angle_between(rot[0]) <= STILL_RAD);
+            let local: Vec<glam::Quat> = if !self.rotated[j] {
+                vec![self.rest[j]; keys]
+            } else if still {
+                // Compensated at the first key: a chain of still joints (a bent neck) does
+                // not add up its rounding either.
+                let mut target = (of(&file_world, 0).inverse() * fw[0]).normalize();
+                if target.dot(rot[0]) < 0.0 {
+                    target = -target;
+                }
+                codes[j] = vec![quat_snorm16(target)];
+                vec![quat_from_snorm16(codes[j][0]); keys]
+            } else {
+                let mut prev = rot[0];
+                (0..keys)
+                    .map(|k| {
+                        let mut target = (of(&file_world, k).inverse() * fw[k]).normalize();
+                        // Neighbouring keys in one hemisphere, so interpolation takes the
+                        // short way.
+                        if target.dot(prev) < 0.0 {
+                            target = -target;
+                        }
+                        let c = quat_snorm16(target);
+                        codes[j].push(c);
+                        prev = quat_from_snorm16(c);
+                        prev
+                    })
+                    .collect()
+            };
+            let world = (0..keys).map(|k| (of(&file_world, k) * local[k]).normalize()).collect();
+            file_world.push(world);
+            float_world.push(fw);
+        }
+        codes
     }
 
     fn one_key(&mut self, bin: &mut Bin) -> usize {
@@ -440,20 +501,20 @@ impl Animations {
         // All rotation outputs of the clip in one buffer view.
         let mut bytes = Vec::new();
         let mut outputs = Vec::new();
+        let codes = if small { Some(self.rotation_codes(clip)) } else { None };
         for (joint, rot) in clip.rotations.iter().enumerate() {
             if !self.rotated[joint] {
                 continue;
             }
-            let still = rot.iter().all(|q| q.angle_between(rot[0]) <= STILL_RAD);
-            let used = if still { &rot[..1] } else { &rot[..] };
-            outputs.push((joint, bytes.len(), used.len()));
-            for q in used {
-                let q = q.normalize();
-                if small {
-                    bytes.extend(crate::quant::quat_snorm16(q).iter().flat_map(|x| x.to_le_bytes()));
-                } else {
-                    bytes.extend(f32_bytes(q.to_array()));
-                }
+            if let Some(codes) = &codes {
+                let c = &codes[joint];
+                outputs.push((joint, bytes.len(), c.len()));
+                bytes.extend(c.iter().flatten().flat_map(|x| x.to_le_bytes()));
+            } else {
+                let still = rot.iter().all(|q| q.angle_between(rot[0]) <= STILL_RAD);
+                let used = if still { &rot[..1] } else { &rot[..] };
+                outputs.push((joint, bytes.len(), used.len()));
+                bytes.extend(f32_bytes(used.iter().flat_map(|q| q.normalize().to_array())));
             }
         }
         let mut samplers = Vec::new();

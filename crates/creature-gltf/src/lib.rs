@@ -6,6 +6,13 @@
 //! matrices, socket nodes under their bones, and the genome as JSON in `asset.extras`, so the
 //! file can be regenerated and edited.
 //!
+//! Numbers are stored as [`ExportOptions::encoding`] says: by default
+//! [`Encoding::Quantized`] (16-bit rotation keys and positions, 8-bit normals, colours and
+//! joint indices, with `KHR_mesh_quantization`), about half the size of the 32-bit float
+//! [`Encoding::Precise`]; [`Encoding::Compact`] keeps to core glTF 2.0 for loaders without
+//! the extension. [`error::measure`] reads a file back and reports how far it is from the
+//! float data; [`read`] decodes any of them as an engine does.
+//!
 //! ```
 //! use creature::{Genome, Kind};
 //! let c = creature::build(&Genome::sample(Kind::Flying, 7));

@@ -8,9 +8,31 @@ use glam::{Mat4, Quat, Vec3};
 /// Largest magnitude of a signed 16-bit code (−32767 keeps the range symmetric).
 const I16_MAX: f32 = 32767.0;
 
-/// A unit quaternion as four normalized `i16`.
+/// A unit quaternion as four normalized `i16`: of the codes within one step of the rounded
+/// one (81 of them), the one whose rotation is nearest `q`.
 pub(crate) fn quat_snorm16(q: Quat) -> [i16; 4] {
-    q.to_array().map(|x| (x.clamp(-1.0, 1.0) * I16_MAX).round() as i16)
+    let q = q.normalize().to_array().map(f64::from);
+    let base = q.map(|x| (x.clamp(-1.0, 1.0) * 32767.0).round());
+    // 1 − |cos(half angle)|: smaller is nearer.
+    let miss = |c: [f64; 4]| {
+        let len = c.iter().map(|x| x * x).sum::<f64>().sqrt();
+        1.0 - (c.iter().zip(&q).map(|(a, b)| a * b).sum::<f64>() / len).abs()
+    };
+    let mut best = (base, miss(base));
+    for d in 0..81 {
+        let step = [d % 3, d / 3 % 3, d / 9 % 3, d / 27].map(|k| k as f64 - 1.0);
+        let c: [f64; 4] = std::array::from_fn(|i| (base[i] + step[i]).clamp(-32767.0, 32767.0));
+        let m = miss(c);
+        if m < best.1 {
+            best = (c, m);
+        }
+    }
+    best.0.map(|x| x as i16)
+}
+
+/// What a reader makes of a code from [`quat_snorm16`].
+pub(crate) fn quat_from_snorm16(c: [i16; 4]) -> Quat {
+    Quat::from_array(c.map(|x| (f32::from(x) / I16_MAX).max(-1.0))).normalize()
 }
 
 /// `x` in `[0, 1]` as a normalized `u8`.
@@ -96,6 +118,19 @@ pub(crate) fn positions(points: impl Iterator<Item = Vec3>, lo: Vec3, hi: Vec3) 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rotation_codes_come_back_within_three_thousandths_of_a_degree() {
+        let mut worst = 0.0f32;
+        for i in 0..5000 {
+            let t = i as f32 * 0.618_034;
+            let q = Quat::from_euler(glam::EulerRot::YXZ, t * 3.1, (t * 1.3).sin(), (t * 0.7).cos() * 2.0);
+            let back = quat_from_snorm16(quat_snorm16(q));
+            let d = back.inverse() * q;
+            worst = worst.max(2.0 * d.xyz().length().atan2(d.w.abs()));
+        }
+        assert!(worst.to_degrees() < 0.003, "worst {}°", worst.to_degrees());
+    }
 
     #[test]
     fn weights_sum_to_one_exactly_and_stay_within_a_code() {
