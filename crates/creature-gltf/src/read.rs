@@ -84,13 +84,17 @@ pub struct Glb {
     pub extensions_required: Vec<String>,
 }
 
+/// A parsed file: the validated document, its binary chunk, and its `extensionsRequired` as
+/// written.
+pub type Parsed = (gltf::Document, Option<Vec<u8>>, Vec<String>);
+
 /// Parses a `.glb` with the `gltf` crate, which refuses files that require an extension it
 /// does not know: `KHR_mesh_quantization` is taken out of `extensionsRequired` first (this
 /// module decodes it), then the document is validated.
 ///
 /// # Errors
 /// If the bytes are not a valid glTF document.
-pub fn parse(bytes: &[u8]) -> Result<(gltf::Document, Option<Vec<u8>>, Vec<String>), String> {
+pub fn parse(bytes: &[u8]) -> Result<Parsed, String> {
     let g = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| e.to_string())?;
     let blob = g.blob;
     let mut root = g.document.into_json();
@@ -245,8 +249,7 @@ pub fn read_glb(bytes: &[u8]) -> Result<Glb, String> {
 
     let mut clips = Vec::new();
     for anim in doc.animations() {
-        // (node, rotation?, times, values)
-        let mut channels: Vec<(usize, bool, Vec<f32>, Vec<f32>, usize, gltf::animation::Interpolation)> = Vec::new();
+        let mut channels: Vec<Channel> = Vec::new();
         for ch in anim.channels() {
             let node = ch.target().node().index();
             let rot = match ch.target().property() {
@@ -263,13 +266,19 @@ pub fn read_glb(bytes: &[u8]) -> Result<Glb, String> {
             if values.len() != times.len() * dims || times.is_empty() {
                 return Err(format!("animation {}: a channel's keys and values disagree", anim.index()));
             }
-            channels.push((node, rot, times, values, dims, s.interpolation()));
+            channels.push(Channel {
+                node,
+                rot,
+                times,
+                values,
+                dims,
+                step: s.interpolation() == gltf::animation::Interpolation::Step,
+            });
         }
-        let times = channels.iter().map(|c| &c.2).max_by_key(|t| t.len()).cloned().unwrap_or_default();
+        let times = channels.iter().map(|c| &c.times).max_by_key(|t| t.len()).cloned().unwrap_or_default();
         let mut rotations = vec![None; nodes.len()];
         let mut translations = vec![None; nodes.len()];
-        for (node, rot, t, v, dims, interp) in channels {
-            let step = interp == gltf::animation::Interpolation::Step;
+        for Channel { node, rot, times: t, values: v, dims, step } in channels {
             if rot {
                 let keys: Vec<Quat> = v.chunks_exact(dims).map(|c| Quat::from_slice(c).normalize()).collect();
                 rotations[node] = Some(
@@ -285,6 +294,18 @@ pub fn read_glb(bytes: &[u8]) -> Result<Glb, String> {
         clips.push(ClipKeys { name: anim.name().unwrap_or("").to_owned(), times, rotations, translations, extras });
     }
     Ok(Glb { nodes, order, mesh, clips, extensions_required })
+}
+
+/// One animation channel's keys, as read.
+struct Channel {
+    node: usize,
+    /// Rotation (else translation).
+    rot: bool,
+    times: Vec<f32>,
+    values: Vec<f32>,
+    dims: usize,
+    /// Stepped (else linear) interpolation.
+    step: bool,
 }
 
 /// A channel's value at time `at`: held before the first key and after the last, linear (or
