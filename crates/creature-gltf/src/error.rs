@@ -33,13 +33,6 @@ pub struct Report {
     pub position_at: String,
 }
 
-/// The angle between two rotations, radians: `2 atan2(|v|, |w|)` of the rotation between
-/// them, accurate for small angles (where `acos` of a dot product near 1 is not).
-fn angle(a: glam::Quat, b: glam::Quat) -> f32 {
-    let d = a.inverse() * b;
-    2.0 * d.xyz().length().atan2(d.w.abs())
-}
-
 /// Model-space world matrices of the skeleton for a clip key (or the rest pose), from the
 /// float clip.
 fn reference_world(c: &Creature, clip: Option<(&Clip, usize)>) -> Vec<Mat4> {
@@ -116,7 +109,7 @@ pub fn measure(c: &Creature, clips: &[Clip], style: Style, glb: &[u8]) -> Result
         for k in 0..keys.times.len() {
             let rot = file.local_rotations(Some(ci), k);
             for (j, &n) in joint_node.iter().enumerate() {
-                let e = angle(rot[n], clip.rotations[j][k].normalize()).to_degrees();
+                let e = crate::quant::angle(rot[n], clip.rotations[j][k].normalize()).to_degrees();
                 if e > report.rotation_deg {
                     report.rotation_deg = e;
                     report.rotation_at = format!("{} {} key {k}", clip.name, c.skeleton.names[j]);

@@ -412,7 +412,7 @@ impl Animations {
         let rotated = (0..c.skeleton.len())
             .map(|j| {
                 let rest = c.skeleton.rest[j].rotation.normalize();
-                clips.iter().any(|k| k.rotations[j].iter().any(|q| q.angle_between(rest) > STILL_RAD))
+                clips.iter().any(|k| k.rotations[j].iter().any(|q| crate::quant::angle(*q, rest) > STILL_RAD))
             })
             .collect();
         let rest = c.skeleton.rest[0].translation;
@@ -447,7 +447,7 @@ impl Animations {
             let parent = self.parents[j];
             let of = |w: &Vec<Vec<glam::Quat>>, k: usize| parent.map_or(glam::Quat::IDENTITY, |p| w[p][k]);
             let fw: Vec<glam::Quat> = (0..keys).map(|k| (of(&float_world, k) * rot[k]).normalize()).collect();
-            let still = rot.iter().all(|q| q.angle_between(rot[0]) <= STILL_RAD);
+            let still = rot.iter().all(|q| crate::quant::angle(*q, rot[0]) <= STILL_RAD);
             let local: Vec<glam::Quat> = if !self.rotated[j] {
                 vec![self.rest[j]; keys]
             } else if still {
@@ -511,7 +511,7 @@ impl Animations {
                 outputs.push((joint, bytes.len(), c.len()));
                 bytes.extend(c.iter().flatten().flat_map(|x| x.to_le_bytes()));
             } else {
-                let still = rot.iter().all(|q| q.angle_between(rot[0]) <= STILL_RAD);
+                let still = rot.iter().all(|q| crate::quant::angle(*q, rot[0]) <= STILL_RAD);
                 let used = if still { &rot[..1] } else { &rot[..] };
                 outputs.push((joint, bytes.len(), used.len()));
                 bytes.extend(f32_bytes(used.iter().flat_map(|q| q.normalize().to_array())));

@@ -5,6 +5,14 @@
 
 use glam::{Mat4, Quat, Vec3};
 
+/// The angle between two rotations, radians: `2 atan2(|v|, |w|)` of the rotation between
+/// them, accurate near zero (`Quat::angle_between` takes the `acos` of a dot product, which
+/// in `f32` cannot tell apart rotations less than about 0.04° apart).
+pub(crate) fn angle(a: Quat, b: Quat) -> f32 {
+    let d = a.inverse() * b;
+    2.0 * d.xyz().length().atan2(d.w.abs())
+}
+
 /// Largest magnitude of a signed 16-bit code (−32767 keeps the range symmetric).
 const I16_MAX: f32 = 32767.0;
 

@@ -9,6 +9,12 @@ use serde_json::Value;
 
 const SEEDS: u64 = 16;
 
+/// The angle between two rotations, radians, accurate near zero.
+fn angle(a: glam::Quat, b: glam::Quat) -> f32 {
+    let d = a.inverse() * b;
+    2.0 * d.xyz().length().atan2(d.w.abs())
+}
+
 fn json(glb: &[u8]) -> Value {
     let len = u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize;
     serde_json::from_slice(&glb[20..20 + len]).unwrap()
@@ -52,7 +58,7 @@ fn precise_files_are_exact_and_the_measure_sees_a_small_change() {
         let mut clips = bake::bake(&c);
         let precise = ExportOptions::default().with_encoding(Encoding::Precise);
         let e = error::measure(&c, &clips, Style::Lowpoly, &glb_from_clips(&c, &clips, precise)).unwrap();
-        assert!(e.rotation_deg < 1e-3 && e.position_mm < 0.01, "{kind}: {e:?}");
+        assert!(e.rotation_deg < 1e-3 && e.position_mm < 0.005, "{kind}: {e:?}");
         // A file written from clips with one joint turned 0.2° further is measured as such.
         let written = {
             let mut turned = clips.clone();
@@ -118,7 +124,7 @@ fn joints_no_clip_moves_get_no_channel_and_still_ones_one_key() {
         let j = json(&creature_gltf::to_glb(&c));
         for (joint, name) in c.skeleton.names.iter().enumerate() {
             let rest = c.skeleton.rest[joint].rotation.normalize();
-            let moves = clips.iter().any(|k| k.rotations[joint].iter().any(|q| q.angle_between(rest) > 1e-4));
+            let moves = clips.iter().any(|k| k.rotations[joint].iter().any(|q| angle(*q, rest) > 1e-4));
             let node = g.node(name).unwrap();
             for (ci, k) in g.clips.iter().enumerate() {
                 // Every joint that some clip turns is driven in every clip, so that one clip
@@ -133,7 +139,7 @@ fn joints_no_clip_moves_get_no_channel_and_still_ones_one_key() {
                     let sampler = &j["animations"][ci]["samplers"][ch["sampler"].as_u64().unwrap() as usize];
                     let keys = j["accessors"][sampler["output"].as_u64().unwrap() as usize]["count"].as_u64().unwrap();
                     let r = &clips[ci].rotations[joint];
-                    let still = r.iter().all(|q| q.angle_between(r[0]) < 1e-6);
+                    let still = r.iter().all(|q| angle(*q, r[0]) < 1e-6);
                     if still {
                         assert_eq!(keys, 1, "{kind} {} {name}: a still joint with {keys} keys", k.name);
                     }
