@@ -108,7 +108,7 @@ fn f32_bytes(values: impl IntoIterator<Item = f32>) -> Vec<u8> {
 /// | | [`Precise`](Encoding::Precise) | [`Compact`](Encoding::Compact) | [`Quantized`](Encoding::Quantized) (default) |
 /// |---|---|---|---|
 /// | rotation keys | float | normalized `i16` | normalized `i16` |
-/// | positions | float | float | `i16` (`KHR_mesh_quantization`) |
+/// | positions | float | float | normalized `u16` (`KHR_mesh_quantization`) |
 /// | normals | float | float | normalized `i8` (`KHR_mesh_quantization`) |
 /// | colours | float | normalized `u8` | normalized `u8` |
 /// | skin weights | float | normalized `u16` | normalized `u16` |
@@ -130,9 +130,9 @@ pub enum Encoding {
     /// Core glTF 2.0 only: quantized rotation keys, colours, skin weights and joint indices,
     /// float positions and normals.
     Compact,
-    /// `Compact` plus `KHR_mesh_quantization` positions (16-bit integers, the dequantizing
-    /// scale and offset folded into the skin's inverse bind matrices, as the extension
-    /// prescribes for skinned meshes) and normals (normalized 8-bit).
+    /// `Compact` plus `KHR_mesh_quantization` positions (normalized 16-bit integers, the
+    /// dequantizing scale and offset folded into the skin's inverse bind matrices, as the
+    /// extension prescribes for skinned meshes) and normals (normalized 8-bit).
     #[default]
     Quantized,
 }
@@ -252,7 +252,7 @@ pub fn glb_from_clips(c: &Creature, clips: &[crate::bake::Clip], options: Export
     let mut bin = Bin::default();
     let (a_pos, dequantize) = if enc == Encoding::Quantized {
         let (q, dequantize) = quant::positions(corners.iter().map(|k| k.position), lo, hi);
-        let (qlo, qhi) = q.iter().fold(([i16::MAX; 3], [i16::MIN; 3]), |(mut l, mut h), p| {
+        let (qlo, qhi) = q.iter().fold(([u16::MAX; 3], [u16::MIN; 3]), |(mut l, mut h), p| {
             for a in 0..3 {
                 l[a] = l[a].min(p[a]);
                 h[a] = h[a].max(p[a]);
@@ -261,7 +261,9 @@ pub fn glb_from_clips(c: &Creature, clips: &[crate::bake::Clip], options: Export
         });
         let bytes: Vec<Vec<u8>> = q.iter().map(|p| p.iter().flat_map(|x| x.to_le_bytes()).collect()).collect();
         let refs: Vec<&[u8]> = bytes.iter().map(Vec::as_slice).collect();
-        (bin.attribute(&refs, SHORT, "VEC3", json!({ "min": qlo, "max": qhi })), dequantize)
+        // A normalized accessor's bounds are its raw integers.
+        let extra = json!({ "normalized": true, "min": qlo, "max": qhi });
+        (bin.attribute(&refs, UNSIGNED_SHORT, "VEC3", extra), dequantize)
     } else {
         let v = bin.view(&f32_bytes(corners.iter().flat_map(|k| k.position.to_array())), Some(ARRAY_BUFFER), None);
         (bin.accessor(v, 0, FLOAT, n, "VEC3", json!({ "min": lo.to_array(), "max": hi.to_array() })), Mat4::IDENTITY)
@@ -312,7 +314,7 @@ pub fn glb_from_clips(c: &Creature, clips: &[crate::bake::Clip], options: Export
         (a_jnt, bin.accessor(v, 0, FLOAT, n, "VEC4", json!({})))
     };
 
-    // Quantized positions are integers: the dequantizing transform comes first in every
+    // Quantized positions lie in the unit cube: the dequantizing transform comes first in every
     // inverse bind matrix (a skinned mesh ignores its node's transform).
     let rest = c.skeleton.rest_model();
     let ibm = f32_bytes(rest.iter().flat_map(|a| (Mat4::from(a.inverse()) * dequantize).to_cols_array()));

@@ -106,21 +106,26 @@ pub(crate) fn weights_unorm16(w: [f32; 4]) -> [u16; 4] {
     out.map(|x| x as u16)
 }
 
-/// Positions as `i16` codes on a uniform grid over the box `lo..hi` (uniform, so that normals
-/// keep their direction), and the transform that takes a code back to model space.
-pub(crate) fn positions(points: impl Iterator<Item = Vec3>, lo: Vec3, hi: Vec3) -> (Vec<[i16; 3]>, Mat4) {
-    let centre = 0.5 * (lo + hi);
-    let step = ((0.5 * (hi - lo)).max_element() / I16_MAX).max(1e-9);
+/// Positions as normalized `u16` codes on a uniform grid over the cube around the box
+/// `lo..hi` (uniform, so that normals keep their direction), and the transform that takes a
+/// decoded code (`c / 65535`, in `[0, 1]`) back to model space: an offset and a scale of the
+/// box's largest extent. (Integer codes with a scale of one grid step would do as well on
+/// paper, but Blender 3.4 imports inverse bind matrices that scale by 30,000 with centimetres
+/// of error; unsigned normalized codes also decode alike everywhere, which signed ones do not
+/// on WebGL 1.)
+pub(crate) fn positions(points: impl Iterator<Item = Vec3>, lo: Vec3, hi: Vec3) -> (Vec<[u16; 3]>, Mat4) {
+    let extent = (hi - lo).max_element().max(1e-6);
+    let origin = 0.5 * (lo + hi) - Vec3::splat(0.5 * extent);
     let codes = points
         .map(|p| {
-            ((p - centre) / step)
+            ((p - origin) / extent * 65535.0)
                 .round()
-                .clamp(Vec3::splat(-I16_MAX), Vec3::splat(I16_MAX))
+                .clamp(Vec3::ZERO, Vec3::splat(65535.0))
                 .to_array()
-                .map(|x| x as i16)
+                .map(|x| x as u16)
         })
         .collect();
-    (codes, Mat4::from_translation(centre) * Mat4::from_scale(Vec3::splat(step)))
+    (codes, Mat4::from_translation(origin) * Mat4::from_scale(Vec3::splat(extent)))
 }
 
 #[cfg(test)]
@@ -174,9 +179,9 @@ mod tests {
     fn position_codes_come_back_within_half_a_step() {
         let pts = [Vec3::new(-0.4, 0.0, -1.2), Vec3::new(0.3, 0.9, 1.1), Vec3::new(0.01, 0.5, 0.0)];
         let (codes, back) = positions(pts.iter().copied(), Vec3::new(-0.4, 0.0, -1.2), Vec3::new(0.3, 0.9, 1.1));
-        let step = 1.15 / I16_MAX;
+        let step = 2.3 / 65535.0;
         for (p, c) in pts.iter().zip(&codes) {
-            let q = back.transform_point3(Vec3::new(f32::from(c[0]), f32::from(c[1]), f32::from(c[2])));
+            let q = back.transform_point3(Vec3::new(f32::from(c[0]), f32::from(c[1]), f32::from(c[2])) / 65535.0);
             assert!(q.distance(*p) <= 0.87 * step + 1e-6, "{p} → {q}");
         }
     }

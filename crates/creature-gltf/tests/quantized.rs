@@ -79,6 +79,7 @@ fn precise_files_are_exact_and_the_measure_sees_a_small_change() {
 #[test]
 fn each_encoding_stores_what_it_says_and_the_smaller_ones_are_smaller() {
     const SHORT: u64 = 5122;
+    const UNSIGNED_SHORT: u64 = 5123;
     const FLOAT: u64 = 5126;
     for kind in Kind::ALL {
         let c = creature::build(&Genome::sample(kind, 8));
@@ -90,7 +91,7 @@ fn each_encoding_stores_what_it_says_and_the_smaller_ones_are_smaller() {
                 let attrs = &j["meshes"][0]["primitives"][0]["attributes"];
                 let ty = |name: &str| j["accessors"][attrs[name].as_u64().unwrap() as usize]["componentType"].as_u64();
                 let quantized = encoding == Encoding::Quantized;
-                assert_eq!(ty("POSITION"), Some(if quantized { SHORT } else { FLOAT }), "{kind} {encoding}");
+                assert_eq!(ty("POSITION"), Some(if quantized { UNSIGNED_SHORT } else { FLOAT }), "{kind} {encoding}");
                 let required = j["extensionsRequired"].as_array().cloned().unwrap_or_default();
                 assert_eq!(required.iter().any(|e| e == KHR_MESH_QUANTIZATION), quantized, "{kind} {encoding}");
                 assert_eq!(j["extensionsUsed"].as_array().cloned().unwrap_or_default(), required);
