@@ -87,6 +87,10 @@ fn skin_matches_the_skeleton_and_inverse_binds_invert_the_rest_pose() {
                     r.angle_between(glam::Quat::IDENTITY) < 1e-4
                         && (s - Vec3::splat(s.x)).abs().max_element() < 1e-6 * s.x
                 );
+                // The dequantizing scale is the creature's extent (positions decode to the unit
+                // cube), not one grid step: inverse bind matrices that scale by 30,000 import
+                // into Blender 3.4 centimetres off.
+                assert!((0.05..50.0).contains(&s.x), "{kind} {seed} {encoding}: dequantizing scale {}", s.x);
                 if encoding != Encoding::Quantized {
                     assert!(first.abs_diff_eq(Mat4::IDENTITY, 1e-4), "{kind} {seed} {encoding}: {first}");
                 }
