@@ -6,6 +6,13 @@
 //! matrices, socket nodes under their bones, and the genome as JSON in `asset.extras`, so the
 //! file can be regenerated and edited.
 //!
+//! Numbers are stored as [`ExportOptions::encoding`] says: by default
+//! [`Encoding::Quantized`] (16-bit rotation keys and positions, 8-bit normals, colours and
+//! joint indices, with `KHR_mesh_quantization`), about half the size of the 32-bit float
+//! [`Encoding::Precise`]; [`Encoding::Compact`] keeps to core glTF 2.0 for loaders without
+//! the extension. [`error::measure`] reads a file back and reports how far it is from the
+//! float data; [`read`] decodes any of them as an engine does.
+//!
 //! ```
 //! use creature::{Genome, Kind};
 //! let c = creature::build(&Genome::sample(Kind::Flying, 7));
@@ -17,11 +24,15 @@
 //! ```
 
 pub mod bake;
+pub mod error;
 mod export;
 pub mod measure;
+mod quant;
+pub mod read;
 mod summary;
 
 pub use export::{
-    EXTRAS_KEY, ExportError, ExportOptions, pack_glb, to_glb, to_glb_with, write_atomic, write_glb, write_glb_with,
+    EXTRAS_KEY, Encoding, ExportError, ExportOptions, KHR_MESH_QUANTIZATION, glb_from_clips, pack_glb, to_glb,
+    to_glb_with, write_atomic, write_glb, write_glb_with,
 };
 pub use summary::{MAX_ERROR_CHARS, Summary, read_summary};
