@@ -79,6 +79,19 @@ pub struct FlyRig {
     pub length: f32,
 }
 
+/// Flappers up to this mass (kg) hover, as kestrels and hummingbirds do: in slow flight
+/// the body pitches up to 40° nose up and the stroke sweeps wider, towards a horizontal
+/// stroke plane.
+pub const HOVER_MASS: f32 = 1.0;
+/// Flappers from this mass (kg) flap-glide above their cruise speed, as large birds do:
+/// bouts of [`GLIDE_BEATS`] beats, then as long a glide on outstretched wings, the glide's
+/// share growing to half at 1.5 times cruise.
+pub const GLIDE_MASS: f32 = 4.0;
+/// Beats in a flap-gliding bout's flapping half.
+pub const GLIDE_BEATS: f32 = 3.0;
+/// Wings held in a glide: raised by this much, radians (a slight dihedral).
+pub const GLIDE_DIHEDRAL: f32 = 0.08;
+
 /// The largest flap amplitude (radians) times frequency (Hz): a stroke of `±θ` at `f` turns
 /// the wing's root by up to `2πfθ·dt` a tick, which stays under 27° at 60 Hz.
 pub const MAX_AMP_FREQ: f32 = 4.5;
@@ -137,6 +150,25 @@ impl FlyRig {
         (self.freq.min(MAX_AMP_FREQ / amp), amp)
     }
 
+    /// Whether it hovers in slow flight ([`HOVER_MASS`]).
+    #[must_use]
+    pub fn hovers(&self) -> bool {
+        !self.buzzing && self.mass <= HOVER_MASS
+    }
+
+    /// Whether it flap-glides above cruise ([`GLIDE_MASS`]).
+    #[must_use]
+    pub fn glides(&self) -> bool {
+        !self.buzzing && self.mass >= GLIDE_MASS
+    }
+
+    /// The glide's share of a flap-gliding bout at `speed`: 0 up to cruise, half from 1.5
+    /// times cruise; 0 for flyers that do not glide.
+    #[must_use]
+    pub fn glide_share(&self, speed: f32) -> f32 {
+        if self.glides() { (speed / self.cruise_speed - 1.0).clamp(0.0, 0.5) } else { 0.0 }
+    }
+
     /// The Strouhal number at `speed` with the stroke of that speed.
     #[must_use]
     pub fn strouhal(&self, speed: f32) -> f32 {
@@ -179,6 +211,8 @@ pub struct FlyState {
     pub wings: f32,
     /// Whether it is asked to fly (`true`) or to land.
     pub aloft: bool,
+    /// Phase of a flap-gliding bout, cycles in `[0, 1)`.
+    pub bout: f32,
 }
 
 impl Default for FlyState {
@@ -194,6 +228,7 @@ impl Default for FlyState {
             air: 1.0,
             wings: 1.0,
             aloft: true,
+            bout: 0.0,
         }
     }
 }
@@ -269,7 +304,14 @@ pub fn tick(rig: &FlyRig, state: &mut FlyState, speed: f32, turn: f32, y: f32, d
     let climb = state.last_y.map_or(0.0, |l| (y - l) / dt);
     state.last_y = Some(y);
     let path = if climb == 0.0 { 0.0 } else { -climb.atan2(speed.max(0.3 * rig.cruise_speed)) };
-    let want_pitch = path - if rig.buzzing { 0.0 } else { 0.35 * slow };
+    let nose_up = if rig.buzzing {
+        0.0
+    } else if rig.hovers() {
+        0.7 * slow
+    } else {
+        0.35 * slow
+    };
+    let want_pitch = path - nose_up;
     state.pitch += (want_pitch - state.pitch) * f_pitch;
     let theta = TAU * state.phase;
     let (s, c) = theta.sin_cos();
@@ -285,8 +327,27 @@ pub fn tick(rig: &FlyRig, state: &mut FlyState, speed: f32, turn: f32, y: f32, d
         };
         (rig.amp * s, 0.0, bob, if hover > 0.0 { 13.0 / rig.freq } else { 1.0 / rig.freq })
     } else {
-        // The body rises on each down-stroke.
-        (amp * s, 0.35 * slow * c, -0.035 * rig.length * c, 1.0 / freq)
+        // The body rises on each down-stroke; hoverers sweep wider.
+        let sweep = if rig.hovers() { 0.6 } else { 0.35 } * slow * c;
+        let glide = rig.glide_share(speed);
+        if glide > 0.0 {
+            // Flap-gliding: a bout of beats, then a glide as long; the beat fades out and back
+            // in over a twelfth of a bout at each end of the glide.
+            let bout = 2.0 * GLIDE_BEATS / freq;
+            state.bout = (state.bout + dt / bout).fract();
+            let b = state.bout;
+            let edge = |x: f32| {
+                let x = (x * 12.0).clamp(0.0, 1.0);
+                x * x * (3.0 - 2.0 * x)
+            };
+            // 1 while flapping (the bout's first half), 0 gliding.
+            let beat = if b < 0.5 { 1.0 } else { 1.0 - edge(b - 0.5) * edge(1.0 - b) };
+            let e = 1.0 - 2.0 * glide * (1.0 - beat);
+            let flap = GLIDE_DIHEDRAL + (amp * s - GLIDE_DIHEDRAL) * e;
+            (flap, sweep * e, -0.035 * rig.length * c * e, bout)
+        } else {
+            (amp * s, sweep, -0.035 * rig.length * c, 1.0 / freq)
+        }
     };
     if state.wings >= 1.0 {
         return FlyOut { flap, sweep, bob, bank: state.bank, pitch: state.pitch, period };
@@ -335,6 +396,46 @@ mod tests {
             }
             assert!(slow > 1.1 * fast, "{slow} {fast}");
         }
+    }
+
+    #[test]
+    fn small_flappers_hover_nose_up_and_large_ones_flap_glide_above_cruise() {
+        let small = FlyRig::flapping(0.6, 0.9, 0.07, 0.36, 0.3);
+        let large = FlyRig::flapping(8.0, 2.7, 0.8, 1.2, 1.0);
+        assert!(small.hovers() && !small.glides() && large.glides() && !large.hovers());
+        let hover_pitch = |rig: &FlyRig| {
+            let mut st = FlyState::default();
+            let mut out = FlyOut::default();
+            for _ in 0..240 {
+                out = tick(rig, &mut st, 0.0, 0.0, 1.0, 1.0 / 60.0);
+            }
+            out.pitch
+        };
+        assert!(hover_pitch(&small) < hover_pitch(&large) - 0.2, "hoverers pitch nose up more");
+        // At 1.5 × cruise a large flyer's wings hold still (a glide) for a while each bout,
+        // and never jump between ticks.
+        let mut st = FlyState::default();
+        let (mut still, mut last, mut worst) = (0, None::<f32>, 0.0f32);
+        for _ in 0..600 {
+            let o = tick(&large, &mut st, 1.5 * large.cruise_speed, 0.0, 1.0, 1.0 / 60.0);
+            if (o.flap - GLIDE_DIHEDRAL).abs() < 1e-3 {
+                still += 1;
+            }
+            if let Some(l) = last {
+                worst = worst.max((o.flap - l).abs());
+            }
+            last = Some(o.flap);
+        }
+        assert!(still > 150, "{still} ticks gliding of 600");
+        assert!(worst < 27f32.to_radians(), "{worst}");
+        // At cruise it only flaps.
+        let mut st = FlyState::default();
+        let glides = (0..600)
+            .filter(|_| {
+                (tick(&large, &mut st, large.cruise_speed, 0.0, 1.0, 1.0 / 60.0).flap - GLIDE_DIHEDRAL).abs() < 1e-3
+            })
+            .count();
+        assert!(glides < 10, "{glides}");
     }
 
     #[test]
