@@ -41,8 +41,9 @@ fn uniform(seed: u64) -> Genome {
 }
 /// Over 100 such walkers on flat and rough ground: no NaN, no slide beyond 2% (straight,
 /// turning, gait change), no joint turning more than 30° a tick, feet on the ground and in
-/// reach, every one. Printed, not asserted (open in issue 10): footfall, knee above foot and
-/// body above ground, which extreme legs (reach 0.95, short upper bones) still fail for some.
+/// reach, the body above the ground, every one. Printed, not asserted (open in issue 10):
+/// footfall (198 of 200 runs) and knee above foot (181 of 200), which extreme legs (reach
+/// 0.95, short upper bones) still fail for some.
 #[test]
 fn motion_audit_over_uniformly_drawn_genomes() {
     let mut report = quality::AuditReport::new(&quality::MOTION_CHECKS);
@@ -53,7 +54,7 @@ fn motion_audit_over_uniformly_drawn_genomes() {
         report.add(seed, &quality::motion(&c, &Flat::default(), 20.0));
         report.add(seed, &quality::motion(&c, &quality::rough_ground(&c), 20.0));
     }
-    let open = ["footfall", "knee_above_foot", "body_above_ground"];
+    let open = ["footfall", "knee_above_foot"];
     for s in &report.checks {
         println!("{:20} {}/{} worst {:?}", s.name, s.passed, s.total, &s.worst[..s.worst.len().min(3)]);
         if !open.contains(&s.name) {

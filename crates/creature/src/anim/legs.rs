@@ -212,7 +212,7 @@ pub(crate) fn solve<G: Ground + ?Sized>(
 }
 
 /// A swinging foot far ahead of a backward knee (or behind a forward one) would lift above
-/// its knee: holds the target lower (twice at most), never below the ground under it.
+/// its knee: holds the target lower (three times at most), never below the ground under it.
 /// Returns the knee and tip solved for the lowered target.
 #[allow(clippy::too_many_arguments)]
 fn knee_over_foot<G: Ground + ?Sized>(
@@ -227,8 +227,11 @@ fn knee_over_foot<G: Ground + ?Sized>(
 ) -> (Vec3, Vec3) {
     let mut t = target;
     let mut floor = None;
-    for _ in 0..2 {
-        let under = tip.y - knee.y;
+    // Aimed at a knee 1% of the leg over its foot (the chain lags its solution by up to a
+    // tick's turn).
+    let margin = 0.01 * (leg.l1 + leg.l2);
+    for _ in 0..3 {
+        let under = tip.y - knee.y + margin;
         if under <= 0.0 {
             break;
         }
