@@ -132,10 +132,10 @@ impl creature::Ground for Course {
 /// Walkers climb a 30° ramp and stairs with risers of 40% of their legs: nothing breaks and
 /// every walker gets to the top. Not yet asserted (issue 10, open, printed here): over 300
 /// sampled walkers, a foot ends up more than 2% of the body length inside the ground at some
-/// tick for 88 (174 before swings learnt to rise over a step's edge: [`creature::anim::feet`]),
+/// tick for 98 (174 before swings learnt to rise over a step's edge: [`creature::anim::feet`]),
 /// mostly a swinging foot that IK cannot lift fast enough at a high step; the knee of a leg
-/// folds below its foot for 112 (on the ramp, a strongly bent leg); a planted foot hovers more
-/// than 2% over the ground for 35 (out of reach); 4 eight-legged walkers do not reach the top
+/// folds below its foot for 111 (on the ramp, a strongly bent leg); a planted foot hovers more
+/// than 2% over the ground for 36 (out of reach); 4 eight-legged walkers do not reach the top
 /// in a minute. The body pitches with the slope under its feet but does not roll.
 #[test]
 fn walkers_climb_a_ramp_and_stairs() {
