@@ -401,6 +401,7 @@ impl Animator {
             base: self.position.with_y(0.0),
             rot,
             walking,
+            flight: (rig.kind == crate::Kind::Flying).then_some((self.fly.bank, self.fly.pitch, rig.side_probes)),
             body_length: rig.body_length,
             belly_probes: &rig.belly_probes,
             f_body,

@@ -80,8 +80,9 @@ pub struct FlyRig {
 }
 
 /// Flappers up to this mass (kg) hover, as kestrels and hummingbirds do: in slow flight
-/// the body pitches up to 40° nose up and the stroke sweeps wider, towards a horizontal
-/// stroke plane.
+/// their stroke sweeps wider (±0.6 rad against ±0.35), its plane turning towards the
+/// horizontal. (The body pitches up no more than a larger flyer's 20°: a steeper pitch swung
+/// long tails into the ground in the motion audit.)
 pub const HOVER_MASS: f32 = 1.0;
 /// Flappers from this mass (kg) flap-glide above their cruise speed, as large birds do:
 /// bouts of [`GLIDE_BEATS`] beats, then as long a glide on outstretched wings, the glide's
@@ -304,14 +305,7 @@ pub fn tick(rig: &FlyRig, state: &mut FlyState, speed: f32, turn: f32, y: f32, d
     let climb = state.last_y.map_or(0.0, |l| (y - l) / dt);
     state.last_y = Some(y);
     let path = if climb == 0.0 { 0.0 } else { -climb.atan2(speed.max(0.3 * rig.cruise_speed)) };
-    let nose_up = if rig.buzzing {
-        0.0
-    } else if rig.hovers() {
-        0.7 * slow
-    } else {
-        0.35 * slow
-    };
-    let want_pitch = path - nose_up;
+    let want_pitch = path - if rig.buzzing { 0.0 } else { 0.35 * slow };
     state.pitch += (want_pitch - state.pitch) * f_pitch;
     let theta = TAU * state.phase;
     let (s, c) = theta.sin_cos();
@@ -399,19 +393,15 @@ mod tests {
     }
 
     #[test]
-    fn small_flappers_hover_nose_up_and_large_ones_flap_glide_above_cruise() {
+    fn small_flappers_hover_with_a_wide_sweep_and_large_ones_flap_glide_above_cruise() {
         let small = FlyRig::flapping(0.6, 0.9, 0.07, 0.36, 0.3);
         let large = FlyRig::flapping(8.0, 2.7, 0.8, 1.2, 1.0);
         assert!(small.hovers() && !small.glides() && large.glides() && !large.hovers());
-        let hover_pitch = |rig: &FlyRig| {
+        let hover_sweep = |rig: &FlyRig| {
             let mut st = FlyState::default();
-            let mut out = FlyOut::default();
-            for _ in 0..240 {
-                out = tick(rig, &mut st, 0.0, 0.0, 1.0, 1.0 / 60.0);
-            }
-            out.pitch
+            (0..240).map(|_| tick(rig, &mut st, 0.0, 0.0, 1.0, 1.0 / 60.0).sweep.abs()).fold(0.0f32, f32::max)
         };
-        assert!(hover_pitch(&small) < hover_pitch(&large) - 0.2, "hoverers pitch nose up more");
+        assert!(hover_sweep(&small) > 1.5 * hover_sweep(&large), "hoverers sweep wider");
         // At 1.5 × cruise a large flyer's wings hold still (a glide) for a while each bout,
         // and never jump between ticks.
         let mut st = FlyState::default();

@@ -153,6 +153,9 @@ pub struct MotionRig {
     /// The lowest of `belly_probes`' heights (at least 0): the body never drops by more than
     /// 30% of it.
     pub belly_clearance: f32,
+    /// The body's leftmost and rightmost vertices at rest (model space): a banking flyer's
+    /// lowest points.
+    pub side_probes: [Vec3; 2],
     /// A walker with no legs slithers: a wave of side-to-side bends runs down its spine.
     pub slither: bool,
     /// The creature's kind.
@@ -180,6 +183,7 @@ impl MotionRig {
             spine0: 0,
             belly_probes: [Vec3::ZERO; 8],
             belly_clearance: 0.0,
+            side_probes: [Vec3::ZERO; 2],
             slither: false,
             kind,
             body_length: 0.0,
@@ -338,6 +342,7 @@ impl MotionRig {
             spine0,
             belly_probes,
             belly_clearance,
+            side_probes: side_probes(c),
             slither,
             kind: c.kind(),
             body_length: c.body_length,
@@ -366,6 +371,17 @@ fn head_rig(c: &Creature, rest: &[glam::Affine3A]) -> Option<HeadRig> {
         })
         .collect();
     Some(HeadRig { head, up: local(head, Vec3::Y), side: local(head, Vec3::X), jaw, eyes })
+}
+
+/// The body's leftmost and rightmost vertices (the origin without a body).
+fn side_probes(c: &Creature) -> [Vec3; 2] {
+    c.part("body").map_or([Vec3::ZERO; 2], |b| {
+        c.mesh.positions[b.vertices.clone()]
+            .iter()
+            .fold([Vec3::new(f32::MIN, 0.0, 0.0), Vec3::new(f32::MAX, 0.0, 0.0)], |[l, r], p| {
+                [if p.x > l.x { *p } else { l }, if p.x < r.x { *p } else { r }]
+            })
+    })
 }
 
 /// The lowest body vertex in each of six slices along the body, then the body's two ends

@@ -92,6 +92,9 @@ pub(crate) struct GroundInput<'a> {
     pub rot: Quat,
     /// Walkers' body follows the ground under their feet and clears bumps.
     pub walking: bool,
+    /// A flyer's bank and pitch from its flight (last tick's) and its body's sides: its body
+    /// clears bumps under it too, banked and pitched so.
+    pub flight: Option<(f32, f32, [Vec3; 2])>,
     pub body_length: f32,
     pub belly_probes: &'a [Vec3; 8],
     /// Follow factor of the body's height and pitch for this step.
@@ -150,6 +153,15 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
             bump = bump.max(height(ground, b.x, b.z, feet) - q.y + BUMP_BELLY_SHARE * p.y);
         }
         feet.max(bump)
+    } else if let Some((bank, extra, sides)) = inp.flight {
+        let under = height(ground, base.x, base.z, body.y);
+        let pitch = Quat::from_rotation_z(bank) * Quat::from_rotation_x(body.slope_pitch + extra);
+        for &p in inp.belly_probes.iter().chain(&sides) {
+            let q = pitch * p;
+            let b = base + rot * q.with_y(0.0);
+            bump = bump.max(height(ground, b.x, b.z, under) - q.y + BUMP_BELLY_SHARE * p.y);
+        }
+        under.max(bump)
     } else {
         height(ground, base.x, base.z, body.y)
     };
@@ -233,6 +245,7 @@ mod tests {
             base: Vec3::ZERO,
             rot: Quat::IDENTITY,
             walking: true,
+            flight: None,
             body_length: rig.body_length,
             belly_probes: &rig.belly_probes,
             f_body: 0.2,
@@ -281,6 +294,7 @@ mod tests {
             base: Vec3::ZERO,
             rot: Quat::IDENTITY,
             walking: true,
+            flight: None,
             body_length: rig.body_length,
             belly_probes: &rig.belly_probes,
             f_body: 0.2,
