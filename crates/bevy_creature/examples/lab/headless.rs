@@ -239,6 +239,10 @@ pub fn screenshot(
               mut meshes: ResMut<Assets<Mesh>>,
               mut materials: ResMut<Assets<StandardMaterial>>| {
             scene::spawn_world(&mut commands, &mut meshes, &mut materials, &ground, true);
+            if kind == Kind::Swimming {
+                let c = bevy_creature::creature::build(&bevy_creature::creature::Genome::sample(kind, seed));
+                scene::spawn_water(&mut commands, &mut meshes, &mut materials, &ground, &c);
+            }
         },
     );
     app.add_systems(FixedUpdate, scene::walk_on(0.8).before(bevy_creature::CreatureSystems::Tick));

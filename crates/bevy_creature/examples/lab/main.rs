@@ -166,13 +166,29 @@ fn window(kind: Kind, seed: u64) {
 }
 
 /// Spawns the creature `Lab` names, where the previous one stood (or at the origin).
-fn spawn_current(mut commands: Commands, lab: Res<Lab>, old: Query<(Entity, &Transform), With<Subject>>) {
+/// Swimmers swim in water: a seabed and a surface above them, gone with them.
+fn spawn_current(
+    mut commands: Commands,
+    lab: Res<Lab>,
+    old: Query<(Entity, &Transform), With<Subject>>,
+    water: Query<Entity, With<scene::Water>>,
+    mut meshes: ResMut<Assets<Mesh>>,
+    mut materials: ResMut<Assets<StandardMaterial>>,
+) {
     let mut at = Transform::default();
     for (e, t) in &old {
         at = *t;
         commands.entity(e).despawn();
     }
-    commands.spawn((CreatureGenome::sample(lab.kind, lab.seed), at, Subject { index: 0, seed: lab.seed }));
+    for e in &water {
+        commands.entity(e).despawn();
+    }
+    let genome = CreatureGenome::sample(lab.kind, lab.seed);
+    if lab.kind == Kind::Swimming {
+        let c = bevy_creature::creature::build(&genome.0);
+        scene::spawn_water(&mut commands, &mut meshes, &mut materials, &scene::terrain(), &c);
+    }
+    commands.spawn((genome, at, Subject { index: 0, seed: lab.seed }));
 }
 
 /// The next seed after `s` (SplitMix64), so a session's "new creature" sequence repeats.
@@ -210,6 +226,10 @@ fn keys(
         let left = f32::from(u8::from(pressed(&[KeyCode::KeyA, KeyCode::ArrowLeft])));
         let right = f32::from(u8::from(pressed(&[KeyCode::KeyD, KeyCode::ArrowRight])));
         control.turn = 1.2 * (left - right);
+        // L lands a flyer and takes it off again.
+        if just(&[KeyCode::KeyL]) {
+            control.land = !control.land;
+        }
     }
     let before = *lab;
     if just(&[KeyCode::KeyN, KeyCode::Space]) {
@@ -250,7 +270,7 @@ fn describe(
             None => format!("{:.2} m/s (pace {:.2} x cruise)", control.forward, lab.pace),
         };
         let line = format!(
-            "{}\n{gait}\nW or Up: walk | A D or Left Right: turn | Shift: hurry | E Q: faster, slower | N or Space: new creature | 1 2 3: walking flying swimming | G: debug | drag: orbit | scroll: zoom",
+            "{}\n{gait}\nW or Up: walk | A D or Left Right: turn | Shift: hurry | E Q: faster, slower | N or Space: new creature | 1 2 3: walking flying swimming | L: land, take off | G: debug | drag: orbit | scroll: zoom",
             scene::describe(c, subject.seed)
         );
         for mut text in &mut info {

@@ -50,6 +50,48 @@ pub fn spawn_world(
     spawn_lights(commands, shadows);
 }
 
+/// Water for a swimmer, marked so it goes with the swimmer: a sandy seabed over the terrain and
+/// a translucent surface high enough above the ground's highest point that the swimmer
+/// (following the ground at its ride height) stays under it.
+#[derive(Component, Clone, Copy, Debug)]
+pub struct Water;
+
+/// Spawns the seabed and the water's surface for swimmer `c` over `ground`.
+pub fn spawn_water(
+    commands: &mut Commands,
+    meshes: &mut Assets<Mesh>,
+    materials: &mut Assets<StandardMaterial>,
+    ground: &HeightFieldGround,
+    c: &Creature,
+) {
+    let f = ground.field();
+    let top = f.heights.iter().copied().fold(f32::MIN, f32::max);
+    let size = (f.nx.max(f.nz) - 1) as f32 * f.cell;
+    let surface = top + c.ride_height + 0.5 * c.body_length + 0.3;
+    let seabed = terrain_mesh(ground, [0.55, 0.49, 0.33], [0.74, 0.67, 0.47]);
+    commands.spawn((
+        Mesh3d(meshes.add(seabed)),
+        MeshMaterial3d(materials.add(StandardMaterial { perceptual_roughness: 1.0, reflectance: 0.1, ..default() })),
+        Transform::from_xyz(0.0, 0.01, 0.0),
+        Water,
+        Name::new("seabed"),
+    ));
+    commands.spawn((
+        Mesh3d(meshes.add(Plane3d::default().mesh().size(size, size))),
+        MeshMaterial3d(materials.add(StandardMaterial {
+            base_color: Color::srgba(0.16, 0.42, 0.58, 0.35),
+            alpha_mode: AlphaMode::Blend,
+            perceptual_roughness: 0.08,
+            double_sided: true,
+            cull_mode: None,
+            ..default()
+        })),
+        Transform::from_xyz(f.origin.0 + 0.5 * size, surface, f.origin.1 + 0.5 * size),
+        Water,
+        Name::new("water surface"),
+    ));
+}
+
 /// A sun from the upper left-front and soft sky light.
 pub fn spawn_lights(commands: &mut Commands, shadows: bool) {
     commands.spawn((
