@@ -47,6 +47,58 @@ impl Assembly {
         self.parts.len() - 1
     }
 
+    /// Removes the vertices of part `part` marked in `gone` (indexed from the part's first
+    /// vertex) with every triangle that uses one, moving the later parts' indices along; a
+    /// part left without triangles is removed, and the limbs' part numbers follow.
+    pub fn remove_vertices(&mut self, part: usize, gone: &[bool]) {
+        let p = self.parts[part].clone();
+        let v0 = p.vertices.start;
+        let mut map = vec![u32::MAX; p.vertices.len()];
+        let mut kept = 0u32;
+        for (i, g) in gone.iter().enumerate() {
+            if !g {
+                map[i] = v0 as u32 + kept;
+                kept += 1;
+            }
+        }
+        let dv = p.vertices.len() - kept as usize;
+        let keep = |i: usize| !gone[i - v0];
+        let positions: Vec<Vec3> = p.vertices.clone().filter(|&i| keep(i)).map(|i| self.positions[i]).collect();
+        let joints: Vec<[u16; INFLUENCES]> = p.vertices.clone().filter(|&i| keep(i)).map(|i| self.joints[i]).collect();
+        let weights: Vec<[f32; INFLUENCES]> =
+            p.vertices.clone().filter(|&i| keep(i)).map(|i| self.weights[i]).collect();
+        let (tris, paint): (Vec<[u32; 3]>, Vec<Option<[f32; 3]>>) = p
+            .triangles
+            .clone()
+            .filter(|&t| self.triangles[t].iter().all(|&i| keep(i as usize)))
+            .map(|t| (self.triangles[t].map(|i| map[i as usize - v0]), self.paint[t]))
+            .unzip();
+        let dt = p.triangles.len() - tris.len();
+        self.positions.splice(p.vertices.clone(), positions);
+        self.joints.splice(p.vertices.clone(), joints);
+        self.weights.splice(p.vertices.clone(), weights);
+        self.triangles.splice(p.triangles.clone(), tris);
+        self.paint.splice(p.triangles.clone(), paint);
+        let t_end = p.triangles.end - dt;
+        for t in &mut self.triangles[t_end..] {
+            *t = t.map(|i| i - dv as u32);
+        }
+        self.parts[part].vertices = v0..p.vertices.end - dv;
+        self.parts[part].triangles = p.triangles.start..t_end;
+        for later in &mut self.parts[part + 1..] {
+            later.vertices = later.vertices.start - dv..later.vertices.end - dv;
+            later.triangles = later.triangles.start - dt..later.triangles.end - dt;
+        }
+        if self.parts[part].triangles.is_empty() {
+            self.parts.remove(part);
+            for l in &mut self.limbs {
+                if l.part > part {
+                    l.part -= 1;
+                }
+            }
+        }
+    }
+
     fn position(&self, joint: usize) -> Vec3 {
         Vec3::from(self.model[joint].translation)
     }

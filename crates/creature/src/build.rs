@@ -1,8 +1,9 @@
 //! The body pipeline of thesis 4.1, as one pure function of the genome: blend, FFD, auto-rig,
-//! sockets, skinning, spine bend, head, ride height, scale and speed.
+//! sockets, skinning, spine bend, head, accessories, ride height, limbs, paint, scale and speed.
 
 use glam::{Affine3A, Quat, Vec3};
 
+use crate::accessories;
 use crate::anim::gait::{GaitChoice, GaitSet, LegLayout};
 use crate::assemble::{self, Assembly, BodyInfo};
 use crate::attach::Station;
@@ -258,6 +259,34 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         (head_info, eyes) = grow_head(&mut asm);
     }
 
+    // Accessories on the back and the tail: a walker's after its head and before its legs
+    // (they add to the centre of mass the legs are placed under), a flyer's after its head.
+    let tint = g.accessories.tint;
+    let main = lerp3(lerp3(pal.back, pal.accent, tint), [0.0; 3], 0.1);
+    let acc_colours = accessories::AccessoryColours {
+        main,
+        dark: lerp3(main, [0.02; 3], 0.55),
+        keratin: g.head.keratin,
+        leg: pal.back.map(|x| x * 0.6),
+    };
+    let grow_accessories = |asm: &mut Assembly| {
+        let nv = asm.parts[0].vertices.end;
+        let mut out = Vec::new();
+        let surface = accessories::BodySurface {
+            positions: &asm.positions[..nv],
+            joints: &asm.joints[..nv],
+            weights: &asm.weights[..nv],
+            length,
+        };
+        accessories::grow(&g.accessories, kind, &surface, &acc_colours, &mut out);
+        for (name, mesh) in out {
+            asm.add_part(name, mesh, None);
+        }
+    };
+    if kind == Kind::Walking {
+        grow_accessories(&mut asm);
+    }
+
     // Ride height: the belly clears the ground by the genome's gap, raised if the bend or the
     // head would reach below the ground.
     let bottom = -straight_body.iter().map(|v| v.y).fold(f32::MAX, f32::min);
@@ -305,6 +334,35 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     };
     if kind == Kind::Flying {
         (head_info, eyes) = grow_head(&mut asm);
+        grow_accessories(&mut asm);
+    }
+    // Pieces of accessories that a leg's swing or a wing's sweep would strike come off.
+    if kind.centre_rooted() {
+        clear_accessories(&mut asm, length);
+    }
+    // Toes, claws or hooves on the standing legs' feet.
+    if kind == Kind::Walking && g.accessories.feet != accessories::FootStyle::Pad {
+        let ground = -ride + 1e-4 * length;
+        let sites: Vec<(String, accessories::FootSite)> = asm
+            .limbs
+            .iter()
+            .filter(|l| l.kind == LimbKind::Leg)
+            .map(|l| {
+                let site = accessories::FootSite {
+                    joint: l.joints[2],
+                    tip: l.tip,
+                    ground,
+                    radius: l.foot_radius,
+                    half_length: l.foot_length,
+                };
+                (l.name.clone(), site)
+            })
+            .collect();
+        for (name, site) in sites {
+            if let Some((prefix, mesh)) = accessories::foot(&g.accessories, &site, &acc_colours) {
+                asm.add_part(format!("{prefix}{name}"), mesh, None);
+            }
+        }
     }
     // A fish head goes on the body's front once the fins that could hide its eyes are on.
     let eyes = if kind.centre_rooted() {
@@ -523,6 +581,36 @@ fn gait_set(g: &Genome, limbs: &[crate::Limb], skeleton: &crate::Skeleton) -> Ga
         Vec::new()
     };
     GaitSet::for_legs(&legs, GaitChoice { hop: g.gait.hop, bound: g.gait.bound, lead: g.gait.lead })
+}
+
+/// Removes every plate or spike, and every other accessory whole, with a vertex less than
+/// 0.3% of the body length outside the limbs' sweeps ([`crate::quality::Sweeps`]), so that what is left
+/// passes the `accessories_clear` check.
+fn clear_accessories(asm: &mut Assembly, length: f32) {
+    let sweeps = crate::quality::Sweeps::new(&asm.limbs, &asm.model, &asm.positions, &asm.parts);
+    let margin = 0.003 * length;
+    for k in (0..asm.parts.len()).rev() {
+        if !accessories::is_accessory(&asm.parts[k].name) {
+            continue;
+        }
+        let part = asm.parts[k].clone();
+        let (ids, count) =
+            crate::quality::piece_ids(&asm.triangles[part.triangles.clone()], part.vertices.start, part.vertices.len());
+        let mut struck = vec![false; count];
+        for (i, v) in part.vertices.clone().enumerate() {
+            let (swing, wing) = sweeps.clearance(asm.positions[v]);
+            if swing.min(wing) < margin {
+                struck[ids[i]] = true;
+            }
+        }
+        if struck.iter().any(|s| *s) {
+            // Plates and spines come off one by one; a club with its knobs, a tuft, a sail or
+            // a shell whole.
+            let whole = !matches!(part.name.as_str(), "plates" | "spines");
+            let gone: Vec<bool> = ids.iter().map(|&p| whole || struck[p]).collect();
+            asm.remove_vertices(k, &gone);
+        }
+    }
 }
 
 /// Replaces the body (part 0) with its midpoint subdivision, moving the other parts' indices

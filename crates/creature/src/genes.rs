@@ -107,6 +107,10 @@ choice!(WingStyle: Butterfly = "butterfly", Fly = "fly", Bird = "bird");
 choice!(DorsalStyle: Shark = "shark", Sail = "sail");
 choice!(PectoralStyle: Blade = "blade", Paddle = "paddle");
 choice!(TailStyle: Forked = "forked", Fan = "fan");
+choice!(crate::accessories::BackStyle: None = "none", Plates = "plates", Spines = "spines", Sail = "sail",
+    Shell = "shell");
+choice!(crate::accessories::TailTip: None = "none", Club = "club", Tuft = "tuft");
+choice!(crate::accessories::FootStyle: Pad = "pad", Toes = "toes", Claws = "claws", Hooves = "hooves");
 choice!(BaseBody: Hound = "hound", Boar = "boar", Lizard = "lizard", Beetle = "beetle", Serpent = "serpent",
     Toad = "toad", Hare = "hare", Bird = "bird", Shark = "shark");
 
@@ -183,7 +187,7 @@ impl Gene<'_> {
 }
 
 /// Calls `f` with every gene of `g`, its path and its range, in a fixed order: bodies,
-/// weights, the lattice, the body genes, colours, stripes, gait, head, paint, then the limb plan.
+/// weights, the lattice, the body genes, colours, stripes, gait, head, paint, accessories, then the limb plan.
 pub fn walk(g: &mut Genome, f: &mut dyn FnMut(&str, Gene<'_>)) {
     for (i, b) in g.bodies.iter_mut().enumerate() {
         f(&format!("bodies[{i}]"), Gene::Choice(b));
@@ -242,6 +246,16 @@ pub fn walk(g: &mut Genome, f: &mut dyn FnMut(&str, Gene<'_>)) {
     ] {
         f(name, Gene::Number(v, 0.0, 1.0));
     }
+    let a = &mut g.accessories;
+    f("accessories.back", Gene::Choice(&mut a.back));
+    f("accessories.back_size", Gene::Number(&mut a.back_size, 0.0, 1.0));
+    f("accessories.back_count", Gene::Number(&mut a.back_count, 0.0, 1.0));
+    f("accessories.back_extent", Gene::Number(&mut a.back_extent, 0.0, 1.0));
+    f("accessories.tail", Gene::Choice(&mut a.tail));
+    f("accessories.tail_size", Gene::Number(&mut a.tail_size, 0.0, 1.0));
+    f("accessories.tint", Gene::Number(&mut a.tint, 0.0, 1.0));
+    f("accessories.feet", Gene::Choice(&mut a.feet));
+    f("accessories.toe_length", Gene::Number(&mut a.toe_length, 0.0, 1.0));
     walk_limbs(&mut g.limbs, f);
 }
 

@@ -167,6 +167,10 @@ pub struct Genome {
     /// The skin's patterns.
     #[serde(default)]
     pub paint: crate::paint::PaintGenes,
+    /// Plates, spines, a sail or a shell on the back, a club or tuft on the tail, toes,
+    /// claws or hooves on the feet.
+    #[serde(default)]
+    pub accessories: crate::accessories::AccessoryGenes,
 }
 
 /// A gene out of range, or an input that cannot be read as a genome.
@@ -520,6 +524,8 @@ impl Genome {
         let head = crate::head::HeadGenes::sample(kind, &mut head_rng);
         let mut paint_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(29) ^ 0x7061_696e);
         let paint = crate::paint::PaintGenes::sample(&mut paint_rng);
+        let mut accessory_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(37) ^ 0x6163_6365);
+        let accessories = crate::accessories::AccessoryGenes::sample(kind, &mut accessory_rng);
 
         Genome {
             version: GENOME_VERSION,
@@ -542,6 +548,7 @@ impl Genome {
             gait,
             head,
             paint,
+            accessories,
         }
     }
 

@@ -43,6 +43,7 @@
 //! assert!(anim.position.z > 0.0);
 //! ```
 
+pub mod accessories;
 pub mod anim;
 mod assemble;
 pub mod attach;

@@ -117,7 +117,7 @@ impl Check {
 }
 
 /// Names of the checks [`audit`] runs, in its order.
-pub const CHECKS: [&str; 12] = [
+pub const CHECKS: [&str; 13] = [
     "finite",
     "ground",
     "part_roots",
@@ -130,6 +130,7 @@ pub const CHECKS: [&str; 12] = [
     "head_size",
     "head_height",
     "eyes_visible",
+    "accessories_clear",
 ];
 
 /// How far a head is inside its allometric bounds: length within
@@ -189,6 +190,215 @@ pub fn hidden_eyes(c: &Creature) -> usize {
             blocked(q, Vec3::X * e.direction.x.signum()) && blocked(q, Vec3::Z)
         })
         .count()
+}
+
+/// How far the swing of a leg (or arm, or hanging leg) is from its rest pose, radians: its
+/// rest chain turned about the hip's `x` axis by this much either way covers its stride.
+fn swing_angle(l: &crate::Limb) -> f32 {
+    let drop = (l.root.y - l.tip.y).abs().max(1e-4);
+    if l.half_extent > 0.0 { (l.half_extent / drop).atan().clamp(0.2, 1.0) } else { 0.6 }
+}
+
+/// The volumes the limbs sweep, that accessories keep out of: each leg's, arm's and hanging
+/// leg's two bones as capsules, turned about the hip's `x` axis through its stride's angle
+/// either way (every tenth of it), and each wing's sweep, a half cylinder about the body's
+/// axis through its root as long as the wing's chord and as wide as its reach.
+pub(crate) struct Sweeps {
+    capsules: Vec<(Vec3, Vec3, f32)>,
+    /// z range, root, reach and side of each wing.
+    wings: Vec<(f32, f32, Vec3, f32, f32)>,
+}
+
+impl Sweeps {
+    /// The sweeps of `limbs` in the rest pose `model`, with the mesh they are part of.
+    pub(crate) fn new(limbs: &[crate::Limb], model: &[glam::Affine3A], positions: &[Vec3], parts: &[Part]) -> Sweeps {
+        let at = |j: usize| Vec3::from(model[j].translation);
+        let mut capsules = Vec::new();
+        for limb in limbs.iter().filter(|l| {
+            matches!(l.kind, crate::LimbKind::Leg | crate::LimbKind::Arm | crate::LimbKind::HangingLeg)
+                && l.joints.len() == 3
+        }) {
+            let (hip, knee, foot) = (at(limb.joints[0]), at(limb.joints[1]), at(limb.joints[2]));
+            let a = swing_angle(limb);
+            for k in -10..=10 {
+                let q = glam::Quat::from_rotation_x(a * k as f32 / 10.0);
+                let (k2, f2) = (hip + q * (knee - hip), hip + q * (foot - hip));
+                capsules.push((hip, k2, limb.radius));
+                capsules.push((k2, f2, 0.7 * limb.radius));
+            }
+        }
+        let wings = limbs
+            .iter()
+            .filter(|w| w.kind == crate::LimbKind::Wing)
+            .map(|w| {
+                let v = &positions[parts[w.part].vertices.clone()];
+                let (z0, z1) = v.iter().fold((f32::MAX, f32::MIN), |(a, b), p| (a.min(p.z), b.max(p.z)));
+                let reach = v.iter().map(|p| (*p - w.root).truncate().length()).fold(0.0, f32::max);
+                (z0, z1, w.root, reach, (w.tip.x - w.root.x).signum())
+            })
+            .collect();
+        Sweeps { capsules, wings }
+    }
+
+    /// How far `p` lies outside the legs' and the wings' sweeps (negative: inside).
+    pub(crate) fn clearance(&self, p: Vec3) -> (f32, f32) {
+        let swing = self
+            .capsules
+            .iter()
+            .map(|(a, b, r)| geometry::point_segment_distance(p, *a, *b) - r)
+            .fold(f32::INFINITY, f32::min);
+        let wing = self
+            .wings
+            .iter()
+            .map(|(z0, z1, root, reach, side)| {
+                (z0 - p.z).max(p.z - z1).max((p - *root).truncate().length() - reach).max(-side * (p.x - root.x))
+            })
+            .fold(f32::INFINITY, f32::min);
+        (swing, wing)
+    }
+}
+
+/// Farthest an accessory may lie from the body at its attachment, in body lengths.
+pub const ACCESSORY_TOUCH: f32 = 0.01;
+
+/// How well the back and tail accessories ([`crate::accessories::PART_NAMES`]) sit, as a
+/// fraction of body length; the smallest of three margins:
+/// - leg swing: the distance of every accessory vertex from every leg's, arm's and hanging
+///   leg's swept volume (its two bones as capsules of their radii, turned about the hip's
+///   `x` axis through the stride's angle either way, sampled every tenth of it);
+/// - wing sweep: how far every accessory vertex lies outside each wing's sweep, the half
+///   cylinder about the body's axis through the wing root that holds the wing's whole flap
+///   (as long as the wing's chord, as wide as its reach from the root);
+/// - attachment: [`ACCESSORY_TOUCH`] minus the gap between the body and each connected piece
+///   of an accessory (a plate, a spike, a club), at its nearest vertex; a vertex of either
+///   inside the other touches, and so does a piece with a vertex inside a piece that touches
+///   (a club's knob).
+///
+/// Infinite when the creature has no accessory.
+#[must_use]
+pub fn accessories_margin(c: &Creature) -> f32 {
+    let m = accessory_margins(c);
+    m.swing.min(m.wing).min(m.touch)
+}
+
+/// The three margins of [`accessories_margin`], each infinite where nothing is measured.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AccessoryMargins {
+    /// Clearance from the legs' swept volumes.
+    pub swing: f32,
+    /// Clearance from the wings' sweeps.
+    pub wing: f32,
+    /// [`ACCESSORY_TOUCH`] minus the widest gap between a piece and the body.
+    pub touch: f32,
+}
+
+/// The three margins of [`accessories_margin`] one by one.
+#[must_use]
+pub fn accessory_margins(c: &Creature) -> AccessoryMargins {
+    let mut out = AccessoryMargins { swing: f32::INFINITY, wing: f32::INFINITY, touch: f32::INFINITY };
+    let parts: Vec<&Part> = c.parts.iter().filter(|p| crate::accessories::is_accessory(&p.name)).collect();
+    if parts.is_empty() {
+        return out;
+    }
+    let l = c.body_length;
+    let m = &c.mesh;
+    let model = c.skeleton.rest_model();
+    let sweeps = Sweeps::new(&c.limbs, &model, &m.positions, &c.parts);
+    let body = c.part("body");
+    for part in parts {
+        for p in &m.positions[part.vertices.clone()] {
+            let (swing, wing) = sweeps.clearance(*p);
+            out.swing = out.swing.min(swing / l);
+            out.wing = out.wing.min(wing / l);
+        }
+        if let Some(body) = body {
+            let (bp, bt) = part_geometry(c, body);
+            let pieces = pieces(c, part);
+            let gaps: Vec<f32> = pieces.iter().map(|piece| piece_gap(piece, bp, &bt) / l).collect();
+            for (piece, gap) in pieces.iter().zip(&gaps) {
+                // A piece on another piece that sits on the body (a club's knob) is attached.
+                let carried = *gap > ACCESSORY_TOUCH
+                    && pieces.iter().zip(&gaps).any(|((qv, qt), g)| {
+                        *g <= ACCESSORY_TOUCH && piece.0.iter().any(|p| geometry::contains(*p, qv, qt))
+                    });
+                out.touch = out.touch.min(if carried { ACCESSORY_TOUCH } else { ACCESSORY_TOUCH - gap });
+            }
+        }
+    }
+    out
+}
+
+/// The connected piece of each vertex `v0..v0 + n` of the triangles `tris` (which index only
+/// those vertices), numbered from 0 in the order of their first vertex, and the number of
+/// pieces.
+pub(crate) fn piece_ids(tris: &[[u32; 3]], v0: usize, n: usize) -> (Vec<usize>, usize) {
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    let mut parent: Vec<usize> = (0..n).collect();
+    for t in tris {
+        let [a, b, d] = t.map(|i| i as usize - v0);
+        let ra = root(&mut parent, a);
+        for x in [b, d] {
+            let rx = root(&mut parent, x);
+            parent[rx] = ra;
+        }
+    }
+    let mut number = vec![usize::MAX; n];
+    let mut count = 0;
+    let ids = (0..n)
+        .map(|i| {
+            let r = root(&mut parent, i);
+            if number[r] == usize::MAX {
+                number[r] = count;
+                count += 1;
+            }
+            number[r]
+        })
+        .collect();
+    (ids, count)
+}
+
+/// Each connected piece of a part (pieces share no vertex): its vertices and its triangles,
+/// indexing them.
+fn pieces(c: &Creature, part: &Part) -> Vec<(Vec<Vec3>, Vec<[u32; 3]>)> {
+    let v0 = part.vertices.start;
+    let tris = &c.mesh.triangles[part.triangles.clone()];
+    let (ids, count) = piece_ids(tris, v0, part.vertices.len());
+    let mut out: Vec<(Vec<Vec3>, Vec<[u32; 3]>)> = vec![(Vec::new(), Vec::new()); count];
+    let mut local = vec![0u32; ids.len()];
+    for (i, &k) in ids.iter().enumerate() {
+        local[i] = out[k].0.len() as u32;
+        out[k].0.push(c.mesh.positions[v0 + i]);
+    }
+    for t in tris {
+        let [a, b, d] = t.map(|i| i as usize - v0);
+        out[ids[a]].1.push([local[a], local[b], local[d]]);
+    }
+    out
+}
+
+/// The gap between a closed piece and the body: zero when they overlap (a vertex of either
+/// inside the other), else the distance from the body's surface of the piece's vertex
+/// nearest it (of the three nearest the body's vertices).
+fn piece_gap(piece: &(Vec<Vec3>, Vec<[u32; 3]>), bp: &[Vec3], bt: &[[u32; 3]]) -> f32 {
+    let (pv, pt) = piece;
+    let (lo, hi) = pv.iter().fold((Vec3::MAX, Vec3::MIN), |(a, b), p| (a.min(*p), b.max(*p)));
+    // Body vertices within the piece's bounds inside it (a club around the tail's end).
+    if bp.iter().any(|q| q.cmpge(lo).all() && q.cmple(hi).all() && geometry::contains(*q, pv, pt)) {
+        return 0.0;
+    }
+    let mut near: Vec<(f32, Vec3)> =
+        pv.iter().map(|p| (bp.iter().map(|q| q.distance_squared(*p)).fold(f32::MAX, f32::min), *p)).collect();
+    near.sort_by(|a, b| a.0.total_cmp(&b.0));
+    near.iter()
+        .take(3)
+        .map(|(_, p)| if geometry::contains(*p, bp, bt) { 0.0 } else { geometry::distance_to_mesh(*p, bp, bt) })
+        .fold(f32::MAX, f32::min)
 }
 
 /// Centre of mass of the whole mesh, from the volume of its closed parts.
@@ -321,7 +531,7 @@ pub fn worst_root_offset(c: &Creature) -> f32 {
 /// Every believability check of one creature at rest. Checks that do not apply to its kind
 /// (balance for a fish) pass with an infinite margin.
 #[must_use]
-pub fn audit(c: &Creature) -> [Check; 12] {
+pub fn audit(c: &Creature) -> [Check; 13] {
     let walker = c.kind() == crate::Kind::Walking;
     let na = f32::INFINITY;
     let finite = if all_finite(c) { na } else { -1.0 };
@@ -342,6 +552,7 @@ pub fn audit(c: &Creature) -> [Check; 12] {
         Check { name: CHECKS[9], margin: head_size_margin(c) },
         Check { name: CHECKS[10], margin: head_height_margin(c) },
         Check { name: CHECKS[11], margin: if hidden_eyes(c) == 0 { na } else { -(hidden_eyes(c) as f32) } },
+        Check { name: CHECKS[12], margin: accessories_margin(c) },
     ]
 }
 
@@ -617,4 +828,59 @@ pub fn motion<G: crate::Ground + ?Sized>(c: &Creature, ground: &G, seconds: f32)
         Check { name: MOTION_CHECKS[8], margin: if below == f32::MAX { na } else { below + 1e-4 } },
         Check { name: MOTION_CHECKS[9], margin: or_na(reach) },
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::accessories::{BackStyle, TailTip};
+    use crate::{Genome, Kind};
+
+    /// A creature of `kind` with the given back and tail accessories.
+    fn with(kind: Kind, seed: u64, back: BackStyle, tail: TailTip) -> Creature {
+        let mut g = Genome::sample(kind, seed);
+        g.accessories.back = back;
+        g.accessories.tail = tail;
+        crate::build(&g)
+    }
+
+    fn moved(c: &Creature, name: &str, by: impl Fn(Vec3) -> Vec3) -> Creature {
+        let mut bad = c.clone();
+        let part = bad.part(name).expect("the part is there").clone();
+        for p in &mut bad.mesh.positions[part.vertices] {
+            *p = by(*p);
+        }
+        bad
+    }
+
+    #[test]
+    fn accessories_clear_passes_and_can_fail() {
+        let c = with(Kind::Walking, 3, BackStyle::Plates, TailTip::Club);
+        assert!(c.part("plates").is_some() && c.part("tail_club").is_some());
+        let ok = accessories_margin(&c);
+        assert!(ok >= 0.0 && ok.is_finite(), "{:?}", accessory_margins(&c));
+        // Plates lifted off the back float.
+        let up = 0.2 * c.body_length;
+        let floating = moved(&c, "plates", |p| p + Vec3::Y * up);
+        assert!(accessories_margin(&floating) < 0.0);
+        // A club dropped onto the first leg's knee is in its swing.
+        let knee = Vec3::from(c.skeleton.rest_model()[c.limbs[0].joints[1]].translation);
+        let club = c.part("tail_club").unwrap();
+        let centre = c.mesh.positions[club.vertices.clone()].iter().sum::<Vec3>() / club.vertices.len() as f32;
+        let in_swing = moved(&c, "tail_club", |p| p - centre + knee);
+        assert!(accessories_margin(&in_swing) < 0.0);
+        // Without accessories there is nothing to check.
+        assert_eq!(accessories_margin(&with(Kind::Walking, 3, BackStyle::None, TailTip::None)), f32::INFINITY);
+    }
+
+    #[test]
+    fn a_tuft_in_a_wing_sweep_fails() {
+        let c = with(Kind::Flying, 5, BackStyle::None, TailTip::Tuft);
+        assert!(accessories_margin(&c) >= 0.0);
+        let wing = c.limbs.iter().find(|l| l.kind == crate::LimbKind::Wing).unwrap();
+        let tuft = c.part("tail_tuft").unwrap();
+        let from = c.mesh.positions[tuft.vertices.start];
+        let to = 0.5 * (wing.root + wing.tip);
+        assert!(accessories_margin(&moved(&c, "tail_tuft", |p| p - from + to)) < 0.0);
+    }
 }

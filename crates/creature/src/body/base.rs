@@ -195,7 +195,7 @@ fn segment_angle(seg: usize) -> f32 {
 
 /// Position of ring `ring` along the body in `(0, 1)`: half uniform, half cosine-spaced so
 /// the rounded ends get more rings.
-fn ring_t(ring: usize) -> f32 {
+pub(crate) fn ring_t(ring: usize) -> f32 {
     let u = (ring + 1) as f32 / (RINGS + 1) as f32;
     let c = 0.5 - 0.5 * (std::f32::consts::PI * u).cos();
     0.5 * (u + c)

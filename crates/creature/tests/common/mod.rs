@@ -2,6 +2,7 @@
 
 #![allow(dead_code)]
 
+use creature::accessories::{AccessoryGenes, BackStyle, FootStyle, TailTip};
 use creature::genome::GaitGenes;
 use creature::limb_genes::{
     DorsalStyle, Fin, FlyGenes, Knee, LegGenes, PectoralStyle, SwimGenes, TailStyle, WalkGenes, WingStyle,
@@ -109,6 +110,21 @@ fn head() -> BoxedStrategy<HeadGenes> {
         .boxed()
 }
 
+/// Accessory genes, every one over its accepted range (whatever the kind).
+fn accessories() -> BoxedStrategy<AccessoryGenes> {
+    (
+        select(vec![BackStyle::None, BackStyle::Plates, BackStyle::Spines, BackStyle::Sail, BackStyle::Shell]),
+        gene3(0.0, 1.0),
+        select(vec![TailTip::None, TailTip::Club, TailTip::Tuft]),
+        gene3(0.0, 1.0),
+        select(vec![FootStyle::Pad, FootStyle::Toes, FootStyle::Claws, FootStyle::Hooves]),
+    )
+        .prop_map(|(back, [back_size, back_count, back_extent], tail, [tail_size, tint, toe_length], feet)| {
+            AccessoryGenes { back, back_size, back_count, back_extent, tail, tail_size, tint, feet, toe_length }
+        })
+        .boxed()
+}
+
 /// A genome of `kind` drawn from the whole accepted space.
 pub fn genome_of(kind: Kind) -> BoxedStrategy<Genome> {
     let body = (
@@ -129,6 +145,7 @@ pub fn genome_of(kind: Kind) -> BoxedStrategy<Genome> {
         (gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0)),
         head(),
         (gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0)),
+        accessories(),
     )
         .boxed();
     (body, rest)
@@ -142,6 +159,7 @@ pub fn genome_of(kind: Kind) -> BoxedStrategy<Genome> {
                     (hop, bound, lead),
                     head,
                     (countershade, spots, bands, mottle, offset),
+                    accessories,
                 ),
             )| Genome {
                 version: creature::genome::GENOME_VERSION,
@@ -164,6 +182,7 @@ pub fn genome_of(kind: Kind) -> BoxedStrategy<Genome> {
                 gait: GaitGenes { hop, bound, lead },
                 head,
                 paint: PaintGenes { countershade, spots, bands, mottle, offset },
+                accessories,
             },
         )
         .boxed()
