@@ -70,8 +70,8 @@ pub struct AccessoryGenes {
     pub back: BackStyle,
     /// Height of plates, spines and sail, thickness of a shell, in `[0, 1]`.
     pub back_size: f32,
-    /// How close together plates and spines stand, in `[0, 1]`; spines above 0.6 get two
-    /// more rows on the flanks.
+    /// How close together plates and spines stand, in `[0, 1]`: on every other ring of the
+    /// body below 0.35, on every ring above; spines above 0.6 get two more rows on the flanks.
     pub back_count: f32,
     /// How far along the back and onto the tail they reach, in `[0, 1]`.
     pub back_extent: f32,
@@ -282,8 +282,8 @@ pub fn grow(
 /// The rings plates and spines stand on: from behind the shoulders back, onto the tail as
 /// far as `back_extent` says, every ring or every other.
 fn row(g: &AccessoryGenes) -> Vec<usize> {
-    let rings = BodySurface::rings(0.42 - 0.34 * g.back_extent, 0.74);
-    let every = if g.back_count > 0.5 { 1 } else { 2 };
+    let rings = BodySurface::rings(0.38 - 0.3 * g.back_extent, 0.76);
+    let every = if g.back_count > 0.35 { 1 } else { 2 };
     rings.into_iter().rev().step_by(every).collect()
 }
 
@@ -303,8 +303,8 @@ fn plates(g: &AccessoryGenes, body: &BodySurface, c: &AccessoryColours) -> PartM
         let base = body.positions[v];
         let up = body.normal(r, TOP);
         let fwd = (body.forward(r) - up * body.forward(r).dot(up)).normalize_or(Vec3::Z);
-        let h = l * (0.035 + 0.065 * g.back_size) * profile(i, n);
-        let half = 0.55 * h;
+        let h = l * (0.045 + 0.08 * g.back_size) * profile(i, n);
+        let half = 0.6 * h;
         let outline = Outline {
             points: vec![
                 Vec2::new(-1.0, -0.3),
@@ -337,7 +337,7 @@ fn spines(g: &AccessoryGenes, body: &BodySurface, c: &AccessoryColours) -> PartM
     let n = rings.len();
     let flanks = g.back_count > 0.6;
     for (i, &r) in rings.iter().enumerate() {
-        let h = l * (0.03 + 0.05 * g.back_size) * profile(i, n);
+        let h = l * (0.035 + 0.055 * g.back_size) * profile(i, n);
         let segs: &[usize] = if flanks { &[TOP, TOP - 1, TOP + 1] } else { &[TOP] };
         for &s in segs {
             let v = BodySurface::index(r, s);
@@ -368,7 +368,7 @@ fn sail(g: &AccessoryGenes, body: &BodySurface, c: &AccessoryColours) -> PartMes
     }
     let l = body.length;
     let th = 0.012 * l;
-    let height = l * (0.08 + 0.14 * g.back_size);
+    let height = l * (0.1 + 0.16 * g.back_size);
     let n = rings.len();
     let mut sections = Vec::with_capacity(n);
     let mut skins = Vec::with_capacity(n);
