@@ -598,7 +598,7 @@ fn clear_accessories(asm: &mut Assembly, length: f32) {
             crate::quality::piece_ids(&asm.triangles[part.triangles.clone()], part.vertices.start, part.vertices.len());
         let mut struck = vec![false; count];
         for (i, v) in part.vertices.clone().enumerate() {
-            let (swing, wing) = sweeps.clearance(asm.positions[v]);
+            let (swing, wing) = sweeps.clearance(asm.positions[v], margin);
             if swing.min(wing) < margin {
                 struck[ids[i]] = true;
             }

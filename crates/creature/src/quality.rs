@@ -205,6 +205,8 @@ fn swing_angle(l: &crate::Limb) -> f32 {
 /// axis through its root as long as the wing's chord and as wide as its reach.
 pub(crate) struct Sweeps {
     capsules: Vec<(Vec3, Vec3, f32)>,
+    /// Bounds of each limb's capsules and their range in `capsules`.
+    bounds: Vec<(Vec3, Vec3, std::ops::Range<usize>)>,
     /// z range, root, reach and side of each wing.
     wings: Vec<(f32, f32, Vec3, f32, f32)>,
 }
@@ -214,18 +216,24 @@ impl Sweeps {
     pub(crate) fn new(limbs: &[crate::Limb], model: &[glam::Affine3A], positions: &[Vec3], parts: &[Part]) -> Sweeps {
         let at = |j: usize| Vec3::from(model[j].translation);
         let mut capsules = Vec::new();
+        let mut bounds = Vec::new();
         for limb in limbs.iter().filter(|l| {
             matches!(l.kind, crate::LimbKind::Leg | crate::LimbKind::Arm | crate::LimbKind::HangingLeg)
                 && l.joints.len() == 3
         }) {
             let (hip, knee, foot) = (at(limb.joints[0]), at(limb.joints[1]), at(limb.joints[2]));
             let a = swing_angle(limb);
+            let first = capsules.len();
+            let (mut lo, mut hi) = (hip, hip);
             for k in -10..=10 {
                 let q = glam::Quat::from_rotation_x(a * k as f32 / 10.0);
                 let (k2, f2) = (hip + q * (knee - hip), hip + q * (foot - hip));
                 capsules.push((hip, k2, limb.radius));
                 capsules.push((k2, f2, 0.7 * limb.radius));
+                (lo, hi) = (lo.min(k2).min(f2), hi.max(k2).max(f2));
             }
+            let r = Vec3::splat(limb.radius);
+            bounds.push((lo - r, hi + r, first..capsules.len()));
         }
         let wings = limbs
             .iter()
@@ -237,16 +245,23 @@ impl Sweeps {
                 (z0, z1, w.root, reach, (w.tip.x - w.root.x).signum())
             })
             .collect();
-        Sweeps { capsules, wings }
+        Sweeps { capsules, bounds, wings }
     }
 
-    /// How far `p` lies outside the legs' and the wings' sweeps (negative: inside).
-    pub(crate) fn clearance(&self, p: Vec3) -> (f32, f32) {
-        let swing = self
-            .capsules
-            .iter()
-            .map(|(a, b, r)| geometry::point_segment_distance(p, *a, *b) - r)
-            .fold(f32::INFINITY, f32::min);
+    /// How far `p` lies outside the legs' and the wings' sweeps (negative: inside). A leg's
+    /// clearance is measured exactly within `near` of its bounds and counts as `near` beyond.
+    pub(crate) fn clearance(&self, p: Vec3, near: f32) -> (f32, f32) {
+        let mut swing = f32::INFINITY;
+        for (lo, hi, range) in &self.bounds {
+            let out = (*lo - p).max(p - *hi).max_element();
+            if out > near {
+                swing = swing.min(near);
+                continue;
+            }
+            for (a, b, r) in &self.capsules[range.clone()] {
+                swing = swing.min(geometry::point_segment_distance(p, *a, *b) - r);
+            }
+        }
         let wing = self
             .wings
             .iter()
@@ -307,7 +322,7 @@ pub fn accessory_margins(c: &Creature) -> AccessoryMargins {
     let body = c.part("body");
     for part in parts {
         for p in &m.positions[part.vertices.clone()] {
-            let (swing, wing) = sweeps.clearance(*p);
+            let (swing, wing) = sweeps.clearance(*p, f32::INFINITY);
             out.swing = out.swing.min(swing / l);
             out.wing = out.wing.min(wing / l);
         }
