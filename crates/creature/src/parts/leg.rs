@@ -1,5 +1,6 @@
 //! Legs and arms: a two-bone chain (upper, lower) and a foot or hand joint at its tip, with a
-//! tapered prism per bone and a foot pad or a hand.
+//! tapered prism per bone (a thick thigh, a narrower shin), a knee between them and a foot pad
+//! or a hand.
 
 use glam::{Affine3A, Vec2, Vec3};
 
@@ -86,18 +87,28 @@ pub fn build(spec: &LegSpec, skeleton: &mut Skeleton, model: &mut Vec<Affine3A>,
 
     let r_upper = spec.radius;
     let r_lower = 0.7 * spec.radius;
-    // Each prism runs a little past its far joint so the knee shows no gap when it bends.
+    // A thick thigh tapering to the knee, a knee (or hock) a little wider than the bones it
+    // joins, a narrower shin tapering to the ankle. Each prism runs a little past its far
+    // joint so the knee shows no gap when it bends.
     let up_dir = (knee - spec.hip).normalize_or(Vec3::NEG_Y);
     let low_dir = (tip - knee).normalize_or(Vec3::NEG_Y);
     mesh.prism(
         spec.hip - up_dir * (0.5 * r_upper),
         knee + up_dir * (0.6 * r_lower),
         r_upper,
-        0.8 * r_upper,
+        0.62 * r_upper,
         SIDES,
         upper,
     );
-    mesh.prism(knee, tip, r_lower, 0.75 * r_lower, SIDES, lower);
+    mesh.prism(
+        knee - up_dir * (0.45 * r_lower),
+        knee + low_dir * (0.45 * r_lower),
+        0.95 * r_lower,
+        0.9 * r_lower,
+        SIDES,
+        lower,
+    );
+    mesh.prism(knee, tip, 0.82 * r_lower, 0.55 * r_lower, SIDES, lower);
     match spec.tip {
         Tip::Foot { ground, half_length } => {
             let height = (tip.y - ground).max(1e-4);
