@@ -47,6 +47,32 @@ impl Assembly {
         self.parts.len() - 1
     }
 
+    /// How much has been added so far, to take later additions back with [`Assembly::truncate`].
+    pub fn mark(&self) -> Mark {
+        Mark {
+            vertices: self.positions.len(),
+            triangles: self.triangles.len(),
+            parts: self.parts.len(),
+            limbs: self.limbs.len(),
+            joints: self.skeleton.len(),
+        }
+    }
+
+    /// Takes back everything added since `mark`: vertices, triangles, parts, limbs and joints.
+    pub fn truncate(&mut self, mark: &Mark) {
+        self.positions.truncate(mark.vertices);
+        self.joints.truncate(mark.vertices);
+        self.weights.truncate(mark.vertices);
+        self.triangles.truncate(mark.triangles);
+        self.paint.truncate(mark.triangles);
+        self.parts.truncate(mark.parts);
+        self.limbs.truncate(mark.limbs);
+        self.skeleton.names.truncate(mark.joints);
+        self.skeleton.parents.truncate(mark.joints);
+        self.skeleton.rest.truncate(mark.joints);
+        self.model.truncate(mark.joints);
+    }
+
     /// Removes the vertices of part `part` marked in `gone` (indexed from the part's first
     /// vertex) with every triangle that uses one, moving the later parts' indices along; a
     /// part left without triangles is removed, and the limbs' part numbers follow.
@@ -109,6 +135,15 @@ impl Assembly {
         let (vol, c) = crate::geometry::volume_centroid(&self.positions, &self.triangles);
         (vol, Vec2::new(c.x, c.z))
     }
+}
+
+/// The sizes of an [`Assembly`] at one moment.
+pub(crate) struct Mark {
+    vertices: usize,
+    triangles: usize,
+    parts: usize,
+    limbs: usize,
+    joints: usize,
 }
 
 /// What limb placement knows of the body.

@@ -322,7 +322,30 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         tail_tip: asm.positions[tail_vertex],
     };
     let placement = match &g.limbs {
-        Limbs::Walking(w) => Some(assemble::walking(&mut asm, &info, w, g.speed_factor, fixes)),
+        Limbs::Walking(w) => {
+            // Accessories a leg would strike come off, and the legs are placed again under
+            // the centre of mass of what is left (after a second try, every accessory).
+            let mark = asm.mark();
+            let mut plan = assemble::walking(&mut asm, &info, w, g.speed_factor, fixes);
+            for round in 0..3 {
+                let mut struck = struck_accessories(&asm, length);
+                if struck.is_empty() {
+                    break;
+                }
+                if round == 2 {
+                    struck = (0..asm.parts.len())
+                        .filter(|&k| accessories::is_accessory(&asm.parts[k].name))
+                        .map(|k| (k, vec![true; asm.parts[k].vertices.len()]))
+                        .collect();
+                }
+                asm.truncate(&mark);
+                for (k, gone) in struck.iter().rev() {
+                    asm.remove_vertices(*k, gone);
+                }
+                plan = assemble::walking(&mut asm, &info, w, g.speed_factor, fixes);
+            }
+            Some(plan)
+        }
         Limbs::Flying(f) => {
             assemble::flying(&mut asm, &info, f);
             None
@@ -336,9 +359,11 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         (head_info, eyes) = grow_head(&mut asm);
         grow_accessories(&mut asm);
     }
-    // Pieces of accessories that a leg's swing or a wing's sweep would strike come off.
-    if kind.centre_rooted() {
-        clear_accessories(&mut asm, length);
+    // Pieces of accessories that a wing's sweep or a hanging leg's swing would strike come off.
+    if kind == Kind::Flying {
+        for (k, gone) in struck_accessories(&asm, length).iter().rev() {
+            asm.remove_vertices(*k, gone);
+        }
     }
     // Toes, claws or hooves on the standing legs' feet.
     if kind == Kind::Walking && g.accessories.feet != accessories::FootStyle::Pad {
@@ -583,17 +608,18 @@ fn gait_set(g: &Genome, limbs: &[crate::Limb], skeleton: &crate::Skeleton) -> Ga
     GaitSet::for_legs(&legs, GaitChoice { hop: g.gait.hop, bound: g.gait.bound, lead: g.gait.lead })
 }
 
-/// Removes every plate or spike, and every other accessory whole, with a vertex less than
-/// 0.3% of the body length outside the limbs' sweeps ([`crate::quality::Sweeps`]), so that what is left
-/// passes the `accessories_clear` check.
-fn clear_accessories(asm: &mut Assembly, length: f32) {
+/// The pieces of back and tail accessories that the limbs' sweeps
+/// ([`crate::quality::Sweeps`]) would strike, a vertex less than 0.3% of the body length
+/// outside them: plates and spikes one by one, a club with its knobs, a tuft, a sail or a shell
+/// whole. Each entry is a part and its vertices to remove, in ascending part order.
+fn struck_accessories(asm: &Assembly, length: f32) -> Vec<(usize, Vec<bool>)> {
     let sweeps = crate::quality::Sweeps::new(&asm.limbs, &asm.model, &asm.positions, &asm.parts);
     let margin = 0.003 * length;
-    for k in (0..asm.parts.len()).rev() {
-        if !accessories::is_accessory(&asm.parts[k].name) {
+    let mut out = Vec::new();
+    for (k, part) in asm.parts.iter().enumerate() {
+        if !accessories::is_accessory(&part.name) {
             continue;
         }
-        let part = asm.parts[k].clone();
         let (ids, count) =
             crate::quality::piece_ids(&asm.triangles[part.triangles.clone()], part.vertices.start, part.vertices.len());
         let mut struck = vec![false; count];
@@ -604,13 +630,11 @@ fn clear_accessories(asm: &mut Assembly, length: f32) {
             }
         }
         if struck.iter().any(|s| *s) {
-            // Plates and spines come off one by one; a club with its knobs, a tuft, a sail or
-            // a shell whole.
             let whole = !matches!(part.name.as_str(), "plates" | "spines");
-            let gone: Vec<bool> = ids.iter().map(|&p| whole || struck[p]).collect();
-            asm.remove_vertices(k, &gone);
+            out.push((k, ids.iter().map(|&p| whole || struck[p]).collect()));
         }
     }
+    out
 }
 
 /// Replaces the body (part 0) with its midpoint subdivision, moving the other parts' indices

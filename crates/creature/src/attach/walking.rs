@@ -158,10 +158,11 @@ pub fn leg_dims(st: &Station, g: &LegGenes, speed_factor: f32, body_length: f32)
             Knee::Sideways => (radius, 0.0),
         };
         let half_extent = (0.5 * step + foot_length).max(knee_reach);
-        // Hexagonal prisms tapering to 0.8 and 0.75 of their radius, and an elliptic pad.
-        let hex = 1.5 * 3f32.sqrt();
-        let v_upper = hex * radius * radius * 0.82 * (upper + 0.5 * radius);
-        let v_lower = hex * r_lower * r_lower * 0.78 * lower;
+        // Hexagonal prisms: the tapering thigh, the knee, the tapering shin; an elliptic pad.
+        use crate::parts::leg::{KNEE, SHIN, THIGH_TAPER, hex_frustum};
+        let v_upper = hex_frustum(radius, THIGH_TAPER, upper + 0.5 * radius);
+        let v_lower = hex_frustum(SHIN.0 * r_lower, SHIN.1 / SHIN.0, lower)
+            + hex_frustum(KNEE.0 * r_lower, KNEE.1 / KNEE.0, 0.9 * r_lower);
         let v_pad = std::f32::consts::PI * foot_radius * foot_length * pad;
         let volume = v_upper + v_lower + v_pad;
         let com_dz = knee_sign * 0.5 * knee_off * (v_upper + v_lower) / volume;

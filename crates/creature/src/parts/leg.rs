@@ -12,6 +12,21 @@ use crate::rig::autorig::Side;
 /// Sides of each bone's prism.
 const SIDES: usize = 6;
 
+/// The thigh's radius at the knee, as a fraction of its radius at the hip.
+pub const THIGH_TAPER: f32 = 0.62;
+/// The shin's radius at the knee and at the ankle, as fractions of the lower bone's radius
+/// (0.7 of the leg's).
+pub const SHIN: (f32, f32) = (0.82, 0.55);
+/// The knee's radius above and below the joint, as fractions of the lower bone's radius; it
+/// reaches 0.45 of that radius either way.
+pub const KNEE: (f32, f32) = (0.95, 0.9);
+
+/// Volume of a hexagonal prism (circumradius `r`) of length `len` tapering to `k·r`.
+#[must_use]
+pub fn hex_frustum(r: f32, k: f32, len: f32) -> f32 {
+    1.5 * 3f32.sqrt() * r * r * (1.0 + k + k * k) / 3.0 * len
+}
+
 /// What ends the chain.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Tip {
@@ -96,19 +111,19 @@ pub fn build(spec: &LegSpec, skeleton: &mut Skeleton, model: &mut Vec<Affine3A>,
         spec.hip - up_dir * (0.5 * r_upper),
         knee + up_dir * (0.6 * r_lower),
         r_upper,
-        0.62 * r_upper,
+        THIGH_TAPER * r_upper,
         SIDES,
         upper,
     );
     mesh.prism(
         knee - up_dir * (0.45 * r_lower),
         knee + low_dir * (0.45 * r_lower),
-        0.95 * r_lower,
-        0.9 * r_lower,
+        KNEE.0 * r_lower,
+        KNEE.1 * r_lower,
         SIDES,
         lower,
     );
-    mesh.prism(knee, tip, 0.82 * r_lower, 0.55 * r_lower, SIDES, lower);
+    mesh.prism(knee, tip, SHIN.0 * r_lower, SHIN.1 * r_lower, SIDES, lower);
     match spec.tip {
         Tip::Foot { ground, half_length } => {
             let height = (tip.y - ground).max(1e-4);
