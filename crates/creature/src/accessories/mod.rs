@@ -561,7 +561,7 @@ pub fn foot(g: &AccessoryGenes, site: &FootSite, colours: &AccessoryColours) -> 
     let height = (site.tip.y - site.ground).max(1e-4);
     let skin = rigid(site.joint);
     match g.feet {
-        FootStyle::Pad => return None,
+        FootStyle::Pad => None,
         FootStyle::Hooves => {
             // A keratin band around the lower part of the pad, a little wider than it.
             let h = 0.75 * height;
