@@ -538,7 +538,7 @@ fn tuft(g: &AccessoryGenes, body: &BodySurface, c: &AccessoryColours) -> PartMes
     m
 }
 
-/// One standing leg's foot as [`feet`] needs it.
+/// One standing leg's foot as [`foot`] needs it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FootSite {
     /// The foot joint.
