@@ -631,6 +631,20 @@ mod tests {
     }
 
     #[test]
+    fn genes_are_in_the_range_table_and_checked() {
+        let rows = crate::genes::range_table(Kind::Walking);
+        let back = rows.iter().find(|r| r.path == "accessories.back").expect("a row for the back");
+        assert_eq!(back.choices, ["none", "plates", "spines", "sail", "shell"]);
+        assert!(rows.iter().any(|r| r.path == "accessories.feet" && r.choices.len() == 4));
+        let mut g = crate::Genome::sample(Kind::Walking, 2);
+        assert!(g.set_gene("accessories.tail", crate::genes::GeneValue::Choice(1)));
+        assert_eq!(g.accessories.tail, TailTip::Club);
+        g.accessories.back_size = 1.5;
+        let e = g.validate().unwrap_err().to_string();
+        assert!(e.contains("`accessories.back_size`") && e.contains("[0, 1]"), "{e}");
+    }
+
+    #[test]
     fn default_genes_add_nothing() {
         let mut g = crate::Genome::sample(Kind::Walking, 11);
         g.accessories = AccessoryGenes::default();
