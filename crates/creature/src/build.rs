@@ -1,8 +1,9 @@
 //! The body pipeline of thesis 4.1, as one pure function of the genome: blend, FFD, auto-rig,
-//! sockets, skinning, spine bend, head, ride height, scale and speed.
+//! sockets, skinning, spine bend, head, accessories, ride height, limbs, paint, scale and speed.
 
 use glam::{Affine3A, Quat, Vec3};
 
+use crate::accessories;
 use crate::anim::gait::{GaitChoice, GaitSet, LegLayout};
 use crate::assemble::{self, Assembly, BodyInfo};
 use crate::attach::Station;
@@ -258,6 +259,34 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         (head_info, eyes) = grow_head(&mut asm);
     }
 
+    // Accessories on the back and the tail: a walker's after its head and before its legs
+    // (they add to the centre of mass the legs are placed under), a flyer's after its head.
+    let tint = g.accessories.tint;
+    let main = lerp3(lerp3(pal.back, pal.accent, tint), [0.0; 3], 0.1);
+    let acc_colours = accessories::AccessoryColours {
+        main,
+        dark: lerp3(main, [0.02; 3], 0.55),
+        keratin: g.head.keratin,
+        leg: pal.back.map(|x| x * 0.6),
+    };
+    let grow_accessories = |asm: &mut Assembly| {
+        let nv = asm.parts[0].vertices.end;
+        let mut out = Vec::new();
+        let surface = accessories::BodySurface {
+            positions: &asm.positions[..nv],
+            joints: &asm.joints[..nv],
+            weights: &asm.weights[..nv],
+            length,
+        };
+        accessories::grow(&g.accessories, kind, &surface, &acc_colours, &mut out);
+        for (name, mesh) in out {
+            asm.add_part(name, mesh, None);
+        }
+    };
+    if kind == Kind::Walking {
+        grow_accessories(&mut asm);
+    }
+
     // Ride height: the belly clears the ground by the genome's gap, raised if the bend or the
     // head would reach below the ground.
     let bottom = -straight_body.iter().map(|v| v.y).fold(f32::MAX, f32::min);
@@ -293,7 +322,30 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         tail_tip: asm.positions[tail_vertex],
     };
     let placement = match &g.limbs {
-        Limbs::Walking(w) => Some(assemble::walking(&mut asm, &info, w, g.speed_factor, fixes)),
+        Limbs::Walking(w) => {
+            // Accessories a leg would strike come off, and the legs are placed again under
+            // the centre of mass of what is left (after a second try, every accessory).
+            let mark = asm.mark();
+            let mut plan = assemble::walking(&mut asm, &info, w, g.speed_factor, fixes);
+            for round in 0..3 {
+                let mut struck = struck_accessories(&asm, length);
+                if struck.is_empty() {
+                    break;
+                }
+                if round == 2 {
+                    struck = (0..asm.parts.len())
+                        .filter(|&k| accessories::is_accessory(&asm.parts[k].name))
+                        .map(|k| (k, vec![true; asm.parts[k].vertices.len()]))
+                        .collect();
+                }
+                asm.truncate(&mark);
+                for (k, gone) in struck.iter().rev() {
+                    asm.remove_vertices(*k, gone);
+                }
+                plan = assemble::walking(&mut asm, &info, w, g.speed_factor, fixes);
+            }
+            Some(plan)
+        }
         Limbs::Flying(f) => {
             assemble::flying(&mut asm, &info, f);
             None
@@ -305,6 +357,37 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     };
     if kind == Kind::Flying {
         (head_info, eyes) = grow_head(&mut asm);
+        grow_accessories(&mut asm);
+    }
+    // Pieces of accessories that a wing's sweep or a hanging leg's swing would strike come off.
+    if kind == Kind::Flying {
+        for (k, gone) in struck_accessories(&asm, length).iter().rev() {
+            asm.remove_vertices(*k, gone);
+        }
+    }
+    // Toes, claws or hooves on the standing legs' feet.
+    if kind == Kind::Walking && g.accessories.feet != accessories::FootStyle::Pad {
+        let ground = -ride + 1e-4 * length;
+        let sites: Vec<(String, accessories::FootSite)> = asm
+            .limbs
+            .iter()
+            .filter(|l| l.kind == LimbKind::Leg)
+            .map(|l| {
+                let site = accessories::FootSite {
+                    joint: l.joints[2],
+                    tip: l.tip,
+                    ground,
+                    radius: l.foot_radius,
+                    half_length: l.foot_length,
+                };
+                (l.name.clone(), site)
+            })
+            .collect();
+        for (name, site) in sites {
+            if let Some((prefix, mesh)) = accessories::foot(&g.accessories, &site, &acc_colours) {
+                asm.add_part(format!("{prefix}{name}"), mesh, None);
+            }
+        }
     }
     // A fish head goes on the body's front once the fins that could hide its eyes are on.
     let eyes = if kind.centre_rooted() {
@@ -525,6 +608,35 @@ fn gait_set(g: &Genome, limbs: &[crate::Limb], skeleton: &crate::Skeleton) -> Ga
         Vec::new()
     };
     GaitSet::for_legs(&legs, GaitChoice { hop: g.gait.hop, bound: g.gait.bound, lead: g.gait.lead })
+}
+
+/// The pieces of back and tail accessories that the limbs' sweeps
+/// ([`crate::quality::Sweeps`]) would strike, a vertex less than 0.3% of the body length
+/// outside them: plates and spikes one by one, a club with its knobs, a tuft, a sail or a shell
+/// whole. Each entry is a part and its vertices to remove, in ascending part order.
+fn struck_accessories(asm: &Assembly, length: f32) -> Vec<(usize, Vec<bool>)> {
+    let sweeps = crate::quality::Sweeps::new(&asm.limbs, &asm.model, &asm.positions, &asm.parts);
+    let margin = 0.003 * length;
+    let mut out = Vec::new();
+    for (k, part) in asm.parts.iter().enumerate() {
+        if !accessories::is_accessory(&part.name) {
+            continue;
+        }
+        let (ids, count) =
+            crate::quality::piece_ids(&asm.triangles[part.triangles.clone()], part.vertices.start, part.vertices.len());
+        let mut struck = vec![false; count];
+        for (i, v) in part.vertices.clone().enumerate() {
+            let (swing, wing) = sweeps.clearance(asm.positions[v], margin);
+            if swing.min(wing) < margin {
+                struck[ids[i]] = true;
+            }
+        }
+        if struck.iter().any(|s| *s) {
+            let whole = !matches!(part.name.as_str(), "plates" | "spines");
+            out.push((k, ids.iter().map(|&p| whole || struck[p]).collect()));
+        }
+    }
+    out
 }
 
 /// Replaces the body (part 0) with its midpoint subdivision, moving the other parts' indices

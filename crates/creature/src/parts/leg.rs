@@ -1,5 +1,6 @@
 //! Legs and arms: a two-bone chain (upper, lower) and a foot or hand joint at its tip, with a
-//! tapered prism per bone and a foot pad or a hand.
+//! tapered prism per bone (a thick thigh, a narrower shin), a knee between them and a foot pad
+//! or a hand.
 
 use glam::{Affine3A, Vec2, Vec3};
 
@@ -10,6 +11,21 @@ use crate::rig::autorig::Side;
 
 /// Sides of each bone's prism.
 const SIDES: usize = 6;
+
+/// The thigh's radius at the knee, as a fraction of its radius at the hip.
+pub const THIGH_TAPER: f32 = 0.62;
+/// The shin's radius at the knee and at the ankle, as fractions of the lower bone's radius
+/// (0.7 of the leg's).
+pub const SHIN: (f32, f32) = (0.82, 0.55);
+/// The knee's radius above and below the joint, as fractions of the lower bone's radius; it
+/// reaches 0.45 of that radius either way.
+pub const KNEE: (f32, f32) = (0.95, 0.9);
+
+/// Volume of a hexagonal prism (circumradius `r`) of length `len` tapering to `k·r`.
+#[must_use]
+pub fn hex_frustum(r: f32, k: f32, len: f32) -> f32 {
+    1.5 * 3f32.sqrt() * r * r * (1.0 + k + k * k) / 3.0 * len
+}
 
 /// What ends the chain.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -86,18 +102,28 @@ pub fn build(spec: &LegSpec, skeleton: &mut Skeleton, model: &mut Vec<Affine3A>,
 
     let r_upper = spec.radius;
     let r_lower = 0.7 * spec.radius;
-    // Each prism runs a little past its far joint so the knee shows no gap when it bends.
+    // A thick thigh tapering to the knee, a knee (or hock) a little wider than the bones it
+    // joins, a narrower shin tapering to the ankle. Each prism runs a little past its far
+    // joint so the knee shows no gap when it bends.
     let up_dir = (knee - spec.hip).normalize_or(Vec3::NEG_Y);
     let low_dir = (tip - knee).normalize_or(Vec3::NEG_Y);
     mesh.prism(
         spec.hip - up_dir * (0.5 * r_upper),
         knee + up_dir * (0.6 * r_lower),
         r_upper,
-        0.8 * r_upper,
+        THIGH_TAPER * r_upper,
         SIDES,
         upper,
     );
-    mesh.prism(knee, tip, r_lower, 0.75 * r_lower, SIDES, lower);
+    mesh.prism(
+        knee - up_dir * (0.45 * r_lower),
+        knee + low_dir * (0.45 * r_lower),
+        KNEE.0 * r_lower,
+        KNEE.1 * r_lower,
+        SIDES,
+        lower,
+    );
+    mesh.prism(knee, tip, SHIN.0 * r_lower, SHIN.1 * r_lower, SIDES, lower);
     match spec.tip {
         Tip::Foot { ground, half_length } => {
             let height = (tip.y - ground).max(1e-4);
