@@ -2,11 +2,11 @@
 //!
 //! - [`RootMotion::advance`]: speed and turn rate ease towards the [`Control`], the root moves
 //!   along its heading.
-//! - [`follow_ground`]: each foot's rest point is found on the ground; the body's height
+//! - `follow_ground`: each foot's rest point is found on the ground; the body's height
 //!   follows the ground under the feet (under the body for flyers, swimmers and slitherers),
 //!   never so low that a bump under the belly pierces it, and pitches to the line fitted
 //!   through the ground under the feet.
-//! - [`lowering`]: how far to lower the body so that planted legs keep within reach.
+//! - `lowering`: how far to lower the body so that planted legs keep within reach.
 
 use glam::{Quat, Vec3};
 
