@@ -233,8 +233,11 @@ pub fn bake(c: &Creature) -> Vec<Clip> {
     if c.kind() == Kind::Walking && !c.motion.gaits.is_empty() && c.motion.run_speed > 1.1 * v {
         clips.push((run_name(c), Control { forward: c.motion.run_speed, turn: 0.0 }));
     }
-    clips.push(("turn_left", Control { forward: 0.5 * v, turn: 0.9 }));
-    clips.push(("turn_right", Control { forward: 0.5 * v, turn: -0.9 }));
+    // Turning at half the cruise; walkers at half their run where it is close to their cruise
+    // (their cruise is at most 1/1.3 of it, so at most 0.65 of the cruise).
+    let turn_v = if c.kind() == Kind::Walking { 0.5 * c.motion.run_speed.min(1.3 * v) } else { 0.5 * v };
+    clips.push(("turn_left", Control { forward: turn_v, turn: 0.9 }));
+    clips.push(("turn_right", Control { forward: turn_v, turn: -0.9 }));
     let mut out: Vec<Clip> = clips.iter().map(|&(name, control)| record(c, name, control)).collect();
     if c.kind() == Kind::Flying {
         out.push(record_flight(c, true));

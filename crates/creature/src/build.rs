@@ -20,9 +20,13 @@ use crate::rig::skin::{self, INFLUENCES};
 
 /// Forward speed of a creature of scale 1 and speed factor 1, metres per second.
 /// A creature's speed is `BASE_SPEED × scale × speed_factor`, for walkers at most their
-/// cruising speed (Froude number [`crate::anim::gait::CRUISE_FR`]) and 80% of their legs'
-/// top speed.
+/// cruising speed (Froude number [`crate::anim::gait::CRUISE_FR`]), 80% of their legs' top
+/// speed and their fastest comfortable speed over [`RUN_OVER_CRUISE`].
 pub const BASE_SPEED: f32 = 1.0;
+
+/// A walker cruises at most at its fastest comfortable speed over this, so its `run` clip is
+/// a run of its own.
+pub const RUN_OVER_CRUISE: f32 = 1.3;
 
 /// Largest total bend of the neck or the tail; each bone may bend `2 × MAX_CHAIN_BEND / bones`.
 pub const MAX_CHAIN_BEND_DEG: f32 = 100.0;
@@ -477,7 +481,13 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     } else {
         let top = gaits.top_speed();
         speed = speed.min(gaits.speed_at(crate::anim::gait::CRUISE_FR)).min(0.8 * top);
-        (gaits.run_speed().max(speed), top)
+        // Its fastest comfortable gait at least 1.3 times its cruise, so every walker has a
+        // `run` of its own.
+        let run = gaits.run_speed();
+        if run > 0.0 {
+            speed = speed.min(run / RUN_OVER_CRUISE);
+        }
+        (run.max(speed), top)
     };
     let motion = Motion {
         gaits,
