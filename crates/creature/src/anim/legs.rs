@@ -322,17 +322,7 @@ mod tests {
     fn at_rest(c: &Creature) -> (Vec<Joint>, Pose, Vec<Leg>, Vec<Foot>) {
         let mut joints: Vec<Joint> = c.motion.rig.joints.iter().map(Joint::new).collect();
         let mut pose = Pose::rest(c);
-        let m = Motions {
-            t: 0.0,
-            spine: None,
-            wave: None,
-            swim_angles: &[],
-            flap: None,
-            sweep: 0.0,
-            bend: None,
-            head: None,
-            root: c.skeleton.rest[0],
-        };
+        let m = Motions::still(c.skeleton.rest[0]);
         pass::forward(&mut joints, &m, &mut pose);
         let mut legs: Vec<Leg> = c.motion.rig.legs.iter().map(|&r| Leg::new(r)).collect();
         for l in &mut legs {

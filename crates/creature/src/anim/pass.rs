@@ -74,6 +74,24 @@ pub(crate) struct Motions<'a> {
     pub root: Transform,
 }
 
+#[cfg(test)]
+impl Motions<'_> {
+    /// No motion at all: every joint at its rest, the root at `root`.
+    pub fn still(root: Transform) -> Motions<'static> {
+        Motions {
+            t: 0.0,
+            spine: None,
+            wave: None,
+            swim_angles: &[],
+            flap: None,
+            sweep: 0.0,
+            bend: None,
+            head: None,
+            root,
+        }
+    }
+}
+
 /// Writes every joint's local and world transform except IK chains' (see the
 /// [module](self)).
 pub(crate) fn forward(joints: &mut [Joint], m: &Motions, pose: &mut Pose) {
@@ -148,17 +166,7 @@ mod tests {
                 let mut joints: Vec<Joint> = c.motion.rig.joints.iter().map(Joint::new).collect();
                 let mut pose = Pose::rest(&c);
                 let rest = c.skeleton.rest_model();
-                let m = Motions {
-                    t: 0.0,
-                    spine: None,
-                    wave: None,
-                    swim_angles: &[],
-                    flap: None,
-                    sweep: 0.0,
-                    bend: None,
-                    head: None,
-                    root: c.skeleton.rest[0],
-                };
+                let m = Motions::still(c.skeleton.rest[0]);
                 // Damped joints start at their rest world rotation, as `Animator::reset` sets.
                 for (j, r) in joints.iter_mut().zip(&c.motion.rig.joints) {
                     j.damp = r.rest_rotation;
@@ -186,17 +194,7 @@ mod tests {
         let c = build(&Genome::sample(Kind::Walking, 3));
         let mut joints: Vec<Joint> = c.motion.rig.joints.iter().map(Joint::new).collect();
         let (mut a, mut b) = (Pose::rest(&c), Pose::rest(&c));
-        let mut m = Motions {
-            t: 0.0,
-            spine: None,
-            wave: None,
-            swim_angles: &[],
-            flap: None,
-            sweep: 0.0,
-            bend: None,
-            head: None,
-            root: c.skeleton.rest[0],
-        };
+        let mut m = Motions::still(c.skeleton.rest[0]);
         forward(&mut joints, &m, &mut a);
         m.bend = Some(Quat::from_rotation_y(0.1));
         forward(&mut joints, &m, &mut b);

@@ -232,6 +232,19 @@ mod tests {
         assert_eq!(want, 0.0);
     }
 
+    /// A walker's ground input at the origin, facing `+z`.
+    fn level_walker(rig: &crate::anim::rig::MotionRig) -> GroundInput<'_> {
+        GroundInput {
+            base: Vec3::ZERO,
+            rot: Quat::IDENTITY,
+            walking: true,
+            flight: None,
+            body_length: rig.body_length,
+            belly_probes: &rig.belly_probes,
+            f_body: 0.2,
+        }
+    }
+
     fn legs_of(c: &crate::Creature) -> Vec<Leg> {
         c.motion.rig.legs.iter().map(|&r| Leg::new(r)).collect()
     }
@@ -241,15 +254,7 @@ mod tests {
         let c = build(&Genome::sample(Kind::Walking, 7));
         let rig = &c.motion.rig;
         let mut legs = legs_of(&c);
-        let inp = GroundInput {
-            base: Vec3::ZERO,
-            rot: Quat::IDENTITY,
-            walking: true,
-            flight: None,
-            body_length: rig.body_length,
-            belly_probes: &rig.belly_probes,
-            f_body: 0.2,
-        };
+        let inp = level_walker(rig);
         // Flat ground 0.3 m up: the body settles at 0.3, level.
         let mut body = Body::default();
         for _ in 0..300 {
@@ -290,15 +295,7 @@ mod tests {
         let c = build(&Genome::sample(Kind::Walking, 7));
         let rig = &c.motion.rig;
         let mut legs = legs_of(&c);
-        let inp = GroundInput {
-            base: Vec3::ZERO,
-            rot: Quat::IDENTITY,
-            walking: true,
-            flight: None,
-            body_length: rig.body_length,
-            belly_probes: &rig.belly_probes,
-            f_body: 0.2,
-        };
+        let inp = level_walker(rig);
         // Rising to the left (+x) at 20°: the body rolls about +z (its up tilts to the right,
         // towards the slope's normal), by half the slope, level in pitch.
         let slope = 20f32.to_radians();
