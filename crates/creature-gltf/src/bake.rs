@@ -47,6 +47,25 @@ impl Clip {
     }
 }
 
+/// Appends one key: every joint's local rotation (the root's with `inv`, the clip's start
+/// heading, taken out) and the root's travel from `start`, in the starting frame.
+fn push_key(rotations: &mut [Vec<Quat>], root: &mut Vec<Vec3>, pose: &Pose, inv: Quat, start: Vec3) {
+    for (j, r) in rotations.iter_mut().enumerate() {
+        let q = if j == 0 { inv * pose.local[0].rotation } else { pose.local[j].rotation };
+        r.push(q.normalize());
+    }
+    root.push(inv * (pose.local[0].translation - start.with_y(0.0)));
+}
+
+/// Keeps neighbouring keys in the same hemisphere, so interpolation takes the short way.
+fn same_hemisphere(rot: &mut [Quat]) {
+    for i in 1..rot.len() {
+        if rot[i].dot(rot[i - 1]) < 0.0 {
+            rot[i] = -rot[i];
+        }
+    }
+}
+
 /// Records a clip of `control` on flat ground: warm up, fit the step to whole periods, warm
 /// up again, record.
 fn record(c: &Creature, name: &str, control: Control) -> Clip {
@@ -79,12 +98,7 @@ fn record(c: &Creature, name: &str, control: Control) -> Clip {
     // swimmers bank and pitch, which the clip keeps: only the heading is taken out.
     let inv = if c.kind() == Kind::Walking { start.rotation.inverse() } else { Quat::from_rotation_y(-anim.yaw) };
     for k in 0..=2 * keys {
-        for (j, r) in rotations.iter_mut().enumerate() {
-            let q = if j == 0 { inv * pose.local[0].rotation } else { pose.local[j].rotation };
-            r.push(q.normalize());
-        }
-        // Root motion relative to where the clip starts, in the creature's starting frame.
-        root.push(inv * (pose.local[0].translation - start.translation.with_y(0.0)));
+        push_key(&mut rotations, &mut root, &pose, inv, start.translation);
         for (slot, &i) in contacts.iter_mut().zip(&legs) {
             slot.1.push(!anim.foot_stepping(c, i).unwrap_or(false));
         }
@@ -150,18 +164,15 @@ fn record_flight(c: &Creature, take_off: bool) -> Clip {
     let start = pose.local[0];
     let inv = Quat::from_rotation_y(-anim.yaw);
     for k in 0..=keys {
-        for (j, r) in rotations.iter_mut().enumerate() {
-            let q = if j == 0 { inv * pose.local[0].rotation } else { pose.local[j].rotation };
-            let q = q.normalize();
-            // Neighbouring keys in the same hemisphere, so interpolation takes the short way.
-            r.push(if r.last().is_some_and(|p: &Quat| p.dot(q) < 0.0) { -q } else { q });
-        }
-        root.push(inv * (pose.local[0].translation - start.translation.with_y(0.0)));
+        push_key(&mut rotations, &mut root, &pose, inv, start.translation);
         if k < keys {
             for _ in 0..ticks_per_key {
                 anim.tick(c, &ground, control, &mut pose);
             }
         }
+    }
+    for r in &mut rotations {
+        same_hemisphere(r);
     }
     let key_dt = anim.step * ticks_per_key as f32;
     Clip {
@@ -192,12 +203,7 @@ fn close_seam(clip: &mut Clip) {
             let t = i as f32 / last as f32;
             *q = (Quat::IDENTITY.slerp(fix, t) * *q).normalize();
         }
-        // Keep neighbouring keys in the same hemisphere so interpolation takes the short way.
-        for i in 1..rot.len() {
-            if rot[i].dot(rot[i - 1]) < 0.0 {
-                rot[i] = -rot[i];
-            }
-        }
+        same_hemisphere(rot);
     }
 }
 

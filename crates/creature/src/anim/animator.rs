@@ -586,9 +586,10 @@ impl Animator {
                 if let Some(fr) = &c.motion.fly {
                     // Taking off or landing, the body is lowered towards standing (and the
                     // climb pitches it).
-                    let lower = if self.fly.air < 1.0 { rig.land_drop * (1.0 - self.fly.height_share()) } else { 0.0 };
-                    let o = fly::tick(fr, &mut self.fly, self.root.speed, self.root.turn, self.body.y - lower, h);
-                    let lower = if self.fly.air < 1.0 { rig.land_drop * (1.0 - self.fly.height_share()) } else { 0.0 };
+                    // (The climb is measured at the height before this tick's step.)
+                    let y = self.body.y - self.fly.lowered(rig.land_drop);
+                    let o = fly::tick(fr, &mut self.fly, self.root.speed, self.root.turn, y, h);
+                    let lower = self.fly.lowered(rig.land_drop);
                     (r.flap, r.sweep, r.bob, r.bank, r.body_pitch, r.period) =
                         (Some(o.flap), o.sweep, o.bob - lower, o.bank, o.pitch, o.period);
                     r.lower = lower;

@@ -257,6 +257,13 @@ impl FlyState {
         }
     }
 
+    /// How far a body that stands `drop` below its flying height is lowered now: 0 in
+    /// flight, `drop` standing.
+    #[must_use]
+    pub fn lowered(&self, drop: f32) -> f32 {
+        if self.air < 1.0 { drop * (1.0 - self.height_share()) } else { 0.0 }
+    }
+
     /// The share of flying height the body is at, eased (smoothstep of [`FlyState::air`]): 0
     /// standing, 1 flying.
     #[must_use]
