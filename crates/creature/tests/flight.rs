@@ -63,8 +63,12 @@ fn flyers_land_stand_and_take_off_again() {
         };
         // Landing, still asked to fly forward: it slows to a stop as it comes down.
         a.land();
-        for _ in 0..ticks(LAND_S + WING_OPEN_S + 0.5) {
+        for k in 0..ticks(LAND_S + WING_OPEN_S + 0.5) {
             step(&mut a, &mut pose, fly);
+            if k % 6 == 0 {
+                let (belly, _) = clearances(&c, &ground, &pose, &ib);
+                assert!(belly > -0.02, "seed {seed}: landing, the body {belly} body lengths into the ground");
+            }
         }
         assert_eq!(a.airborne(), 0.0, "seed {seed}");
         let stand_y = pose.world[0].translation.y - a.ground_height();

@@ -584,14 +584,15 @@ impl Animator {
             }
             crate::Kind::Flying => {
                 if let Some(fr) = &c.motion.fly {
-                    // Taking off or landing, the body is lowered towards standing (and the
-                    // climb pitches it).
-                    // (The climb is measured at the height before this tick's step.)
-                    let y = self.body.y - self.fly.lowered(rig.land_drop);
-                    let o = fly::tick(fr, &mut self.fly, self.root.speed, self.root.turn, y, h);
+                    // Taking off or landing, the body is lowered towards standing and levels
+                    // out and stills its bob as it nears the ground (a slow flyer's nose-up
+                    // pitch would put its tail in it, a wing beat's bob its belly). The climb that pitches the body is the flight's over the
+                    // ground, not the landing's descent.
+                    let o = fly::tick(fr, &mut self.fly, self.root.speed, self.root.turn, self.body.y, h);
                     let lower = self.fly.lowered(rig.land_drop);
+                    let level = if self.fly.air < 1.0 { self.fly.height_share() } else { 1.0 };
                     (r.flap, r.sweep, r.bob, r.bank, r.body_pitch, r.period) =
-                        (Some(o.flap), o.sweep, o.bob - lower, o.bank, o.pitch, o.period);
+                        (Some(o.flap), o.sweep, o.bob * level - lower, o.bank * level, o.pitch * level, o.period);
                     r.lower = lower;
                 }
             }
