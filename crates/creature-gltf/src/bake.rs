@@ -87,37 +87,60 @@ fn record(c: &Creature, name: &str, control: Control) -> Clip {
     }
     let n = c.skeleton.len();
     let legs: Vec<usize> = (0..c.limbs.len()).filter(|&i| c.limbs[i].kind == LimbKind::Leg).collect();
+    // Four spans are recorded, and the clip is the window of one or two spans, starting on
+    // whichever key, whose ends match best: a motion whose feet settle into a pattern of
+    // two periods (a forced early step every other cycle) loops on two, and a turn whose
+    // footfalls drift a little from cycle to cycle loops where they come round closest.
+    const SPANS: usize = 4;
+    let total = SPANS * keys;
     let mut contacts: Vec<(String, Vec<bool>)> =
-        legs.iter().map(|&i| (c.limbs[i].name.clone(), Vec::with_capacity(2 * keys + 1))).collect();
-    // Two spans are recorded: a motion whose feet settle into a pattern of two periods (a
-    // forced early step every other cycle) loops on both.
-    let mut rotations = vec![Vec::with_capacity(2 * keys + 1); n];
-    let mut root = Vec::with_capacity(2 * keys + 1);
+        legs.iter().map(|&i| (c.limbs[i].name.clone(), Vec::with_capacity(total + 1))).collect();
+    let mut rotations = vec![Vec::with_capacity(total + 1); n];
+    let mut root = Vec::with_capacity(total + 1);
     let start = pose.local[0];
     // Walkers' clips start level (their root turns only about `y` on flat ground); flyers and
     // swimmers bank and pitch, which the clip keeps: only the heading is taken out.
     let inv = if c.kind() == Kind::Walking { start.rotation.inverse() } else { Quat::from_rotation_y(-anim.yaw) };
-    for k in 0..=2 * keys {
+    for k in 0..=total {
         push_key(&mut rotations, &mut root, &pose, inv, start.translation);
         for (slot, &i) in contacts.iter_mut().zip(&legs) {
             slot.1.push(!anim.foot_stepping(c, i).unwrap_or(false));
         }
-        if k < 2 * keys {
+        if k < total {
             for _ in 0..ticks_per_key {
                 anim.tick(c, &ground, control, &mut pose);
             }
         }
     }
     let key_dt = anim.step * ticks_per_key as f32;
-    let seam = |last: usize| rotations.iter().skip(1).map(|r| r[0].angle_between(r[last])).fold(0.0f32, f32::max);
-    let (keys, cycles) =
-        if seam(keys) <= 1e-3 || seam(keys) <= seam(2 * keys) { (keys, cycles) } else { (2 * keys, 2.0 * cycles) };
+    let seam =
+        |from: usize, to: usize| rotations.iter().skip(1).map(|r| r[from].angle_between(r[to])).fold(0.0f32, f32::max);
+    // The best start for a window of `len` keys, and its seam.
+    let best = |len: usize| {
+        (0..=total - len).map(|s| (s, seam(s, s + len))).fold((0, f32::INFINITY), |a, b| if b.1 < a.1 { b } else { a })
+    };
+    let (one, two) = (best(keys), best(2 * keys));
+    let (from, keys, cycles) =
+        if one.1 <= 1e-3 || one.1 <= two.1 { (one.0, keys, cycles) } else { (two.0, 2 * keys, 2.0 * cycles) };
     for r in &mut rotations {
+        r.drain(..from);
         r.truncate(keys + 1);
     }
+    root.drain(..from);
     root.truncate(keys + 1);
     for slot in &mut contacts {
+        slot.1.drain(..from);
         slot.1.truncate(keys + 1);
+    }
+    if from > 0 {
+        // The window starts where the creature stood then, facing the way it faced.
+        let at = root[0].with_y(0.0);
+        let f = rotations[0][0] * Vec3::Z;
+        let turn = Quat::from_rotation_y(-f.x.atan2(f.z));
+        for (q, t) in rotations[0].iter_mut().zip(&mut root) {
+            *q = (turn * *q).normalize();
+            *t = turn * (*t - at);
+        }
     }
     let mut clip = Clip {
         name: name.to_owned(),

@@ -378,8 +378,8 @@ impl Animator {
         if self.factors.0 != h {
             self.factors = (h, [0.25, 0.2, 0.08, 0.15, 0.1, 0.03, 0.15, 0.2].map(|tau| damped::follow_factor(h, tau)));
             for j in &mut self.joints {
-                if let JointMode::Damped { tau, .. } = j.mode {
-                    j.damp_factor = damped::follow_factor(h, tau);
+                if let JointMode::Damped { tau, max_lag } = j.mode {
+                    j.follow = damped::Follow::new(h, tau, max_lag);
                 }
             }
         }

@@ -531,10 +531,7 @@ impl GaitSet {
 /// the cycle, duties linearly.
 pub fn blend(from: &[Beat], to: &[Beat], t: f32, out: &mut [Beat]) {
     for ((o, a), b) in out.iter_mut().zip(from).zip(to) {
-        *o = Beat {
-            phase: (a.phase + wrap(b.phase - a.phase) * t).rem_euclid(1.0),
-            duty: a.duty + (b.duty - a.duty) * t,
-        };
+        *o = Beat { phase: frac(a.phase + wrap(b.phase - a.phase) * t), duty: a.duty + (b.duty - a.duty) * t };
     }
 }
 
@@ -542,9 +539,16 @@ pub fn blend(from: &[Beat], to: &[Beat], t: f32, out: &mut [Beat]) {
 /// cycle, at gait phase `phi`: 0 when it touches down.
 #[must_use]
 pub fn foot_phase(beat: Beat, rate: f32, phi: f32) -> f32 {
-    let phase = (rate * phi - beat.phase).rem_euclid(1.0);
-    // `rem_euclid` rounds a tiny negative up to 1.0.
-    if phase >= 1.0 { 0.0 } else { phase }
+    frac(rate * phi - beat.phase)
+}
+
+/// `x`'s place in its cycle, `[0, 1)`: `x.rem_euclid(1.0)` (the same value) without the
+/// software remainder it calls, and with a tiny negative, which rounds up to 1.0, taken as 0.
+#[inline]
+#[must_use]
+pub fn frac(x: f32) -> f32 {
+    let f = x - x.floor();
+    if f >= 1.0 { 0.0 } else { f }
 }
 
 /// Whether a foot with `beat`, making `rate` cycles per gait cycle, is planted at gait phase
@@ -557,6 +561,17 @@ pub fn planted_at(beat: Beat, rate: u8, phi: f32) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn frac_is_the_euclidean_remainder() {
+        for k in -4000..4000 {
+            let x = k as f32 * 0.01337 + 1e-3 * (k as f32).sin();
+            let (a, b) = (frac(x), x.rem_euclid(1.0));
+            assert!((0.0..1.0).contains(&a), "{x}: {a}");
+            assert!(a == b || (b == 1.0 && a == 0.0), "{x}: {a} against {b}");
+        }
+        assert_eq!(frac(-1e-9), 0.0);
+    }
 
     fn layout(steps: &[f32]) -> Vec<LegLayout> {
         let n = steps.len();

@@ -37,6 +37,7 @@ pub fn solve(root: Vec3, target: Vec3, upper: f32, lower: f32, pole: Vec3) -> (V
 /// never swings fast near full stretch (the singularity of two-bone IK). Targets within
 /// `soft · (upper + lower)` are reached exactly.
 #[must_use]
+#[inline]
 pub fn solve_soft(root: Vec3, target: Vec3, upper: f32, lower: f32, pole: Vec3, soft: f32) -> (Vec3, Vec3) {
     let max = upper + lower;
     let ds = soft.clamp(0.5, 1.0) * max;

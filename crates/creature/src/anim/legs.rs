@@ -4,13 +4,13 @@
 //! [`MAX_TICK_TURN`] in a tick. Inputs: the gait clock's beats, this tick's hips (from the
 //! forward pass) and the ground; outputs: the chains' local and world transforms, the feet.
 
-use glam::{Affine3A, Quat, Vec3};
+use glam::{Quat, Vec3};
 
 use super::animator::{BREATH_HZ, MAX_TICK_TURN, Pose};
 use super::feet::{Foot, FootInput};
 use super::gait::{self, Beat};
 use super::ik;
-use super::pass::Joint;
+use super::pass::{self, Joint};
 use super::rig::{LegRig, STAND_FOOT};
 use crate::creature::LimbKind;
 use crate::ground::Ground;
@@ -108,23 +108,26 @@ pub(crate) fn solve<G: Ground + ?Sized>(
     let mut out = LegsOutput::default();
     let h = inp.h;
     for (k, state) in legs.iter_mut().enumerate() {
-        let Leg { rig: leg, rest_now, rest_prev, .. } = *state;
+        // Borrowed field by field: a limb's rig is large, and copying it costs more than using it.
+        let Leg { rig, rest_now, rest_prev: prev_slot, hang, last, knee_turn } = state;
+        let leg: &LegRig = rig;
+        let rest_prev = *prev_slot;
         let hip = pose.world[leg.parent].transform_point3(pose.local[leg.upper].translation);
-        let mut rest = rest_now;
+        let mut rest = *rest_now;
         if leg.kind != LimbKind::Leg {
             rest.y = inp.body_y + leg.rest_tip.y;
         }
-        state.rest_prev = rest;
+        *prev_slot = rest;
         let target = match leg.kind {
             LimbKind::HangingLeg => {
                 // The damped foot rides along with the body (a flyer cruises at tens of body
                 // lengths a second) and lags only the body's bob and turns.
-                let p = state.hang + (rest - rest_prev);
+                let p = *hang + (rest - rest_prev);
                 let mut next = p + (rest.with_y(rest.y - inp.lower) - p) * inp.f_hang;
                 // Never into the ground: a standing flyer's feet rest on it.
                 let floor = height(ground, next.x, next.z, inp.body_y) + STAND_FOOT * (leg.l1 + leg.l2);
                 next.y = next.y.max(floor);
-                state.hang = next;
+                *hang = next;
                 next
             }
             LimbKind::Leg => {
@@ -181,16 +184,16 @@ pub(crate) fn solve<G: Ground + ?Sized>(
         let (mut knee, tip) = ik::solve_soft(hip, target, leg.l1, leg.l2, pole, 0.97);
         let mut tip = tip;
         if leg.kind == LimbKind::Leg {
-            (knee, tip) = knee_over_foot(hip, target, knee, tip, pole, &leg, ground, inp.body_y);
+            (knee, tip) = knee_over_foot(hip, target, knee, tip, pole, leg, ground, inp.body_y);
             let f = feet[leg.foot];
-            state.knee_turn = if f.stepping {
+            *knee_turn = if f.stepping {
                 // Where holding the foot lower is not enough (the foot held on the ground), a
                 // swinging leg's knee turns out to the side (at most 45°, at most 14° more a
                 // tick, the same way while it must) rather than under its foot; fading out
                 // over the last quarter of the swing, so the knee is back in its plane when
                 // the foot lands.
                 let most = KNEE_TURN * (4.0 * (1.0 - f.progress)).min(1.0);
-                let prefer = state.knee_turn;
+                let prefer = *knee_turn;
                 let turns = ((prefer - KNEE_TICK).clamp(-most, most), (prefer + KNEE_TICK).clamp(-most, most));
                 let floor = tip.y + 0.01 * (leg.l1 + leg.l2);
                 let (turned, turn) = ik::knee_above(hip, knee, tip, floor, turns, prefer);
@@ -200,8 +203,8 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                 0.0
             };
         }
-        let now = aim(pose, joints, &leg, knee, tip, inp.rot, state.last);
-        state.last = Some(now);
+        let now = aim(pose, joints, leg, hip, knee, tip, inp.rot, *last);
+        *last = Some(now);
         if leg.kind == LimbKind::Leg {
             let sign = if leg.foot.is_multiple_of(2) { 1.0 } else { -1.0 };
             out.lift_sum += sign * (tip.y - rest.y);
@@ -245,68 +248,85 @@ fn knee_over_foot<G: Ground + ?Sized>(
     (knee, tip)
 }
 
+/// The least rotation taking unit vector `from` to unit vector `to`. Unlike
+/// `Quat::from_rotation_arc`, which returns the identity for vectors under 7e-4 rad apart (a
+/// step of 0.7 mm at the end of a metre-long bone), it turns by however little they differ:
+/// a standing leg that breathes follows its solution exactly.
+#[inline]
+fn arc(from: Vec3, to: Vec3) -> Quat {
+    let d = from.dot(to);
+    if d < -0.9999 {
+        // Near half a turn the axis is ill-defined: glam picks one.
+        return Quat::from_rotation_arc(from, to);
+    }
+    let c = from.cross(to);
+    Quat::from_xyzw(c.x, c.y, c.z, 1.0 + d).normalize()
+}
+
 /// Rotates a two-bone chain so its knee and tip land where IK put them, and keeps the foot
 /// (or hand) level with the body's heading. With `last` (the chain's local rotations on the
 /// previous tick), no joint turns more than [`MAX_TICK_TURN`] from it: the chain lags its
 /// target by the rest for a tick (a landing near full stretch, where two-bone IK swings the
 /// knee fast). Returns the local rotations written.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn aim(
     pose: &mut Pose,
     joints: &[Joint],
     leg: &LegRig,
+    hip: Vec3,
     knee: Vec3,
     tip: Vec3,
     heading: Quat,
     last: Option<[Quat; 3]>,
 ) -> [Quat; 3] {
     // |dot| of unit quaternions is cos(angle / 2): compared first, so the usual tick takes no
-    // arc cosine.
+    // arc cosine. Returns the rotation and whether the limit held it back.
     let cos_half = (0.5 * MAX_TICK_TURN).cos();
     let limit = |i: usize, q: Quat| match last {
         Some(l) if l[i].dot(q).abs() < cos_half => {
             let a = l[i].angle_between(q);
-            l[i].slerp(q, MAX_TICK_TURN / a).normalize()
+            (l[i].slerp(q, MAX_TICK_TURN / a).normalize(), true)
         }
-        _ => q,
+        _ => (q, false),
     };
     // World rotations and positions are known here, so each joint's world matrix is built
     // directly rather than composed from its parent's (unit quaternions multiplied a few times
     // per tick, from rest each tick, need no renormalising).
-    let parent = pose.world[leg.parent];
     let prot = joints[leg.parent].rot;
-    let hip = parent.transform_point3(pose.local[leg.upper].translation);
     let w_upper_rest = prot * pose.local[leg.upper].rotation;
     // IK keeps bone lengths exactly, so dividing by them normalises.
     let d_rest = w_upper_rest * leg.dir_upper;
-    let q_upper = Quat::from_rotation_arc(d_rest, (knee - hip) / leg.l1) * w_upper_rest;
-    // Positions by forward kinematics from the (limited) local rotations, so the world
-    // matrices always agree with the locals that clips and engines replay.
-    let l_upper = limit(0, prot.inverse() * q_upper);
-    let (q_upper, knee) = if last.is_some() {
+    let q_upper = arc(d_rest, (knee - hip) / leg.l1) * w_upper_rest;
+    // A joint the limit held back is placed by forward kinematics from its (limited) local
+    // rotation, so the world matrices always agree with the locals that clips and engines
+    // replay; one it did not is where IK put it.
+    let (l_upper, held) = limit(0, prot.inverse() * q_upper);
+    let (q_upper, knee) = if held {
         let q = prot * l_upper;
         (q, hip + q * pose.local[leg.lower].translation)
     } else {
         (q_upper, knee)
     };
     pose.local[leg.upper].rotation = l_upper;
-    pose.world[leg.upper] = Affine3A::from_rotation_translation(q_upper, hip);
+    pose.world[leg.upper] = pass::rigid(q_upper, hip);
 
     let w_lower_rest = q_upper * pose.local[leg.lower].rotation;
     let d_rest = w_lower_rest * leg.dir_lower;
-    let q_lower = Quat::from_rotation_arc(d_rest, (tip - knee).normalize_or(d_rest)) * w_lower_rest;
-    let l_lower = limit(1, q_upper.inverse() * q_lower);
-    let (q_lower, tip) = if last.is_some() {
+    let q_lower = arc(d_rest, (tip - knee).normalize_or(d_rest)) * w_lower_rest;
+    let (l_lower, lower_held) = limit(1, q_upper.inverse() * q_lower);
+    let (q_lower, tip) = if held || lower_held {
         let q = q_upper * l_lower;
         (q, knee + q * pose.local[leg.tip].translation)
     } else {
         (q_lower, tip)
     };
     pose.local[leg.lower].rotation = l_lower;
-    pose.world[leg.lower] = Affine3A::from_rotation_translation(q_lower, knee);
+    pose.world[leg.lower] = pass::rigid(q_lower, knee);
 
-    let l_tip = limit(2, q_lower.inverse() * heading);
+    let (l_tip, tip_held) = limit(2, q_lower.inverse() * heading);
     pose.local[leg.tip].rotation = l_tip;
-    pose.world[leg.tip] = Affine3A::from_rotation_translation(q_lower * l_tip, tip);
+    let q_tip = if tip_held { q_lower * l_tip } else { heading };
+    pose.world[leg.tip] = pass::rigid(q_tip, tip);
     [l_upper, l_lower, l_tip]
 }
 
@@ -382,13 +402,13 @@ mod tests {
         // and tip.
         let target = leg.rest_tip + Vec3::new(0.0, 0.2 * leg.l2, 0.4 * leg.l1);
         let (knee, tip) = ik::solve_soft(hip, target, leg.l1, leg.l2, pole, 0.97);
-        let rest = aim(&mut pose, &joints, &leg, knee, tip, Quat::IDENTITY, None);
+        let rest = aim(&mut pose, &joints, &leg, hip, knee, tip, Quat::IDENTITY, None);
         assert!((Vec3::from(pose.world[leg.lower].translation) - knee).length() < 1e-4);
         assert!((Vec3::from(pose.world[leg.tip].translation) - tip).length() < 1e-4);
         // From there, a target far behind: no joint turns more than the tick's limit.
         let target = leg.rest_tip + Vec3::new(0.0, 0.0, -0.9 * (leg.l1 + leg.l2));
         let (knee, tip) = ik::solve_soft(hip, target, leg.l1, leg.l2, pole, 0.97);
-        let now = aim(&mut pose, &joints, &leg, knee, tip, Quat::IDENTITY, Some(rest));
+        let now = aim(&mut pose, &joints, &leg, hip, knee, tip, Quat::IDENTITY, Some(rest));
         for (a, b) in rest.iter().zip(&now) {
             assert!(a.angle_between(*b) <= MAX_TICK_TURN + 1e-3, "{}", a.angle_between(*b));
         }

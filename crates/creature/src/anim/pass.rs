@@ -4,7 +4,7 @@
 //! left for [`super::legs`]. Inputs: the joints' constants and damping state, the motions and
 //! the root transform; output: the pose's local and world transforms.
 
-use glam::{Affine3A, Quat};
+use glam::{Affine3A, Mat3A, Quat, Vec3, Vec3A};
 
 use super::animator::Pose;
 use super::damped;
@@ -21,12 +21,14 @@ pub(crate) struct Joint {
     /// Scratch: world rotation this tick (transforms are rigid, so this saves decomposing
     /// matrices).
     pub rot: Quat,
-    /// Damped joints: the lagging world rotation, and its follow factor for the current step.
+    /// Damped joints: the lagging world rotation, and how it follows for the current step.
     pub damp: Quat,
-    pub damp_factor: f32,
+    pub follow: damped::Follow,
     parent: u32,
     pub mode: JointMode,
     moves: JointMoves,
+    /// Whether any of the tick's motions can move it (most joints only follow their parent).
+    moved: bool,
 }
 
 impl Joint {
@@ -35,10 +37,11 @@ impl Joint {
             rest: r.rest,
             rot: Quat::IDENTITY,
             damp: Quat::IDENTITY,
-            damp_factor: 0.0,
+            follow: damped::Follow::with_factor(0.0, 0.0),
             parent: r.parent.unwrap_or(NO_PARENT),
             mode: r.mode,
             moves: r.moves,
+            moved: r.moves != JointMoves::default(),
         }
     }
 }
@@ -95,67 +98,134 @@ impl Motions<'_> {
 /// Writes every joint's local and world transform except IK chains' (see the
 /// [module](self)).
 pub(crate) fn forward(joints: &mut [Joint], m: &Motions, pose: &mut Pose) {
-    for i in 0..joints.len() {
-        let j = joints[i];
-        let mut local = j.rest;
-        if let Some(s) = m.spine.filter(|s| s.joint == i) {
-            local.translation.y += s.breath;
-            local.rotation *= Quat::from_rotation_z(s.roll) * Quat::from_rotation_x(s.pitch);
-        }
-        if let Some(w) = j.moves.wave {
-            let yaw = match m.wave {
-                Some((freq, amp)) => {
-                    let phase = std::f32::consts::TAU * freq * m.t - 0.9 * f32::from(w);
-                    amp * phase.sin()
-                }
-                None => m.swim_angles.get(usize::from(w)).copied().unwrap_or(0.0),
-            };
-            local.rotation *= Quat::from_rotation_y(yaw);
-        }
-        if let (Some(flap), Some(sign)) = (m.flap, j.moves.flap) {
-            // Sweep forward (about `y`), then flap up (about `z`).
-            if m.sweep != 0.0 {
-                local.rotation *= Quat::from_rotation_y(-sign * m.sweep);
-            }
-            local.rotation *= Quat::from_rotation_z(sign * flap);
-        }
-        if let (Some(q), true) = (m.bend, j.moves.bend) {
-            local.rotation *= q;
-        }
-        if let (Some(h), Some(k)) = (&m.head, j.moves.head) {
-            let (q, t) = h[usize::from(k)];
-            local.rotation *= q;
-            local.translation += t;
-        }
-        if i == 0 {
-            local = m.root;
-        }
-        let parent = (j.parent != NO_PARENT).then_some(j.parent as usize);
-        if let (JointMode::Damped { max_lag, .. }, Some(p)) = (j.mode, parent) {
+    // Turns shared by many joints are made once a tick: the wing roots' sweep (about `y`) then
+    // flap (about `z`), for the left side and the right.
+    let wings = m.flap.map(|flap| {
+        let side = |sign: f32| {
+            let q = Quat::from_rotation_z(sign * flap);
+            if m.sweep != 0.0 { Quat::from_rotation_y(-sign * m.sweep) * q } else { q }
+        };
+        [side(1.0), side(-1.0)]
+    });
+    let spine = m.spine.map_or(usize::MAX, |s| s.joint);
+    // Slices of the joints' length, so that indexing by the joint needs no bounds checks.
+    let n = joints.len();
+    let (locals, worlds) = (&mut pose.local[..n], &mut pose.world[..n]);
+    for i in 0..n {
+        // Fields read one by one: copying the whole joint costs more than the pass's maths.
+        let j = &joints[i];
+        let (parent, mode) = (j.parent, j.mode);
+        let local = if i == 0 {
+            m.root
+        } else if j.moved || i == spine {
+            moved_local(j.rest, i, &j.moves, m, wings.as_ref())
+        } else {
+            j.rest
+        };
+        let mut local = local;
+        let parent = (parent != NO_PARENT).then_some(parent as usize);
+        // A damped joint's world rotation is its lagging one; its local follows from it (both
+        // unit, from unit quaternions made fresh each tick, so neither drifts).
+        let mut lagging = None;
+        if let (JointMode::Damped { .. }, Some(p)) = (mode, parent) {
             let prot = joints[p].rot;
             let target = prot * local.rotation;
-            let s = damped::follow_by(j.damp, target, j.damp_factor, max_lag);
+            let s = joints[i].follow.step(joints[i].damp, target);
             joints[i].damp = s;
-            local.rotation = (prot.inverse() * s).normalize();
+            local.rotation = prot.inverse() * s;
+            lagging = Some(s);
         }
-        pose.local[i] = local;
-        if matches!(j.mode, JointMode::Ik) {
+        locals[i] = local;
+        if matches!(mode, JointMode::Ik) {
             continue;
         }
         // Rigid transforms compose as rotation and translation; one matrix per joint.
         let (r, t) = match parent {
-            Some(p) => (joints[p].rot * local.rotation, pose.world[p].transform_point3(local.translation)),
+            Some(p) => (
+                lagging.unwrap_or_else(|| joints[p].rot * local.rotation),
+                worlds[p].transform_point3(local.translation),
+            ),
             None => (local.rotation, local.translation),
         };
         joints[i].rot = r;
-        pose.world[i] = Affine3A::from_rotation_translation(r, t);
+        worlds[i] = rigid(r, t);
     }
+}
+
+/// The matrix of rotation `q` (a unit quaternion) then translation `t`, the same as
+/// `Affine3A::from_rotation_translation` but built with vector arithmetic, one column per
+/// step (Rodrigues: column `i` is `eᵢ + 2(aᵢ·a + w·(a × eᵢ) − |a|²·eᵢ)`, `a` the vector part):
+/// a tick builds one for every joint.
+#[inline]
+pub(crate) fn rigid(q: Quat, t: Vec3) -> Affine3A {
+    let a = Vec3A::from_vec4(q.into());
+    let a2 = a + a;
+    let wa = a2 * q.w;
+    let n = 1.0 - a.dot(a2);
+    Affine3A {
+        matrix3: Mat3A::from_cols(
+            a2 * a.x + Vec3A::new(n, wa.z, -wa.y),
+            a2 * a.y + Vec3A::new(-wa.z, n, wa.x),
+            a2 * a.z + Vec3A::new(wa.y, -wa.x, n),
+        ),
+        translation: t.into(),
+    }
+}
+
+/// Joint `i`'s local transform, `local` at rest, moved by this tick's motions; `wings` the
+/// wing roots' turns for the left and the right side.
+#[inline]
+fn moved_local(
+    mut local: Transform,
+    i: usize,
+    moves: &JointMoves,
+    m: &Motions,
+    wings: Option<&[Quat; 2]>,
+) -> Transform {
+    if let Some(s) = m.spine.filter(|s| s.joint == i) {
+        local.translation.y += s.breath;
+        local.rotation *= Quat::from_rotation_z(s.roll) * Quat::from_rotation_x(s.pitch);
+    }
+    if let Some(w) = moves.wave {
+        let yaw = match m.wave {
+            Some((freq, amp)) => {
+                let phase = std::f32::consts::TAU * freq * m.t - 0.9 * f32::from(w);
+                amp * phase.sin()
+            }
+            None => m.swim_angles.get(usize::from(w)).copied().unwrap_or(0.0),
+        };
+        local.rotation *= Quat::from_rotation_y(yaw);
+    }
+    if let (Some(q), Some(sign)) = (wings, moves.flap) {
+        local.rotation *= q[usize::from(sign < 0.0)];
+    }
+    if let (Some(q), true) = (m.bend, moves.bend) {
+        local.rotation *= q;
+    }
+    if let (Some(h), Some(k)) = (&m.head, moves.head) {
+        let (q, t) = h[usize::from(k)];
+        local.rotation *= q;
+        local.translation += t;
+    }
+    local
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::{Genome, Kind, build};
+
+    #[test]
+    fn rigid_matches_glam() {
+        for k in 0..500 {
+            let x = k as f32;
+            let axis = Vec3::new((0.37 * x).sin(), (0.71 * x).cos(), (1.3 * x).sin() + 0.1).normalize();
+            let q = Quat::from_axis_angle(axis, 6.0 * (0.17 * x).sin());
+            let t = Vec3::new(x, -2.0 * x, 0.5);
+            let (a, b) = (rigid(q, t), Affine3A::from_rotation_translation(q, t));
+            assert!(a.abs_diff_eq(b, 1e-6), "{a:?} {b:?}");
+        }
+    }
 
     /// With no motions and the root at rest, the pass gives the rest pose (IK chains aside).
     #[test]
@@ -170,7 +240,9 @@ mod tests {
                 // Damped joints start at their rest world rotation, as `Animator::reset` sets.
                 for (j, r) in joints.iter_mut().zip(&c.motion.rig.joints) {
                     j.damp = r.rest_rotation;
-                    j.damp_factor = 0.5;
+                    if let JointMode::Damped { max_lag, .. } = j.mode {
+                        j.follow = damped::Follow::with_factor(0.5, max_lag);
+                    }
                 }
                 forward(&mut joints, &m, &mut pose);
                 for (i, j) in joints.iter().enumerate() {
