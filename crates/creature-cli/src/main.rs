@@ -62,14 +62,15 @@ enum Command {
         file: PathBuf,
     },
     /// Run the believability checks over many seeds and print pass rates and worst offenders;
-    /// exits non-zero if any check falls short of 100%.
+    /// exits non-zero if any check falls short of 100%. With --variety, measure instead how
+    /// different the creatures look.
     Audit {
-        /// walking, flying or swimming.
-        #[arg(long, short, default_value = "walking")]
-        kind: Kind,
-        /// How many seeds.
-        #[arg(long, short = 'n', default_value_t = 1000)]
-        count: u64,
+        /// walking, flying or swimming [default: walking; with --variety, every kind].
+        #[arg(long, short)]
+        kind: Option<Kind>,
+        /// How many seeds [default: 1000; with --variety 500, at most 2000].
+        #[arg(long, short = 'n')]
+        count: Option<u64>,
         /// First seed.
         #[arg(long, default_value_t = 0)]
         start: u64,
@@ -80,6 +81,11 @@ enum Command {
         /// and check the motion (foot slide, gait, ground, reach).
         #[arg(long)]
         motion: bool,
+        /// Instead of the checks, print each kind's variety: the mean difference (1 - IoU) of
+        /// the side and the top silhouettes over every pair of seeds, each silhouette fitted to
+        /// its box (shape), then all at one scale (shape and size).
+        #[arg(long, conflicts_with_all = ["thesis", "motion"])]
+        variety: bool,
     },
     /// Draw a walker's footfall (Hildebrand) diagram as SVG: one row per foot, stance as bars
     /// over two gait cycles, measured from the animator, with the gait, Froude number, duty
@@ -330,7 +336,10 @@ fn run(cmd: Command) -> Result<(), Failure> {
             emit(&inspect_text(&file, &s))
         }
         Command::Batch { kind, count, start, out, style, encoding } => batch(kind, count, start, &out, style, encoding),
-        Command::Audit { kind, count, start, thesis, motion } => audit(kind, count, start, thesis, motion),
+        Command::Audit { kind, count, start, variety: true, .. } => audit_variety(kind, count.unwrap_or(500), start),
+        Command::Audit { kind, count, start, thesis, motion, variety: false } => {
+            audit(kind.unwrap_or(Kind::Walking), count.unwrap_or(1000), start, thesis, motion)
+        }
         Command::Bench { count } => bench(count),
         Command::Studio { port, host, open } => Ok(creature_studio::run(std::net::SocketAddr::new(host, port), open)?),
         Command::Breed { parents, count, seed, mutate, out, encoding } => {
@@ -613,6 +622,59 @@ fn audit(kind: Kind, count: u64, start: u64, thesis: bool, motion: bool) -> Resu
             _ => Err(format!("checks below 100%: {}", failing.join(", ")).into()),
         }
     }
+}
+
+/// Most seeds `audit --variety` compares: its time and memory grow with their square.
+const MAX_VARIETY_SEEDS: u64 = 2000;
+
+fn audit_variety(kind: Option<Kind>, count: u64, start: u64) -> Result<(), Failure> {
+    use creature::variety::{self, GRID};
+    use std::fmt::Write;
+    if !(2..=MAX_VARIETY_SEEDS).contains(&count) {
+        return Err(format!("--count with --variety must be between 2 and {MAX_VARIETY_SEEDS}, got {count}").into());
+    }
+    let last = last_seed(start, count)?;
+    let kinds = kind.map_or(Kind::ALL.to_vec(), |k| vec![k]);
+    let pairs = count * (count - 1) / 2;
+    let mut text = format!(
+        "variety: {count} seeds ({start} to {last}) per kind, {pairs} pairs, mean 1 - IoU of {GRID}x{GRID} silhouettes\n"
+    );
+    let _ = writeln!(text, "{:<10}{:<23}shape and size (one scale)", "", "shape (fitted)");
+    let _ = writeln!(
+        text,
+        "{:<9} {:>6} {:>6} {:>6}   {:>6} {:>6} {:>6}",
+        "kind", "side", "top", "mean", "side", "top", "mean"
+    );
+    let bar = progress(count * kinds.len() as u64, "creatures");
+    for kind in kinds {
+        // Only the geometry is kept: positions and triangles.
+        let meshes: Result<Vec<creature::Mesh>, String> = (0..count)
+            .into_par_iter()
+            .map(|i| {
+                let seed = start + i;
+                let c = creature::try_build(&Genome::sample(kind, seed)).map_err(|e| format!("seed {seed}: {e}"))?;
+                bar.inc(1);
+                Ok(creature::Mesh { positions: c.mesh.positions, triangles: c.mesh.triangles, ..Default::default() })
+            })
+            .collect();
+        let meshes = meshes.inspect_err(|_| bar.finish_and_clear())?;
+        let refs: Vec<&creature::Mesh> = meshes.iter().collect();
+        let m = variety::measure(&refs);
+        let (a, b) = (m.shape, m.sized);
+        let _ = writeln!(
+            text,
+            "{:<9} {:>6.4} {:>6.4} {:>6.4}   {:>6.4} {:>6.4} {:>6.4}",
+            kind.name(),
+            a.side,
+            a.top,
+            a.mean,
+            b.side,
+            b.top,
+            b.mean
+        );
+    }
+    bar.finish_and_clear();
+    emit(&text)
 }
 
 fn median(mut v: Vec<f64>) -> f64 {

@@ -205,6 +205,7 @@ fn a_full_disk_on_stdout_is_one_error_line_and_exit_1() {
         vec!["inspect", s(&glb)],
         vec!["new", "-s", "2", "-o", s(&d.join("b.glb"))],
         vec!["audit", "--count", "1"],
+        vec!["audit", "--variety", "--count", "2", "--kind", "swimming"],
         vec!["batch", "--count", "1", "--out", s(&d.join("herd"))],
     ] {
         let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
@@ -275,6 +276,40 @@ fn usage_errors_name_the_argument_on_one_line_with_exit_2() {
     let o = creature(&["new", "--help"]);
     assert_eq!(o.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&o.stdout).contains("--output"));
+}
+
+/// `audit --variety`: a header and one line per kind (or the one `--kind`), six fractions each
+/// (side, top and mean, fitted and at one scale), the mean that of side and top; the same seeds
+/// give the same figures; bad counts and the checks' flags are refused on one line.
+#[test]
+fn audit_variety_prints_a_line_per_kind_and_refuses_bad_counts() {
+    let o = creature(&["audit", "--variety", "-n", "20"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(text.starts_with("variety: 20 seeds (0 to 19) per kind, 190 pairs"), "{text}");
+    let row = |text: &str, kind: &str| -> Vec<f64> {
+        let line = text.lines().find(|l| l.starts_with(kind)).unwrap_or_else(|| panic!("no {kind} line: {text}"));
+        line.split_whitespace().skip(1).map(|x| x.parse().unwrap()).collect()
+    };
+    for kind in ["walking", "flying", "swimming"] {
+        let r = row(&text, kind);
+        assert_eq!(r.len(), 6, "{kind}: {r:?}");
+        assert!(r.iter().all(|&x| x > 0.0 && x < 1.0), "{kind}: {r:?}");
+        assert!((r[2] - 0.5 * (r[0] + r[1])).abs() <= 1e-4 && (r[5] - 0.5 * (r[3] + r[4])).abs() <= 1e-4, "{r:?}");
+    }
+    let one = creature(&["audit", "--variety", "-n", "20", "--kind", "flying"]);
+    assert!(one.status.success(), "{}", stderr(&one));
+    let one = String::from_utf8_lossy(&one.stdout).into_owned();
+    assert!(!one.contains("walking") && !one.contains("swimming"), "{one}");
+    assert_eq!(row(&one, "flying"), row(&text, "flying"));
+
+    for n in ["0", "1", "2001"] {
+        assert_bounded_error(&creature(&["audit", "--variety", "-n", n]), 1, "--count");
+    }
+    let max = u64::MAX.to_string();
+    assert_bounded_error(&creature(&["audit", "--variety", "--start", &max, "-n", "2"]), 1, "--start");
+    assert_bounded_error(&creature(&["audit", "--variety", "--motion"]), 2, "--motion");
+    assert_bounded_error(&creature(&["audit", "--variety", "--thesis"]), 2, "--thesis");
 }
 
 #[test]

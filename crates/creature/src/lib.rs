@@ -61,6 +61,7 @@ pub mod parts;
 pub mod quality;
 pub mod rig;
 pub mod text;
+pub mod variety;
 
 pub use anim::{Animator, Control, Pose};
 pub use body::BaseBody;
