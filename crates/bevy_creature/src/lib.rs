@@ -80,8 +80,8 @@ pub use creature;
 #[cfg(feature = "debug_draw")]
 pub use debug::{CreatureDebug, CreatureGizmos};
 pub use ground::{CreatureGround, HeightFieldGround, terrain_mesh};
-pub use mesh::{creature_mesh, inverse_bindposes};
-pub use spawn::{CreatureBuildError, CreatureGenome, CreatureJoint, CreatureRig, CreatureSocket};
+pub use mesh::{creature_mesh, creature_mesh_styled, inverse_bindposes};
+pub use spawn::{CreatureBuildError, CreatureGenome, CreatureJoint, CreatureRig, CreatureSocket, CreatureStyle};
 
 /// What a game needs in scope.
 pub mod prelude {
@@ -89,7 +89,7 @@ pub mod prelude {
     pub use crate::CreatureDebug;
     pub use crate::{
         CreatureAnimator, CreatureControl, CreatureGenome, CreatureGround, CreatureInterpolation, CreaturePlugin,
-        CreatureRig, CreatureSystems, HeightFieldGround,
+        CreatureRig, CreatureStyle, CreatureSystems, HeightFieldGround,
     };
     pub use creature::{Genome, Kind};
 }
@@ -130,7 +130,10 @@ impl Plugin for CreaturePlugin {
             .init_resource::<CreatureInterpolation>()
             .add_observer(spawn::build_creature)
             .add_observer(spawn::remove_creature)
-            .add_systems(PostUpdate, spawn::rebuild_changed.before(bevy::transform::TransformSystems::Propagate));
+            .add_systems(
+                PostUpdate,
+                (spawn::rebuild_changed, spawn::restyle).chain().before(bevy::transform::TransformSystems::Propagate),
+            );
         if self.tick {
             app.add_systems(FixedUpdate, animate::tick.in_set(CreatureSystems::Tick));
         }

@@ -1,10 +1,11 @@
-//! A creature's skin as a Bevy [`Mesh`]: low poly, one skinned mesh per creature.
+//! A creature's skin as a Bevy [`Mesh`]: one skinned mesh per creature, flat (low poly) or
+//! smooth shaded.
 
 use bevy::asset::RenderAssetUsages;
 use bevy::math::Mat4;
 use bevy::mesh::skinning::SkinnedMeshInverseBindposes;
 use bevy::mesh::{Indices, Mesh, PrimitiveTopology, VertexAttributeValues};
-use creature::Creature;
+use creature::{Creature, Style};
 
 /// The creature's skin, flat shaded: three vertices a triangle (unwelded) with the face's
 /// normal and palette colour (`ATTRIBUTE_COLOR`, linear RGB, alpha 1), and four joint
@@ -12,13 +13,22 @@ use creature::Creature;
 /// creature's skeleton. Positions are in model space at rest.
 #[must_use]
 pub fn creature_mesh(c: &Creature) -> Mesh {
+    creature_mesh_styled(c, Style::Lowpoly)
+}
+
+/// [`creature_mesh`] shaded in `style`: [`Style::Lowpoly`] gives every corner its face's
+/// normal, [`Style::Smooth`] the vertex's smooth normal except across creases (the normals a
+/// `.glb` exported with the same style has, see `Mesh::styled_corners`). Colours, skin and
+/// vertex order are the same in both.
+#[must_use]
+pub fn creature_mesh_styled(c: &Creature, style: Style) -> Mesh {
     let n = c.mesh.triangles.len() * 3;
     let mut positions = Vec::with_capacity(n);
     let mut normals = Vec::with_capacity(n);
     let mut colours = Vec::with_capacity(n);
     let mut joints = Vec::with_capacity(n);
     let mut weights = Vec::with_capacity(n);
-    for k in c.mesh.corners() {
+    for k in c.mesh.styled_corners(style) {
         positions.push(k.position.to_array());
         normals.push(k.normal.to_array());
         colours.push([k.colour[0], k.colour[1], k.colour[2], 1.0]);

@@ -9,11 +9,11 @@ use bevy::math::{Quat, Vec3};
 use bevy::mesh::skinning::{SkinnedMesh, SkinnedMeshInverseBindposes};
 use bevy::mesh::{Mesh, Mesh3d};
 use bevy::transform::components::Transform;
-use creature::{Animator, Creature, Genome, GenomeError, Kind, Pose};
+use creature::{Animator, Creature, Genome, GenomeError, Kind, Pose, Style};
 
 use crate::animate::{CreatureAnimator, CreatureControl};
 use crate::ground::CreatureGround;
-use crate::mesh::{creature_mesh, inverse_bindposes};
+use crate::mesh::{creature_mesh_styled, inverse_bindposes};
 
 /// The input of a creature: add it to an entity (with a [`Transform`] for where it starts and
 /// which way it faces) and the plugin builds the creature there, at once:
@@ -77,6 +77,26 @@ impl CreatureGenome {
 /// Why a [`CreatureGenome`] built no creature (an out-of-range genome inserted directly).
 #[derive(Component, Clone, Debug, PartialEq)]
 pub struct CreatureBuildError(pub GenomeError);
+
+/// How a creature's mesh is shaded: add it beside the [`CreatureGenome`] (the default, and a
+/// creature without one, is [`Style::Lowpoly`], flat facets). Changing it, or adding it to a
+/// creature that is there already, re-meshes the creature in `PostUpdate` (a new `Mesh3d`,
+/// the same skin, joints and animator); removing it leaves the mesh as it is.
+///
+/// ```
+/// # use bevy::prelude::*;
+/// # use bevy_creature::prelude::*;
+/// fn setup(mut commands: Commands) {
+///     commands.spawn((CreatureGenome::sample(Kind::Flying, 7), CreatureStyle(creature::Style::Smooth)));
+/// }
+/// # use bevy_creature::creature;
+/// ```
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CreatureStyle(pub Style);
+
+/// The style a creature's current mesh was made in.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct MeshedStyle(Style);
 
 /// The built creature and its entities: joints in skeleton order (named as the skeleton
 /// names them: `root`, `spine_00`, `leg0_upper_L`, …, each the child of its parent joint;
@@ -142,6 +162,7 @@ type Built = (
     Option<&'static CreatureRig>,
     Option<&'static CreatureAnimator>,
     Option<&'static Name>,
+    Option<&'static CreatureStyle>,
 );
 
 /// The creature's own entities below its joints.
@@ -177,6 +198,20 @@ pub(crate) fn rebuild_changed(changed: Query<Entity, Changed<CreatureGenome>>, m
     }
 }
 
+/// `PostUpdate`: re-meshes creatures whose [`CreatureStyle`] differs from their mesh's.
+pub(crate) fn restyle(
+    mut styled: Query<(&CreatureStyle, &CreatureRig, &mut Mesh3d, &mut MeshedStyle), Changed<CreatureStyle>>,
+    meshes: Option<ResMut<Assets<Mesh>>>,
+) {
+    let Some(mut meshes) = meshes else { return };
+    for (style, rig, mut mesh, mut meshed) in &mut styled {
+        if meshed.0 != style.0 {
+            mesh.0 = meshes.add(creature_mesh_styled(&rig.creature, style.0));
+            meshed.0 = style.0;
+        }
+    }
+}
+
 /// Observer: takes the creature apart when its [`CreatureGenome`] is removed.
 pub(crate) fn remove_creature(remove: On<Remove, CreatureGenome>, mut commands: Commands) {
     let e = remove.entity;
@@ -204,7 +239,7 @@ fn take_apart(world: &mut World, e: Entity) {
         root.despawn();
     }
     if let Ok(mut entity) = world.get_entity_mut(e) {
-        entity.remove::<(CreatureRig, CreatureAnimator, Mesh3d, SkinnedMesh)>();
+        entity.remove::<(CreatureRig, CreatureAnimator, Mesh3d, SkinnedMesh, MeshedStyle)>();
         #[cfg(feature = "pbr")]
         entity.remove::<(
             bevy::pbr::MeshMaterial3d<bevy::pbr::StandardMaterial>,
@@ -217,7 +252,8 @@ impl Builder<'_, '_> {
     /// Builds the creature of entity `e` from its genome, or rebuilds it if it has a creature
     /// of another genome.
     fn build(&mut self, e: Entity) {
-        let Ok((genome, start, old_rig, old_anim, name)) = self.genomes.get(e) else { return };
+        let Ok((genome, start, old_rig, old_anim, name, style)) = self.genomes.get(e) else { return };
+        let style = style.map_or(Style::default(), |s| s.0);
         if old_rig.is_some_and(|r| r.creature.genome == genome.0) {
             return;
         }
@@ -242,7 +278,7 @@ impl Builder<'_, '_> {
             old_rig.map(|r| r.joints.iter().chain(&r.sockets).copied().collect()).unwrap_or_default();
         let old_root = old_rig.and_then(|r| r.joints.first().copied());
         let keep_name = name.is_some_and(|n| old_kind.is_none_or(|k| n.as_str() != default_name(k)));
-        spawn_creature(self, e, c, position, yaw, keep_name);
+        spawn_creature(self, e, c, position, yaw, keep_name, style);
         // Carry what the game attached under the old joints and sockets over to the new ones.
         for part in old_parts {
             let Ok(children) = self.children.get(part) else { continue };
@@ -272,7 +308,15 @@ fn reattach(world: &mut World, e: Entity, child: Entity, name: Option<&str>) {
 
 /// Spawns creature `c`'s joints and sockets for entity `e` and gives `e` the creature's
 /// components, standing at `position` facing `yaw`.
-fn spawn_creature(b: &mut Builder, e: Entity, c: Arc<Creature>, position: Vec3, yaw: f32, keep_name: bool) {
+fn spawn_creature(
+    b: &mut Builder,
+    e: Entity,
+    c: Arc<Creature>,
+    position: Vec3,
+    yaw: f32,
+    keep_name: bool,
+    style: Style,
+) {
     let ground: &CreatureGround = &b.ground;
     let mut animator = Animator::new(&c, ground);
     animator.position = position.with_y(0.0);
@@ -322,9 +366,9 @@ fn spawn_creature(b: &mut Builder, e: Entity, c: Arc<Creature>, position: Vec3, 
         entity.insert(Name::new(default_name(c.kind())));
     }
     if let (Some(meshes), Some(binds)) = (b.meshes.as_mut(), b.binds.as_mut()) {
-        let mesh = meshes.add(creature_mesh(&c));
+        let mesh = meshes.add(creature_mesh_styled(&c, style));
         let skin = SkinnedMesh { inverse_bindposes: binds.add(inverse_bindposes(&c)), joints: joints.clone() };
-        entity.insert((Mesh3d(mesh), skin));
+        entity.insert((Mesh3d(mesh), skin, MeshedStyle(style)));
         #[cfg(feature = "pbr")]
         {
             entity.insert(bevy::camera::visibility::DynamicSkinnedMeshBounds);

@@ -540,3 +540,44 @@ fn creatures_walk_off_a_ground_with_no_answer_and_stay_finite_for_20_s() {
         }
     }
 }
+
+/// The normals of entity `e`'s mesh asset.
+fn mesh_normals(app: &App, e: Entity) -> Vec<[f32; 3]> {
+    let w = app.world();
+    let handle = &w.get::<Mesh3d>(e).expect("no Mesh3d").0;
+    let mesh = w.resource::<Assets<Mesh>>().get(handle).expect("mesh asset missing");
+    match mesh.attribute(Mesh::ATTRIBUTE_NORMAL) {
+        Some(bevy::mesh::VertexAttributeValues::Float32x3(n)) => n.clone(),
+        other => panic!("normals: {other:?}"),
+    }
+}
+
+#[test]
+fn style_chooses_the_shading_and_a_change_re_meshes_in_place() {
+    use bevy_creature::creature::Style;
+    let mut app = app(CreaturePlugin::default());
+    let genome = CreatureGenome::sample(Kind::Walking, 3);
+    let e = app.world_mut().spawn((genome, CreatureStyle(Style::Smooth))).id();
+    app.update();
+    let c = rig(&app, e).creature;
+    let want =
+        |style: Style| -> Vec<[f32; 3]> { c.mesh.styled_corners(style).iter().map(|k| k.normal.to_array()).collect() };
+    let (flat, smooth) = (want(Style::Lowpoly), want(Style::Smooth));
+    assert_ne!(flat, smooth, "the two styles shade differently");
+    assert_eq!(mesh_normals(&app, e), smooth, "spawned smooth");
+    let joints = rig(&app, e).joints;
+    let ticked = ticks(&app, e);
+    // A change of style re-meshes the creature and keeps everything else.
+    app.world_mut().get_mut::<CreatureStyle>(e).unwrap().0 = Style::Lowpoly;
+    app.update();
+    assert_eq!(mesh_normals(&app, e), flat, "re-meshed flat");
+    assert_eq!(rig(&app, e).joints, joints, "same joints");
+    assert!(ticks(&app, e) > ticked, "the same animator ticks on");
+    // Without a style, a creature is flat shaded.
+    let plain = spawn(&mut app, Kind::Walking, 3, Transform::default());
+    assert_eq!(mesh_normals(&app, plain), flat);
+    // Adding a style to a creature that is there already re-meshes it.
+    app.world_mut().entity_mut(plain).insert(CreatureStyle(Style::Smooth));
+    app.update();
+    assert_eq!(mesh_normals(&app, plain), smooth);
+}

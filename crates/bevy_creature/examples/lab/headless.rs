@@ -249,6 +249,10 @@ pub fn screenshot(
     ready(&mut app);
     let target = target(&mut app, size.0, size.1);
     let camera = spawn_camera(&mut app, &target, (0, 0, size.0, size.1), 0);
+    if kind == Kind::Swimming {
+        let c = bevy_creature::creature::build(&bevy_creature::creature::Genome::sample(kind, seed));
+        app.world_mut().entity_mut(camera).insert(scene::water_fog(&c));
+    }
     let subject = spawn_subject(&mut app, kind, seed, 0, Vec3::ZERO);
     let line = describe(&mut app, subject);
     label(&mut app, camera, line, (size.1 as f32 / 36.0).clamp(8.0, 24.0));

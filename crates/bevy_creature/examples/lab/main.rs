@@ -160,7 +160,7 @@ fn window(kind: Kind, seed: u64) {
                 ));
             },
         )
-        .add_systems(Startup, spawn_current)
+        .add_systems(PostStartup, spawn_current)
         .add_systems(Update, (keys, describe, orbit).chain())
         .run();
 }
@@ -172,6 +172,7 @@ fn spawn_current(
     lab: Res<Lab>,
     old: Query<(Entity, &Transform), With<Subject>>,
     water: Query<Entity, With<scene::Water>>,
+    cameras: Query<Entity, With<Camera3d>>,
     mut meshes: ResMut<Assets<Mesh>>,
     mut materials: ResMut<Assets<StandardMaterial>>,
 ) {
@@ -184,9 +185,15 @@ fn spawn_current(
         commands.entity(e).despawn();
     }
     let genome = CreatureGenome::sample(lab.kind, lab.seed);
+    for camera in &cameras {
+        commands.entity(camera).remove::<DistanceFog>();
+    }
     if lab.kind == Kind::Swimming {
         let c = bevy_creature::creature::build(&genome.0);
         scene::spawn_water(&mut commands, &mut meshes, &mut materials, &scene::terrain(), &c);
+        for camera in &cameras {
+            commands.entity(camera).insert(scene::water_fog(&c));
+        }
     }
     commands.spawn((genome, at, Subject { index: 0, seed: lab.seed }));
 }

@@ -1,7 +1,7 @@
 //! What the lab's window and its headless pictures share: terrain, light, framing, the
 //! creature it drives and the line that describes it.
 
-use bevy::light::CascadeShadowConfigBuilder;
+use bevy::light::{CascadeShadowConfigBuilder, NotShadowCaster, NotShadowReceiver};
 use bevy::prelude::*;
 use bevy_creature::creature::{Creature, Kind, LimbKind, Limbs};
 use bevy_creature::prelude::*;
@@ -68,7 +68,7 @@ pub fn spawn_water(
     let top = f.heights.iter().copied().fold(f32::MIN, f32::max);
     let size = (f.nx.max(f.nz) - 1) as f32 * f.cell;
     let surface = top + c.ride_height + 0.5 * c.body_length + 0.3;
-    let seabed = terrain_mesh(ground, [0.55, 0.49, 0.33], [0.74, 0.67, 0.47]);
+    let seabed = terrain_mesh(ground, [0.66, 0.60, 0.42], [0.86, 0.80, 0.60]);
     commands.spawn((
         Mesh3d(meshes.add(seabed)),
         MeshMaterial3d(materials.add(StandardMaterial { perceptual_roughness: 1.0, reflectance: 0.1, ..default() })),
@@ -76,20 +76,38 @@ pub fn spawn_water(
         Water,
         Name::new("seabed"),
     ));
+    // The surface, seen from below: a bright, unlit, translucent ceiling that neither shades
+    // the water under it (a blended plane casting the sun's shadow made the whole scene dark)
+    // nor takes shadows.
     commands.spawn((
         Mesh3d(meshes.add(Plane3d::default().mesh().size(size, size))),
         MeshMaterial3d(materials.add(StandardMaterial {
-            base_color: Color::srgba(0.16, 0.42, 0.58, 0.35),
+            base_color: Color::srgba(0.55, 0.86, 0.92, 0.45),
             alpha_mode: AlphaMode::Blend,
-            perceptual_roughness: 0.08,
+            unlit: true,
             double_sided: true,
             cull_mode: None,
+            fog_enabled: false,
             ..default()
         })),
         Transform::from_xyz(f.origin.0 + 0.5 * size, surface, f.origin.1 + 0.5 * size),
+        NotShadowCaster,
+        NotShadowReceiver,
         Water,
         Name::new("water surface"),
     ));
+}
+
+/// Underwater haze for a camera looking at swimmer `c`: blue-green, thickening with distance,
+/// so that the seabed fades into the water some twenty body lengths off, and glowing towards
+/// the sun.
+pub fn water_fog(c: &Creature) -> DistanceFog {
+    DistanceFog {
+        color: Color::srgb(0.16, 0.45, 0.54),
+        directional_light_color: Color::srgba(0.75, 0.92, 0.90, 0.35),
+        directional_light_exponent: 10.0,
+        falloff: FogFalloff::from_visibility((20.0 * c.body_length).clamp(6.0, 40.0)),
+    }
 }
 
 /// A sun from the upper left-front and soft sky light.
