@@ -6,7 +6,7 @@ use glam::{Affine3A, Vec2, Vec3};
 use crate::attach::walking::{Fixes, WalkInput, WalkPlan};
 use crate::attach::{MIN_KNEE_ALONG, Station, flying, swimming, unfolded_share};
 use crate::creature::{Limb, LimbKind, Part};
-use crate::limb_genes::{DorsalStyle, FlyGenes, Knee, PectoralStyle, SwimGenes, TailStyle, WalkGenes};
+use crate::limb_genes::{DorsalStyle, FlyGenes, Knee, PectoralStyle, SwimGenes, WalkGenes};
 use crate::parts::leg::{self, LegSpec, Tip};
 use crate::parts::wing::{self, WingSpec};
 use crate::parts::{PartMesh, fin};
@@ -445,15 +445,16 @@ pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
     }
     let t = &g.tail;
     let last = info.spine.len() - 1;
+    let (span, chord) = fin::tail_size(t.style);
     let spec = fin::FinSpec {
         prefix: "tailfin".into(),
         suffix: String::new(),
         parent: info.spine[last],
         root: info.tail_tip,
-        span: Vec3::NEG_Z * (0.26 * l * t.scale[0]),
-        chord: Vec3::Y * (0.14 * l * t.scale[2]),
+        span: Vec3::NEG_Z * (span * l * t.scale[0]),
+        chord: Vec3::Y * (chord * l * t.scale[2]),
         thickness: 0.015 * l * t.scale[1],
-        outline: fin::tail(t.style == TailStyle::Forked),
+        outline: fin::tail(t.style),
         bones: fin::TAIL_FIN_BONES,
     };
     add_fin(asm, &spec, LimbKind::TailFin, 0, None, last);

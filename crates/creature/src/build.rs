@@ -86,7 +86,12 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
 
     // 4.1.2: free-form deformation on a 3×3×11 lattice.
     let mut lattice = Lattice::around(&p, CREATURE_DEGREE);
-    ffd::shape_slices(&mut lattice, &g.ffd_x, &g.ffd_y, &g.ffd_z);
+    if kind == Kind::Swimming {
+        let (sx, sy, dz) = g.fish.profile_slices(&g.ffd_x, &g.ffd_y, &g.ffd_z);
+        ffd::shape_slices(&mut lattice, &sx, &sy, &dz);
+    } else {
+        ffd::shape_slices(&mut lattice, &g.ffd_x, &g.ffd_y, &g.ffd_z);
+    }
     for v in &mut p {
         *v = lattice.deform(*v);
     }
@@ -397,6 +402,31 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     let eyes = if kind.centre_rooted() {
         eyes
     } else {
+        let skin_at = |v: Vec3| skin::weigh(v, &rig.bones, falloff);
+        // A ridge, anal and pelvic fins first: they could hide the eyes too.
+        let end_of = |prefix: &str| {
+            asm.parts
+                .iter()
+                .filter(|p| p.name.starts_with(prefix))
+                .flat_map(|p| asm.positions[p.vertices.clone()].iter().map(|v| v.z))
+                .reduce(f32::min)
+        };
+        let (dorsal_end, pectoral_end) = (end_of("fin_dorsal"), end_of("fin_pectoral"));
+        let body = &asm.parts[0];
+        let fins_body = crate::fish::FishBody {
+            positions: &asm.positions[body.vertices.clone()],
+            triangles: &asm.triangles[body.triangles.clone()],
+            nose: asm.positions[head_vertex],
+            tail: asm.positions[tail_vertex],
+            length,
+            dorsal_end,
+            pectoral_end,
+        };
+        let extra = crate::fish::fins(&g.fish, &fins_body, &skin_at);
+        let sword = crate::fish::sword(&g.fish, &fins_body, rig.spine[0], colours.skin);
+        for (name, mesh) in extra {
+            asm.add_part(name, mesh, None);
+        }
         let (bp, bt) = (asm.positions.clone(), asm.triangles.clone());
         let body = &asm.parts[0];
         let fish = head::FishBody {
@@ -406,7 +436,6 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             length,
             occluders: (&bp, &bt),
         };
-        let skin_at = |v: Vec3| skin::weigh(v, &rig.bones, falloff);
         let mut fish_parts = Vec::new();
         let built = head::grow_fish(
             &g.head,
@@ -420,6 +449,10 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         );
         for (name, mesh) in fish_parts {
             asm.add_part(name, mesh, None);
+        }
+        // The sword after the head, so that the eyes are placed by the body and fins alone.
+        if let Some(mesh) = sword {
+            asm.add_part("sword".into(), mesh, None);
         }
         built.eyes
     };
@@ -565,7 +598,7 @@ fn swim_rig(c: &Creature) -> crate::anim::swim::SwimRig {
         let (lo, hi) = v.iter().fold((f32::MAX, f32::MIN), |(l, h), p| (l.min(p.y), h.max(p.y)));
         hi - lo
     });
-    let forked = matches!(&c.genome.limbs, Limbs::Swimming(s) if s.tail.style == crate::limb_genes::TailStyle::Forked);
+    let forked = matches!(&c.genome.limbs, Limbs::Swimming(s) if s.tail.style.forked());
     let mode = crate::anim::swim::SwimRig::mode_for(c.body_length, depth, forked);
     crate::anim::swim::SwimRig::new(mode, c.body_length, c.speed, &stations)
 }

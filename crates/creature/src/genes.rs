@@ -106,7 +106,8 @@ choice!(Knee: Forward = "forward", Backward = "backward", Sideways = "sideways")
 choice!(WingStyle: Butterfly = "butterfly", Fly = "fly", Bird = "bird");
 choice!(DorsalStyle: Shark = "shark", Sail = "sail");
 choice!(PectoralStyle: Blade = "blade", Paddle = "paddle");
-choice!(TailStyle: Forked = "forked", Fan = "fan");
+choice!(TailStyle: Forked = "forked", Fan = "fan", Lunate = "lunate", Truncate = "truncate", Pointed = "pointed");
+choice!(crate::fish::Profile: Fusiform = "fusiform", Deep = "deep", Slender = "slender");
 choice!(crate::accessories::BackStyle: None = "none", Plates = "plates", Spines = "spines", Sail = "sail",
     Shell = "shell");
 choice!(crate::accessories::TailTip: None = "none", Club = "club", Tuft = "tuft");
@@ -187,7 +188,7 @@ impl Gene<'_> {
 }
 
 /// Calls `f` with every gene of `g`, its path and its range, in a fixed order: bodies,
-/// weights, the lattice, the body genes, colours, stripes, gait, head, paint, accessories, then the limb plan.
+/// weights, the lattice, the body genes, colours, stripes, gait, head, paint, accessories, fish, then the limb plan.
 pub fn walk(g: &mut Genome, f: &mut dyn FnMut(&str, Gene<'_>)) {
     for (i, b) in g.bodies.iter_mut().enumerate() {
         f(&format!("bodies[{i}]"), Gene::Choice(b));
@@ -256,6 +257,21 @@ pub fn walk(g: &mut Genome, f: &mut dyn FnMut(&str, Gene<'_>)) {
     f("accessories.tint", Gene::Number(&mut a.tint, 0.0, 1.0));
     f("accessories.feet", Gene::Choice(&mut a.feet));
     f("accessories.toe_length", Gene::Number(&mut a.toe_length, 0.0, 1.0));
+    let fish = &mut g.fish;
+    f("fish.profile", Gene::Choice(&mut fish.profile));
+    for (name, v) in [
+        ("fish.profile_amount", &mut fish.profile_amount),
+        ("fish.ridge", &mut fish.ridge),
+        ("fish.ridge_height", &mut fish.ridge_height),
+        ("fish.anal", &mut fish.anal),
+        ("fish.anal_size", &mut fish.anal_size),
+        ("fish.pelvic", &mut fish.pelvic),
+        ("fish.pelvic_size", &mut fish.pelvic_size),
+        ("fish.sword", &mut fish.sword),
+        ("fish.sword_length", &mut fish.sword_length),
+    ] {
+        f(name, Gene::Number(v, 0.0, 1.0));
+    }
     walk_limbs(&mut g.limbs, f);
 }
 

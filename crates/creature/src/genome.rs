@@ -171,6 +171,9 @@ pub struct Genome {
     /// claws or hooves on the feet.
     #[serde(default)]
     pub accessories: crate::accessories::AccessoryGenes,
+    /// A swimmer's body profile and extra fins (other kinds ignore them).
+    #[serde(default)]
+    pub fish: crate::fish::FishGenes,
 }
 
 /// A gene out of range, or an input that cannot be read as a genome.
@@ -515,7 +518,7 @@ impl Genome {
         let accent_hue = if range((0.0, 1.0)) < 0.5 { hue + 0.5 } else { hue + range((-0.15, 0.15)) };
         let accent = hsv(accent_hue, range((0.5, 0.9)), range((0.2, 0.9)));
         let stripes = rng.random_range(0..=8u8);
-        let limbs = Limbs::sample(kind, &mut rng);
+        let mut limbs = Limbs::sample(kind, &mut rng);
         // Gait genes come from a stream of their own, so adding them changed no other gene.
         let mut gait_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(17) ^ 0x6761_6974);
         let gait = GaitGenes { hop: gait_rng.random(), bound: gait_rng.random(), lead: gait_rng.random() };
@@ -526,6 +529,13 @@ impl Genome {
         let paint = crate::paint::PaintGenes::sample(&mut paint_rng);
         let mut accessory_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(37) ^ 0x6163_6365);
         let accessories = crate::accessories::AccessoryGenes::sample(kind, &mut accessory_rng);
+        // The fish genes, and the tail fin's shape to suit them: the limb plan's own draw of
+        // the tail style (two shapes) is still made, so no later gene moves, and replaced.
+        let mut fish_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(41) ^ 0x6669_7368);
+        let (fish, tail_style) = crate::fish::FishGenes::sample(kind, &mut fish_rng);
+        if let Limbs::Swimming(s) = &mut limbs {
+            s.tail.style = tail_style;
+        }
 
         Genome {
             version: GENOME_VERSION,
@@ -549,6 +559,7 @@ impl Genome {
             head,
             paint,
             accessories,
+            fish,
         }
     }
 

@@ -51,6 +51,7 @@ pub mod body;
 pub mod build;
 pub mod creature;
 pub mod genes;
+pub mod fish;
 pub mod genome;
 pub mod geometry;
 pub mod ground;

@@ -115,14 +115,29 @@ pub enum PectoralStyle {
     Paddle,
 }
 
-/// Tail fin style.
+/// Tail (caudal) fin style.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TailStyle {
-    /// Two lobes, up and down.
+    /// Two lobes, up and down (herring, trout).
     Forked,
-    /// One rounded fan.
+    /// One rounded fan (goby, grouper).
     Fan,
+    /// A tall, thin crescent (tuna, swordfish).
+    Lunate,
+    /// A square-cut edge (carp, salmon parr).
+    Truncate,
+    /// A long point, continuing the body (eel, lungfish).
+    Pointed,
+}
+
+impl TailStyle {
+    /// Whether the fin has two high-aspect lobes, as fast cruisers' do (it lets a stout body
+    /// swim thunniform, [`crate::anim::swim::SwimRig::mode_for`]).
+    #[must_use]
+    pub fn forked(self) -> bool {
+        matches!(self, TailStyle::Forked | TailStyle::Lunate)
+    }
 }
 
 /// One fin (or pair of fins).

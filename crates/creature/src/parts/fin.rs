@@ -1,9 +1,10 @@
-//! Fins of swimmers: dorsal, pectoral and tail, two styles each. Bones run from the root on
+//! Fins of swimmers: dorsal and pectoral, two styles each, and the tail in five. Bones run from the root on
 //! the body to the far tip; fins have more, smaller bones than wings.
 
 use glam::{Affine3A, Vec2, Vec3};
 
 use super::{Outline, PartMesh, along_chain};
+use crate::limb_genes::TailStyle;
 use crate::rig::Skeleton;
 
 /// Bones of a dorsal or pectoral fin.
@@ -63,12 +64,13 @@ pub fn pectoral(blade: bool) -> Outline {
     }
 }
 
-/// Tail fin: two lobes (`forked`) or a rounded fan; span runs back from the tail tip, chord up.
+/// Tail fin of a style; span runs back from the tail tip, chord up (`v` in `[-1, 1]` of the
+/// chord each way).
 #[must_use]
-pub fn tail(forked: bool) -> Outline {
-    if forked {
-        Outline {
-            points: vec![
+pub fn tail(style: TailStyle) -> Outline {
+    let (points, hub) = match style {
+        TailStyle::Forked => (
+            vec![
                 p(-0.1, 0.15),
                 p(0.55, 0.5),
                 p(1.0, 0.95),
@@ -79,21 +81,50 @@ pub fn tail(forked: bool) -> Outline {
                 p(0.55, -0.5),
                 p(-0.1, -0.15),
             ],
-            hub: p(0.2, 0.0),
-        }
-    } else {
-        Outline {
-            points: vec![
-                p(-0.1, 0.15),
-                p(0.5, 0.45),
-                p(0.9, 0.55),
-                p(1.0, 0.0),
-                p(0.9, -0.55),
-                p(0.5, -0.45),
-                p(-0.1, -0.15),
+            p(0.2, 0.0),
+        ),
+        TailStyle::Fan => (
+            vec![p(-0.1, 0.15), p(0.5, 0.45), p(0.9, 0.55), p(1.0, 0.0), p(0.9, -0.55), p(0.5, -0.45), p(-0.1, -0.15)],
+            p(0.3, 0.0),
+        ),
+        // Thin horns swept back from a narrow stalk.
+        TailStyle::Lunate => (
+            vec![
+                p(-0.1, 0.12),
+                p(0.45, 0.45),
+                p(0.85, 0.95),
+                p(1.0, 1.0),
+                p(0.72, 0.45),
+                p(0.52, 0.0),
+                p(0.72, -0.45),
+                p(1.0, -1.0),
+                p(0.85, -0.95),
+                p(0.45, -0.45),
+                p(-0.1, -0.12),
             ],
-            hub: p(0.3, 0.0),
-        }
+            p(0.2, 0.0),
+        ),
+        TailStyle::Truncate => (
+            vec![p(-0.1, 0.15), p(0.45, 0.45), p(1.0, 0.6), p(0.95, 0.0), p(1.0, -0.6), p(0.45, -0.45), p(-0.1, -0.15)],
+            p(0.3, 0.0),
+        ),
+        // A long spearhead that narrows the body's line to a point.
+        TailStyle::Pointed => (
+            vec![p(-0.1, 0.22), p(0.35, 0.38), p(0.75, 0.22), p(1.0, 0.0), p(0.75, -0.22), p(0.35, -0.38), p(-0.1, -0.22)],
+            p(0.3, 0.0),
+        ),
+    };
+    Outline { points, hub }
+}
+
+/// Tail fin `(span, chord)` per body length for a style, before the fin's scale genes.
+#[must_use]
+pub fn tail_size(style: TailStyle) -> (f32, f32) {
+    match style {
+        TailStyle::Forked | TailStyle::Fan => (0.26, 0.14),
+        TailStyle::Lunate => (0.22, 0.2),
+        TailStyle::Truncate => (0.22, 0.15),
+        TailStyle::Pointed => (0.34, 0.16),
     }
 }
 

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 use creature::accessories::{AccessoryGenes, BackStyle, FootStyle, TailTip};
+use creature::fish::{FishGenes, Profile};
 use creature::genome::GaitGenes;
 use creature::limb_genes::{
     DorsalStyle, Fin, FlyGenes, Knee, LegGenes, PectoralStyle, SwimGenes, TailStyle, WalkGenes, WingStyle,
@@ -78,7 +79,7 @@ pub fn limbs(kind: Kind) -> BoxedStrategy<Limbs> {
         Kind::Swimming => (
             proptest::collection::vec(fin(vec![DorsalStyle::Shark, DorsalStyle::Sail]), 0..=3),
             proptest::collection::vec(fin(vec![PectoralStyle::Blade, PectoralStyle::Paddle]), 0..=3),
-            fin(vec![TailStyle::Forked, TailStyle::Fan]),
+            fin(vec![TailStyle::Forked, TailStyle::Fan, TailStyle::Lunate, TailStyle::Truncate, TailStyle::Pointed]),
         )
             .prop_map(|(dorsal, pectoral, tail)| Limbs::Swimming(SwimGenes { dorsal, pectoral, tail }))
             .boxed(),
@@ -125,6 +126,24 @@ fn accessories() -> BoxedStrategy<AccessoryGenes> {
         .boxed()
 }
 
+/// Fish genes, every one over its accepted range (whatever the kind).
+fn fish() -> BoxedStrategy<FishGenes> {
+    (select(vec![Profile::Fusiform, Profile::Deep, Profile::Slender]), proptest::array::uniform9(gene(0.0, 1.0)))
+        .prop_map(|(profile, u)| FishGenes {
+            profile,
+            profile_amount: u[0],
+            ridge: u[1],
+            ridge_height: u[2],
+            anal: u[3],
+            anal_size: u[4],
+            pelvic: u[5],
+            pelvic_size: u[6],
+            sword: u[7],
+            sword_length: u[8],
+        })
+        .boxed()
+}
+
 /// A genome of `kind` drawn from the whole accepted space.
 pub fn genome_of(kind: Kind) -> BoxedStrategy<Genome> {
     let body = (
@@ -146,6 +165,7 @@ pub fn genome_of(kind: Kind) -> BoxedStrategy<Genome> {
         head(),
         (gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0)),
         accessories(),
+        fish(),
     )
         .boxed();
     (body, rest)
@@ -160,6 +180,7 @@ pub fn genome_of(kind: Kind) -> BoxedStrategy<Genome> {
                     head,
                     (countershade, spots, bands, mottle, offset),
                     accessories,
+                    fish,
                 ),
             )| Genome {
                 version: creature::genome::GENOME_VERSION,
@@ -183,6 +204,7 @@ pub fn genome_of(kind: Kind) -> BoxedStrategy<Genome> {
                 head,
                 paint: PaintGenes { countershade, spots, bands, mottle, offset },
                 accessories,
+                fish,
             },
         )
         .boxed()
