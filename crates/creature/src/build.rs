@@ -404,14 +404,18 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     } else {
         let skin_at = |v: Vec3| skin::weigh(v, &rig.bones, falloff);
         // A ridge, anal and pelvic fins first: they could hide the eyes too.
-        let end_of = |prefix: &str| {
+        let z_ranges = |prefix: &str| -> Vec<(f32, f32)> {
             asm.parts
                 .iter()
                 .filter(|p| p.name.starts_with(prefix))
-                .flat_map(|p| asm.positions[p.vertices.clone()].iter().map(|v| v.z))
-                .reduce(f32::min)
+                .map(|p| {
+                    let z = asm.positions[p.vertices.clone()].iter().map(|v| v.z);
+                    (z.clone().fold(f32::MAX, f32::min), z.fold(f32::MIN, f32::max))
+                })
+                .collect()
         };
-        let (dorsal_end, pectoral_end) = (end_of("fin_dorsal"), end_of("fin_pectoral"));
+        let dorsal = z_ranges("fin_dorsal");
+        let pectoral_end = z_ranges("fin_pectoral").iter().map(|r| r.0).reduce(f32::min);
         let body = &asm.parts[0];
         let fins_body = crate::fish::FishBody {
             positions: &asm.positions[body.vertices.clone()],
@@ -419,7 +423,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             nose: asm.positions[head_vertex],
             tail: asm.positions[tail_vertex],
             length,
-            dorsal_end,
+            dorsal,
             pectoral_end,
         };
         let extra = crate::fish::fins(&g.fish, &fins_body, &skin_at);

@@ -183,8 +183,8 @@ pub struct FishBody<'a> {
     pub tail: Vec3,
     /// Body length.
     pub length: f32,
-    /// The back end (smallest `z`) of the dorsal fins, if any.
-    pub dorsal_end: Option<f32>,
+    /// The `(back, front)` ends in `z` of each dorsal fin.
+    pub dorsal: Vec<(f32, f32)>,
     /// The back end of the pectoral fins, if any.
     pub pectoral_end: Option<f32>,
 }
@@ -196,10 +196,11 @@ impl FishBody<'_> {
         crate::geometry::ray_mesh(from, dir, self.positions, self.triangles).map(|(t, _)| from + dir * t)
     }
 
-    /// The height of the top (`up`) or bottom surface on the mid-line at `z`.
+    /// The height of the top (`up`) or bottom surface by the mid-line at `z` (just off it: a
+    /// ray along the mirror plane runs down the seam's edges, where it can miss both sides).
     fn surface_y(&self, z: f32, up: bool) -> Option<f32> {
         let dir = if up { Vec3::NEG_Y } else { Vec3::Y };
-        self.hit(Vec3::new(0.0, self.spine_y(z), z), dir).map(|p| p.y)
+        self.hit(Vec3::new(0.003 * self.length, self.spine_y(z), z), dir).map(|p| p.y)
     }
 
     /// The spine's height at `z` (it runs straight from nose to tail).
@@ -261,10 +262,10 @@ pub fn fins(g: &FishGenes, body: &FishBody, skin_at: &dyn Fn(Vec3) -> Skin) -> V
     let l = body.length;
     let mut out = Vec::new();
     let bump = |s: f32| (std::f32::consts::PI * s).sin().max(0.0);
-    // The ridge: behind the dorsal fins (or from a third of the way back) to the tail's root.
+    // The ridge: along the longest stretch of the back, from a third of the way back to the
+    // tail's root, that no dorsal fin stands on.
     if g.ridge > RIDGE_FROM {
-        let z0 = body.dorsal_end.map_or(body.z_at(0.35), |e| e - 0.03 * l).min(body.z_at(0.3));
-        let z1 = body.z_at(0.93);
+        let (z0, z1) = longest_gap(body.z_at(0.3), body.z_at(0.93), &body.dorsal, 0.03 * l);
         let h = (0.03 + 0.05 * g.ridge_height) * l;
         if z0 - z1 > 0.15 * l
             && let Some(m) =
@@ -304,6 +305,26 @@ pub fn fins(g: &FishGenes, body: &FishBody, skin_at: &dyn Fn(Vec3) -> Skin) -> V
     out
 }
 
+/// The longest stretch of `front..back` (`front > back`) clear of every `(back, front)` range
+/// in `taken` by `gap`, as `(front, back)`.
+fn longest_gap(front: f32, back: f32, taken: &[(f32, f32)], gap: f32) -> (f32, f32) {
+    let mut taken: Vec<(f32, f32)> = taken.iter().map(|&(b, f)| (b - gap, f + gap)).collect();
+    taken.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let mut best = (front, front);
+    let mut at = front;
+    for (b, f) in taken.into_iter().chain(std::iter::once((f32::MIN, back))) {
+        let end = f.max(back);
+        if at - end > best.0 - best.1 {
+            best = (at, end);
+        }
+        at = at.min(b);
+        if at <= back {
+            break;
+        }
+    }
+    best
+}
+
 fn pelvic_outline() -> Outline {
     let p = Vec2::new;
     Outline {
@@ -326,7 +347,7 @@ pub fn sword(g: &FishGenes, body: &FishBody, joint: usize, colour: [f32; 3]) -> 
     let half_h = 0.5 * (top - bottom).max(1e-4);
     let y = body.nose.y + 0.25 * half_h;
     let reach = (0.15 + 0.25 * g.sword_length) * l;
-    let (a0, b0) = (0.3 * half_h, 0.16 * half_h);
+    let (a0, b0) = (0.32 * half_h, 0.2 * half_h);
     const RING: usize = 8;
     let rings: Vec<Vec<Vec3>> = (0..5)
         .map(|i| {
@@ -350,6 +371,17 @@ pub fn sword(g: &FishGenes, body: &FishBody, joint: usize, colour: [f32; 3]) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_ridge_takes_the_longest_stretch_clear_of_dorsal_fins() {
+        assert_eq!(longest_gap(1.0, 0.0, &[], 0.0), (1.0, 0.0));
+        // A fin over 0.6..0.8: the stretch behind it is longer than the one ahead.
+        assert_eq!(longest_gap(1.0, 0.0, &[(0.6, 0.8)], 0.0), (0.6, 0.0));
+        // Fins over 0.1..0.3 and 0.5..0.9: the gap between them.
+        assert_eq!(longest_gap(1.0, 0.0, &[(0.5, 0.9), (0.1, 0.3)], 0.0), (0.5, 0.3));
+        // A fin past the front end leaves the stretch behind it.
+        assert_eq!(longest_gap(1.0, 0.0, &[(0.7, 1.2)], 0.0), (0.7, 0.0));
+    }
 
     #[test]
     fn the_default_leaves_the_body_as_it_was_and_profiles_stay_in_range() {
