@@ -1,6 +1,6 @@
 //! Fish looks: genes that make swimmers differ in outline the way real fish do — a deep
-//! (angelfish), slender (eel) or streamlined (tuna) body, a long soft fin along the back behind
-//! the dorsal fins, an anal fin under the tail, a pair of pelvic fins under the belly and a
+//! (angelfish), slender (eel) or streamlined (tuna) body, a long soft fin along the back clear
+//! of the dorsal fins, an anal fin under the tail, a pair of pelvic fins under the belly and a
 //! billfish's sword ahead of the mouth. The tail fin's five shapes are a limb gene
 //! ([`crate::limb_genes::TailStyle`]); [`FishGenes::sample`] picks them too, to suit the body.
 //!
@@ -40,8 +40,8 @@ pub struct FishGenes {
     pub profile: Profile,
     /// How strongly the profile reshapes the body: 0 not at all.
     pub profile_amount: f32,
-    /// A long soft fin along the back, from behind the dorsal fins to the tail, above
-    /// [`RIDGE_FROM`].
+    /// A long, low soft fin along the back, on the longest stretch between a third of the
+    /// way back and the tail that no dorsal fin stands on, above [`RIDGE_FROM`].
     pub ridge: f32,
     /// Its height.
     pub ridge_height: f32,
@@ -147,16 +147,21 @@ impl FishGenes {
         let clamp = |v: f32| v.clamp(FFD_RANGE.0, FFD_RANGE.1);
         // 0 at the tail and head slices, 1 in the middle.
         let mid = |k: usize| (std::f32::consts::PI * k as f32 / (FFD_SLICES - 1) as f32).sin().max(0.0);
-        let (fx, fy, fz): (Box<dyn Fn(usize) -> f32>, Box<dyn Fn(usize) -> f32>, f32) = match self.profile {
-            Profile::Fusiform => (
-                Box::new(move |k| 1.0 - 0.25 * a * (1.0 - mid(k))),
-                Box::new(move |k| 1.0 - 0.35 * a * (1.0 - mid(k))),
-                1.0 + 0.1 * a,
-            ),
-            Profile::Deep => {
-                (Box::new(move |_| 1.0 - 0.15 * a), Box::new(move |k| 1.0 + 0.75 * a * mid(k).powf(1.5)), 1.0 - 0.3 * a)
-            }
-            Profile::Slender => (Box::new(move |_| 1.0 - 0.2 * a), Box::new(move |_| 1.0 - 0.45 * a), 1.0 + 0.55 * a),
+        // Sideways and vertical factors of slice `k`, and the spacing factor.
+        let fx = |k: usize| match self.profile {
+            Profile::Fusiform => 1.0 - 0.25 * a * (1.0 - mid(k)),
+            Profile::Deep => 1.0 - 0.15 * a,
+            Profile::Slender => 1.0 - 0.2 * a,
+        };
+        let fy = |k: usize| match self.profile {
+            Profile::Fusiform => 1.0 - 0.35 * a * (1.0 - mid(k)),
+            Profile::Deep => 1.0 + 0.75 * a * mid(k).powf(1.5),
+            Profile::Slender => 1.0 - 0.45 * a,
+        };
+        let fz = match self.profile {
+            Profile::Fusiform => 1.0 + 0.1 * a,
+            Profile::Deep => 1.0 - 0.3 * a,
+            Profile::Slender => 1.0 + 0.55 * a,
         };
         (
             std::array::from_fn(|k| clamp(sx[k] * fx(k))),
@@ -371,6 +376,96 @@ pub fn sword(g: &FishGenes, body: &FishBody, joint: usize, colour: [f32; 3]) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{Genome, Limbs};
+
+    /// A swimmer with every extra fin and the sword, and no dorsal or pectoral fins to take their room.
+    fn dressed(seed: u64) -> Genome {
+        let mut g = Genome::sample(Kind::Swimming, seed);
+        g.fish = FishGenes { ridge: 1.0, anal: 1.0, pelvic: 1.0, sword: 1.0, ..g.fish };
+        if let Limbs::Swimming(s) = &mut g.limbs {
+            s.dorsal.clear();
+            s.pectoral.clear();
+        }
+        g
+    }
+
+    #[test]
+    fn fish_genes_default_for_older_files_and_vary_over_seeds() {
+        let g = Genome::sample(Kind::Swimming, 21);
+        let mut v: serde_json::Value = serde_json::from_str(&g.to_json()).unwrap();
+        v.as_object_mut().unwrap().remove("fish");
+        let old = Genome::from_json(&v.to_string()).unwrap();
+        assert_eq!(old.fish, FishGenes::default());
+        assert_eq!(Genome { fish: g.fish, ..old }, g, "nothing else differs");
+        let mut bad = g.clone();
+        bad.fish.sword = 1.5;
+        assert!(bad.validate().unwrap_err().to_string().contains("`fish.sword`"));
+        // Every profile and every tail shape turns up; other kinds keep the default.
+        let (mut profiles, mut tails) = (Vec::new(), Vec::new());
+        for seed in 0..200 {
+            let g = Genome::sample(Kind::Swimming, seed);
+            profiles.push(g.fish.profile);
+            if let Limbs::Swimming(s) = &g.limbs {
+                tails.push(s.tail.style);
+            }
+            assert_eq!(Genome::sample(Kind::Walking, seed).fish, FishGenes::default());
+        }
+        for p in [Profile::Fusiform, Profile::Deep, Profile::Slender] {
+            assert!(profiles.contains(&p), "{p:?}");
+        }
+        use TailStyle::*;
+        for t in [Forked, Fan, Lunate, Truncate, Pointed] {
+            assert!(tails.contains(&t), "{t:?}");
+        }
+    }
+
+    #[test]
+    fn extra_fins_ride_with_the_body_and_the_sword_with_the_head() {
+        for seed in 0..6 {
+            let c = crate::build(&dressed(seed));
+            let nose = c.mesh.positions[c.head_vertex];
+            for name in PART_NAMES {
+                let part = c.part(name).unwrap_or_else(|| panic!("seed {seed}: no {name}"));
+                for v in part.vertices.clone() {
+                    let (j, w) = (c.mesh.joints[v], c.mesh.weights[v]);
+                    assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-4, "seed {seed} {name}: weights {w:?}");
+                    for (k, &x) in w.iter().enumerate() {
+                        if x > 0.0 {
+                            let joint = usize::from(j[k]);
+                            assert!(c.spine.contains(&joint), "seed {seed} {name}: on joint {joint}, not the spine");
+                            if name == "sword" {
+                                assert_eq!(joint, c.spine[0], "the sword is rigid on the head");
+                            }
+                        }
+                    }
+                }
+            }
+            let sword = c.part("sword").unwrap();
+            let tip = c.mesh.positions[sword.vertices.clone()].iter().map(|p| p.z).fold(f32::MIN, f32::max);
+            assert!(tip - nose.z > 0.1 * c.body_length, "seed {seed}: the sword reaches {}", tip - nose.z);
+            let anal = c.part("fin_anal").unwrap();
+            let low = c.mesh.positions[anal.vertices.clone()].iter().map(|p| p.y).fold(f32::MAX, f32::min);
+            assert!(low < nose.y, "seed {seed}: the anal fin hangs below the spine");
+            for check in crate::quality::audit(&c) {
+                assert!(check.passed(), "seed {seed}: {check:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn deep_bodies_are_deeper_for_their_length_than_slender_ones() {
+        let fineness = |profile| {
+            let mut g = Genome::sample(Kind::Swimming, 3);
+            g.fish = FishGenes { profile, profile_amount: 1.0, ..FishGenes::default() };
+            let c = crate::build(&g);
+            let body = c.part("body").unwrap();
+            let v = &c.mesh.positions[body.vertices.clone()];
+            let (lo, hi) = v.iter().fold((f32::MAX, f32::MIN), |(l, h), p| (l.min(p.y), h.max(p.y)));
+            c.body_length / (hi - lo)
+        };
+        let (deep, plain, slender) = (fineness(Profile::Deep), fineness(Profile::Fusiform), fineness(Profile::Slender));
+        assert!(deep < plain && plain < slender, "length over depth: deep {deep}, fusiform {plain}, slender {slender}");
+    }
 
     #[test]
     fn the_ridge_takes_the_longest_stretch_clear_of_dorsal_fins() {
