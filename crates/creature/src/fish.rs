@@ -97,6 +97,12 @@ fn pick<T: Copy>(x: f32, odds: &[(f32, T)]) -> T {
 }
 
 impl FishGenes {
+    /// Whether these are [`FishGenes::default`].
+    #[must_use]
+    pub fn is_default(&self) -> bool {
+        *self == FishGenes::default()
+    }
+
     /// Draws fish genes from `rng` (swimmers; other kinds get the default), and the tail
     /// fin's shape to suit the profile: eels mostly pointed tails, deep bodies rounded and
     /// square ones, spindles forked and crescent ones.
