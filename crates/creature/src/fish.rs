@@ -97,12 +97,6 @@ fn pick<T: Copy>(x: f32, odds: &[(f32, T)]) -> T {
 }
 
 impl FishGenes {
-    /// Whether these are [`FishGenes::default`].
-    #[must_use]
-    pub fn is_default(&self) -> bool {
-        *self == FishGenes::default()
-    }
-
     /// Draws fish genes from `rng` (swimmers; other kinds get the default), and the tail
     /// fin's shape to suit the profile: eels mostly pointed tails, deep bodies rounded and
     /// square ones, spindles forked and crescent ones.
@@ -123,7 +117,9 @@ impl FishGenes {
         };
         use TailStyle::{Fan, Forked, Lunate, Pointed, Truncate};
         let tail = match profile {
-            Profile::Fusiform => pick(u(), &[(0.3, Forked), (0.3, Lunate), (0.15, Truncate), (0.15, Fan), (0.1, Pointed)]),
+            Profile::Fusiform => {
+                pick(u(), &[(0.3, Forked), (0.3, Lunate), (0.15, Truncate), (0.15, Fan), (0.1, Pointed)])
+            }
             Profile::Deep => pick(u(), &[(0.2, Forked), (0.15, Lunate), (0.3, Truncate), (0.35, Fan)]),
             Profile::Slender => pick(u(), &[(0.45, Pointed), (0.2, Fan), (0.15, Truncate), (0.2, Forked)]),
         };
@@ -251,7 +247,12 @@ fn median_fin(
         let tip = Vec3::new(0.0, root + sign * h, z - rake * h);
         let base = Vec3::new(0.0, root, z);
         let half = 0.5 * thickness * (1.0 - 0.5 * s);
-        rings.push(vec![base + Vec3::X * half, tip + Vec3::X * (0.4 * half), tip - Vec3::X * (0.4 * half), base - Vec3::X * half]);
+        rings.push(vec![
+            base + Vec3::X * half,
+            tip + Vec3::X * (0.4 * half),
+            tip - Vec3::X * (0.4 * half),
+            base - Vec3::X * half,
+        ]);
     }
     let mut m = PartMesh::default();
     let front = 0.5 * (rings[0][0] + rings[0][2]) + Vec3::Z * (0.02 * body.length);
@@ -290,8 +291,16 @@ pub fn fins(g: &FishGenes, body: &FishBody, skin_at: &dyn Fn(Vec3) -> Skin) -> V
     if g.anal > ANAL_FROM {
         let z1 = body.z_at(0.7 + 0.14 * g.anal_size);
         let h = (0.06 + 0.07 * g.anal_size) * l;
-        if let Some(m) = median_fin(body, anal_front, z1, false, |s| h * (0.2 + 0.8 * bump(0.25 + 0.75 * s)), 0.6, 0.012 * l, skin_at)
-        {
+        if let Some(m) = median_fin(
+            body,
+            anal_front,
+            z1,
+            false,
+            |s| h * (0.2 + 0.8 * bump(0.25 + 0.75 * s)),
+            0.6,
+            0.012 * l,
+            skin_at,
+        ) {
             out.push(("fin_anal".to_owned(), m));
         }
     }

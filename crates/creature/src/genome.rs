@@ -171,10 +171,8 @@ pub struct Genome {
     /// claws or hooves on the feet.
     #[serde(default)]
     pub accessories: crate::accessories::AccessoryGenes,
-    /// A swimmer's body profile and extra fins (other kinds ignore them). Left out of the
-    /// JSON when they are the default (as they are for every walker and flyer), so that those
-    /// files read and write as they did before fish had these genes.
-    #[serde(default, skip_serializing_if = "crate::fish::FishGenes::is_default")]
+    /// A swimmer's body profile and extra fins (other kinds ignore them).
+    #[serde(default)]
     pub fish: crate::fish::FishGenes,
 }
 

@@ -110,7 +110,15 @@ pub fn tail(style: TailStyle) -> Outline {
         ),
         // A long spearhead that narrows the body's line to a point.
         TailStyle::Pointed => (
-            vec![p(-0.1, 0.22), p(0.35, 0.38), p(0.75, 0.22), p(1.0, 0.0), p(0.75, -0.22), p(0.35, -0.38), p(-0.1, -0.22)],
+            vec![
+                p(-0.1, 0.22),
+                p(0.35, 0.38),
+                p(0.75, 0.22),
+                p(1.0, 0.0),
+                p(0.75, -0.22),
+                p(0.35, -0.38),
+                p(-0.1, -0.22),
+            ],
             p(0.3, 0.0),
         ),
     };
