@@ -4,7 +4,10 @@
 use creature::fish::FishGenes;
 use creature::{Genome, Kind, variety};
 
-fn measure(n: u64, edit: &dyn Fn(&mut Genome)) -> variety::Measures {
+/// A change to a sampled genome.
+type Edit<'a> = &'a dyn Fn(&mut Genome);
+
+fn measure(n: u64, edit: Edit) -> variety::Measures {
     let creatures: Vec<_> = (0..n)
         .map(|s| {
             let mut g = Genome::sample(Kind::Swimming, s);
@@ -18,7 +21,7 @@ fn measure(n: u64, edit: &dyn Fn(&mut Genome)) -> variety::Measures {
 
 fn main() {
     let n: u64 = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(500);
-    let rows: [(&str, &dyn Fn(&mut Genome)); 5] = [
+    let rows: [(&str, Edit); 5] = [
         ("everything", &|_| {}),
         ("no fish genes (tail shapes only)", &|g| g.fish = FishGenes::default()),
         ("profile only (no extra fins)", &|g| {
