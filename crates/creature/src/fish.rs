@@ -149,16 +149,19 @@ impl FishGenes {
         let clamp = |v: f32| v.clamp(FFD_RANGE.0, FFD_RANGE.1);
         // 0 at the tail and head slices, 1 in the middle.
         let mid = |k: usize| (std::f32::consts::PI * k as f32 / (FFD_SLICES - 1) as f32).sin().max(0.0);
+        // The head's two slices keep their genes' width and height (`w` is 0 there, 1 from the
+        // ninth slice back): a flattened head would put the eyes under the dorsal fins.
+        let w = |k: usize| (0.5 * (FFD_SLICES - 1 - k) as f32).min(1.0);
         // Sideways and vertical factors of slice `k`, and the spacing factor.
         let fx = |k: usize| match self.profile {
-            Profile::Fusiform => 1.0 - 0.25 * a * (1.0 - mid(k)),
-            Profile::Deep => 1.0 - 0.15 * a,
-            Profile::Slender => 1.0 - 0.2 * a,
+            Profile::Fusiform => 1.0 - 0.25 * a * (1.0 - mid(k)) * w(k),
+            Profile::Deep => 1.0 - 0.15 * a * w(k),
+            Profile::Slender => 1.0 - 0.2 * a * w(k),
         };
         let fy = |k: usize| match self.profile {
-            Profile::Fusiform => 1.0 - 0.35 * a * (1.0 - mid(k)),
+            Profile::Fusiform => 1.0 - 0.35 * a * (1.0 - mid(k)) * w(k),
             Profile::Deep => 1.0 + 0.75 * a * mid(k).powf(1.5),
-            Profile::Slender => 1.0 - 0.45 * a,
+            Profile::Slender => 1.0 - 0.45 * a * w(k),
         };
         let fz = match self.profile {
             Profile::Fusiform => 1.0 + 0.1 * a,
@@ -511,6 +514,8 @@ mod tests {
                 Profile::Slender => assert!(y[5] < sy[5] && z[0] > dz[0]),
                 Profile::Fusiform => assert!(y[0] < sy[0] && (y[5] - sy[5]).abs() < 1e-6),
             }
+            // The head's slices keep their width and height.
+            assert!(x[FFD_SLICES - 1] == sx[FFD_SLICES - 1] && y[FFD_SLICES - 1] >= sy[FFD_SLICES - 1], "{profile:?}");
         }
     }
 }
