@@ -50,6 +50,7 @@ pub mod attach;
 pub mod body;
 pub mod build;
 pub mod creature;
+pub mod fish;
 pub mod genes;
 pub mod genome;
 pub mod geometry;
