@@ -407,7 +407,8 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
 
 /// Fins of a swimmer.
 pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
-    let plan = swimming::plan(&info.stations, info.length, g);
+    let nose = asm.positions.iter().map(|p| p.z).fold(f32::MIN, f32::max);
+    let plan = swimming::plan(&info.stations, info.length, nose, g);
     let l = info.length;
     for (i, f) in plan.dorsal.iter().enumerate() {
         let gene = &g.dorsal[f.gene];

@@ -52,6 +52,7 @@ fn place<S: Copy>(
     fins: &[crate::limb_genes::Fin<S>],
     size: impl Fn(S) -> (f32, f32),
     body_length: f32,
+    front: f32,
 ) -> Vec<PlannedFin> {
     let mut out: Vec<PlannedFin> = Vec::new();
     for (gi, f) in fins.iter().enumerate() {
@@ -61,7 +62,9 @@ fn place<S: Copy>(
         // The chord runs from half ahead of the socket to a bit more than half behind it.
         let range = |i: usize| (stations[i].z - 0.65 * chord, stations[i].z + 0.5 * chord);
         let free: Vec<usize> = (0..stations.len())
-            .filter(|&i| stations[i].width > 0.0 && out.iter().all(|o| !overlaps(o.z_range, range(i))))
+            .filter(|&i| {
+                stations[i].width > 0.0 && range(i).1 <= front && out.iter().all(|o| !overlaps(o.z_range, range(i)))
+            })
             .collect();
         if let Some(i) = pick(&free, f.bone) {
             out.push(PlannedFin { gene: gi, station: i, chord, span, z_range: range(i) });
@@ -70,12 +73,17 @@ fn place<S: Copy>(
     out
 }
 
-/// Places dorsal and pectoral fins.
+/// How far behind the nose a dorsal fin's leading edge stays, per body length: a fin reaching
+/// over the head (a shallow one above all) would hang over the eyes.
+pub const DORSAL_BEHIND_NOSE: f32 = 0.12;
+
+/// Places dorsal and pectoral fins on a body whose nose is at `nose_z`.
 #[must_use]
-pub fn plan(stations: &[Station], body_length: f32, g: &SwimGenes) -> SwimPlan {
+pub fn plan(stations: &[Station], body_length: f32, nose_z: f32, g: &SwimGenes) -> SwimPlan {
+    let front = nose_z - DORSAL_BEHIND_NOSE * body_length;
     SwimPlan {
-        dorsal: place(stations, &g.dorsal, dorsal_size, body_length),
-        pectoral: place(stations, &g.pectoral, pectoral_size, body_length),
+        dorsal: place(stations, &g.dorsal, dorsal_size, body_length, front),
+        pectoral: place(stations, &g.pectoral, pectoral_size, body_length, f32::INFINITY),
     }
 }
 
@@ -95,7 +103,7 @@ mod tests {
             pectoral: vec![Fin { style: PectoralStyle::Blade, bone: 0.9, scale: [1.0; 3] }],
             tail: Fin { style: TailStyle::Fan, bone: 0.0, scale: [1.0; 3] },
         };
-        let p = plan(&st, 1.0, &g);
+        let p = plan(&st, 1.0, 1.0, &g);
         assert!(!p.dorsal.is_empty() && p.dorsal.len() < 3, "long sails cannot all fit: {p:?}");
         for (a, f) in p.dorsal.iter().enumerate() {
             for h in &p.dorsal[a + 1..] {
@@ -103,5 +111,25 @@ mod tests {
             }
         }
         assert_eq!(p.pectoral.len(), 1);
+    }
+
+    #[test]
+    fn dorsal_fins_keep_behind_the_head() {
+        let st: Vec<Station> = (0..9)
+            .map(|i| Station { spine_index: i + 1, z: 0.45 - 0.1 * i as f32, width: 0.1, height: 1.0, hip_x: 0.05 })
+            .collect();
+        let g = SwimGenes {
+            dorsal: vec![Fin { style: DorsalStyle::Shark, bone: 0.0, scale: [1.0; 3] }],
+            pectoral: vec![Fin { style: PectoralStyle::Blade, bone: 0.0, scale: [1.0; 3] }],
+            tail: Fin { style: TailStyle::Fan, bone: 0.0, scale: [1.0; 3] },
+        };
+        // The front-most station takes the fin when the nose is far ahead, never when the
+        // fin would reach over the head; pectoral fins may sit anywhere.
+        let far = plan(&st, 1.0, 2.0, &g);
+        assert_eq!(far.dorsal[0].station, 0);
+        let near = plan(&st, 1.0, 0.55, &g);
+        assert!(near.dorsal[0].station > 0);
+        assert!(near.dorsal[0].z_range.1 <= 0.55 - DORSAL_BEHIND_NOSE + 1e-6);
+        assert_eq!(near.pectoral[0].station, 0);
     }
 }
