@@ -80,6 +80,10 @@ enum Command {
         /// and check the motion (foot slide, gait, ground, reach).
         #[arg(long)]
         motion: bool,
+        /// Also bake and export the kind's clips, read the file back and check at 8 keys of
+        /// each clip that no part crosses another beyond its attachment (`parts_clear_clips`).
+        #[arg(long)]
+        clips: bool,
     },
     /// Draw a walker's footfall (Hildebrand) diagram as SVG: one row per foot, stance as bars
     /// over two gait cycles, measured from the animator, with the gait, Froude number, duty
@@ -330,7 +334,7 @@ fn run(cmd: Command) -> Result<(), Failure> {
             emit(&inspect_text(&file, &s))
         }
         Command::Batch { kind, count, start, out, style, encoding } => batch(kind, count, start, &out, style, encoding),
-        Command::Audit { kind, count, start, thesis, motion } => audit(kind, count, start, thesis, motion),
+        Command::Audit { kind, count, start, thesis, motion, clips } => audit(kind, count, start, thesis, motion, clips),
         Command::Bench { count } => bench(count),
         Command::Studio { port, host, open } => Ok(creature_studio::run(std::net::SocketAddr::new(host, port), open)?),
         Command::Breed { parents, count, seed, mutate, out, encoding } => {
@@ -551,7 +555,10 @@ fn progress(count: u64, what: &str) -> indicatif::ProgressBar {
     bar
 }
 
-fn audit(kind: Kind, count: u64, start: u64, thesis: bool, motion: bool) -> Result<(), Failure> {
+/// The audit's name for the parts-clear check over the baked clips.
+const CLIPS_CHECK: &str = "parts_clear_clips";
+
+fn audit(kind: Kind, count: u64, start: u64, thesis: bool, motion: bool, clips: bool) -> Result<(), Failure> {
     use creature::quality;
     use std::fmt::Write;
     let last = last_seed(start, count)?;
@@ -578,6 +585,13 @@ fn audit(kind: Kind, count: u64, start: u64, thesis: bool, motion: bool) -> Resu
                         .map(|(a, b)| quality::Check { name: a.name, margin: a.margin.min(b.margin) }),
                 );
             }
+            if clips {
+                let glb = creature_gltf::to_glb(&c);
+                let found = creature_gltf::clear::clips_clear(&c, &glb, creature_gltf::clear::FRAMES_PER_CLIP)
+                    .map_err(|e| format!("seed {seed}: {e}"))?;
+                let margin = found.iter().map(|k| k.margin).fold(f32::INFINITY, f32::min);
+                checks.push(quality::Check { name: CLIPS_CHECK, margin });
+            }
             bar.inc(1);
             Ok((seed, checks))
         })
@@ -587,6 +601,9 @@ fn audit(kind: Kind, count: u64, start: u64, thesis: bool, motion: bool) -> Resu
     let mut names: Vec<&'static str> = quality::CHECKS.to_vec();
     if motion {
         names.extend(quality::MOTION_CHECKS);
+    }
+    if clips {
+        names.push(CLIPS_CHECK);
     }
     let mut report = quality::AuditReport::new(&names);
     for (seed, checks) in &results {

@@ -24,6 +24,7 @@
 //! ```
 
 pub mod bake;
+pub mod clear;
 pub mod error;
 mod export;
 pub mod measure;

@@ -49,6 +49,7 @@ mod assemble;
 pub mod attach;
 pub mod body;
 pub mod build;
+pub mod clash;
 pub mod creature;
 pub mod genes;
 pub mod genome;

@@ -117,7 +117,7 @@ impl Check {
 }
 
 /// Names of the checks [`audit`] runs, in its order.
-pub const CHECKS: [&str; 13] = [
+pub const CHECKS: [&str; 14] = [
     "finite",
     "ground",
     "part_roots",
@@ -131,6 +131,7 @@ pub const CHECKS: [&str; 13] = [
     "head_height",
     "eyes_visible",
     "accessories_clear",
+    "parts_clear",
 ];
 
 /// How far a head is inside its allometric bounds: length within
@@ -537,6 +538,32 @@ pub fn knee_margin(c: &Creature) -> f32 {
         .fold(f32::INFINITY, f32::min)
 }
 
+/// The most intersection curve two parts may share beyond their attachment, in body lengths
+/// (see [`crate::clash`]): a crossing shorter than this does not show.
+pub const PARTS_TOLERANCE: f32 = 1e-3;
+
+/// How clear of each other the parts are at rest: [`PARTS_TOLERANCE`] minus the longest
+/// intersection curve of two parts outside what their attachment allows (the mesh–mesh test
+/// of [`crate::clash::clashes`]), in body lengths.
+#[must_use]
+pub fn parts_clear_margin(c: &Creature) -> f32 {
+    let atts = crate::clash::attachments(c);
+    parts_margin(c, &atts, &crate::clash::rest_triangles(c), &c.skeleton.rest_model())
+}
+
+/// [`parts_clear_margin`] in any pose: the mesh's triangles as `tris` (corners per
+/// triangle, in mesh order) with the joints' world transforms `world`.
+#[must_use]
+pub fn parts_margin(
+    c: &Creature,
+    atts: &[crate::clash::Attachment],
+    tris: &[[Vec3; 3]],
+    world: &[glam::Affine3A],
+) -> f32 {
+    let worst = crate::clash::clashes(c, atts, tris, world).iter().map(|k| k.length).fold(0.0, f32::max);
+    PARTS_TOLERANCE - worst / c.body_length
+}
+
 /// The farthest a limb's root lies from the body surface, as a fraction of body length.
 #[must_use]
 pub fn worst_root_offset(c: &Creature) -> f32 {
@@ -546,7 +573,7 @@ pub fn worst_root_offset(c: &Creature) -> f32 {
 /// Every believability check of one creature at rest. Checks that do not apply to its kind
 /// (balance for a fish) pass with an infinite margin.
 #[must_use]
-pub fn audit(c: &Creature) -> [Check; 13] {
+pub fn audit(c: &Creature) -> [Check; 14] {
     let walker = c.kind() == crate::Kind::Walking;
     let na = f32::INFINITY;
     let finite = if all_finite(c) { na } else { -1.0 };
@@ -568,6 +595,7 @@ pub fn audit(c: &Creature) -> [Check; 13] {
         Check { name: CHECKS[10], margin: head_height_margin(c) },
         Check { name: CHECKS[11], margin: if hidden_eyes(c) == 0 { na } else { -(hidden_eyes(c) as f32) } },
         Check { name: CHECKS[12], margin: accessories_margin(c) },
+        Check { name: CHECKS[13], margin: parts_clear_margin(c) },
     ]
 }
 

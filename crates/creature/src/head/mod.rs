@@ -482,11 +482,19 @@ pub fn grow(
     if g.ears > 0.4 && kind == Kind::Walking {
         let round = g.ears > 0.75;
         let len = (0.35 + 0.55 * g.ear_size) * h;
+        // Beside horns, ears sit lower on the side and stand out sideways, under the horns'
+        // sweep (as a cow's do), so that the horns do not pass through them.
+        let horned = g.horns > 0.6;
         for (side, sx) in [("L", 1.0f32), ("R", -1.0)] {
-            let d = Vec3::new(sx * 0.55, 0.8, -0.25).normalize();
+            let (at, lean) = if horned {
+                (Vec3::new(sx * 0.85, 0.35, -0.35), Vec3::new(sx * 0.95, 0.2, -0.2))
+            } else {
+                (Vec3::new(sx * 0.55, 0.8, -0.25), Vec3::new(sx * 0.45, 0.9, -0.15))
+            };
+            let d = at.normalize();
             let k = 1.0 / ((d.x / cr.x).powi(2) + (d.y / cr.y).powi(2) + (d.z / cr.z).powi(2)).sqrt();
             let root = frame.at(cc + d * (0.85 * k));
-            let out_dir = frame.dir(Vec3::new(sx * 0.45, 0.9, -0.15)).normalize();
+            let out_dir = frame.dir(lean).normalize();
             let across = frame.forward;
             let pts: Vec<Vec2> = if round {
                 let mut v: Vec<Vec2> = (0..9)

@@ -1,0 +1,595 @@
+//! Mesh–mesh intersection between a creature's parts: an exact triangle–triangle test
+//! (Möller's interval overlap, 1997), per-part bounds and a uniform grid per pair of parts,
+//! and the rule for where two parts may meet.
+//!
+//! # Where parts may meet
+//!
+//! Every part but the body hangs from a *parent* part ([`attachments`]):
+//! - legs, arms, hanging legs, wings and fins from the body, at their root;
+//! - the head from the body, at its anchor (the neck's tip);
+//! - eyes, ears, horns and antennae from the head (a fish's eyes from the body);
+//! - the jaw and the beak from the head (a fish's jaw and gill lines from the body), back and
+//!   tail accessories from the body, toes, claws and hooves from their leg.
+//!
+//! A part and its parent may cross only inside the part's *attachment zone*:
+//! - a ball about its root ([`Zone::Ball`]). For a leg, an arm or a hanging leg it reaches
+//!   the knee (the upper bone's length plus the thigh's radius): a thigh lies in the flank,
+//!   as an animal's does, and only the knee, shin and foot must keep out of the body. For
+//!   the rest it is [`ATTACH_REACH`] times the part's own radius at its root: a wing's or
+//!   fin's root section (the farthest of its vertices within a tenth of its span of the
+//!   root), half the head's width, an eye's radius, and for ears, horns and antennae their
+//!   root section from their vertex nearest the cranium's centre towards their farthest
+//!   vertex. The ball is carried by the joint that moves its root (the main joint of the
+//!   part's vertex nearest it);
+//! - nowhere limited for *seated* parts ([`Zone::Seated`]), which lie on their parent along
+//!   their whole base by design: the jaw and the beak (one mouth in three meshes, so that it
+//!   can open), gill lines, back and tail accessories, toes, claws and hooves.
+//!
+//! A part and its parent's parent (the jaw and the body, a toe and the body) may cross only
+//! where the part in between meets that ancestor: inside its zone, or anywhere if it is
+//! seated. Two parts on the same parent may cross only where both their zones hold it
+//! (a seated part's zone holds everything): an insect's two wings on one socket near it, a
+//! gill line under a fin's root, the jaw and the beak anywhere. Any two other parts (a leg
+//! and the head, a wing and a tail club, a toe and another leg) may not cross at all.
+//!
+//! # What counts as crossing
+//!
+//! Two triangles *cross* when their interiors pass through each other: their intersection is
+//! a segment of positive length (longer than [`EPS`] of the body length). Triangles that only
+//! touch (at a vertex, along an edge, or lying in one plane) do not cross. A pair of parts
+//! fails by the total length of the segments where they cross outside the zone that allows
+//! it: the length of their intersection curves, in body lengths. [`crate::quality`] allows
+//! [`crate::quality::PARTS_TOLERANCE`] of it.
+
+use glam::{Affine3A, Vec3};
+
+use crate::creature::{Creature, LimbKind};
+
+/// A part's attachment zone reaches this many times the part's own radius from its root
+/// (legs and arms excepted: theirs reaches the knee).
+pub const ATTACH_REACH: f32 = 2.0;
+
+/// Distances below this fraction of the body length count as zero in the triangle test: a
+/// vertex this near a plane lies in it, and intersections shorter than this are touches.
+pub const EPS: f32 = 1e-5;
+
+/// How two triangles meet.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Contact {
+    /// They share no point.
+    Disjoint,
+    /// They share points but do not pass through each other: a vertex or an edge on the
+    /// other, or both in one plane and overlapping.
+    Touching,
+    /// They pass through each other along this segment.
+    Crossing(Vec3, Vec3),
+}
+
+/// How triangles `a` and `b` meet, with distances below `eps` counted as zero (Möller's test:
+/// each triangle's vertices against the other's plane, then the overlap of the two
+/// triangles' intervals on the line where the planes meet). Degenerate triangles (no area)
+/// are [`Contact::Disjoint`].
+#[must_use]
+pub fn triangle_contact(a: [Vec3; 3], b: [Vec3; 3], eps: f32) -> Contact {
+    let Some(na) = (a[1] - a[0]).cross(a[2] - a[0]).try_normalize() else { return Contact::Disjoint };
+    let Some(nb) = (b[1] - b[0]).cross(b[2] - b[0]).try_normalize() else { return Contact::Disjoint };
+    let snap = |d: f32| if d.abs() <= eps { 0.0 } else { d };
+    let da = a.map(|p| snap(nb.dot(p - b[0])));
+    if da.iter().all(|d| *d > 0.0) || da.iter().all(|d| *d < 0.0) {
+        return Contact::Disjoint;
+    }
+    let db = b.map(|p| snap(na.dot(p - a[0])));
+    if db.iter().all(|d| *d > 0.0) || db.iter().all(|d| *d < 0.0) {
+        return Contact::Disjoint;
+    }
+    if da.iter().all(|d| *d == 0.0) || db.iter().all(|d| *d == 0.0) {
+        return if coplanar_overlap(a, b, na) { Contact::Touching } else { Contact::Disjoint };
+    }
+    let dir = na.cross(nb);
+    let Some(dir) = dir.try_normalize() else {
+        // Nearly parallel planes that still straddle each other: treat as one plane.
+        return if coplanar_overlap(a, b, na) { Contact::Touching } else { Contact::Disjoint };
+    };
+    let (Some((a0, a1)), Some((b0, b1))) = (interval(a, da, dir), interval(b, db, dir)) else {
+        return Contact::Disjoint;
+    };
+    let (ta0, ta1, tb0, tb1) = (dir.dot(a0), dir.dot(a1), dir.dot(b0), dir.dot(b1));
+    let (lo, hi) = (ta0.max(tb0), ta1.min(tb1));
+    if hi < lo - eps {
+        return Contact::Disjoint;
+    }
+    // A triangle that only reaches the other's plane (no vertex strictly on each side of it)
+    // touches it; so do intervals that meet at a point.
+    let straddles = |d: [f32; 3]| d.iter().any(|x| *x > 0.0) && d.iter().any(|x| *x < 0.0);
+    if hi - lo <= eps || !straddles(da) || !straddles(db) {
+        return Contact::Touching;
+    }
+    // The overlap, as points on a's interval (both lie on the same line).
+    let at = |t: f32| if ta1 - ta0 > 0.0 { a0.lerp(a1, (t - ta0) / (ta1 - ta0)) } else { a0 };
+    Contact::Crossing(at(lo), at(hi))
+}
+
+/// The segment where triangle `t` (its vertices' signed distances `d` from the other plane)
+/// meets that plane: vertices on it and edges crossing it, ordered along `dir`.
+fn interval(t: [Vec3; 3], d: [f32; 3], dir: Vec3) -> Option<(Vec3, Vec3)> {
+    let mut pts = [Vec3::ZERO; 3];
+    let mut n = 0;
+    for i in 0..3 {
+        if d[i] == 0.0 {
+            pts[n] = t[i];
+            n += 1;
+        }
+    }
+    for (i, j) in [(0, 1), (1, 2), (2, 0)] {
+        if d[i] * d[j] < 0.0 && n < 3 {
+            pts[n] = t[i] + (t[j] - t[i]) * (d[i] / (d[i] - d[j]));
+            n += 1;
+        }
+    }
+    if n == 0 {
+        return None;
+    }
+    let (mut lo, mut hi) = (pts[0], pts[0]);
+    for p in &pts[1..n] {
+        if dir.dot(*p) < dir.dot(lo) {
+            lo = *p;
+        }
+        if dir.dot(*p) > dir.dot(hi) {
+            hi = *p;
+        }
+    }
+    Some((lo, hi))
+}
+
+/// Whether two triangles in (nearly) one plane with unit normal `n` share a point: an edge
+/// of one crosses an edge of the other, or a vertex of one lies inside the other.
+fn coplanar_overlap(a: [Vec3; 3], b: [Vec3; 3], n: Vec3) -> bool {
+    // Drop the normal's largest axis.
+    let m = n.abs();
+    let flat = |p: Vec3| {
+        if m.x >= m.y && m.x >= m.z {
+            glam::Vec2::new(p.y, p.z)
+        } else if m.y >= m.z {
+            glam::Vec2::new(p.x, p.z)
+        } else {
+            glam::Vec2::new(p.x, p.y)
+        }
+    };
+    let (a, b) = (a.map(flat), b.map(flat));
+    let cross = |o: glam::Vec2, p: glam::Vec2, q: glam::Vec2| (p - o).perp_dot(q - o);
+    let segments_meet = |p1: glam::Vec2, p2: glam::Vec2, q1: glam::Vec2, q2: glam::Vec2| {
+        let (d1, d2) = (cross(q1, q2, p1), cross(q1, q2, p2));
+        let (d3, d4) = (cross(p1, p2, q1), cross(p1, p2, q2));
+        d1 * d2 <= 0.0 && d3 * d4 <= 0.0
+    };
+    let inside = |p: glam::Vec2, t: [glam::Vec2; 3]| {
+        let s = [cross(t[0], t[1], p), cross(t[1], t[2], p), cross(t[2], t[0], p)];
+        s.iter().all(|x| *x >= 0.0) || s.iter().all(|x| *x <= 0.0)
+    };
+    for i in 0..3 {
+        for j in 0..3 {
+            if segments_meet(a[i], a[(i + 1) % 3], b[j], b[(j + 1) % 3]) {
+                return true;
+            }
+        }
+    }
+    inside(a[0], b) || inside(b[0], a)
+}
+
+/// Where a part may cross its parent.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Zone {
+    /// Anywhere: the part lies on its parent along its whole base.
+    Seated,
+    /// Within `radius` of a point that joint `joint` carries (`offset` in the joint's rest
+    /// frame).
+    Ball {
+        /// The joint that moves the part's root.
+        joint: usize,
+        /// The root, in the joint's rest frame.
+        offset: Vec3,
+        /// Metres.
+        radius: f32,
+    },
+}
+
+/// A part's parent part and where it may cross it (see the [module docs](self)).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Attachment {
+    /// Index in [`Creature::parts`] of the part it hangs from; `None` for the body (and any
+    /// part the rule does not know, which then may cross nothing).
+    pub parent: Option<usize>,
+    /// Where it may cross its parent.
+    pub zone: Zone,
+}
+
+impl Zone {
+    /// The ball's centre under the joints' world transforms `world`.
+    fn centre(&self, world: &[Affine3A]) -> Option<(Vec3, f32)> {
+        match *self {
+            Zone::Seated => None,
+            Zone::Ball { joint, offset, radius } => Some((world[joint].transform_point3(offset), radius)),
+        }
+    }
+}
+
+/// Every part's attachment, in [`Creature::parts`] order.
+#[must_use]
+pub fn attachments(c: &Creature) -> Vec<Attachment> {
+    let m = &c.mesh;
+    let model = c.skeleton.rest_model();
+    let index = |name: &str| c.parts.iter().position(|p| p.name == name);
+    let body = index("body");
+    let head = index("head");
+    // A ball about `root`, carried by the main joint of part `k`'s vertex nearest it.
+    let ball = |k: usize, root: Vec3, own: f32| {
+        let part = &c.parts[k];
+        let near = part
+            .vertices
+            .clone()
+            .min_by(|&i, &j| m.positions[i].distance_squared(root).total_cmp(&m.positions[j].distance_squared(root)));
+        let joint = near.map_or(0, |v| {
+            let (j, w) = (m.joints[v], m.weights[v]);
+            let best = (0..4).max_by(|&x, &y| w[x].total_cmp(&w[y])).unwrap_or(0);
+            j[best] as usize
+        });
+        Zone::Ball { joint, offset: model[joint].inverse().transform_point3(root), radius: own }
+    };
+    let floor = 1e-3 * c.body_length;
+    c.parts
+        .iter()
+        .enumerate()
+        .map(|(k, part)| {
+            let name = part.name.as_str();
+            let seated = |parent: Option<usize>| Attachment { parent, zone: Zone::Seated };
+            if let Some(limb) = c.limbs.iter().find(|l| l.part == k) {
+                let reach = match limb.kind {
+                    // The thigh lies in the flank: the zone reaches the knee.
+                    LimbKind::Leg | LimbKind::Arm | LimbKind::HangingLeg => {
+                        limb.lengths.first().copied().unwrap_or(0.0) + limb.radius
+                    }
+                    _ => {
+                        let verts = &m.positions[part.vertices.clone()];
+                        ATTACH_REACH * root_section(verts, limb.root, limb.tip - limb.root)
+                    }
+                };
+                return Attachment { parent: body, zone: ball(k, limb.root, reach.max(floor)) };
+            }
+            if name == "body" {
+                return Attachment { parent: None, zone: Zone::Seated };
+            }
+            if name == "head" {
+                let (root, own) = match (&part.anchor, &c.head) {
+                    (Some(a), Some(h)) => (*a, 0.5 * h.width),
+                    _ => return seated(body),
+                };
+                return Attachment { parent: body, zone: ball(k, root, ATTACH_REACH * own.max(floor)) };
+            }
+            let on_head = head.or(body);
+            if name == "jaw" || name == "beak" {
+                return seated(on_head);
+            }
+            if name.starts_with("gill_") || crate::accessories::is_accessory(name) {
+                return seated(body);
+            }
+            for prefix in ["toes_", "claws_", "hoof_"] {
+                if let Some(leg) = name.strip_prefix(prefix) {
+                    return seated(index(leg));
+                }
+            }
+            if let Some(side) = name.strip_prefix("eye_") {
+                let eye = match side {
+                    "L" => c.eyes.first(),
+                    _ => c.eyes.get(1),
+                };
+                if let Some(e) = eye {
+                    return Attachment { parent: on_head, zone: ball(k, e.centre, ATTACH_REACH * e.radius.max(floor)) };
+                }
+            }
+            if ["ear_", "horn", "antenna"].iter().any(|p| name.starts_with(p))
+                && let (Some(h), Some(hk)) = (&c.head, head)
+            {
+                // The base: the vertex nearest the cranium's centre; its radius, the root
+                // section's towards the farthest vertex.
+                let verts = &m.positions[part.vertices.clone()];
+                let root = verts.iter().copied().min_by(|a, b| {
+                    a.distance_squared(h.centre).total_cmp(&b.distance_squared(h.centre))
+                });
+                if let Some(root) = root {
+                    let tip = verts.iter().copied().fold(root, |f, p| if p.distance(root) > f.distance(root) { p } else { f });
+                    let own = root_section(verts, root, tip - root).max(floor);
+                    return Attachment { parent: Some(hk), zone: ball(k, root, ATTACH_REACH * own) };
+                }
+            }
+            Attachment { parent: None, zone: Zone::Seated }
+        })
+        .collect()
+}
+
+/// The radius of a part's root section: the farthest of its vertices `verts` from `root`
+/// among those within a tenth of `span` (root to tip) of the root, along it.
+fn root_section(verts: &[Vec3], root: Vec3, span: Vec3) -> f32 {
+    let u = span.normalize_or_zero();
+    let reach = 0.1 * span.length();
+    verts.iter().filter(|p| (**p - root).dot(u) <= reach).map(|p| p.distance(root)).fold(0.0, f32::max)
+}
+
+/// One pair of parts that cross where they may not.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Clash {
+    /// The two parts, indices in [`Creature::parts`], the lower first.
+    pub parts: (usize, usize),
+    /// Total length of their intersection curves outside the zone that allows it, metres.
+    pub length: f32,
+    /// A point on the longest such segment.
+    pub at: Vec3,
+}
+
+/// Where parts `p` and `q` may cross: `None` nowhere, else inside every zone of the list
+/// (an empty list: anywhere).
+fn allowed(atts: &[Attachment], p: usize, q: usize) -> Option<Vec<Zone>> {
+    // Walk up from `from`: the link whose parent is `to`, if `to` is an ancestor.
+    let link = |from: usize, to: usize| {
+        let mut x = from;
+        for _ in 0..atts.len() {
+            match atts[x].parent {
+                Some(up) if up == to => return Some(x),
+                Some(up) => x = up,
+                None => return None,
+            }
+        }
+        None
+    };
+    let ball = |x: usize| match atts[x].zone {
+        Zone::Seated => Vec::new(),
+        z @ Zone::Ball { .. } => vec![z],
+    };
+    if let Some(x) = link(p, q).or_else(|| link(q, p)) {
+        return Some(ball(x));
+    }
+    // Siblings: inside both zones.
+    if atts[p].parent.is_some() && atts[p].parent == atts[q].parent {
+        return Some([ball(p), ball(q)].concat());
+    }
+    None
+}
+
+/// The pairs of parts whose triangles cross outside what [`attachments`] allows, in the pose
+/// where triangle `t` of the mesh has corners `tris[t]` and the joints' world transforms are
+/// `world` (the rest pose: [`crate::Skeleton::rest_model`] and the rest mesh). Segments
+/// shorter than [`EPS`] of the body length are touches.
+#[must_use]
+pub fn clashes(c: &Creature, atts: &[Attachment], tris: &[[Vec3; 3]], world: &[Affine3A]) -> Vec<Clash> {
+    let eps = EPS * c.body_length;
+    let bounds = |range: std::ops::Range<usize>| {
+        tris[range].iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
+    };
+    let boxes: Vec<(Vec3, Vec3)> = c.parts.iter().map(|p| bounds(p.triangles.clone())).collect();
+    let mut out = Vec::new();
+    for p in 0..c.parts.len() {
+        for q in p + 1..c.parts.len() {
+            let (lo, hi) = (boxes[p].0.max(boxes[q].0) - eps, boxes[p].1.min(boxes[q].1) + eps);
+            if lo.cmpgt(hi).any() {
+                continue;
+            }
+            let zones: Vec<(Vec3, f32)> = match allowed(atts, p, q) {
+                Some(z) if z.is_empty() => continue,
+                Some(z) => z.iter().filter_map(|z| z.centre(world)).collect(),
+                None => Vec::new(),
+            };
+            if let Some(clash) = pair(tris, &c.parts[p].triangles, &c.parts[q].triangles, (lo, hi), &zones, eps) {
+                out.push(Clash { parts: (p, q), ..clash });
+            }
+        }
+    }
+    out
+}
+
+fn tri_box(t: &[Vec3; 3]) -> (Vec3, Vec3) {
+    (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]))
+}
+
+/// The crossing of two parts' triangles inside the box `within`, outside where every ball of
+/// `zones` holds it (everywhere without a ball).
+fn pair(
+    tris: &[[Vec3; 3]],
+    a: &std::ops::Range<usize>,
+    b: &std::ops::Range<usize>,
+    within: (Vec3, Vec3),
+    zones: &[(Vec3, f32)],
+    eps: f32,
+) -> Option<Clash> {
+    let (lo, hi) = within;
+    let touches = |t: &[Vec3; 3]| {
+        let (l, h) = tri_box(t);
+        l.cmple(hi).all() && h.cmpge(lo).all()
+    };
+    let ta: Vec<usize> = a.clone().filter(|&i| touches(&tris[i])).collect();
+    let tb: Vec<usize> = b.clone().filter(|&i| touches(&tris[i])).collect();
+    if ta.is_empty() || tb.is_empty() {
+        return None;
+    }
+    // A uniform grid over the box holds b's triangles; a's visit the cells they overlap.
+    let n = ((tb.len() as f32).cbrt().ceil() as usize).clamp(1, 16);
+    let size = (hi - lo).max(Vec3::splat(1e-9));
+    let cell = |p: Vec3| {
+        let r = ((p - lo) / size * n as f32).floor();
+        r.clamp(Vec3::ZERO, Vec3::splat((n - 1) as f32)).as_uvec3()
+    };
+    let mut grid: Vec<Vec<u32>> = vec![Vec::new(); n * n * n];
+    let at = |x: u32, y: u32, z: u32| (x as usize * n + y as usize) * n + z as usize;
+    for (k, &t) in tb.iter().enumerate() {
+        let (l, h) = tri_box(&tris[t]);
+        let (c0, c1) = (cell(l), cell(h));
+        for x in c0.x..=c1.x {
+            for y in c0.y..=c1.y {
+                for z in c0.z..=c1.z {
+                    grid[at(x, y, z)].push(k as u32);
+                }
+            }
+        }
+    }
+    let mut seen = vec![usize::MAX; tb.len()];
+    let mut length = 0.0f32;
+    let mut best = (0.0f32, Vec3::ZERO);
+    for (ka, &t) in ta.iter().enumerate() {
+        let (l, h) = tri_box(&tris[t]);
+        let (c0, c1) = (cell(l), cell(h));
+        for x in c0.x..=c1.x {
+            for y in c0.y..=c1.y {
+                for z in c0.z..=c1.z {
+                    for &kb in &grid[at(x, y, z)] {
+                        let kb = kb as usize;
+                        if seen[kb] == ka {
+                            continue;
+                        }
+                        seen[kb] = ka;
+                        if let Contact::Crossing(s, e) = triangle_contact(tris[t], tris[tb[kb]], eps) {
+                            let out = outside_length(s, e, zones);
+                            length += out;
+                            if out > best.0 {
+                                best = (out, 0.5 * (s + e));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    (length > 0.0).then_some(Clash { parts: (0, 0), length, at: best.1 })
+}
+
+/// The length of segment `s`–`e` outside the common part of the balls `zones` (all of it
+/// without a ball).
+fn outside_length(s: Vec3, e: Vec3, zones: &[(Vec3, f32)]) -> f32 {
+    let len = s.distance(e);
+    if zones.is_empty() {
+        return len;
+    }
+    if len <= 0.0 {
+        return 0.0;
+    }
+    // Inside each ball: |s + u (e - s) - c|² ≤ r², u in [0, 1]; the segment's inside part is
+    // where every ball holds it.
+    let d = e - s;
+    let (mut lo, mut hi) = (0.0f32, 1.0f32);
+    for (c, r) in zones {
+        let f = s - *c;
+        let (qa, qb, qc) = (d.dot(d), 2.0 * f.dot(d), f.dot(f) - r * r);
+        let disc = qb * qb - 4.0 * qa * qc;
+        if disc <= 0.0 {
+            return len;
+        }
+        let root = disc.sqrt();
+        lo = lo.max((-qb - root) / (2.0 * qa));
+        hi = hi.min((-qb + root) / (2.0 * qa));
+    }
+    len * (1.0 - (hi - lo).max(0.0))
+}
+
+/// The rest mesh as corners per triangle, for [`clashes`].
+#[must_use]
+pub fn rest_triangles(c: &Creature) -> Vec<[Vec3; 3]> {
+    c.mesh.triangles.iter().map(|t| t.map(|i| c.mesh.positions[i as usize])).collect()
+}
+
+/// The mesh skinned by the joints' world transforms `world` (linear blend skinning with the
+/// rest pose's inverse binds), as corners per triangle, for [`clashes`].
+#[must_use]
+pub fn posed_triangles(c: &Creature, world: &[Affine3A]) -> Vec<[Vec3; 3]> {
+    let m = &c.mesh;
+    let skin: Vec<Affine3A> = world.iter().zip(c.skeleton.rest_model()).map(|(w, r)| *w * r.inverse()).collect();
+    let posed: Vec<Vec3> = m
+        .positions
+        .iter()
+        .zip(m.joints.iter().zip(&m.weights))
+        .map(|(p, (j, w))| {
+            (0..4).filter(|&i| w[i] > 0.0).map(|i| w[i] * skin[j[i] as usize].transform_point3(*p)).sum()
+        })
+        .collect();
+    m.triangles.iter().map(|t| t.map(|i| posed[i as usize])).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tri(a: [f32; 3], b: [f32; 3], c: [f32; 3]) -> [Vec3; 3] {
+        [Vec3::from(a), Vec3::from(b), Vec3::from(c)]
+    }
+
+    const E: f32 = 1e-6;
+
+    #[test]
+    fn crossing_triangles_meet_along_their_common_segment() {
+        // A horizontal triangle and a vertical one through it.
+        let a = tri([-1.0, 0.0, -1.0], [1.0, 0.0, -1.0], [0.0, 0.0, 1.0]);
+        let b = tri([0.0, -1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 3.0]);
+        let Contact::Crossing(s, e) = triangle_contact(a, b, E) else { panic!("they cross") };
+        // Both ends on the line x = 0, y = 0, within both triangles: z from 0 to 1 (a's tip).
+        for p in [s, e] {
+            assert!(p.x.abs() < 1e-6 && p.y.abs() < 1e-6, "{p}");
+        }
+        let (z0, z1) = (s.z.min(e.z), s.z.max(e.z));
+        assert!((z0 - 0.0).abs() < 1e-5 && (z1 - 1.0).abs() < 1e-5, "{z0} {z1}");
+        assert!(matches!(triangle_contact(b, a, E), Contact::Crossing(..)));
+    }
+
+    #[test]
+    fn touching_triangles_do_not_cross() {
+        let a = tri([-1.0, 0.0, -1.0], [1.0, 0.0, -1.0], [0.0, 0.0, 1.0]);
+        // A vertex resting on a's face.
+        let b = tri([0.0, 0.0, 0.0], [0.0, 1.0, 0.5], [0.5, 1.0, -0.5]);
+        assert_eq!(triangle_contact(a, b, E), Contact::Touching);
+        // An edge lying on a's face.
+        let c = tri([-0.2, 0.0, 0.0], [0.2, 0.0, 0.0], [0.0, 1.0, 0.0]);
+        assert_eq!(triangle_contact(a, c, E), Contact::Touching);
+        // Sharing an edge, folded up.
+        let d = tri([-1.0, 0.0, -1.0], [1.0, 0.0, -1.0], [0.0, 1.0, -2.0]);
+        assert_eq!(triangle_contact(a, d, E), Contact::Touching);
+    }
+
+    #[test]
+    fn disjoint_triangles_are_disjoint() {
+        let a = tri([-1.0, 0.0, -1.0], [1.0, 0.0, -1.0], [0.0, 0.0, 1.0]);
+        // Above the plane.
+        let b = tri([0.0, 0.5, 0.0], [0.0, 1.0, 0.5], [0.5, 1.0, -0.5]);
+        assert_eq!(triangle_contact(a, b, E), Contact::Disjoint);
+        // Through a's plane but beside the triangle.
+        let c = tri([5.0, -1.0, 0.0], [5.0, 1.0, 0.0], [5.0, 0.0, 3.0]);
+        assert_eq!(triangle_contact(a, c, E), Contact::Disjoint);
+        // Its line through a's plane crosses the plane's line outside a.
+        let d = tri([0.0, -1.0, 1.5], [0.0, 1.0, 1.5], [0.0, 0.0, 3.0]);
+        assert_eq!(triangle_contact(a, d, E), Contact::Disjoint);
+    }
+
+    #[test]
+    fn coplanar_triangles_touch_or_not() {
+        let a = tri([-1.0, 0.0, -1.0], [1.0, 0.0, -1.0], [0.0, 0.0, 1.0]);
+        let over = tri([0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [1.0, 0.0, 2.0]);
+        assert_eq!(triangle_contact(a, over, E), Contact::Touching);
+        // One inside the other, no edges crossing.
+        let inner = tri([-0.1, 0.0, -0.5], [0.1, 0.0, -0.5], [0.0, 0.0, -0.3]);
+        assert_eq!(triangle_contact(a, inner, E), Contact::Touching);
+        let apart = tri([3.0, 0.0, 0.0], [4.0, 0.0, 0.0], [3.5, 0.0, 1.0]);
+        assert_eq!(triangle_contact(a, apart, E), Contact::Disjoint);
+        // Nearly coplanar within the tolerance: still a touch.
+        let tilted = tri([0.0, 1e-7, 0.0], [2.0, -1e-7, 0.0], [1.0, 0.0, 2.0]);
+        assert_eq!(triangle_contact(a, tilted, E), Contact::Touching);
+        // Degenerate triangles have no interior.
+        let line = tri([0.0, -1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]);
+        assert_eq!(triangle_contact(a, line, E), Contact::Disjoint);
+    }
+
+    #[test]
+    fn length_outside_a_ball() {
+        let (s, e) = (Vec3::new(-2.0, 0.0, 0.0), Vec3::new(2.0, 0.0, 0.0));
+        assert!((outside_length(s, e, &[]) - 4.0).abs() < 1e-6);
+        assert!((outside_length(s, e, &[(Vec3::ZERO, 1.0)]) - 2.0).abs() < 1e-5);
+        assert!(outside_length(s, e, &[(Vec3::ZERO, 3.0)]).abs() < 1e-6);
+        assert!((outside_length(s, e, &[(Vec3::new(0.0, 5.0, 0.0), 1.0)]) - 4.0).abs() < 1e-6);
+        // Two balls: only where both hold it (x in [0, 1]).
+        let two = [(Vec3::ZERO, 1.0), (Vec3::X, 1.0)];
+        assert!((outside_length(s, e, &two) - 3.0).abs() < 1e-5);
+    }
+}
