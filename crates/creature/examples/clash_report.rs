@@ -30,7 +30,8 @@ fn main() {
             .collect();
         if !bad.is_empty() {
             failing += 1;
-            println!("{kind} {seed}: {}", bad.join("; "));
+            let buzz = if c.motion.buzzing { " (buzzing)" } else { "" };
+            println!("{kind} {seed}{buzz}: {}", bad.join("; "));
         }
     }
     println!("{kind}: {failing} of {count} fail");

@@ -1,7 +1,7 @@
 //! Turns limb plans into parts: joints in the skeleton, geometry and skin in the one mesh,
 //! and a [`Limb`] record each. Works in body space (before scaling, ground at `y = -ride`).
 
-use glam::{Affine3A, Vec2, Vec3};
+use glam::{Affine3A, Quat, Vec2, Vec3};
 
 use crate::attach::walking::{Fixes, WalkInput, WalkPlan};
 use crate::attach::{MIN_KNEE_ALONG, Station, flying, swimming, unfolded_share};
@@ -350,33 +350,99 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
     } else {
         (flying::BIRD_SPAN * l * ws[0], flying::chord(g.wing) * l * ws[0], 0.015 * l * ws[0])
     };
-    for side in SIDES {
-        let socket = if g.wing.buzzing() {
-            info.socket(plan.wing_station, Side::Top)
-        } else {
-            info.socket(plan.wing_station, side)
-        };
-        let spec = WingSpec {
+    let spec = |station: usize, side: Side, dihedral: f32| {
+        let socket = if g.wing.buzzing() { info.socket(station, Side::Top) } else { info.socket(station, side) };
+        WingSpec {
             prefix: "wing0".into(),
             style: g.wing,
             side,
-            parent: info.joint(plan.wing_station),
+            parent: info.joint(station),
             root: socket.position,
             span,
             chord,
             thickness: thick,
-        };
+            dihedral,
+        }
+    };
+    // Wings whose span passes through the body beyond their root (an insect's on the top of a
+    // wide back) rise in steps of 4°, to at most 60°, until they clear it; an insect's that
+    // still reach the body (a tail curled up over the back, a neck rising in front) move to
+    // the nearest bone of the front half where they clear it, else stay, raised 60°.
+    let max = 60f32.to_radians();
+    let steps = ((max - wing::DIHEDRAL) / 4f32.to_radians()).round() as usize;
+    let mut stations = vec![plan.wing_station];
+    if g.wing.buzzing() {
+        let mut others: Vec<usize> = (0..=info.centre_station.min(info.stations.len() - 1))
+            .filter(|&i| i != plan.wing_station && info.stations[i].width > 0.0)
+            .collect();
+        others.sort_by_key(|&i| i.abs_diff(plan.wing_station));
+        stations.extend(others);
+    }
+    // An insect's wings also keep clear of its hanging legs where they will hang: each
+    // pair's left leg at each of the turns below (built when first needed), with whether it
+    // clears the belly there.
+    let turned = |k: usize, sx: f32| Quat::from_rotation_z(sx * (5 * k) as f32 * std::f32::consts::PI / 180.0);
+    let mut legs: Vec<Vec<Option<(Vec<[Vec3; 3]>, bool)>>> = if g.wing.buzzing() {
+        vec![vec![None; LEG_TURNS + 1]; plan.legs.len()]
+    } else {
+        Vec::new()
+    };
+    let mut choice = (plan.wing_station, max);
+    'search: for &station in &stations {
+        for k in 0..=steps {
+            let dihedral = (wing::DIHEDRAL + k as f32 * 4f32.to_radians()).min(max);
+            let spec = spec(station, Side::Left, dihedral);
+            let mark = asm.mark();
+            let mut mesh = PartMesh::default();
+            wing::build(&spec, &mut asm.skeleton, &mut asm.model, &mut mesh);
+            let zone = span_zone(&mesh, spec.root, 1.0, dihedral, span);
+            let eps = crate::clash::EPS * l;
+            let tolerance = 0.25 * crate::quality::PARTS_TOLERANCE * l;
+            asm.truncate(&mark);
+            let mut clear = !in_body(asm, &mesh, spec.root, zone, l);
+            let wing = soup(&mesh);
+            for (pair, turns) in legs.iter_mut().enumerate() {
+                if !clear {
+                    break;
+                }
+                // Some turn that clears the belly clears this wing, or none clears the belly.
+                let h = &plan.legs[pair];
+                let (mut fits, mut any) = (false, false);
+                for (k, slot) in turns.iter_mut().enumerate() {
+                    let (leg, free) = slot.get_or_insert_with(|| {
+                        let (_, m) = hanging_leg(asm, info, (pair, h), turned(k, 1.0) * pair_foot(h, Side::Left), Side::Left);
+                        let free = !in_body(asm, &m, info.socket(h.station, Side::Left).position, h.upper + h.radius, l);
+                        (soup(&m), free)
+                    });
+                    if *free {
+                        any = true;
+                        if crate::clash::crossing_length(&wing, leg, None, eps) <= tolerance {
+                            fits = true;
+                            break;
+                        }
+                    }
+                }
+                clear = fits || !any;
+            }
+            if clear {
+                choice = (station, dihedral);
+                break 'search;
+            }
+        }
+    }
+    let (wing_station, dihedral) = choice;
+    for side in SIDES {
+        let spec = spec(wing_station, side, dihedral);
+        let sx = if side == Side::Right { -1.0 } else { 1.0 };
         let mut mesh = PartMesh::default();
         let chain = wing::build(&spec, &mut asm.skeleton, &mut asm.model, &mut mesh);
-        let sx = if side == Side::Right { -1.0 } else { 1.0 };
-        let tip = spec.root + Vec3::new(sx * span * 12f32.to_radians().cos(), span * 12f32.to_radians().sin(), 0.0);
-        let spine_index = info.stations[plan.wing_station].spine_index;
+        let tip = spec.root + Vec3::new(sx * span * dihedral.cos(), span * dihedral.sin(), 0.0);
         let limb = ChainLimb {
             kind: LimbKind::Wing,
             name: format!("wing0_{}", side.suffix()),
             pair: 0,
             side: Some(side),
-            spine_index,
+            spine_index: info.stations[wing_station].spine_index,
             chain,
             root: spec.root,
             tip,
@@ -387,41 +453,153 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
     for (pair, h) in plan.legs.iter().enumerate() {
         for side in SIDES {
             let hip = info.socket(h.station, side).position;
-            let spec = LegSpec {
-                prefix: format!("leg{pair}"),
-                side,
-                parent: info.joint(h.station),
-                hip,
-                target: hip + mirror(h.foot, side),
-                upper: h.upper,
-                lower: h.length - h.upper,
-                pole: mirror(h.pole, side),
-                radius: h.radius,
-                foot_radius: 1.1 * h.radius,
-                tip: Tip::Hand,
-            };
+            let sx = if side == Side::Right { -1.0 } else { 1.0 };
+            // A hanging leg whose knee, shin or foot passes through the belly swings out
+            // sideways in steps of 5°, to at most 60°, until it clears it and an insect's
+            // wings (else until it clears the belly, else not at all).
+            let mut best = None;
+            let mut body_only = None;
+            for k in 0..=LEG_TURNS {
+                let (spec, mesh) = hanging_leg(asm, info, (pair, h), turned(k, sx) * pair_foot(h, side), side);
+                if !in_body(asm, &mesh, hip, h.upper + h.radius, l) {
+                    body_only = body_only.or(Some(spec.clone()));
+                    if !(g.wing.buzzing() && in_wing(asm, &mesh, l)) {
+                        best = Some(spec);
+                        break;
+                    }
+                }
+            }
+            let spec = best.or(body_only).unwrap_or_else(|| hanging_leg(asm, info, (pair, h), pair_foot(h, side), side).0);
             add_leg(asm, &spec, LimbKind::HangingLeg, pair, info.stations[h.station].spine_index, 0.0, 0.0, 0.0);
         }
     }
+}
+
+/// Steps of 5° a hanging leg may swing out to clear the belly and an insect's wings.
+const LEG_TURNS: usize = 12;
+
+/// A hanging leg's rest foot offset from its hip on `side`.
+fn pair_foot(h: &flying::HangingPair, side: Side) -> Vec3 {
+    mirror(h.foot, side)
+}
+
+/// Hanging leg pair `pair`, `h`, on `side` with its foot at `foot` from the hip: its spec and its
+/// mesh (built and taken back, so the assembly is unchanged).
+fn hanging_leg(
+    asm: &mut Assembly,
+    info: &BodyInfo,
+    (pair, h): (usize, &flying::HangingPair),
+    foot: Vec3,
+    side: Side,
+) -> (LegSpec, PartMesh) {
+    let hip = info.socket(h.station, side).position;
+    let spec = LegSpec {
+        prefix: format!("leg{pair}"),
+        side,
+        parent: info.joint(h.station),
+        hip,
+        target: hip + foot,
+        upper: h.upper,
+        lower: h.length - h.upper,
+        pole: mirror(h.pole, side),
+        radius: h.radius,
+        foot_radius: 1.1 * h.radius,
+        tip: Tip::Hand,
+    };
+    let mark = asm.mark();
+    let mut mesh = PartMesh::default();
+    leg::build(&spec, &mut asm.skeleton, &mut asm.model, &mut mesh);
+    asm.truncate(&mark);
+    (spec, mesh)
+}
+
+/// A fin's mesh (built and taken back, so the assembly is unchanged).
+fn fin_mesh(asm: &mut Assembly, spec: &fin::FinSpec) -> PartMesh {
+    let mark = asm.mark();
+    let mut mesh = PartMesh::default();
+    fin::build(spec, &mut asm.skeleton, &mut asm.model, &mut mesh);
+    asm.truncate(&mark);
+    mesh
+}
+
+/// A mesh's triangles as corners.
+fn soup(mesh: &PartMesh) -> Vec<[Vec3; 3]> {
+    mesh.triangles.iter().map(|t| t.map(|i| mesh.positions[i as usize])).collect()
+}
+
+/// Whether a limb's mesh crosses the body (part 0) beyond `reach` of its root (the zone
+/// [`crate::clash`] allows it) by more than a quarter of
+/// [`crate::quality::PARTS_TOLERANCE`].
+fn in_body(asm: &Assembly, mesh: &PartMesh, root: Vec3, reach: f32, length: f32) -> bool {
+    let body = &asm.parts[0];
+    let b: Vec<[Vec3; 3]> =
+        asm.triangles[body.triangles.clone()].iter().map(|t| t.map(|i| asm.positions[i as usize])).collect();
+    let l: Vec<[Vec3; 3]> = mesh.triangles.iter().map(|t| t.map(|i| mesh.positions[i as usize])).collect();
+    let eps = crate::clash::EPS * length;
+    crate::clash::crossing_length(&l, &b, Some((root, reach)), eps) > 0.25 * crate::quality::PARTS_TOLERANCE * length
+}
+
+/// Whether a limb's mesh crosses a wing by more than a quarter of
+/// [`crate::quality::PARTS_TOLERANCE`].
+fn in_wing(asm: &Assembly, mesh: &PartMesh, length: f32) -> bool {
+    let l: Vec<[Vec3; 3]> = mesh.triangles.iter().map(|t| t.map(|i| mesh.positions[i as usize])).collect();
+    let eps = crate::clash::EPS * length;
+    asm.limbs.iter().filter(|w| w.kind == LimbKind::Wing).any(|w| {
+        let part = &asm.parts[w.part];
+        let t: Vec<[Vec3; 3]> =
+            asm.triangles[part.triangles.clone()].iter().map(|t| t.map(|i| asm.positions[i as usize])).collect();
+        crate::clash::crossing_length(&l, &t, None, eps) > 0.25 * crate::quality::PARTS_TOLERANCE * length
+    })
+}
+
+/// A wing's attachment zone: [`crate::clash::ATTACH_REACH`] times its root section.
+fn span_zone(mesh: &PartMesh, root: Vec3, sx: f32, dihedral: f32, span: f32) -> f32 {
+    let u = Vec3::new(sx * dihedral.cos(), dihedral.sin(), 0.0) * span;
+    crate::clash::ATTACH_REACH * crate::clash::root_section(&mesh.positions, root, u)
 }
 
 /// Fins of a swimmer.
 pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
     let plan = swimming::plan(&info.stations, info.length, g);
     let l = info.length;
+    let t = &g.tail;
+    let last = info.spine.len() - 1;
+    let tail_spec = fin::FinSpec {
+        prefix: "tailfin".into(),
+        suffix: String::new(),
+        parent: info.spine[last],
+        root: info.tail_tip,
+        span: Vec3::NEG_Z * (0.26 * l * t.scale[0]),
+        chord: Vec3::Y * (0.14 * l * t.scale[2]),
+        thickness: 0.015 * l * t.scale[1],
+        outline: fin::tail(t.style == TailStyle::Forked),
+        bones: fin::TAIL_FIN_BONES,
+    };
+    let tail_fin = soup(&fin_mesh(asm, &tail_spec));
+    let (eps, tolerance) = (crate::clash::EPS * l, 0.25 * crate::quality::PARTS_TOLERANCE * l);
     for (i, f) in plan.dorsal.iter().enumerate() {
         let gene = &g.dorsal[f.gene];
         let root = info.socket(f.station, Side::Top).position;
-        let spec = fin::FinSpec {
-            prefix: format!("fin_dorsal{i}"),
-            suffix: String::new(),
-            parent: info.joint(f.station),
-            root,
-            span: Vec3::Y * f.span,
-            chord: Vec3::NEG_Z * f.chord,
-            thickness: 0.015 * l * gene.scale[1],
-            outline: fin::dorsal(gene.style == DorsalStyle::Shark),
-            bones: fin::FIN_BONES,
+        // A dorsal fin that reaches back into the tail fin (over a tail bent up) shrinks in
+        // steps of 10%, to at most half its size, until it clears it.
+        let mut size = 1.0f32;
+        let spec = loop {
+            let spec = fin::FinSpec {
+                prefix: format!("fin_dorsal{i}"),
+                suffix: String::new(),
+                parent: info.joint(f.station),
+                root,
+                span: Vec3::Y * (size * f.span),
+                chord: Vec3::NEG_Z * (size * f.chord),
+                thickness: 0.015 * l * gene.scale[1],
+                outline: fin::dorsal(gene.style == DorsalStyle::Shark),
+                bones: fin::FIN_BONES,
+            };
+            let fin = soup(&fin_mesh(asm, &spec));
+            if size < 0.55 || crate::clash::crossing_length(&fin, &tail_fin, None, eps) <= tolerance {
+                break spec;
+            }
+            size -= 0.1;
         };
         add_fin(asm, &spec, LimbKind::DorsalFin, i, None, info.stations[f.station].spine_index);
     }
@@ -443,20 +621,7 @@ pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
             add_fin(asm, &spec, LimbKind::PectoralFin, i, Some(side), info.stations[f.station].spine_index);
         }
     }
-    let t = &g.tail;
-    let last = info.spine.len() - 1;
-    let spec = fin::FinSpec {
-        prefix: "tailfin".into(),
-        suffix: String::new(),
-        parent: info.spine[last],
-        root: info.tail_tip,
-        span: Vec3::NEG_Z * (0.26 * l * t.scale[0]),
-        chord: Vec3::Y * (0.14 * l * t.scale[2]),
-        thickness: 0.015 * l * t.scale[1],
-        outline: fin::tail(t.style == TailStyle::Forked),
-        bones: fin::TAIL_FIN_BONES,
-    };
-    add_fin(asm, &spec, LimbKind::TailFin, 0, None, last);
+    add_fin(asm, &tail_spec, LimbKind::TailFin, 0, None, last);
 }
 
 fn add_fin(

@@ -231,18 +231,32 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             let short = shoulder + HEAD_ABOVE * length - frame.at(head_size.cranium_centre()).y;
             frame.origin.y += short.max(0.0);
         }
-        let built = head::grow(
-            &g.head,
-            kind,
-            beak,
-            &head_size,
-            &frame,
-            tip,
-            &mut asm.skeleton,
-            &mut asm.model,
-            &colours,
-            &mut head_parts,
-        );
+        // A head whose parts cross the body beyond the neck's tip, or a limb, moves forward
+        // until they clear them (by a hundredth of the body length a step, at most 30).
+        let mut steps = 0;
+        let built = loop {
+            let mark = asm.mark();
+            let built = head::grow(
+                &g.head,
+                kind,
+                beak,
+                &head_size,
+                &frame,
+                tip,
+                &mut asm.skeleton,
+                &mut asm.model,
+                &colours,
+                &mut head_parts,
+            );
+            if steps < 30 && head_clashes(asm, &head_parts, frame.origin, head_size.width, length) {
+                asm.truncate(&mark);
+                head_parts.clear();
+                frame.origin += frame.forward * (0.01 * length);
+                steps += 1;
+                continue;
+            }
+            break built;
+        };
         let info = crate::HeadInfo {
             joint: built.head.expect("walkers and flyers have a head joint"),
             jaw: built.jaw,
@@ -647,6 +661,23 @@ fn struck_accessories(asm: &Assembly, length: f32) -> Vec<(usize, Vec<bool>)> {
         }
     }
     out
+}
+
+/// Whether a head's parts cross the body (part 0) farther than `reach` from the neck's tip
+/// `anchor` (the zone [`crate::clash`] allows the head), or any other part already on, by more
+/// than a quarter of [`crate::quality::PARTS_TOLERANCE`].
+fn head_clashes(asm: &Assembly, head: &[(String, PartMesh)], anchor: Vec3, reach: f32, length: f32) -> bool {
+    let soup = |p: &[Vec3], t: &[[u32; 3]]| -> Vec<[Vec3; 3]> { t.iter().map(|t| t.map(|i| p[i as usize])).collect() };
+    let (eps, tolerance) = (crate::clash::EPS * length, 0.25 * crate::quality::PARTS_TOLERANCE * length);
+    let parts: Vec<Vec<[Vec3; 3]>> =
+        asm.parts.iter().map(|p| soup(&asm.positions, &asm.triangles[p.triangles.clone()])).collect();
+    head.iter().any(|(_, m)| {
+        let h = soup(&m.positions, &m.triangles);
+        parts.iter().enumerate().any(|(k, other)| {
+            let zone = (k == 0).then_some((anchor, reach));
+            crate::clash::crossing_length(&h, other, zone, eps) > tolerance
+        })
+    })
 }
 
 /// Replaces the body (part 0) with its midpoint subdivision, moving the other parts' indices

@@ -308,7 +308,7 @@ pub fn attachments(c: &Creature) -> Vec<Attachment> {
 
 /// The radius of a part's root section: the farthest of its vertices `verts` from `root`
 /// among those within a tenth of `span` (root to tip) of the root, along it.
-fn root_section(verts: &[Vec3], root: Vec3, span: Vec3) -> f32 {
+pub(crate) fn root_section(verts: &[Vec3], root: Vec3, span: Vec3) -> f32 {
     let u = span.normalize_or_zero();
     let reach = 0.1 * span.length();
     verts.iter().filter(|p| (**p - root).dot(u) <= reach).map(|p| p.distance(root)).fold(0.0, f32::max)
@@ -485,6 +485,22 @@ fn outside_length(s: Vec3, e: Vec3, zones: &[(Vec3, f32)]) -> f32 {
         hi = hi.min((-qb + root) / (2.0 * qa));
     }
     len * (1.0 - (hi - lo).max(0.0))
+}
+
+/// The length of the crossing of triangles `a` and `b` outside the ball `zone` (all of it
+/// without one), intersections shorter than `eps` counted as touches: for the build's own
+/// repairs.
+pub(crate) fn crossing_length(a: &[[Vec3; 3]], b: &[[Vec3; 3]], zone: Option<(Vec3, f32)>, eps: f32) -> f32 {
+    let soup: Vec<[Vec3; 3]> = a.iter().chain(b).copied().collect();
+    let (ra, rb) = (0..a.len(), a.len()..soup.len());
+    let bounds = |t: &[[Vec3; 3]]| t.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
+    let ((la, ha), (lb, hb)) = (bounds(a), bounds(b));
+    let (lo, hi) = (la.max(lb) - eps, ha.min(hb) + eps);
+    if lo.cmpgt(hi).any() {
+        return 0.0;
+    }
+    let zones: Vec<(Vec3, f32)> = zone.into_iter().collect();
+    pair(&soup, &ra, &rb, (lo, hi), &zones, eps).map_or(0.0, |k| k.length)
 }
 
 /// The rest mesh as corners per triangle, for [`clashes`].

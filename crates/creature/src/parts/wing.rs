@@ -78,13 +78,19 @@ pub struct WingSpec {
     pub chord: f32,
     /// Thickness.
     pub thickness: f32,
+    /// How far the span rises from the horizontal, radians ([`DIHEDRAL`] unless the body
+    /// is in the way).
+    pub dihedral: f32,
 }
+
+/// A wing's rest dihedral, radians (12°).
+pub const DIHEDRAL: f32 = 12.0 * std::f32::consts::PI / 180.0;
 
 /// Adds a wing's joints and geometry; returns its joints, root first.
 pub fn build(spec: &WingSpec, skeleton: &mut Skeleton, model: &mut Vec<Affine3A>, mesh: &mut PartMesh) -> Vec<usize> {
     let sx = if spec.side == Side::Right { -1.0 } else { 1.0 };
-    // Span out to the side, raised 12° (dihedral); chord towards the tail.
-    let dihedral = 12f32.to_radians();
+    // Span out to the side, raised by the dihedral; chord towards the tail.
+    let dihedral = spec.dihedral;
     let u = Vec3::new(sx * dihedral.cos(), dihedral.sin(), 0.0) * spec.span;
     let v = Vec3::NEG_Z * spec.chord;
     let bones = if spec.style.buzzing() { 1 } else { BIRD_BONES };
