@@ -334,7 +334,9 @@ fn run(cmd: Command) -> Result<(), Failure> {
             emit(&inspect_text(&file, &s))
         }
         Command::Batch { kind, count, start, out, style, encoding } => batch(kind, count, start, &out, style, encoding),
-        Command::Audit { kind, count, start, thesis, motion, clips } => audit(kind, count, start, thesis, motion, clips),
+        Command::Audit { kind, count, start, thesis, motion, clips } => {
+            audit(kind, count, start, thesis, motion, clips)
+        }
         Command::Bench { count } => bench(count),
         Command::Studio { port, host, open } => Ok(creature_studio::run(std::net::SocketAddr::new(host, port), open)?),
         Command::Breed { parents, count, seed, mutate, out, encoding } => {

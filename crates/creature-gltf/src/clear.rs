@@ -35,9 +35,7 @@ pub fn clips_clear(c: &Creature, glb: &[u8], frames: usize) -> Result<Vec<ClipCl
     if corners != 3 * c.mesh.triangles.len() {
         return Err(format!("the file's mesh has {corners} corners, not 3 per triangle of the creature's"));
     }
-    if file.nodes.len() < c.skeleton.len()
-        || (0..c.skeleton.len()).any(|j| file.nodes[j].name != c.skeleton.names[j])
-    {
+    if file.nodes.len() < c.skeleton.len() || (0..c.skeleton.len()).any(|j| file.nodes[j].name != c.skeleton.names[j]) {
         return Err("the file's first nodes are not the creature's joints".into());
     }
     let atts = clash::attachments(c);

@@ -5,6 +5,19 @@ use creature::{Genome, Kind, clash};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
+    if let Some(path) = args.get(1).filter(|a| a.ends_with(".json")) {
+        let text = std::fs::read_to_string(path).expect("a readable genome file");
+        let c = creature::build(&Genome::from_json(&text).expect("a genome"));
+        let atts = clash::attachments(&c);
+        for k in clash::clashes(&c, &atts, &clash::rest_triangles(&c), &c.skeleton.rest_model()) {
+            let (a, b) = (&c.parts[k.parts.0].name, &c.parts[k.parts.1].name);
+            println!("{a}×{b} {:.4} at {:.3?}", k.length / c.body_length, (k.at / c.body_length).to_array());
+        }
+        for check in creature::quality::audit(&c).iter().filter(|k| !k.passed()) {
+            println!("{} fails by {}", check.name, check.margin);
+        }
+        return;
+    }
     let kind: Kind = args.get(1).and_then(|k| k.parse().ok()).unwrap_or(Kind::Walking);
     let from: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(0);
     let count: u64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(100);

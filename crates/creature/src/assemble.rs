@@ -343,6 +343,7 @@ fn chain_limb(asm: &mut Assembly, c: ChainLimb, mesh: PartMesh) {
 /// Wings and hanging legs of a flyer.
 pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
     let plan = flying::plan(&info.stations, info.centre_station, info.length, g);
+    let body = body_soup(asm);
     let l = info.length;
     let ws = g.wing_scale;
     let (span, chord, thick) = if g.wing.buzzing() {
@@ -382,11 +383,8 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
     // pair's left leg at each of the turns below (built when first needed), with whether it
     // clears the belly there.
     let turned = |k: usize, sx: f32| Quat::from_rotation_z(sx * (5 * k) as f32 * std::f32::consts::PI / 180.0);
-    let mut legs: Vec<Vec<Option<(Vec<[Vec3; 3]>, bool)>>> = if g.wing.buzzing() {
-        vec![vec![None; LEG_TURNS + 1]; plan.legs.len()]
-    } else {
-        Vec::new()
-    };
+    let mut legs: Vec<Vec<Option<(Soup, bool)>>> =
+        if g.wing.buzzing() { vec![vec![None; LEG_TURNS + 1]; plan.legs.len()] } else { Vec::new() };
     let mut choice = (plan.wing_station, max);
     'search: for &station in &stations {
         for k in 0..=steps {
@@ -399,7 +397,7 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
             let eps = crate::clash::EPS * l;
             let tolerance = 0.25 * crate::quality::PARTS_TOLERANCE * l;
             asm.truncate(&mark);
-            let mut clear = !in_body(asm, &mesh, spec.root, zone, l);
+            let mut clear = !in_body(&body, &mesh, spec.root, zone, l);
             let wing = soup(&mesh);
             for (pair, turns) in legs.iter_mut().enumerate() {
                 if !clear {
@@ -410,8 +408,10 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
                 let (mut fits, mut any) = (false, false);
                 for (k, slot) in turns.iter_mut().enumerate() {
                     let (leg, free) = slot.get_or_insert_with(|| {
-                        let (_, m) = hanging_leg(asm, info, (pair, h), turned(k, 1.0) * pair_foot(h, Side::Left), Side::Left);
-                        let free = !in_body(asm, &m, info.socket(h.station, Side::Left).position, h.upper + h.radius, l);
+                        let (_, m) =
+                            hanging_leg(asm, info, (pair, h), turned(k, 1.0) * pair_foot(h, Side::Left), Side::Left);
+                        let free =
+                            !in_body(&body, &m, info.socket(h.station, Side::Left).position, h.upper + h.radius, l);
                         (soup(&m), free)
                     });
                     if *free {
@@ -461,7 +461,7 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
             let mut body_only = None;
             for k in 0..=LEG_TURNS {
                 let (spec, mesh) = hanging_leg(asm, info, (pair, h), turned(k, sx) * pair_foot(h, side), side);
-                if !in_body(asm, &mesh, hip, h.upper + h.radius, l) {
+                if !in_body(&body, &mesh, hip, h.upper + h.radius, l) {
                     body_only = body_only.or(Some(spec.clone()));
                     if !(g.wing.buzzing() && in_wing(asm, &mesh, l)) {
                         best = Some(spec);
@@ -469,7 +469,8 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
                     }
                 }
             }
-            let spec = best.or(body_only).unwrap_or_else(|| hanging_leg(asm, info, (pair, h), pair_foot(h, side), side).0);
+            let spec =
+                best.or(body_only).unwrap_or_else(|| hanging_leg(asm, info, (pair, h), pair_foot(h, side), side).0);
             add_leg(asm, &spec, LimbKind::HangingLeg, pair, info.stations[h.station].spine_index, 0.0, 0.0, 0.0);
         }
     }
@@ -522,21 +523,27 @@ fn fin_mesh(asm: &mut Assembly, spec: &fin::FinSpec) -> PartMesh {
     mesh
 }
 
+/// Triangles as their corners.
+type Soup = Vec<[Vec3; 3]>;
+
 /// A mesh's triangles as corners.
 fn soup(mesh: &PartMesh) -> Vec<[Vec3; 3]> {
     mesh.triangles.iter().map(|t| t.map(|i| mesh.positions[i as usize])).collect()
 }
 
-/// Whether a limb's mesh crosses the body (part 0) beyond `reach` of its root (the zone
+/// The body's (part 0's) triangles as corners.
+fn body_soup(asm: &Assembly) -> Vec<[Vec3; 3]> {
+    asm.triangles[asm.parts[0].triangles.clone()].iter().map(|t| t.map(|i| asm.positions[i as usize])).collect()
+}
+
+/// Whether a limb's mesh crosses the body's triangles `body` beyond `reach` of its root (the zone
 /// [`crate::clash`] allows it) by more than a quarter of
 /// [`crate::quality::PARTS_TOLERANCE`].
-fn in_body(asm: &Assembly, mesh: &PartMesh, root: Vec3, reach: f32, length: f32) -> bool {
-    let body = &asm.parts[0];
-    let b: Vec<[Vec3; 3]> =
-        asm.triangles[body.triangles.clone()].iter().map(|t| t.map(|i| asm.positions[i as usize])).collect();
-    let l: Vec<[Vec3; 3]> = mesh.triangles.iter().map(|t| t.map(|i| mesh.positions[i as usize])).collect();
+fn in_body(body: &[[Vec3; 3]], mesh: &PartMesh, root: Vec3, reach: f32, length: f32) -> bool {
+    let b = body;
     let eps = crate::clash::EPS * length;
-    crate::clash::crossing_length(&l, &b, Some((root, reach)), eps) > 0.25 * crate::quality::PARTS_TOLERANCE * length
+    crate::clash::crossing_length(&soup(mesh), b, Some((root, reach)), eps)
+        > 0.25 * crate::quality::PARTS_TOLERANCE * length
 }
 
 /// Whether a limb's mesh crosses a wing by more than a quarter of
@@ -577,11 +584,13 @@ pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
     };
     let tail_fin = soup(&fin_mesh(asm, &tail_spec));
     let (eps, tolerance) = (crate::clash::EPS * l, 0.25 * crate::quality::PARTS_TOLERANCE * l);
+    let mut dorsals: Vec<Vec<[Vec3; 3]>> = Vec::new();
     for (i, f) in plan.dorsal.iter().enumerate() {
         let gene = &g.dorsal[f.gene];
         let root = info.socket(f.station, Side::Top).position;
-        // A dorsal fin that reaches back into the tail fin (over a tail bent up) shrinks in
-        // steps of 10%, to at most half its size, until it clears it.
+        // A dorsal fin that reaches back into the tail fin (over a tail bent up) or into the
+        // dorsal fin before it shrinks in steps of 10%, to at most a quarter of its size, until it
+        // clears them.
         let mut size = 1.0f32;
         let spec = loop {
             let spec = fin::FinSpec {
@@ -596,29 +605,42 @@ pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
                 bones: fin::FIN_BONES,
             };
             let fin = soup(&fin_mesh(asm, &spec));
-            if size < 0.55 || crate::clash::crossing_length(&fin, &tail_fin, None, eps) <= tolerance {
+            let clear = |other: &Vec<[Vec3; 3]>| crate::clash::crossing_length(&fin, other, None, eps) <= tolerance;
+            if size < 0.25 || clear(&tail_fin) && dorsals.iter().all(clear) {
+                dorsals.push(fin);
                 break spec;
             }
             size -= 0.1;
         };
         add_fin(asm, &spec, LimbKind::DorsalFin, i, None, info.stations[f.station].spine_index);
     }
+    // A pectoral fin that reaches back into the one behind it on its side shrinks the same way.
+    let mut pectorals: Vec<Vec<[Vec3; 3]>> = Vec::new();
     for (i, f) in plan.pectoral.iter().enumerate() {
         let gene = &g.pectoral[f.gene];
+        let spec = |side: Side, size: f32| fin::FinSpec {
+            prefix: format!("fin_pectoral{i}"),
+            suffix: format!("_{}", side.suffix()),
+            parent: info.joint(f.station),
+            root: info.socket(f.station, side).position,
+            span: mirror(Vec3::new(1.0, -0.45, -0.25).normalize(), side) * (size * f.span),
+            chord: Vec3::NEG_Z * (size * f.chord),
+            thickness: 0.012 * l * gene.scale[1],
+            outline: fin::pectoral(gene.style == PectoralStyle::Blade),
+            bones: fin::FIN_BONES,
+        };
+        let mut size = 1.0f32;
+        loop {
+            let fin = soup(&fin_mesh(asm, &spec(Side::Left, size)));
+            let clear = |other: &Vec<[Vec3; 3]>| crate::clash::crossing_length(&fin, other, None, eps) <= tolerance;
+            if size < 0.55 || pectorals.iter().all(clear) {
+                pectorals.push(fin);
+                break;
+            }
+            size -= 0.1;
+        }
         for side in SIDES {
-            let root = info.socket(f.station, side).position;
-            let spec = fin::FinSpec {
-                prefix: format!("fin_pectoral{i}"),
-                suffix: format!("_{}", side.suffix()),
-                parent: info.joint(f.station),
-                root,
-                span: mirror(Vec3::new(1.0, -0.45, -0.25).normalize(), side) * f.span,
-                chord: Vec3::NEG_Z * f.chord,
-                thickness: 0.012 * l * gene.scale[1],
-                outline: fin::pectoral(gene.style == PectoralStyle::Blade),
-                bones: fin::FIN_BONES,
-            };
-            add_fin(asm, &spec, LimbKind::PectoralFin, i, Some(side), info.stations[f.station].spine_index);
+            add_fin(asm, &spec(side, size), LimbKind::PectoralFin, i, Some(side), info.stations[f.station].spine_index);
         }
     }
     add_fin(asm, &tail_spec, LimbKind::TailFin, 0, None, last);

@@ -669,13 +669,21 @@ fn struck_accessories(asm: &Assembly, length: f32) -> Vec<(usize, Vec<bool>)> {
 fn head_clashes(asm: &Assembly, head: &[(String, PartMesh)], anchor: Vec3, reach: f32, length: f32) -> bool {
     let soup = |p: &[Vec3], t: &[[u32; 3]]| -> Vec<[Vec3; 3]> { t.iter().map(|t| t.map(|i| p[i as usize])).collect() };
     let (eps, tolerance) = (crate::clash::EPS * length, 0.25 * crate::quality::PARTS_TOLERANCE * length);
-    let parts: Vec<Vec<[Vec3; 3]>> =
-        asm.parts.iter().map(|p| soup(&asm.positions, &asm.triangles[p.triangles.clone()])).collect();
-    head.iter().any(|(_, m)| {
-        let h = soup(&m.positions, &m.triangles);
-        parts.iter().enumerate().any(|(k, other)| {
-            let zone = (k == 0).then_some((anchor, reach));
-            crate::clash::crossing_length(&h, other, zone, eps) > tolerance
+    let bounds = |p: &[Vec3]| p.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h), q| (l.min(*q), h.max(*q)));
+    type Bounded = ((Vec3, Vec3), Vec<[Vec3; 3]>);
+    let heads: Vec<Bounded> =
+        head.iter().map(|(_, m)| (bounds(&m.positions), soup(&m.positions, &m.triangles))).collect();
+    let (lo, hi) = heads.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h), (b, _)| (l.min(b.0), h.max(b.1)));
+    asm.parts.iter().enumerate().any(|(k, p)| {
+        let (pl, ph) = bounds(&asm.positions[p.vertices.clone()]);
+        if pl.cmpgt(hi).any() || ph.cmplt(lo).any() {
+            return false;
+        }
+        let other = soup(&asm.positions, &asm.triangles[p.triangles.clone()]);
+        let zone = (k == 0).then_some((anchor, reach));
+        heads.iter().any(|(b, h)| {
+            !(b.0.cmpgt(ph).any() || b.1.cmplt(pl).any())
+                && crate::clash::crossing_length(h, &other, zone, eps) > tolerance
         })
     })
 }

@@ -38,7 +38,9 @@
 //! a segment of positive length (longer than [`EPS`] of the body length). Triangles that only
 //! touch (at a vertex, along an edge, or lying in one plane) do not cross. A pair of parts
 //! fails by the total length of the segments where they cross outside the zone that allows
-//! it: the length of their intersection curves, in body lengths. [`crate::quality`] allows
+//! it: the length of their intersection curves, in body lengths. A part that lies inside
+//! another without crossing it (its vertex farthest from the zone, outside it, inside the
+//! other) fails by its own size (the diagonal of its bounds). [`crate::quality`] allows
 //! [`crate::quality::PARTS_TOLERANCE`] of it.
 
 use glam::{Affine3A, Vec3};
@@ -292,11 +294,15 @@ pub fn attachments(c: &Creature) -> Vec<Attachment> {
                 // The base: the vertex nearest the cranium's centre; its radius, the root
                 // section's towards the farthest vertex.
                 let verts = &m.positions[part.vertices.clone()];
-                let root = verts.iter().copied().min_by(|a, b| {
-                    a.distance_squared(h.centre).total_cmp(&b.distance_squared(h.centre))
-                });
+                let root = verts
+                    .iter()
+                    .copied()
+                    .min_by(|a, b| a.distance_squared(h.centre).total_cmp(&b.distance_squared(h.centre)));
                 if let Some(root) = root {
-                    let tip = verts.iter().copied().fold(root, |f, p| if p.distance(root) > f.distance(root) { p } else { f });
+                    let tip = verts
+                        .iter()
+                        .copied()
+                        .fold(root, |f, p| if p.distance(root) > f.distance(root) { p } else { f });
                     let own = root_section(verts, root, tip - root).max(floor);
                     return Attachment { parent: Some(hk), zone: ball(k, root, ATTACH_REACH * own) };
                 }
@@ -377,12 +383,37 @@ pub fn clashes(c: &Creature, atts: &[Attachment], tris: &[[Vec3; 3]], world: &[A
                 Some(z) => z.iter().filter_map(|z| z.centre(world)).collect(),
                 None => Vec::new(),
             };
-            if let Some(clash) = pair(tris, &c.parts[p].triangles, &c.parts[q].triangles, (lo, hi), &zones, eps) {
+            let (tp, tq) = (&tris[c.parts[p].triangles.clone()], &tris[c.parts[q].triangles.clone()]);
+            if let Some(clash) = pair(tp, tq, (lo, hi), &zones, eps) {
                 out.push(Clash { parts: (p, q), ..clash });
+            } else if let Some(at) = inside(tp, tq, boxes[q], &zones).or_else(|| inside(tq, tp, boxes[p], &zones)) {
+                // One inside the other without crossing it: as much as the inner one is long.
+                let inner = if inside(tp, tq, boxes[q], &zones).is_some() { boxes[p] } else { boxes[q] };
+                out.push(Clash { parts: (p, q), length: inner.0.distance(inner.1), at });
             }
         }
     }
     out
+}
+
+/// A corner of `a` outside the balls `zones` (the one farthest from their first centre) that
+/// lies inside the closed triangles `b` (bounds `b_box`): `a` is then inside `b` where it may
+/// not be, if it does not cross it.
+fn inside(a: &[[Vec3; 3]], b: &[[Vec3; 3]], b_box: (Vec3, Vec3), zones: &[(Vec3, f32)]) -> Option<Vec3> {
+    let free = |p: &Vec3| zones.iter().all(|(c, r)| p.distance_squared(*c) > r * r);
+    let from = zones.first().map_or(Vec3::ZERO, |z| z.0);
+    let p = a
+        .iter()
+        .flatten()
+        .filter(|p| free(p))
+        .max_by(|x, y| x.distance_squared(from).total_cmp(&y.distance_squared(from)))?;
+    if p.cmplt(b_box.0).any() || p.cmpgt(b_box.1).any() {
+        return None;
+    }
+    // Parity of crossings of a ray in a fixed, slightly skewed direction.
+    let dir = Vec3::new(0.8732, 0.3123, 0.3746).normalize();
+    let hits = b.iter().filter(|t| crate::geometry::ray_triangle(*p, dir, t[0], t[1], t[2]).is_some()).count();
+    (hits % 2 == 1).then_some(*p)
 }
 
 fn tri_box(t: &[Vec3; 3]) -> (Vec3, Vec3) {
@@ -391,21 +422,18 @@ fn tri_box(t: &[Vec3; 3]) -> (Vec3, Vec3) {
 
 /// The crossing of two parts' triangles inside the box `within`, outside where every ball of
 /// `zones` holds it (everywhere without a ball).
-fn pair(
-    tris: &[[Vec3; 3]],
-    a: &std::ops::Range<usize>,
-    b: &std::ops::Range<usize>,
-    within: (Vec3, Vec3),
-    zones: &[(Vec3, f32)],
-    eps: f32,
-) -> Option<Clash> {
+fn pair(a: &[[Vec3; 3]], b: &[[Vec3; 3]], within: (Vec3, Vec3), zones: &[(Vec3, f32)], eps: f32) -> Option<Clash> {
     let (lo, hi) = within;
     let touches = |t: &[Vec3; 3]| {
         let (l, h) = tri_box(t);
         l.cmple(hi).all() && h.cmpge(lo).all()
     };
-    let ta: Vec<usize> = a.clone().filter(|&i| touches(&tris[i])).collect();
-    let tb: Vec<usize> = b.clone().filter(|&i| touches(&tris[i])).collect();
+    // A triangle inside every ball crosses nothing outside them (balls are convex).
+    let held = |t: &[Vec3; 3]| {
+        !zones.is_empty() && zones.iter().all(|(c, r)| t.iter().all(|p| p.distance_squared(*c) <= r * r))
+    };
+    let ta: Vec<&[Vec3; 3]> = a.iter().filter(|t| touches(t) && !held(t)).collect();
+    let tb: Vec<&[Vec3; 3]> = b.iter().filter(|t| touches(t) && !held(t)).collect();
     if ta.is_empty() || tb.is_empty() {
         return None;
     }
@@ -416,15 +444,32 @@ fn pair(
         let r = ((p - lo) / size * n as f32).floor();
         r.clamp(Vec3::ZERO, Vec3::splat((n - 1) as f32)).as_uvec3()
     };
-    let mut grid: Vec<Vec<u32>> = vec![Vec::new(); n * n * n];
     let at = |x: u32, y: u32, z: u32| (x as usize * n + y as usize) * n + z as usize;
-    for (k, &t) in tb.iter().enumerate() {
-        let (l, h) = tri_box(&tris[t]);
-        let (c0, c1) = (cell(l), cell(h));
+    // The grid as one list: each cell's triangles at `items[start[c]..start[c + 1]]`.
+    let boxes: Vec<(Vec3, Vec3)> = tb.iter().map(|t| tri_box(t)).collect();
+    let spans: Vec<(glam::UVec3, glam::UVec3)> = boxes.iter().map(|(l, h)| (cell(*l), cell(*h))).collect();
+    let mut start = vec![0u32; n * n * n + 1];
+    for (c0, c1) in &spans {
         for x in c0.x..=c1.x {
             for y in c0.y..=c1.y {
                 for z in c0.z..=c1.z {
-                    grid[at(x, y, z)].push(k as u32);
+                    start[at(x, y, z) + 1] += 1;
+                }
+            }
+        }
+    }
+    for i in 1..start.len() {
+        start[i] += start[i - 1];
+    }
+    let mut fill = start.clone();
+    let mut items = vec![0u32; start[n * n * n] as usize];
+    for (k, (c0, c1)) in spans.iter().enumerate() {
+        for x in c0.x..=c1.x {
+            for y in c0.y..=c1.y {
+                for z in c0.z..=c1.z {
+                    let c = at(x, y, z);
+                    items[fill[c] as usize] = k as u32;
+                    fill[c] += 1;
                 }
             }
         }
@@ -432,19 +477,24 @@ fn pair(
     let mut seen = vec![usize::MAX; tb.len()];
     let mut length = 0.0f32;
     let mut best = (0.0f32, Vec3::ZERO);
-    for (ka, &t) in ta.iter().enumerate() {
-        let (l, h) = tri_box(&tris[t]);
+    for (ka, t) in ta.iter().enumerate() {
+        let (l, h) = tri_box(t);
         let (c0, c1) = (cell(l), cell(h));
         for x in c0.x..=c1.x {
             for y in c0.y..=c1.y {
                 for z in c0.z..=c1.z {
-                    for &kb in &grid[at(x, y, z)] {
+                    let c = at(x, y, z);
+                    for &kb in &items[start[c] as usize..start[c + 1] as usize] {
                         let kb = kb as usize;
                         if seen[kb] == ka {
                             continue;
                         }
                         seen[kb] = ka;
-                        if let Contact::Crossing(s, e) = triangle_contact(tris[t], tris[tb[kb]], eps) {
+                        let (bl, bh) = boxes[kb];
+                        if bl.cmpgt(h + eps).any() || bh.cmplt(l - eps).any() {
+                            continue;
+                        }
+                        if let Contact::Crossing(s, e) = triangle_contact(**t, *tb[kb], eps) {
                             let out = outside_length(s, e, zones);
                             length += out;
                             if out > best.0 {
@@ -488,19 +538,18 @@ fn outside_length(s: Vec3, e: Vec3, zones: &[(Vec3, f32)]) -> f32 {
 }
 
 /// The length of the crossing of triangles `a` and `b` outside the ball `zone` (all of it
-/// without one), intersections shorter than `eps` counted as touches: for the build's own
-/// repairs.
+/// without one), intersections shorter than `eps` counted as touches, or the size of `a` if it
+/// lies inside `b` there without crossing it: for the build's own repairs.
 pub(crate) fn crossing_length(a: &[[Vec3; 3]], b: &[[Vec3; 3]], zone: Option<(Vec3, f32)>, eps: f32) -> f32 {
-    let soup: Vec<[Vec3; 3]> = a.iter().chain(b).copied().collect();
-    let (ra, rb) = (0..a.len(), a.len()..soup.len());
-    let bounds = |t: &[[Vec3; 3]]| t.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
-    let ((la, ha), (lb, hb)) = (bounds(a), bounds(b));
-    let (lo, hi) = (la.max(lb) - eps, ha.min(hb) + eps);
-    if lo.cmpgt(hi).any() {
-        return 0.0;
-    }
+    // The box of `a` (the smaller, a limb or a head part): `pair` keeps `b`'s triangles in it.
+    let (lo, hi) = a.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
     let zones: Vec<(Vec3, f32)> = zone.into_iter().collect();
-    pair(&soup, &ra, &rb, (lo, hi), &zones, eps).map_or(0.0, |k| k.length)
+    if let Some(k) = pair(a, b, (lo - eps, hi + eps), &zones, eps) {
+        return k.length;
+    }
+    // Inside `b` without crossing it (a leg buried in the belly): as long as `a` is.
+    let b_box = b.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
+    if inside(a, b, b_box, &zones).is_some() { lo.distance(hi) } else { 0.0 }
 }
 
 /// The rest mesh as corners per triangle, for [`clashes`].

@@ -917,6 +917,62 @@ mod tests {
     }
 
     #[test]
+    fn parts_clear_passes_at_rest_and_fails_for_a_part_moved_into_another() {
+        for kind in Kind::ALL {
+            for seed in 0..6 {
+                let c = crate::build(&Genome::sample(kind, seed));
+                let m = parts_clear_margin(&c);
+                assert!(m >= 0.0, "{kind} {seed}: {m}");
+            }
+        }
+        // A walker's front left leg moved onto its front right leg crosses it.
+        let c = crate::build(&Genome::sample(Kind::Walking, 4));
+        let (l, r) = (c.part("leg0_L").unwrap(), c.part("leg0_R").unwrap());
+        let shift = c.mesh.positions[r.vertices.start] - c.mesh.positions[l.vertices.start];
+        let crossed = moved(&c, "leg0_L", |p| p + 0.95 * shift);
+        let atts = crate::clash::attachments(&crossed);
+        let found = crate::clash::clashes(
+            &crossed,
+            &atts,
+            &crate::clash::rest_triangles(&crossed),
+            &crossed.skeleton.rest_model(),
+        );
+        let names: Vec<(&str, &str)> = found
+            .iter()
+            .map(|k| (crossed.parts[k.parts.0].name.as_str(), crossed.parts[k.parts.1].name.as_str()))
+            .collect();
+        assert!(names.contains(&("leg0_L", "leg0_R")), "{names:?}");
+        assert!(parts_clear_margin(&crossed) < 0.0);
+        // The head pushed back into the body, its centre on the body's middle bone: inside
+        // the body (crossing it, or wholly inside), far from the neck's tip.
+        let model = c.skeleton.rest_model();
+        let middle = Vec3::from(model[c.spine[c.spine.len() / 2]].translation);
+        let to = middle - c.head.as_ref().unwrap().centre;
+        let sunk = moved(&c, "head", |p| p + to);
+        assert!(parts_clear_margin(&sunk) < 0.0, "{}", parts_clear_margin(&sunk));
+        // Shrunk to a tenth about that centre, it lies wholly inside without crossing.
+        let small = moved(&sunk, "head", |p| middle + 0.1 * (p - middle));
+        let atts = crate::clash::attachments(&small);
+        let found = crate::clash::clashes(&small, &atts, &crate::clash::rest_triangles(&small), &model);
+        assert!(found.iter().any(|k| small.parts[k.parts.0].name == "body" && small.parts[k.parts.1].name == "head"));
+    }
+
+    #[test]
+    fn a_thigh_in_its_flank_is_its_attachment_but_a_leg_moved_along_the_body_is_not() {
+        let c = crate::build(&Genome::sample(Kind::Walking, 4));
+        let atts = crate::clash::attachments(&c);
+        let leg = &c.limbs[0];
+        let crate::clash::Zone::Ball { radius, .. } = atts[leg.part].zone else { panic!("a leg has a ball") };
+        assert!((radius - (leg.lengths[0] + leg.radius)).abs() < 1e-5);
+        // The front leg moved back along the flank, past its zone: its thigh crosses the body
+        // away from its hip.
+        let back = Vec3::NEG_Z * (radius + 0.05 * c.body_length);
+        let name = leg.name.clone();
+        let along = moved(&c, &name, |p| p + back);
+        assert!(parts_clear_margin(&along) < 0.0, "{}", parts_clear_margin(&along));
+    }
+
+    #[test]
     fn a_tuft_in_a_wing_sweep_fails() {
         let c = with(Kind::Flying, 5, BackStyle::None, TailTip::Tuft);
         assert!(accessories_margin(&c) >= 0.0);

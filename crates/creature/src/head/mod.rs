@@ -481,9 +481,10 @@ pub fn grow(
     // Ears: slabs on the top of the cranium, leaning out.
     if g.ears > 0.4 && kind == Kind::Walking {
         let round = g.ears > 0.75;
-        let len = (0.35 + 0.55 * g.ear_size) * h;
-        // Beside horns, ears sit lower on the side and stand out sideways, under the horns'
-        // sweep (as a cow's do), so that the horns do not pass through them.
+        let len = (0.35 + 0.55 * g.ear_size) * h * if g.horns > 0.6 { 0.7 } else { 1.0 };
+        // Beside horns, ears are smaller, sit lower on the side and stand out sideways and
+        // back, under the horns' sweep (as a cow's do), so that the horns do not pass through
+        // them.
         let horned = g.horns > 0.6;
         for (side, sx) in [("L", 1.0f32), ("R", -1.0)] {
             let (at, lean) = if horned {
