@@ -78,22 +78,27 @@ mod tests {
     use creature::{Genome, Kind};
 
     #[test]
-    fn the_rest_key_agrees_with_the_rest_check_and_a_moved_leg_fails() {
+    fn every_clip_is_measured_and_toes_moved_into_another_leg_fail() {
         let c = creature::build(&Genome::sample(Kind::Walking, 3));
         let glb = crate::to_glb(&c);
         let clips = clips_clear(&c, &glb, 2).unwrap();
-        assert_eq!(clips.len(), crate::bake::bake(&c).len());
-        // A leg swung into the other leg at every key fails every clip.
+        let names: Vec<String> = crate::bake::bake(&c).into_iter().map(|k| k.name).collect();
+        assert_eq!(clips.iter().map(|k| k.name.clone()).collect::<Vec<_>>(), names);
+        // Claws (or toes, or hooves) of one leg moved onto another leg's knee: no attachment
+        // lets them cross it, and standing idle they stay there.
+        let feet = c.parts.iter().find(|p| ["claws_", "toes_", "hoof_"].iter().any(|x| p.name.starts_with(x))).unwrap();
+        let own = feet.name.split_once('_').unwrap().1;
+        let other = c.limbs.iter().find(|l| l.kind == creature::LimbKind::Leg && l.name != own).unwrap();
+        let knee = Vec3::from(c.skeleton.rest_model()[other.joints[1]].translation);
         let mut bad = c.clone();
-        let (l, r) = (bad.part("leg0_L").unwrap().clone(), bad.part("leg0_R").unwrap().clone());
-        let shift = bad.mesh.positions[r.vertices.start] - bad.mesh.positions[l.vertices.start];
-        for p in &mut bad.mesh.positions[l.vertices.clone()] {
-            *p += shift * 0.9;
+        let v = &mut bad.mesh.positions[feet.vertices.clone()];
+        let centre = v.iter().copied().sum::<Vec3>() / v.len() as f32;
+        for p in v.iter_mut() {
+            *p += knee - centre;
         }
-        let glb = crate::to_glb(&bad);
-        for clip in clips_clear(&bad, &glb, 2).unwrap() {
-            assert!(clip.margin < 0.0, "{}: {}", clip.name, clip.margin);
-            assert_eq!(clip.parts, Some(("leg0_L".to_owned(), "leg0_R".to_owned())));
-        }
+        let idle = &clips_clear(&bad, &crate::to_glb(&bad), 2).unwrap()[0];
+        assert!(idle.name == "idle" && idle.margin < 0.0, "{idle:?}");
+        let (a, b) = idle.parts.clone().unwrap();
+        assert!(a == feet.name || b == feet.name, "{a} × {b}");
     }
 }
