@@ -117,7 +117,7 @@ impl Check {
 }
 
 /// Names of the checks [`audit`] runs, in its order.
-pub const CHECKS: [&str; 13] = [
+pub const CHECKS: [&str; 14] = [
     "finite",
     "ground",
     "part_roots",
@@ -131,6 +131,7 @@ pub const CHECKS: [&str; 13] = [
     "head_height",
     "eyes_visible",
     "accessories_clear",
+    "parts_clear",
 ];
 
 /// How far a head is inside its allometric bounds: length within
@@ -537,6 +538,32 @@ pub fn knee_margin(c: &Creature) -> f32 {
         .fold(f32::INFINITY, f32::min)
 }
 
+/// The most intersection curve two parts may share beyond their attachment, in body lengths
+/// (see [`crate::clash`]): a crossing shorter than this does not show.
+pub const PARTS_TOLERANCE: f32 = 1e-3;
+
+/// How clear of each other the parts are at rest: [`PARTS_TOLERANCE`] minus the longest
+/// intersection curve of two parts outside what their attachment allows (the mesh–mesh test
+/// of [`crate::clash::clashes`]), in body lengths.
+#[must_use]
+pub fn parts_clear_margin(c: &Creature) -> f32 {
+    let atts = crate::clash::attachments(c);
+    parts_margin(c, &atts, &crate::clash::rest_triangles(c), &c.skeleton.rest_model())
+}
+
+/// [`parts_clear_margin`] in any pose: the mesh's triangles as `tris` (corners per
+/// triangle, in mesh order) with the joints' world transforms `world`.
+#[must_use]
+pub fn parts_margin(
+    c: &Creature,
+    atts: &[crate::clash::Attachment],
+    tris: &[[Vec3; 3]],
+    world: &[glam::Affine3A],
+) -> f32 {
+    let worst = crate::clash::clashes(c, atts, tris, world).iter().map(|k| k.length).fold(0.0, f32::max);
+    PARTS_TOLERANCE - worst / c.body_length
+}
+
 /// The farthest a limb's root lies from the body surface, as a fraction of body length.
 #[must_use]
 pub fn worst_root_offset(c: &Creature) -> f32 {
@@ -546,7 +573,7 @@ pub fn worst_root_offset(c: &Creature) -> f32 {
 /// Every believability check of one creature at rest. Checks that do not apply to its kind
 /// (balance for a fish) pass with an infinite margin.
 #[must_use]
-pub fn audit(c: &Creature) -> [Check; 13] {
+pub fn audit(c: &Creature) -> [Check; 14] {
     let walker = c.kind() == crate::Kind::Walking;
     let na = f32::INFINITY;
     let finite = if all_finite(c) { na } else { -1.0 };
@@ -568,6 +595,7 @@ pub fn audit(c: &Creature) -> [Check; 13] {
         Check { name: CHECKS[10], margin: head_height_margin(c) },
         Check { name: CHECKS[11], margin: if hidden_eyes(c) == 0 { na } else { -(hidden_eyes(c) as f32) } },
         Check { name: CHECKS[12], margin: accessories_margin(c) },
+        Check { name: CHECKS[13], margin: parts_clear_margin(c) },
     ]
 }
 
@@ -886,6 +914,62 @@ mod tests {
         assert!(accessories_margin(&in_swing) < 0.0);
         // Without accessories there is nothing to check.
         assert_eq!(accessories_margin(&with(Kind::Walking, 3, BackStyle::None, TailTip::None)), f32::INFINITY);
+    }
+
+    #[test]
+    fn parts_clear_passes_at_rest_and_fails_for_a_part_moved_into_another() {
+        for kind in Kind::ALL {
+            for seed in 0..6 {
+                let c = crate::build(&Genome::sample(kind, seed));
+                let m = parts_clear_margin(&c);
+                assert!(m >= 0.0, "{kind} {seed}: {m}");
+            }
+        }
+        // A walker's front left leg moved onto its front right leg crosses it.
+        let c = crate::build(&Genome::sample(Kind::Walking, 4));
+        let (l, r) = (c.part("leg0_L").unwrap(), c.part("leg0_R").unwrap());
+        let shift = c.mesh.positions[r.vertices.start] - c.mesh.positions[l.vertices.start];
+        let crossed = moved(&c, "leg0_L", |p| p + 0.95 * shift);
+        let atts = crate::clash::attachments(&crossed);
+        let found = crate::clash::clashes(
+            &crossed,
+            &atts,
+            &crate::clash::rest_triangles(&crossed),
+            &crossed.skeleton.rest_model(),
+        );
+        let names: Vec<(&str, &str)> = found
+            .iter()
+            .map(|k| (crossed.parts[k.parts.0].name.as_str(), crossed.parts[k.parts.1].name.as_str()))
+            .collect();
+        assert!(names.contains(&("leg0_L", "leg0_R")), "{names:?}");
+        assert!(parts_clear_margin(&crossed) < 0.0);
+        // The head pushed back into the body, its centre on the body's middle bone: inside
+        // the body (crossing it, or wholly inside), far from the neck's tip.
+        let model = c.skeleton.rest_model();
+        let middle = Vec3::from(model[c.spine[c.spine.len() / 2]].translation);
+        let to = middle - c.head.as_ref().unwrap().centre;
+        let sunk = moved(&c, "head", |p| p + to);
+        assert!(parts_clear_margin(&sunk) < 0.0, "{}", parts_clear_margin(&sunk));
+        // Shrunk to a tenth about that centre, it lies wholly inside without crossing.
+        let small = moved(&sunk, "head", |p| middle + 0.1 * (p - middle));
+        let atts = crate::clash::attachments(&small);
+        let found = crate::clash::clashes(&small, &atts, &crate::clash::rest_triangles(&small), &model);
+        assert!(found.iter().any(|k| small.parts[k.parts.0].name == "body" && small.parts[k.parts.1].name == "head"));
+    }
+
+    #[test]
+    fn a_thigh_in_its_flank_is_its_attachment_but_a_leg_moved_along_the_body_is_not() {
+        let c = crate::build(&Genome::sample(Kind::Walking, 4));
+        let atts = crate::clash::attachments(&c);
+        let leg = &c.limbs[0];
+        let crate::clash::Zone::Ball { radius, .. } = atts[leg.part].zone else { panic!("a leg has a ball") };
+        assert!((radius - (leg.lengths[0] + leg.radius)).abs() < 1e-5);
+        // The front leg moved back along the flank, past its zone: its thigh crosses the body
+        // away from its hip.
+        let back = Vec3::NEG_Z * (radius + 0.05 * c.body_length);
+        let name = leg.name.clone();
+        let along = moved(&c, &name, |p| p + back);
+        assert!(parts_clear_margin(&along) < 0.0, "{}", parts_clear_margin(&along));
     }
 
     #[test]
