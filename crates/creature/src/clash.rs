@@ -274,6 +274,14 @@ pub fn attachments(c: &Creature) -> Vec<Attachment> {
             if name.starts_with("gill_") || crate::accessories::is_accessory(name) {
                 return seated(body);
             }
+            // A fish's ridge, anal and pelvic fins sit on the body along their whole base, its
+            // sword on the head (the body's front).
+            if name == "sword" {
+                return seated(on_head);
+            }
+            if crate::fish::PART_NAMES.contains(&name) {
+                return seated(body);
+            }
             for prefix in ["toes_", "claws_", "hoof_"] {
                 if let Some(leg) = name.strip_prefix(prefix) {
                     return seated(index(leg));
