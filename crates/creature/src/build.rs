@@ -468,7 +468,15 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         for (name, mesh) in fish_parts {
             asm.add_part(name, mesh, None);
         }
-        // The sword after the head, so that the eyes are placed by the body and fins alone.
+        // The sword after the head, so that the eyes are placed by the body and fins alone;
+        // none where it would stand before an eye seen from the front (a small, flat head).
+        let sword = sword.filter(|m| {
+            let far = 4.0 * length;
+            built.eyes.iter().all(|&(centre, radius, direction)| {
+                let q = centre + direction * (1.1 * radius);
+                crate::geometry::ray_mesh(q + Vec3::Z * far, Vec3::NEG_Z, &m.positions, &m.triangles).is_none()
+            })
+        });
         if let Some(mesh) = sword {
             asm.add_part("sword".into(), mesh, None);
         }

@@ -68,7 +68,7 @@ proptest! {
     /// A mutant of an accepted genome is accepted and believable, the same for the same seed;
     /// no number gene moves by more than a fifth of its range; rate 0 changes nothing.
     #[test]
-    fn mutants_are_valid_and_near((g, rate, seed) in (common::genome().boxed(), 0.0f32..=1.0, any::<u64>()).boxed()) {
+    fn mutants_are_valid_and_near((g, rate, seed) in (common::genome().boxed(), common::gene(0.0, 1.0), any::<u64>()).boxed()) {
         let m = g.mutate(rate, seed).map_err(|e| TestCaseError::fail(e.to_string()))?;
         assert_believable(&m)?;
         prop_assert_eq!(&m, &g.mutate(rate, seed).unwrap());

@@ -14,7 +14,10 @@ use proptest::sample::select;
 
 /// A number in `[lo, hi]`, with the two ends drawn often: the corners are where builds break.
 pub fn gene(lo: f32, hi: f32) -> impl Strategy<Value = f32> {
-    prop_oneof![1 => Just(lo), 1 => Just(hi), 6 => lo..=hi]
+    // Between the ends (which have their own weight), a millionth-step grid: proptest 1.12's
+    // float sampler trips its own debug assertion on some draws (`self.low - result <
+    // initial.step`), so floats are drawn here from integers.
+    prop_oneof![1 => Just(lo), 1 => Just(hi), 6 => (0u32..=1_000_000).prop_map(move |k| lo + (hi - lo) * (k as f32 * 1e-6))]
 }
 
 pub fn gene3(lo: f32, hi: f32) -> impl Strategy<Value = [f32; 3]> {
