@@ -115,14 +115,13 @@ pub(crate) fn forward(joints: &mut [Joint], m: &Motions, pose: &mut Pose) {
         // Fields read one by one: copying the whole joint costs more than the pass's maths.
         let j = &joints[i];
         let (parent, mode) = (j.parent, j.mode);
-        let local = if i == 0 {
+        let mut local = if i == 0 {
             m.root
         } else if j.moved || i == spine {
             moved_local(j.rest, i, &j.moves, m, wings.as_ref())
         } else {
             j.rest
         };
-        let mut local = local;
         let parent = (parent != NO_PARENT).then_some(parent as usize);
         // A damped joint's world rotation is its lagging one; its local follows from it (both
         // unit, from unit quaternions made fresh each tick, so neither drifts).
