@@ -83,3 +83,36 @@ fn flappers_cruise_at_a_strouhal_number_of_0_2_to_0_4_and_bank_into_turns() {
     assert!(flappers > 10, "{flappers} flappers");
     assert!(f64::from(in_range) >= 0.95 * f64::from(flappers), "St in range for {in_range} of {flappers}");
 }
+
+/// The clips' parts-clear check (`creature_gltf::clear`, as `creature audit --clips` runs it)
+/// over `seeds` creatures of `kind`: how many pass every clip, and the worst failure.
+fn clips_clear(kind: Kind, seeds: std::ops::Range<u64>) -> (usize, Option<(u64, String, f32)>) {
+    let (mut clear, mut worst) = (0, None::<(u64, String, f32)>);
+    for seed in seeds {
+        let c = creature::build(&Genome::sample(kind, seed));
+        let clips =
+            creature_gltf::clear::clips_clear(&c, &creature_gltf::to_glb(&c), 8).expect("the export reads back");
+        let bad = clips.iter().min_by(|a, b| a.margin.total_cmp(&b.margin)).filter(|k| k.margin < 0.0);
+        match bad {
+            None => clear += 1,
+            Some(k) if worst.as_ref().is_none_or(|w| k.margin < w.2) => {
+                let (p, q) = k.parts.clone().unwrap_or_default();
+                worst = Some((seed, format!("{} {p}×{q}", k.name), k.margin));
+            }
+            Some(_) => {}
+        }
+    }
+    (clear, worst)
+}
+
+#[test]
+fn fins_and_wings_keep_out_of_the_body_and_each_other_in_every_clip() {
+    // Over 1,000 seeds of each kind about 99.6% of swimmers and 94% of flyers pass (before:
+    // swimmers' pectoral fins on one side crossed where the body bends for 19%, flyers' wings
+    // dipped into their bodies, folded wings crossed over the back, hanging legs swung into
+    // the belly in turns: 2.4% passed).
+    for (kind, need) in [(Kind::Swimming, 23), (Kind::Flying, 21)] {
+        let (clear, worst) = clips_clear(kind, 0..24);
+        assert!(clear >= need, "{kind}: {clear} of 24 clear; worst {worst:?}");
+    }
+}

@@ -646,10 +646,169 @@ fn fly_rig(c: &Creature) -> crate::anim::fly::FlyRig {
     }
     let reach = wings.iter().map(|w| (w.tip.x - w.root.x).abs()).fold(0.0, f32::max);
     let mass = crate::anim::fly::isometric_mass(area);
-    if c.motion.buzzing {
+    let mut rig = if c.motion.buzzing {
         crate::anim::fly::FlyRig::buzzing(mass, span, area, reach, c.speed, c.body_length)
     } else {
         crate::anim::fly::FlyRig::flapping(mass, span, area, reach, c.body_length)
+    };
+    // Folded where the left wing keeps clear of the body and of the right wing (its mirror),
+    // and beating within the room it has.
+    if let Some(w) = wings.iter().find(|w| w.side == Some(crate::Side::Left)) {
+        let test = WingTest::new(c, w);
+        rig.fold = test.fold();
+        rig.fit(test.room(rig.stroke(0.0).1));
+    }
+    rig
+}
+
+/// The box of triangles `t` (empty: inverted).
+fn bounds(t: &[[Vec3; 3]]) -> (Vec3, Vec3) {
+    t.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
+}
+
+/// Whether triangles `t`'s box meets the box `b`.
+fn overlap(t: &[[Vec3; 3]], b: (Vec3, Vec3)) -> bool {
+    let (lo, hi) = bounds(t);
+    lo.cmple(b.1).all() && b.0.cmple(hi).all()
+}
+
+/// Folds tried after ([`crate::anim::fly::FOLD_SWEEP`], [`crate::anim::fly::FOLD_FLAP`]):
+/// swept back less, or raised more over the back, in this order.
+const FOLDS: [(f32, f32); 7] =
+    [(-1.35, 0.35), (-1.0, 0.1), (-1.0, 0.35), (-0.6, 0.2), (-0.3, 0.2), (-0.3, 0.0), (0.0, 0.0)];
+
+/// A ball: centre and radius.
+type Ball = (Vec3, f32);
+
+/// A flyer's left wing turned about its root joint, tested against the body and against its
+/// own mirror (the right wing) with the clash test's root zone and the build's tolerance.
+struct WingTest {
+    /// The root joint's rest rotation and position.
+    r: glam::Quat,
+    t: Vec3,
+    wing: Vec<[Vec3; 3]>,
+    body: Vec<[Vec3; 3]>,
+    /// Its side's hanging legs (they hang at rest in flight), each with its zone (the wing
+    /// and a thigh may meet within both parts' zones).
+    legs: Vec<(Vec<[Vec3; 3]>, Ball)>,
+    /// The head and what it carries (eyes, ears, horns, antennae, jaw, beak), and their box.
+    head: Vec<[Vec3; 3]>,
+    head_box: (Vec3, Vec3),
+    /// The root and its zone's radius.
+    zone: (Vec3, f32),
+    eps: f32,
+    tolerance: f32,
+}
+
+impl WingTest {
+    fn new(c: &Creature, w: &crate::Limb) -> WingTest {
+        let (_, r, t) = c.skeleton.rest_model()[w.joints[0]].to_scale_rotation_translation();
+        let part = &c.parts[w.part];
+        let corners = |tris: std::ops::Range<usize>| -> Vec<[Vec3; 3]> {
+            c.mesh.triangles[tris].iter().map(|t| t.map(|i| c.mesh.positions[i as usize])).collect()
+        };
+        let verts = &c.mesh.positions[part.vertices.clone()];
+        let zone = crate::clash::ATTACH_REACH * crate::clash::root_section(verts, w.root, w.tip - w.root);
+        let head: Vec<[Vec3; 3]> = c
+            .parts
+            .iter()
+            .filter(|p| {
+                ["head", "jaw", "beak"].contains(&p.name.as_str())
+                    || ["eye_", "ear_", "horn", "antenna"].iter().any(|x| p.name.starts_with(x))
+            })
+            .flat_map(|p| corners(p.triangles.clone()))
+            .collect();
+        WingTest {
+            r,
+            t,
+            wing: corners(part.triangles.clone()),
+            body: c.parts.iter().find(|p| p.name == "body").map(|p| corners(p.triangles.clone())).unwrap_or_default(),
+            legs: c
+                .limbs
+                .iter()
+                .filter(|l| l.kind == LimbKind::HangingLeg && l.side == w.side)
+                .map(|l| {
+                    let reach = l.lengths.first().copied().unwrap_or(0.0) + l.radius;
+                    (corners(c.parts[l.part].triangles.clone()), (l.root, reach))
+                })
+                .collect(),
+            head_box: bounds(&head),
+            head,
+            zone: (w.root, zone),
+            eps: crate::clash::EPS * c.body_length,
+            tolerance: 0.5 * crate::quality::PARTS_TOLERANCE * c.body_length,
+        }
+    }
+
+    /// The wing swept by `sweep` and flapped by `flap` (the runtime's turns of a left wing).
+    fn turned(&self, sweep: f32, flap: f32) -> Vec<[Vec3; 3]> {
+        let q = self.r * glam::Quat::from_rotation_y(-sweep) * glam::Quat::from_rotation_z(flap) * self.r.inverse();
+        self.wing.iter().map(|tri| tri.map(|p| self.t + q * (p - self.t))).collect()
+    }
+
+    /// Clear of the body (beyond the root zone) and of its side's hanging legs.
+    fn clears_body(&self, wing: &[[Vec3; 3]]) -> bool {
+        crate::clash::crossing_length(wing, &self.body, Some(self.zone), self.eps) <= self.tolerance
+            && self.legs.iter().all(|(leg, zone)| {
+                crate::clash::crossing_length_within(wing, leg, &[self.zone, *zone], self.eps) <= self.tolerance
+            })
+    }
+
+    /// Clear of its mirror: the two meet on the midline, where a point is as far from either
+    /// root, so one zone holds for both.
+    fn clears_mirror(&self, wing: &[[Vec3; 3]]) -> bool {
+        // Wholly on its own side, it cannot meet its mirror.
+        if wing.iter().flatten().all(|p| p.x > 0.0) {
+            return true;
+        }
+        let mirror: Vec<[Vec3; 3]> = wing.iter().map(|tri| tri.map(|p| Vec3::new(-p.x, p.y, p.z))).collect();
+        crate::clash::crossing_length(wing, &mirror, Some(self.zone), self.eps) <= self.tolerance
+    }
+
+    /// Clear of its mirror and of the head.
+    fn clears_above(&self, wing: &[[Vec3; 3]]) -> bool {
+        self.clears_mirror(wing)
+            && (!overlap(wing, self.head_box)
+                || crate::clash::crossing_length(wing, &self.head, None, self.eps) <= self.tolerance)
+    }
+
+    /// The first fold of the default and [`FOLDS`] that clears both; else the default.
+    fn fold(&self) -> (f32, f32) {
+        let first = (crate::anim::fly::FOLD_SWEEP, crate::anim::fly::FOLD_FLAP);
+        std::iter::once(first)
+            .chain(FOLDS)
+            .find(|&(sweep, flap)| {
+                let w = self.turned(sweep, flap);
+                self.clears_body(&w) && self.clears_mirror(&w)
+            })
+            .unwrap_or(first)
+    }
+
+    /// How far the wing may turn down from its rest pose about its flap axis before it
+    /// crosses the body, and up before it crosses its mirror over the back: for a stroke as
+    /// wide as `amp`. Down, the whole stroke where it clears (one test), else the deepest of
+    /// eighths found by halving (a wing goes only deeper into the body); up, in eighths of
+    /// twice `amp`, the steps until the first that does not clear its mirror and the head (a
+    /// wing rooted by the midline crosses its mirror on the way up and may clear it again
+    /// once past it).
+    fn room(&self, amp: f32) -> (f32, f32) {
+        let step = |k: usize, widest: f32| widest * k as f32 / 4.0;
+        // Down: the whole stroke where it fits, else halving the interval three times.
+        let below = |a: f32| self.clears_body(&self.turned(0.0, -a));
+        let down = if below(amp) {
+            amp
+        } else {
+            let (mut lo, mut hi) = (0.0, amp);
+            for _ in 0..3 {
+                let mid = 0.5 * (lo + hi);
+                if below(mid) { lo = mid } else { hi = mid }
+            }
+            lo
+        };
+        // Up, in eighths of as high as the stroke would go raised over the room below.
+        let top = amp.max(2.0 * amp - down);
+        let up = (1..=8).find(|&k| !self.clears_above(&self.turned(0.0, step(k, 0.5 * top)))).map_or(8, |k| k - 1);
+        (down, step(up, 0.5 * top))
     }
 }
 

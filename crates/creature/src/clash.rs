@@ -549,9 +549,16 @@ fn outside_length(s: Vec3, e: Vec3, zones: &[(Vec3, f32)]) -> f32 {
 /// without one), intersections shorter than `eps` counted as touches, or the size of `a` if it
 /// lies inside `b` there without crossing it: for the build's own repairs.
 pub(crate) fn crossing_length(a: &[[Vec3; 3]], b: &[[Vec3; 3]], zone: Option<(Vec3, f32)>, eps: f32) -> f32 {
+    let zones: Vec<(Vec3, f32)> = zone.into_iter().collect();
+    crossing_length_within(a, b, &zones, eps)
+}
+
+/// [`crossing_length`] where crossing is allowed only inside every ball of `zones` (two
+/// siblings: both their zones).
+pub(crate) fn crossing_length_within(a: &[[Vec3; 3]], b: &[[Vec3; 3]], zones: &[(Vec3, f32)], eps: f32) -> f32 {
     // The box of `a` (the smaller, a limb or a head part): `pair` keeps `b`'s triangles in it.
     let (lo, hi) = a.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
-    let zones: Vec<(Vec3, f32)> = zone.into_iter().collect();
+    let zones = zones.to_vec();
     if let Some(k) = pair(a, b, (lo - eps, hi + eps), &zones, eps) {
         return k.length;
     }

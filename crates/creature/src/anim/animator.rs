@@ -22,7 +22,7 @@ use super::fly::{self, FlyState};
 use super::gait::{Beat, GaitName};
 use super::legs::{self, Leg, LegsInput, height};
 use super::pass::{self, Joint, Motions, SpineMotion};
-use super::rig::{JointMode, LegRig};
+use super::rig::{JointMode, LegRig, MotionRig};
 use super::root::{self, Body, GroundInput, RootMotion};
 use super::swim::{self, SwimState};
 use crate::creature::{Creature, LimbKind};
@@ -132,6 +132,8 @@ pub struct Animator {
     swim: SwimState,
     /// Scratch: each spine bone's local yaw from the body wave this tick.
     swim_angles: Vec<f32>,
+    /// Scratch: each spine bone's heading from the body wave and C bend.
+    swim_headings: Vec<f32>,
     /// A flyer's wingbeat phase, bank and pitch.
     fly: FlyState,
     /// Where the head is asked to look (world), if anywhere.
@@ -192,6 +194,7 @@ impl Animator {
             period: 1.0 / BREATH_HZ,
             swim: SwimState::default(),
             swim_angles: vec![0.0; c.motion.swim.as_ref().map_or(0, |r| r.segments.len())],
+            swim_headings: vec![0.0; c.motion.swim.as_ref().map_or(0, |r| r.segments.len())],
             fly: FlyState::default(),
             look_at: None,
             look: glam::Vec2::ZERO,
@@ -456,6 +459,8 @@ impl Animator {
             }),
             wave: r.wave,
             swim_angles: &self.swim_angles,
+            swim_headings: &self.swim_headings,
+            fin_heading: self.fin_heading(rig),
             flap: r.flap,
             sweep: r.sweep,
             bend: q_bend,
@@ -478,7 +483,6 @@ impl Animator {
             stance_max: &gaits.stance_max,
             max_rate,
             f_hang,
-            lower: r.lower,
         };
         let out = legs::solve(&mut self.legs, &mut self.feet, &self.joints, pose, ground, &inp);
         if out.count > 0.0 {
@@ -598,14 +602,20 @@ impl Animator {
             }
             crate::Kind::Swimming => {
                 if let Some(sr) = &c.motion.swim {
-                    let o =
-                        swim::tick(sr, &mut self.swim, self.root.speed, want, self.root.turn, h, &mut self.swim_angles);
+                    let (angles, headings) = (&mut self.swim_angles, &mut self.swim_headings);
+                    let o = swim::tick(sr, &mut self.swim, self.root.speed, want, self.root.turn, h, angles, headings);
                     (r.head_offset, r.flap, r.sweep, r.bank, r.body_pitch, r.period) =
                         (o.head_offset, Some(o.scull.0), o.scull.1, o.bank, o.pitch, o.period);
                 }
             }
         }
         r
+    }
+
+    /// The heading a swimmer's pectoral fins hold this tick: the mean of their segments'.
+    fn fin_heading(&self, rig: &MotionRig) -> f32 {
+        let sum: f32 = rig.fin_stations.iter().filter_map(|&k| self.swim_headings.get(usize::from(k))).sum();
+        sum / rig.fin_stations.len().max(1) as f32
     }
 
     /// Height of the ground the body follows (under the feet for walkers, under the body

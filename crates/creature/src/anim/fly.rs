@@ -77,6 +77,14 @@ pub struct FlyRig {
     pub amp: f32,
     /// Body length, metres (for the bob).
     pub length: f32,
+    /// Folded wings' sweep (about the vertical, negative back) and flap (about the long axis,
+    /// positive up), radians: [`FOLD_SWEEP`] and [`FOLD_FLAP`], or the first of the
+    /// build's other folds where those would put a wing through the body or the other wing.
+    pub fold: (f32, f32),
+    /// How far the left wing may turn down and up from its rest pose while beating,
+    /// radians, clear of the body (below) and of the other wing over the back (above): the
+    /// stroke is raised or lowered to fit, and narrowed where it cannot ([`FlyRig::lift`]).
+    pub room: (f32, f32),
 }
 
 /// Flappers up to this mass (kg) hover, as kestrels and hummingbirds do: in slow flight
@@ -118,7 +126,19 @@ impl FlyRig {
         // narrower then, and St gives way.
         let amp = amp.min(MAX_AMP_FREQ / freq);
         freq = freq.min(MAX_AMP_FREQ / amp);
-        FlyRig { buzzing: false, mass, span, area, reach, cruise_speed: cruise, freq, amp, length }
+        FlyRig {
+            buzzing: false,
+            mass,
+            span,
+            area,
+            reach,
+            cruise_speed: cruise,
+            freq,
+            amp,
+            length,
+            fold: (FOLD_SWEEP, FOLD_FLAP),
+            room: (f32::INFINITY, f32::INFINITY),
+        }
     }
 
     /// A buzzing flyer's rig: wings beat at [`BUZZ_HZ`], `±0.6` radians, and it cruises at
@@ -135,6 +155,8 @@ impl FlyRig {
             freq: BUZZ_HZ,
             amp: 0.6,
             length,
+            fold: (FOLD_SWEEP, FOLD_FLAP),
+            room: (f32::INFINITY, f32::INFINITY),
         }
     }
 
@@ -143,12 +165,46 @@ impl FlyRig {
     /// would pass [`MAX_AMP_FREQ`].
     #[must_use]
     pub fn stroke(&self, speed: f32) -> (f32, f32) {
+        let fit = 0.5 * (self.room.0 + self.room.1);
         if self.buzzing {
-            return (self.freq, self.amp);
+            return (self.freq, self.amp.min(fit));
         }
         let u = (speed / self.cruise_speed).clamp(0.0, 1.0);
-        let amp = (self.amp * (1.0 + 0.4 * (1.0 - u))).min(1.3).max(self.amp);
-        (self.freq.min(MAX_AMP_FREQ / amp), amp)
+        let amp = (self.amp * (1.0 + 0.4 * (1.0 - u))).min(1.3).max(self.amp).min(fit);
+        (self.freq.min(MAX_AMP_FREQ / amp.max(1e-3)), amp)
+    }
+
+    /// Sets the wing's [`FlyRig::room`]: where the cruise stroke does not fit it, a
+    /// flapper's stroke narrows to fit and beats faster, so that the wing tip's excursion (a
+    /// raised or lowered stroke's a little less) keeps the cruise Strouhal number; where
+    /// [`MAX_AMP_FREQ`] would cap that frequency, narrower still (to half the room at least).
+    pub fn fit(&mut self, room: (f32, f32)) {
+        self.room = room;
+        let widest = 0.5 * (room.0 + room.1);
+        if self.buzzing || self.amp <= widest {
+            return;
+        }
+        // Narrower still where the frequency cap would keep St short: a raised stroke's tip
+        // travels less than a level one's, so a smaller amplitude beating faster can reach it.
+        let mut amp = widest.max(1e-3);
+        loop {
+            let lift = self.lift(amp);
+            let excursion = self.reach * ((lift + amp).sin() - (lift - amp).sin());
+            let freq = CRUISE_STROUHAL * self.cruise_speed / excursion.max(1e-6);
+            if freq <= MAX_AMP_FREQ / amp || amp < 0.5 * widest {
+                (self.amp, self.freq) = (amp, freq.min(MAX_AMP_FREQ / amp));
+                return;
+            }
+            amp *= 0.95;
+        }
+    }
+
+    /// The stroke's centre above the rest pose, radians, for a stroke of `amp` (at most
+    /// half of [`FlyRig::room`]'s total): none where it fits, else as little as keeps it in.
+    #[must_use]
+    pub fn lift(&self, amp: f32) -> f32 {
+        let (down, up) = self.room;
+        0.0f32.max(amp - down).min(up - amp)
     }
 
     /// Whether it hovers in slow flight ([`HOVER_MASS`]).
@@ -326,7 +382,7 @@ pub fn tick(rig: &FlyRig, state: &mut FlyState, speed: f32, turn: f32, y: f32, d
         } else {
             0.0
         };
-        (rig.amp * s, 0.0, bob, if hover > 0.0 { 13.0 / rig.freq } else { 1.0 / rig.freq })
+        (amp * s + rig.lift(amp), 0.0, bob, if hover > 0.0 { 13.0 / rig.freq } else { 1.0 / rig.freq })
     } else {
         // The body rises on each down-stroke; hoverers sweep wider.
         let sweep = if rig.hovers() { 0.6 } else { 0.35 } * slow * c;
@@ -344,10 +400,10 @@ pub fn tick(rig: &FlyRig, state: &mut FlyState, speed: f32, turn: f32, y: f32, d
             // 1 while flapping (the bout's first half), 0 gliding.
             let beat = if b < 0.5 { 1.0 } else { 1.0 - edge(b - 0.5) * edge(1.0 - b) };
             let e = 1.0 - 2.0 * glide * (1.0 - beat);
-            let flap = GLIDE_DIHEDRAL + (amp * s - GLIDE_DIHEDRAL) * e;
+            let flap = GLIDE_DIHEDRAL + (amp * s + rig.lift(amp) - GLIDE_DIHEDRAL) * e;
             (flap, sweep * e, -0.035 * rig.length * c * e, bout)
         } else {
-            (amp * s, sweep, -0.035 * rig.length * c, 1.0 / freq)
+            (amp * s + rig.lift(amp), sweep, -0.035 * rig.length * c, 1.0 / freq)
         }
     };
     if state.wings >= 1.0 {
@@ -356,8 +412,8 @@ pub fn tick(rig: &FlyRig, state: &mut FlyState, speed: f32, turn: f32, y: f32, d
     // Opening or folding: the beat fades into the folded pose; standing, no bob, no bank.
     let w = state.wings * state.wings * (3.0 - 2.0 * state.wings);
     FlyOut {
-        flap: FOLD_FLAP + (flap - FOLD_FLAP) * w,
-        sweep: FOLD_SWEEP + (sweep - FOLD_SWEEP) * w,
+        flap: rig.fold.1 + (flap - rig.fold.1) * w,
+        sweep: rig.fold.0 + (sweep - rig.fold.0) * w,
         bob: bob * w,
         bank: state.bank * w,
         pitch: state.pitch * w,

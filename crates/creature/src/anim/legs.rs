@@ -80,9 +80,6 @@ pub(crate) struct LegsInput<'a> {
     pub max_rate: f32,
     /// Follow factor of hanging feet for this step.
     pub f_hang: f32,
-    /// How far a flyer's body is lowered towards standing: its hanging feet come down with
-    /// it, to the ground.
-    pub lower: f32,
 }
 
 /// What the limbs' phase tells the body.
@@ -117,13 +114,20 @@ pub(crate) fn solve<G: Ground + ?Sized>(
         if leg.kind != LimbKind::Leg {
             rest.y = inp.body_y + leg.rest_tip.y;
         }
+        if leg.kind == LimbKind::HangingLeg {
+            // Carried by the body part the hip is on, as the thigh is: a rest point kept level
+            // under a body that banks into a turn, pitches up to hover, bobs with its wings or
+            // bends its spine pulls the leg into the belly.
+            rest = pose.world[leg.parent].transform_point3(leg.carried.0);
+        }
         *prev_slot = rest;
         let target = match leg.kind {
             LimbKind::HangingLeg => {
                 // The damped foot rides along with the body (a flyer cruises at tens of body
-                // lengths a second) and lags only the body's bob and turns.
+                // lengths a second; a landing lowers the body and the feet with it) and lags
+                // only on its way back from the ground, where it stood.
                 let p = *hang + (rest - rest_prev);
-                let mut next = p + (rest.with_y(rest.y - inp.lower) - p) * inp.f_hang;
+                let mut next = p + (rest - p) * inp.f_hang;
                 // Never into the ground: a standing flyer's feet rest on it.
                 let floor = height(ground, next.x, next.z, inp.body_y) + STAND_FOOT * (leg.l1 + leg.l2);
                 next.y = next.y.max(floor);
@@ -180,7 +184,12 @@ pub(crate) fn solve<G: Ground + ?Sized>(
             }
             _ => rest,
         };
-        let pole = inp.rot * leg.pole;
+        // Hanging legs bend as they do at rest, in the plane the body carries.
+        let pole = if leg.kind == LimbKind::HangingLeg {
+            pose.world[leg.parent].transform_vector3(leg.carried.1)
+        } else {
+            inp.rot * leg.pole
+        };
         let (mut knee, tip) = ik::solve_soft(hip, target, leg.l1, leg.l2, pole, 0.97);
         let mut tip = tip;
         if leg.kind == LimbKind::Leg {
@@ -376,7 +385,6 @@ mod tests {
                 stance_max: &c.motion.gaits.stance_max,
                 max_rate: 10.0,
                 f_hang: 0.1,
-                lower: 0.0,
             };
             let out = solve(&mut legs, &mut feet, &joints, &mut pose, &Flat::default(), &inp);
             assert_eq!(out.count as usize, legs.iter().filter(|l| l.rig.kind == LimbKind::Leg).count());

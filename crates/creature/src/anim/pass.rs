@@ -8,7 +8,7 @@ use glam::{Affine3A, Mat3A, Quat, Vec3, Vec3A};
 
 use super::animator::Pose;
 use super::damped;
-use super::rig::{JointMode, JointMoves, JointRig};
+use super::rig::{FIN_HOLD, JointMode, JointMoves, JointRig};
 use crate::rig::Transform;
 
 /// No parent: the root.
@@ -65,6 +65,10 @@ pub(crate) struct Motions<'a> {
     /// yaw from `swim_angles` (a swimmer's body wave).
     pub wave: Option<(f32, f32)>,
     pub swim_angles: &'a [f32],
+    /// Each spine bone's heading from a swimmer's body wave and C bend, relative to the root.
+    pub swim_headings: &'a [f32],
+    /// The heading a swimmer's pectoral fins hold: the mean of their segments'.
+    pub fin_heading: f32,
     /// Wing (or pectoral fin) flap about `z` and sweep about `y`.
     pub flap: Option<f32>,
     pub sweep: f32,
@@ -86,6 +90,8 @@ impl Motions<'_> {
             spine: None,
             wave: None,
             swim_angles: &[],
+            swim_headings: &[],
+            fin_heading: 0.0,
             flap: None,
             sweep: 0.0,
             bend: None,
@@ -197,6 +203,11 @@ fn moved_local(
     }
     if let (Some(q), Some(sign)) = (wings, moves.flap) {
         local.rotation *= q[usize::from(sign < 0.0)];
+    }
+    if let Some(k) = moves.steady {
+        // Turned about the parent's vertical from the body's heading there towards the fins'.
+        let heading = m.swim_headings.get(usize::from(k)).copied().unwrap_or(0.0);
+        local.rotation = Quat::from_rotation_y(FIN_HOLD * (m.fin_heading - heading)) * local.rotation;
     }
     if let (Some(q), true) = (m.bend, moves.bend) {
         local.rotation *= q;

@@ -29,6 +29,14 @@ pub const STAND_BEND: f32 = 0.1;
 /// its foot.
 pub const MAX_LIFT_OF_HIP: f32 = 0.3;
 
+/// The share of the way a swimmer's pectoral fin root turns from its spine segment's heading
+/// to the mean of every pectoral segment's ([`JointMoves::steady`]). Fins several pairs long
+/// on a bending body close on each other where it curves: over 1,000 swimmers' baked clips,
+/// 19% had two fins on one side crossing. Held all the way, the flank swings into the end
+/// fins instead (4% crossing the body); with [`crate::attach::swimming::PECTORAL_GAP`], 60%
+/// leaves the fewest crossings (0.4%).
+pub const FIN_HOLD: f32 = 0.6;
+
 /// How a joint's rotation is set each tick.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum JointMode {
@@ -55,6 +63,11 @@ pub struct JointMoves {
     /// A wing root (or a swimmer's pectoral fin root, which sculls): sweeps about `y` and
     /// flaps about `z`, this sign (left `1`, right `-1`).
     pub flap: Option<f32>,
+    /// A swimmer's pectoral fin root on this spine segment: it turns from the body's heading
+    /// there, [`FIN_HOLD`] of the way, to the mean heading of every pectoral fin's segment
+    /// ([`MotionRig::fin_stations`]), so that fins along one side stay parallel instead of
+    /// closing on each other where the body wave or a turn's C bend curves the body.
+    pub steady: Option<u16>,
     /// Neck or tail: bends towards a turn.
     pub bend: bool,
     /// Head, jaw or eye: moved by the tick's head motion ([`HeadRig`]), this slot of it
@@ -115,6 +128,9 @@ pub struct LegRig {
     pub beat: usize,
     /// Legs: cycles per gait cycle.
     pub rate: f32,
+    /// Hanging legs: the rest tip and the knee's bend (unit), in the parent joint's rest
+    /// frame; the body carries them (zero for other limbs).
+    pub carried: (Vec3, Vec3),
 }
 
 /// The head's joints and the axes its motions turn about, in each joint's own frame: the
@@ -171,6 +187,9 @@ pub struct MotionRig {
     pub land_drop: f32,
     /// The head's joints, where it has a `head` joint.
     pub head: Option<HeadRig>,
+    /// A swimmer's pectoral fins' spine segments (indices into the body wave's), one per
+    /// pair: their mean heading is the one the fins hold ([`JointMoves::steady`]).
+    pub fin_stations: Vec<u16>,
 }
 
 impl MotionRig {
@@ -190,6 +209,7 @@ impl MotionRig {
             pace_speed: 1e-3,
             land_drop: 0.0,
             head: None,
+            fin_stations: Vec::new(),
         }
     }
 
@@ -201,9 +221,15 @@ impl MotionRig {
         let n = sk.len();
         let spine0 = sk.find("spine_00").unwrap_or(0);
         let names_with = |p: &str| -> Vec<usize> { (0..n).filter(|&i| sk.names[i].starts_with(p)).collect() };
-        // Turns bend the neck and tail; for walkers only beyond the legs, so that hips stay
-        // put over planted feet.
-        let legs_on: Vec<usize> = c.limbs.iter().filter(|l| l.kind == LimbKind::Leg).map(|l| l.spine_index).collect();
+        // Turns bend the neck and tail, only beyond the legs: a walker's hips stay put over
+        // planted feet, and a flyer's body keeps its shape about its hanging legs (a bend
+        // between them turns the belly about the thighs).
+        let legs_on: Vec<usize> = c
+            .limbs
+            .iter()
+            .filter(|l| matches!(l.kind, LimbKind::Leg | LimbKind::HangingLeg))
+            .map(|l| l.spine_index)
+            .collect();
         let (front_leg, back_leg) = (legs_on.iter().copied().min(), legs_on.iter().copied().max());
         let spine_index = |j: usize| c.spine.iter().position(|&s| s == j);
         let neck: Vec<usize> = names_with("neck_")
@@ -227,6 +253,7 @@ impl MotionRig {
             })
             .collect();
         let damped = |(tau, max_lag): (f32, f32)| JointMode::Damped { tau, max_lag };
+        let mut fin_stations = Vec::new();
         match c.kind() {
             Kind::Flying => {
                 // Damped transforms on every other bone from the middle to the tail tip.
@@ -242,7 +269,14 @@ impl MotionRig {
                     joints[j].moves.wave = Some(u16::try_from(k).expect("spines are short"));
                 }
                 for l in c.limbs.iter().filter(|l| l.kind == LimbKind::PectoralFin) {
-                    joints[l.joints[0]].moves.flap = Some(if l.side == Some(Side::Right) { -1.0 } else { 1.0 });
+                    let root = l.joints[0];
+                    joints[root].moves.flap = Some(if l.side == Some(Side::Right) { -1.0 } else { 1.0 });
+                    let station = sk.parents[root].and_then(|p| c.spine.iter().position(|&s| s == p));
+                    let station = station.and_then(|k| u16::try_from(k).ok());
+                    joints[root].moves.steady = station;
+                    if let (Some(k), true) = (station, l.side != Some(Side::Right)) {
+                        fin_stations.push(k);
+                    }
                 }
             }
             Kind::Walking => {}
@@ -282,6 +316,14 @@ impl MotionRig {
                         foot,
                         beat: my_beat,
                         rate,
+                        carried: if l.kind == LimbKind::HangingLeg {
+                            let parent = rest[sk.parents[l.joints[0]].unwrap_or(0)].inverse();
+                            let (hip, knee, tip) = (pos(l.joints[0]), pos(l.joints[1]), pos(l.joints[2]));
+                            let bend = rest_bend(hip, knee, tip).unwrap_or(l.pole);
+                            (parent.transform_point3(tip), parent.transform_vector3(bend).normalize_or(Vec3::Z))
+                        } else {
+                            (Vec3::ZERO, Vec3::ZERO)
+                        },
                     });
                 }
                 LimbKind::Wing => {
@@ -349,8 +391,18 @@ impl MotionRig {
             pace_speed: c.speed.max(1e-3),
             land_drop,
             head,
+            fin_stations,
         }
     }
+}
+
+/// The way a chain at rest bends: from the hip–tip line to the knee, unit; `None` for a
+/// straight one. A hanging leg's rest pose was swung out to clear the belly after its pole was
+/// chosen: solved with this pole, a foot at its rest point puts the knee back where it was.
+fn rest_bend(hip: Vec3, knee: Vec3, tip: Vec3) -> Option<Vec3> {
+    let dir = (tip - hip).normalize_or_zero();
+    let off = knee - hip;
+    (off - dir * off.dot(dir)).try_normalize()
 }
 
 /// The head's joints by their names (`head`, `jaw`, `eye_L`, `eye_R`), with the axes of their

@@ -189,7 +189,7 @@ impl SwimRig {
             let dt = 1.0 / (cruise_freq * samples as f32);
             let (mut lo, mut hi) = (f32::MAX, f32::MIN);
             for _ in 0..samples {
-                let out = tick(&rig, &mut state, cruise_speed, cruise_speed, 0.0, dt, &mut angles);
+                let out = tick(&rig, &mut state, cruise_speed, cruise_speed, 0.0, dt, &mut angles, &mut []);
                 let (mut x, mut yaw) = (out.head_offset, 0.0f32);
                 for (l, a) in bones.iter().zip(&angles) {
                     yaw += a;
@@ -237,7 +237,9 @@ pub struct SwimOut {
     /// Sideways offset of the head joint, metres (`+x`, left).
     pub head_offset: f32,
     /// Pectoral sculling: flap (about the body's long axis) and feather (about the vertical),
-    /// radians, for the left fin; the right mirrors it.
+    /// radians, for the left fin; the right mirrors it. Both swing to one side of the rest
+    /// pose only, outward and forward: fins at rest lie close to the flank, and sculling about
+    /// the rest swung them into it (2% of swimmers' `idle` clips).
     pub scull: (f32, f32),
     /// Bank about the heading, radians (positive rolls the left side up).
     pub bank: f32,
@@ -270,7 +272,9 @@ fn follow(dt: f32, tau: f32) -> f32 {
 /// One tick of `dt` seconds at `speed` (m/s, the smoothed speed), asked for `want` (m/s),
 /// turning at `turn` rad/s: advances `state` and writes each spine joint's local yaw into
 /// `angles` (one per segment; rotation about `+y`, positive turns the bone's tail end to the
-/// right).
+/// right) and, into `headings` (where it has room), each bone's heading relative to the root
+/// (the sum of the yaws up to it).
+#[allow(clippy::too_many_arguments)]
 pub fn tick(
     rig: &SwimRig,
     state: &mut SwimState,
@@ -279,6 +283,7 @@ pub fn tick(
     turn: f32,
     dt: f32,
     angles: &mut [f32],
+    headings: &mut [f32],
 ) -> SwimOut {
     let (f0, a0) = rig.stroke(speed);
     // A fast start: while the speed lags what is asked by more than a fifth of cruise, beat
@@ -304,7 +309,7 @@ pub fn tick(
     let theta0 = TAU * state.phase;
     let (a_s, a_c) = (a / rig.length, a * k);
     let mut prev = 0.0f32;
-    for (seg, out) in rig.segments.iter().zip(angles.iter_mut()) {
+    for (i, (seg, out)) in rig.segments.iter().zip(angles.iter_mut()).enumerate() {
         let (s, c) = (theta0 - seg.lag).sin_cos();
         // dy/ds = a·(E'(x)/L·sin θ − E(x)·k·cos θ).
         let slope = a_s * seg.env_slope * s - a_c * seg.env * c;
@@ -312,13 +317,16 @@ pub fn tick(
         let yaw = -atan(slope) - state.bend * seg.along;
         *out = yaw - prev;
         prev = yaw;
+        if let Some(h) = headings.get_mut(i) {
+            *h = yaw;
+        }
     }
     let hover = (1.0 - speed / rig.cruise_speed).clamp(0.0, 1.0);
     let (ss, sc) = theta0.sin_cos();
     let scull_amp = 0.08 + 0.27 * hover;
     SwimOut {
         head_offset: a * rig.head.1 * (theta0 - k * rig.head.0 * rig.length).sin(),
-        scull: (scull_amp * ss, scull_amp * sc),
+        scull: (scull_amp * (1.0 + ss), scull_amp * (1.0 + sc)),
         bank: state.bank,
         pitch: 0.0,
         period: 1.0 / freq.max(1e-3),
@@ -376,7 +384,7 @@ mod tests {
             let n = (1.0 / (f * dt)).round() as usize;
             let mut samples: Vec<Vec<f32>> = Vec::new();
             for _ in 0..n {
-                let out = tick(&r, &mut st, r.cruise_speed, r.cruise_speed, 0.0, dt, &mut angles);
+                let out = tick(&r, &mut st, r.cruise_speed, r.cruise_speed, 0.0, dt, &mut angles, &mut []);
                 samples.push(chain(&out, &angles));
             }
             // Fourier phase and amplitude of each point's sideways motion at the stroke
@@ -412,14 +420,16 @@ mod tests {
         let mut angles = vec![0.0; r.segments.len()];
         let mut sum = 0.0;
         for _ in 0..120 {
-            tick(&r, &mut st, 0.5 * r.cruise_speed, 0.5 * r.cruise_speed, 0.9, 1.0 / 60.0, &mut angles);
+            tick(&r, &mut st, 0.5 * r.cruise_speed, 0.5 * r.cruise_speed, 0.9, 1.0 / 60.0, &mut angles, &mut []);
             sum += angles.iter().sum::<f32>();
         }
         // Turning left: the tail bends left (negative yaw about +y), on average over strokes.
         assert!(sum / 120.0 < -0.3, "mean bend {}", sum / 120.0);
         let mut still = SwimState::default();
-        let out = (0..60).map(|_| tick(&r, &mut still, 0.0, 0.0, 0.0, 1.0 / 60.0, &mut angles)).last().unwrap();
-        let cruise = tick(&r, &mut SwimState::default(), r.cruise_speed, r.cruise_speed, 0.0, 1.0 / 60.0, &mut angles);
+        let out =
+            (0..60).map(|_| tick(&r, &mut still, 0.0, 0.0, 0.0, 1.0 / 60.0, &mut angles, &mut [])).last().unwrap();
+        let cruise =
+            tick(&r, &mut SwimState::default(), r.cruise_speed, r.cruise_speed, 0.0, 1.0 / 60.0, &mut angles, &mut []);
         assert!(out.scull.0.hypot(out.scull.1) > 2.0 * cruise.scull.0.hypot(cruise.scull.1));
         assert!(out.freq < cruise.freq && out.amp < 0.2 * cruise.amp);
     }
@@ -429,10 +439,10 @@ mod tests {
         let r = rig(SwimMode::Thunniform);
         let mut st = SwimState::default();
         let mut angles = vec![0.0; r.segments.len()];
-        let steady = tick(&r, &mut SwimState::default(), 0.2, 0.2, 0.0, 1.0 / 60.0, &mut angles);
+        let steady = tick(&r, &mut SwimState::default(), 0.2, 0.2, 0.0, 1.0 / 60.0, &mut angles, &mut []);
         let mut out = steady;
         for _ in 0..10 {
-            out = tick(&r, &mut st, 0.2, 2.0 * r.cruise_speed, 0.0, 1.0 / 60.0, &mut angles);
+            out = tick(&r, &mut st, 0.2, 2.0 * r.cruise_speed, 0.0, 1.0 / 60.0, &mut angles, &mut []);
         }
         assert!(out.freq > 1.3 * steady.freq && out.amp > steady.amp);
     }

@@ -53,6 +53,7 @@ fn place<S: Copy>(
     size: impl Fn(S) -> (f32, f32),
     body_length: f32,
     front: f32,
+    gap: f32,
 ) -> Vec<PlannedFin> {
     let mut out: Vec<PlannedFin> = Vec::new();
     for (gi, f) in fins.iter().enumerate() {
@@ -63,7 +64,9 @@ fn place<S: Copy>(
         let range = |i: usize| (stations[i].z - 0.65 * chord, stations[i].z + 0.5 * chord);
         let free: Vec<usize> = (0..stations.len())
             .filter(|&i| {
-                stations[i].width > 0.0 && range(i).1 <= front && out.iter().all(|o| !overlaps(o.z_range, range(i)))
+                stations[i].width > 0.0
+                    && range(i).1 <= front
+                    && out.iter().all(|o| !overlaps((o.z_range.0 - gap, o.z_range.1 + gap), range(i)))
             })
             .collect();
         if let Some(i) = pick(&free, f.bone) {
@@ -77,13 +80,18 @@ fn place<S: Copy>(
 /// over the head (a shallow one above all) would hang over the eyes.
 pub const DORSAL_BEHIND_NOSE: f32 = 0.12;
 
+/// The least gap between two pectoral fins' chords along the body, per body length: the body
+/// wave bends the body between them and brings them closer than at rest (the gap a fin's
+/// chord range keeps is shortened by the bend's projection).
+pub const PECTORAL_GAP: f32 = 0.1;
+
 /// Places dorsal and pectoral fins on a body whose nose is at `nose_z`.
 #[must_use]
 pub fn plan(stations: &[Station], body_length: f32, nose_z: f32, g: &SwimGenes) -> SwimPlan {
     let front = nose_z - DORSAL_BEHIND_NOSE * body_length;
     SwimPlan {
-        dorsal: place(stations, &g.dorsal, dorsal_size, body_length, front),
-        pectoral: place(stations, &g.pectoral, pectoral_size, body_length, f32::INFINITY),
+        dorsal: place(stations, &g.dorsal, dorsal_size, body_length, front, 0.0),
+        pectoral: place(stations, &g.pectoral, pectoral_size, body_length, f32::INFINITY, PECTORAL_GAP * body_length),
     }
 }
 
@@ -131,5 +139,26 @@ mod tests {
         assert!(near.dorsal[0].station > 0);
         assert!(near.dorsal[0].z_range.1 <= 0.55 - DORSAL_BEHIND_NOSE + 1e-6);
         assert_eq!(near.pectoral[0].station, 0);
+    }
+
+    #[test]
+    fn pectoral_pairs_keep_a_gap_the_wave_cannot_close() {
+        let st: Vec<Station> = (0..12)
+            .map(|i| Station { spine_index: i + 1, z: 0.5 - 0.08 * i as f32, width: 0.1, height: 1.0, hip_x: 0.05 })
+            .collect();
+        let fin = |b: f32| Fin { style: PectoralStyle::Paddle, bone: b, scale: [1.0; 3] };
+        let g = SwimGenes {
+            dorsal: Vec::new(),
+            pectoral: vec![fin(0.0), fin(0.3), fin(0.6), fin(0.9)],
+            tail: Fin { style: TailStyle::Fan, bone: 0.0, scale: [1.0; 3] },
+        };
+        let p = plan(&st, 1.0, 1.0, &g);
+        assert!(p.pectoral.len() >= 2, "{p:?}");
+        for (a, f) in p.pectoral.iter().enumerate() {
+            for h in &p.pectoral[a + 1..] {
+                let gap = (f.z_range.0 - h.z_range.1).max(h.z_range.0 - f.z_range.1);
+                assert!(gap >= PECTORAL_GAP - 1e-6, "{gap} between {f:?} and {h:?}");
+            }
+        }
     }
 }
