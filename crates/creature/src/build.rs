@@ -534,7 +534,8 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
 
     // A walker cruises in its slowest gait and within what its legs can do.
     let mut speed = BASE_SPEED * s * g.speed_factor;
-    let gaits = gait_set(g, &limbs, &skeleton);
+    let reach = foot_reach(&limbs, &parts, &asm.positions, &place);
+    let gaits = gait_set(g, &limbs, &skeleton, &reach);
     let (run_speed, top_speed) = if gaits.is_empty() {
         (speed, speed)
     } else {
@@ -653,14 +654,48 @@ fn fly_rig(c: &Creature) -> crate::anim::fly::FlyRig {
     }
 }
 
-/// The gaits of a walker's legs (none for other kinds).
-fn gait_set(g: &Genome, limbs: &[crate::Limb], skeleton: &crate::Skeleton) -> GaitSet {
+/// How far each leg's foot reaches ahead of its foot joint along the body, behind it and out
+/// to either side (model space, metres): the vertices of the leg's part and its toes, claws or hoof that lie
+/// less than the leg's radius above the foot joint (the pad, the shin's end, the foot's
+/// accessory), `positions` in the assembly's space and `place` taking them to the model's.
+/// Zeros for other limbs.
+fn foot_reach(
+    limbs: &[crate::Limb],
+    parts: &[crate::Part],
+    positions: &[Vec3],
+    place: &impl Fn(Vec3) -> Vec3,
+) -> Vec<(f32, f32, f32)> {
+    limbs
+        .iter()
+        .map(|l| {
+            if l.kind != LimbKind::Leg {
+                return (0.0, 0.0, 0.0);
+            }
+            let top = l.tip.y + l.radius;
+            let own = parts.get(l.part).into_iter();
+            let foot = parts.iter().filter(|p| {
+                accessories::is_foot(&p.name) && p.name.split_once('_').is_some_and(|(_, leg)| leg == l.name)
+            });
+            own.chain(foot)
+                .flat_map(|p| positions[p.vertices.clone()].iter().map(|v| place(*v)))
+                .filter(|v| v.y <= top)
+                .fold((0.0f32, 0.0f32, 0.0f32), |(ahead, behind, side), v| {
+                    (ahead.max(v.z - l.tip.z), behind.max(l.tip.z - v.z), side.max((v.x - l.tip.x).abs()))
+                })
+        })
+        .collect()
+}
+
+/// The gaits of a walker's legs (none for other kinds); `reach` is each limb's foot reach
+/// ([`foot_reach`]).
+fn gait_set(g: &Genome, limbs: &[crate::Limb], skeleton: &crate::Skeleton, reach: &[(f32, f32, f32)]) -> GaitSet {
     let legs: Vec<LegLayout> = if g.kind == Kind::Walking {
         let model = skeleton.rest_model();
         limbs
             .iter()
-            .filter(|l| l.kind == LimbKind::Leg)
-            .map(|l| LegLayout {
+            .enumerate()
+            .filter(|(_, l)| l.kind == LimbKind::Leg)
+            .map(|(k, l)| LegLayout {
                 pair: l.pair,
                 left: l.side == Some(crate::Side::Left),
                 step: l.step,
@@ -671,6 +706,8 @@ fn gait_set(g: &Genome, limbs: &[crate::Limb], skeleton: &crate::Skeleton) -> Ga
                 drop: 0.0,
                 foot: glam::Vec2::new(l.tip.x, l.tip.z),
                 hip_height: model[l.joints[0]].translation.y,
+                reach: (reach[k].0, reach[k].1),
+                width: reach[k].2,
             })
             .collect()
     } else {

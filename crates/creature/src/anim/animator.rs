@@ -476,6 +476,7 @@ impl Animator {
             phase: self.clock.phase,
             frequency: self.clock.frequency,
             stance_max: &gaits.stance_max,
+            passing: &gaits.passing,
             max_rate,
             f_hang,
             lower: r.lower,

@@ -126,6 +126,8 @@ mod tests {
                 drop: 0.0,
                 foot: Vec2::new(if i % 2 == 0 { 0.2 } else { -0.2 }, if i < 2 { 0.4 } else { -0.4 }),
                 hip_height: 0.5,
+                reach: (0.0, 0.0),
+                width: 0.0,
             })
             .collect();
         GaitSet::for_legs(&legs, GaitChoice { hop: 0.9, bound: 0.2, lead: 0.2 })

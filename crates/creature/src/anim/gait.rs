@@ -68,6 +68,95 @@ pub fn stance_limit(step: f32, length: f32, hip_to_foot: glam::Vec3, hip_height:
     let half = (r * r - d.x * d.x - dy * dy).max(0.0).sqrt() - d.z.abs();
     (2.0 * half.max(0.0)).min(length).min(hip_height).max(STANCE_SHARE * step)
 }
+/// Clearance kept between two neighbouring feet on one side along the body, in units of the
+/// smaller foot's length there ([`LegLayout::reach`]).
+pub const PASS_CLEARANCE: f32 = 0.25;
+/// How far apart across the body a foot passes its neighbour: this many times both feet's
+/// widths ([`LegLayout::width`]).
+pub const PASS_WIDTH: f32 = 2.5;
+/// A foot moves at most this share of its leg's length to pass a neighbour.
+pub const PASS_MOST: f32 = 0.25;
+/// A foot starts to move out when its stance fills this share of the room along the body it
+/// shares with a neighbour ([`Passing`]), and is all the way out when it fills all of it.
+pub const PASS_START: f32 = 0.5;
+
+/// How a foot passes its neighbours on its side: front and hind feet of one side meet in
+/// every gait but a pace (in a lateral walk, a trot, a gallop or a bound the front foot lifts
+/// at the back of its stance while the hind foot swings to the front of its own), and where
+/// their stances are longer than the ground between them, one of them (the odd pair's foot)
+/// steps wider, as a galloping dog's hind feet land outside its front feet.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Passing {
+    /// The ground along the body between this foot's rest point and a neighbour's, less both
+    /// feet's reach and a clearance, metres: stances longer than this meet (the smallest over
+    /// its neighbours; infinite without one).
+    pub room: f32,
+    /// How far its rest point moves out to the side (model `x`, metres, signed: + is left)
+    /// when its stance fills the room: [`PASS_WIDTH`] times both feet's widths (the feet and
+    /// shins turn with a turning body, and a stance leans its leg), less how far out it
+    /// already stands; 0 for the foot of a pair that stays.
+    pub out: f32,
+}
+
+impl Passing {
+    /// The sideways offset of the rest point for a stance `stance` long, model `x`, metres:
+    /// none up to [`PASS_START`] of the room, all of [`Passing::out`] from the whole room on,
+    /// smoothly between.
+    #[must_use]
+    pub fn offset(&self, stance: f32) -> f32 {
+        if self.out == 0.0 || !self.room.is_finite() {
+            return 0.0;
+        }
+        let x = ((stance / self.room.max(1e-6) - PASS_START) / (1.0 - PASS_START)).clamp(0.0, 1.0);
+        self.out * x * x * (3.0 - 2.0 * x)
+    }
+}
+
+/// Each foot's [`Passing`]: on each side, feet ordered front to back, each neighbouring two
+/// share the gap between their rest points less the front foot's reach behind, the hind
+/// foot's ahead and a clearance; the foot of the odd pair passes its neighbours inside them
+/// (nearer under its hip, so that its leg reaches as before), or outside them where inside
+/// would bring it within [`PASS_WIDTH`] of its widths of the middle.
+#[must_use]
+pub fn passing(legs: &[LegLayout]) -> Vec<Passing> {
+    let mut out = vec![Passing { room: f32::INFINITY, out: 0.0 }; legs.len()];
+    // Each mover's distance to go inward and outward (a foot between two neighbours passes
+    // both the same way).
+    let mut need = vec![(0.0f32, 0.0f32); legs.len()];
+    for left in [true, false] {
+        let mut side: Vec<usize> = (0..legs.len()).filter(|&i| legs[i].left == left).collect();
+        side.sort_by(|&a, &b| legs[b].foot.y.total_cmp(&legs[a].foot.y));
+        let sign = if left { 1.0 } else { -1.0 };
+        for w in side.windows(2) {
+            let (f, b) = (&legs[w[0]], &legs[w[1]]);
+            let along = PASS_CLEARANCE * (f.reach.0 + f.reach.1).min(b.reach.0 + b.reach.1);
+            let room = (f.foot.y - b.foot.y - f.reach.1 - b.reach.0 - along).max(0.0);
+            let (mover, other) =
+                if b.pair % 2 == 1 || f.pair % 2 == 0 && b.pair % 2 == 0 { (w[1], f) } else { (w[0], b) };
+            let m = &legs[mover];
+            let across = PASS_WIDTH * (m.width + other.width);
+            // How far out of the other it already stands.
+            let apart = sign * (m.foot.x - other.foot.x);
+            let n = &mut need[mover];
+            *n = (n.0.max(across + apart), n.1.max(across - apart));
+            for k in w {
+                out[*k].room = out[*k].room.min(room);
+            }
+        }
+    }
+    for ((p, l), &(inward, outward)) in out.iter_mut().zip(legs).zip(&need) {
+        let sign = if l.left { 1.0 } else { -1.0 };
+        let inside = sign * l.foot.x - 1.2 * l.width;
+        let most = PASS_MOST * l.length;
+        p.out = if inward <= inside.max(most) {
+            -sign * inward.max(0.0).min(inside).min(most)
+        } else {
+            sign * outward.max(0.0).min(most)
+        };
+    }
+    out
+}
+
 /// Relative hysteresis around a gait threshold, so that a speed near it does not flicker
 /// between gaits.
 pub const HYSTERESIS: f32 = 0.1;
@@ -163,6 +252,13 @@ pub struct LegLayout {
     pub foot: Vec2,
     /// Hip height above the ground at rest.
     pub hip_height: f32,
+    /// How far the foot's own geometry (the pad, the lower shin, toes, claws or a hoof)
+    /// reaches ahead of the foot joint along the body, and behind it, metres: a neighbouring
+    /// foot on the same side must keep this much more room ([`passing`]).
+    pub reach: (f32, f32),
+    /// How far the same geometry reaches out to either side of the foot joint (at least the
+    /// shin's radius), metres.
+    pub width: f32,
 }
 
 /// The genome's gait genes, each in `[0, 1]`.
@@ -186,6 +282,8 @@ pub struct GaitSet {
     pub rates: Vec<u8>,
     /// Each foot's longest stance travel, metres ([`stance_limit`]).
     pub stance_max: Vec<f32>,
+    /// How each foot passes its neighbours on its side ([`passing`]).
+    pub passing: Vec<Passing>,
     /// Rest foot positions relative to the root, `(x, z)`.
     pub feet: Vec<Vec2>,
     /// Mean hip height, metres: the `h` of the Froude number.
@@ -350,6 +448,7 @@ impl GaitSet {
                 .iter()
                 .map(|l| stance_limit(l.step, l.length, l.hip_to_foot, l.hip_height, l.drop))
                 .collect(),
+            passing: passing(legs),
             feet: legs.iter().map(|l| l.foot).collect(),
             hip_height,
         }
@@ -589,6 +688,8 @@ mod tests {
                     drop: 0.0,
                     foot: Vec2::new(x, z),
                     hip_height: 0.5,
+                    reach: (0.0, 0.0),
+                    width: 0.0,
                 });
             }
         }

@@ -76,6 +76,8 @@ pub(crate) struct LegsInput<'a> {
     pub frequency: f32,
     /// Each foot's longest stance travel.
     pub stance_max: &'a [f32],
+    /// How each foot passes its neighbours on its side.
+    pub passing: &'a [gait::Passing],
     /// Fastest swing progress per second.
     pub max_rate: f32,
     /// Follow factor of hanging feet for this step.
@@ -136,11 +138,15 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                 // Each foot goes by its own rest point's speed: turning on the spot moves the
                 // outer feet while the body stands.
                 let velocity = ((rest - rest_prev) / h).with_y(0.0);
+                let rate = leg.rate * inp.frequency;
+                // A stance that fills the room to a neighbour on its side steps wider.
+                let stance = velocity.length() * b.duty / rate.max(1e-3);
+                let wide = inp.passing.get(leg.beat).map_or(0.0, |p| p.offset(stance));
                 let input = FootInput {
                     phase,
                     duty: b.duty,
-                    rate: leg.rate * inp.frequency,
-                    rest,
+                    rate,
+                    rest: rest + inp.rot * Vec3::X * wide,
                     velocity,
                     moving: velocity.length() > 0.03 * inp.pace_speed,
                     settle: 0.1 * leg.step,
@@ -374,6 +380,7 @@ mod tests {
                 phase: 0.0,
                 frequency: 0.0,
                 stance_max: &c.motion.gaits.stance_max,
+                passing: &c.motion.gaits.passing,
                 max_rate: 10.0,
                 f_hang: 0.1,
                 lower: 0.0,

@@ -1,0 +1,30 @@
+//! Walkers' legs in their baked clips, read back from the exported `.glb`: a walker's front
+//! and hind feet on one side pass each other (the odd pair's foot steps inside or outside
+//! the other's when their stances fill the ground between them), so that the mesh–mesh part
+//! test of `creature::clash` finds no leg crossing a neighbour's leg or foot at any sampled
+//! key of most walkers' clips.
+
+use creature::{Genome, Kind};
+
+/// Legs that cross another leg or its toes, claws or hoof, in any clip of walker `seed`.
+fn crossing_legs(seed: u64) -> Vec<String> {
+    let c = creature::build(&Genome::sample(Kind::Walking, seed));
+    let glb = creature_gltf::to_glb(&c);
+    let clips = creature_gltf::clear::clips_clear(&c, &glb, creature_gltf::clear::FRAMES_PER_CLIP).unwrap();
+    let leg = |n: &str| n.starts_with("leg") || creature::accessories::is_foot(n);
+    clips
+        .into_iter()
+        .filter(|k| k.margin < 0.0)
+        .filter_map(|k| k.parts.map(|(a, b)| (k.name, a, b)))
+        .filter(|(_, a, b)| leg(a) && leg(b))
+        .map(|(clip, a, b)| format!("{seed} {clip}: {a} × {b}"))
+        .collect()
+}
+
+#[test]
+fn most_walkers_legs_pass_each_other_in_every_clip() {
+    // Before the feet passed each other, 10 of these 16 walkers had legs crossing in a clip.
+    let seeds = 0..16u64;
+    let bad: Vec<Vec<String>> = seeds.clone().map(crossing_legs).filter(|b| !b.is_empty()).collect();
+    assert!(bad.len() <= 4, "{} of {} walkers cross legs: {bad:?}", bad.len(), seeds.count());
+}
