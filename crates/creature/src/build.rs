@@ -535,7 +535,8 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     // A walker cruises in its slowest gait and within what its legs can do.
     let mut speed = BASE_SPEED * s * g.speed_factor;
     let reach = foot_reach(&limbs, &parts, &asm.positions, &place);
-    let gaits = gait_set(g, &limbs, &skeleton, &reach);
+    let inward = inward_room(&limbs, &parts, &asm.positions, &place, &reach);
+    let gaits = gait_set(g, &limbs, &skeleton, &reach, &inward);
     let (run_speed, top_speed) = if gaits.is_empty() {
         (speed, speed)
     } else {
@@ -686,9 +687,53 @@ fn foot_reach(
         .collect()
 }
 
+/// How far each leg's foot may move towards the middle before it meets another part than a
+/// leg or a foot (the belly, a tail club or tuft hanging low; model space, metres): over the
+/// ground its stance may sweep (half a leg's length either way, and its `reach`), the
+/// nearest such vertex inside it lower than half the hip's height, less the foot's width and
+/// a quarter of it again. Infinite where nothing is there; 0 for other limbs.
+fn inward_room(
+    limbs: &[crate::Limb],
+    parts: &[crate::Part],
+    positions: &[Vec3],
+    place: &impl Fn(Vec3) -> Vec3,
+    reach: &[(f32, f32, f32)],
+) -> Vec<f32> {
+    let legs: Vec<usize> = limbs.iter().filter(|l| l.kind == LimbKind::Leg).map(|l| l.part).collect();
+    let others: Vec<Vec3> = parts
+        .iter()
+        .enumerate()
+        .filter(|(k, p)| !legs.contains(k) && !accessories::is_foot(&p.name))
+        .flat_map(|(_, p)| positions[p.vertices.clone()].iter().map(|v| place(*v)))
+        .collect();
+    limbs
+        .iter()
+        .zip(reach)
+        .map(|(l, &(ahead, behind, width))| {
+            if l.kind != LimbKind::Leg {
+                return 0.0;
+            }
+            let sign = if l.side == Some(crate::Side::Left) { 1.0 } else { -1.0 };
+            let half = 0.5 * l.length();
+            let (lo, hi) = (l.tip.z - half - behind, l.tip.z + half + ahead);
+            let nearest = others
+                .iter()
+                .filter(|v| v.y <= 0.5 * l.root.y && (lo..=hi).contains(&v.z) && sign * v.x <= sign * l.tip.x)
+                .map(|v| sign * v.x)
+                .fold(f32::NEG_INFINITY, f32::max);
+            (sign * l.tip.x - nearest - 1.25 * width).max(0.0)
+        })
+        .collect()
+}
+
 /// The gaits of a walker's legs (none for other kinds); `reach` is each limb's foot reach
-/// ([`foot_reach`]).
-fn gait_set(g: &Genome, limbs: &[crate::Limb], skeleton: &crate::Skeleton, reach: &[(f32, f32, f32)]) -> GaitSet {
+/// ([`foot_reach`]) and `inward` how far its foot may move in ([`inward_room`]).
+fn gait_set(
+    g: &Genome,
+    limbs: &[crate::Limb],
+    skeleton: &crate::Skeleton, reach: &[(f32, f32, f32)],
+    inward: &[f32],
+) -> GaitSet {
     let legs: Vec<LegLayout> = if g.kind == Kind::Walking {
         let model = skeleton.rest_model();
         limbs
@@ -708,6 +753,7 @@ fn gait_set(g: &Genome, limbs: &[crate::Limb], skeleton: &crate::Skeleton, reach
                 hip_height: model[l.joints[0]].translation.y,
                 reach: (reach[k].0, reach[k].1),
                 width: reach[k].2,
+                inward: inward[k],
             })
             .collect()
     } else {

@@ -128,6 +128,7 @@ mod tests {
                 hip_height: 0.5,
                 reach: (0.0, 0.0),
                 width: 0.0,
+                inward: f32::INFINITY,
             })
             .collect();
         GaitSet::for_legs(&legs, GaitChoice { hop: 0.9, bound: 0.2, lead: 0.2 })

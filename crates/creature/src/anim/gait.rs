@@ -75,8 +75,8 @@ pub const PASS_CLEARANCE: f32 = 0.25;
 /// widths ([`LegLayout::width`]).
 pub const PASS_WIDTH: f32 = 2.5;
 /// A foot moves at most this share of its leg's length to pass a neighbour.
-pub const PASS_MOST: f32 = 0.25;
-/// A foot starts to move out when its stance fills this share of the room along the body it
+pub const PASS_MOST: f32 = 0.5;
+/// A foot starts to move aside when its stance fills this share of the room along the body it
 /// shares with a neighbour ([`Passing`]), and is all the way out when it fills all of it.
 pub const PASS_START: f32 = 0.5;
 
@@ -84,17 +84,20 @@ pub const PASS_START: f32 = 0.5;
 /// every gait but a pace (in a lateral walk, a trot, a gallop or a bound the front foot lifts
 /// at the back of its stance while the hind foot swings to the front of its own), and where
 /// their stances are longer than the ground between them, one of them (the odd pair's foot)
-/// steps wider, as a galloping dog's hind feet land outside its front feet.
+/// passes inside or outside the other, as a galloping dog's hind feet land outside its
+/// front feet.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Passing {
     /// The ground along the body between this foot's rest point and a neighbour's, less both
     /// feet's reach and a clearance, metres: stances longer than this meet (the smallest over
     /// its neighbours; infinite without one).
     pub room: f32,
-    /// How far its rest point moves out to the side (model `x`, metres, signed: + is left)
-    /// when its stance fills the room: [`PASS_WIDTH`] times both feet's widths (the feet and
-    /// shins turn with a turning body, and a stance leans its leg), less how far out it
-    /// already stands; 0 for the foot of a pair that stays.
+    /// How far its rest point moves to the side (model `x`, metres, signed: + is left) when
+    /// its stance fills the room, so that it stands [`PASS_WIDTH`] times both feet's widths
+    /// inside or outside its neighbour (the feet and shins turn with a turning body, and a
+    /// stance leans its leg); at most [`PASS_MOST`] of its leg, inward no nearer the middle
+    /// or another part than its width ([`LegLayout::inward`]), outward no farther than its
+    /// leg reaches its whole stance; 0 for the foot of a pair that stays.
     pub out: f32,
 }
 
@@ -146,12 +149,24 @@ pub fn passing(legs: &[LegLayout]) -> Vec<Passing> {
     }
     for ((p, l), &(inward, outward)) in out.iter_mut().zip(legs).zip(&need) {
         let sign = if l.left { 1.0 } else { -1.0 };
-        let inside = sign * l.foot.x - 1.2 * l.width;
         let most = PASS_MOST * l.length;
-        p.out = if inward <= inside.max(most) {
-            -sign * inward.max(0.0).min(inside).min(most)
+        // Inward as far as the foot keeps clear of the middle (its mirror on the other side).
+        let can_in = (sign * l.foot.x - 1.2 * l.width).min(l.inward).min(most).max(0.0);
+        // Outward as far as the leg still reaches its whole stance across.
+        let r = STANCE_REACH * l.length;
+        let d = l.hip_to_foot;
+        let stance = stance_limit(l.step, l.length, d, l.hip_height, l.drop);
+        let across = (r * r - d.y * d.y - (0.5 * stance + d.z.abs()).powi(2)).max(0.0).sqrt();
+        let can_out = (across - d.x.abs()).min(most).max(0.0);
+        let (inward, outward) = (inward.max(0.0), outward.max(0.0));
+        p.out = if inward <= can_in {
+            -sign * inward
+        } else if outward <= can_out {
+            sign * outward
+        } else if can_in / inward.max(1e-9) >= can_out / outward.max(1e-9) {
+            -sign * can_in
         } else {
-            sign * outward.max(0.0).min(most)
+            sign * can_out
         };
     }
     out
@@ -259,6 +274,9 @@ pub struct LegLayout {
     /// How far the same geometry reaches out to either side of the foot joint (at least the
     /// shin's radius), metres.
     pub width: f32,
+    /// How far the foot may move towards the middle before it meets another part (the belly,
+    /// a tail club), metres ([`f32::INFINITY`] where nothing is there).
+    pub inward: f32,
 }
 
 /// The genome's gait genes, each in `[0, 1]`.
@@ -690,6 +708,7 @@ mod tests {
                     hip_height: 0.5,
                     reach: (0.0, 0.0),
                     width: 0.0,
+                    inward: f32::INFINITY,
                 });
             }
         }
@@ -849,6 +868,44 @@ mod tests {
         assert!((1..=99).all(|k| set.feasible(&set.cycle(0.01 * k as f32 * top, 0.0))));
         assert!(!set.feasible(&set.cycle(1.01 * top, 0.0)));
         assert!(set.run_speed() <= top);
+    }
+
+    #[test]
+    fn hind_feet_pass_front_feet_aside_once_stances_fill_the_room_between() {
+        // Two pairs 0.5 apart, feet 0.05 long either way and 0.04 wide, legs bent enough to
+        // reach out to the side.
+        let mut legs = layout(&[0.3, 0.3]);
+        for l in &mut legs {
+            (l.reach, l.width, l.hip_to_foot) = ((0.05, 0.05), 0.04, glam::Vec3::new(0.0, -0.4, 0.0));
+        }
+        let p = passing(&legs);
+        let room = 0.5 - 0.1 - PASS_CLEARANCE * 0.1;
+        for q in &p {
+            assert!((q.room - room).abs() < 1e-6, "{q:?}");
+        }
+        // The front feet stay; the hind feet move inside (nearer under the hip) by the width
+        // they need, the left one to -x, the right one to +x.
+        assert_eq!((p[0].out, p[1].out), (0.0, 0.0));
+        let need = PASS_WIDTH * 0.08;
+        assert!((p[2].out + need).abs() < 1e-6 && (p[3].out - need).abs() < 1e-6, "{p:?}");
+        // No move for short stances, all of it once a stance fills the room, smooth between.
+        assert_eq!(p[2].offset(0.99 * PASS_START * room), 0.0);
+        assert!((p[2].offset(room) - p[2].out).abs() < 1e-6 && (p[2].offset(2.0 * room) - p[2].out).abs() < 1e-6);
+        let mut last = 0.0f32;
+        for i in 0..=100 {
+            let o = p[2].offset(room * (PASS_START + (1.0 - PASS_START) * i as f32 / 100.0)).abs();
+            assert!(o >= last && o - last < 0.05 * need, "{i}: {o} after {last}");
+            last = o;
+        }
+        // A belly in the way: they go outside instead, within the leg's reach.
+        for l in &mut legs {
+            l.inward = 0.0;
+        }
+        let p = passing(&legs);
+        assert!((p[2].out - need).abs() < 1e-6 && (p[3].out + need).abs() < 1e-6, "{p:?}");
+        // One pair: nothing to pass.
+        let one = passing(&layout(&[0.3]));
+        assert!(one.iter().all(|q| q.out == 0.0 && q.room.is_infinite()));
     }
 
     #[test]
