@@ -23,8 +23,9 @@ fn crossing_legs(seed: u64) -> Vec<String> {
 
 #[test]
 fn most_walkers_legs_pass_each_other_in_every_clip() {
-    // Before the feet passed each other, 10 of these 16 walkers had legs crossing in a clip.
-    let seeds = 0..16u64;
+    // Before the feet passed each other, 18 of these 32 walkers had parts crossing in a clip,
+    // nearly all of them legs.
+    let seeds = 0..32u64;
     let bad: Vec<Vec<String>> = seeds.clone().map(crossing_legs).filter(|b| !b.is_empty()).collect();
-    assert!(bad.len() <= 4, "{} of {} walkers cross legs: {bad:?}", bad.len(), seeds.count());
+    assert!(bad.len() <= 5, "{} of {} walkers cross legs: {bad:?}", bad.len(), seeds.count());
 }

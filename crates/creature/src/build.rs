@@ -731,7 +731,8 @@ fn inward_room(
 fn gait_set(
     g: &Genome,
     limbs: &[crate::Limb],
-    skeleton: &crate::Skeleton, reach: &[(f32, f32, f32)],
+    skeleton: &crate::Skeleton,
+    reach: &[(f32, f32, f32)],
     inward: &[f32],
 ) -> GaitSet {
     let legs: Vec<LegLayout> = if g.kind == Kind::Walking {

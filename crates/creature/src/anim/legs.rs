@@ -139,8 +139,12 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                 // outer feet while the body stands.
                 let velocity = ((rest - rest_prev) / h).with_y(0.0);
                 let rate = leg.rate * inp.frequency;
-                // A stance that fills the room to a neighbour on its side steps wider.
-                let stance = velocity.length() * b.duty / rate.max(1e-3);
+                // A stance that fills the room to a neighbour on its side steps aside. Turning,
+                // the body carries its planted feet sideways, the front and hind ones opposite
+                // ways, and a foot stepped aside meets the other side's or the belly: the
+                // sideways part of its rest point's speed counts against its stance there.
+                let sideways = (inp.rot.inverse() * velocity).x.abs();
+                let stance = (velocity.length() - sideways).max(0.0) * b.duty / rate.max(1e-3);
                 let wide = inp.passing.get(leg.beat).map_or(0.0, |p| p.offset(stance));
                 let input = FootInput {
                     phase,
