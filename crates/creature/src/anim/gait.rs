@@ -73,12 +73,12 @@ pub fn stance_limit(step: f32, length: f32, hip_to_foot: glam::Vec3, hip_height:
 pub const PASS_CLEARANCE: f32 = 0.25;
 /// How far apart across the body a foot passes its neighbour: this many times both feet's
 /// widths ([`LegLayout::width`]).
-pub const PASS_WIDTH: f32 = 2.5;
+pub const PASS_WIDTH: f32 = 2.0;
 /// A foot moves at most this share of its leg's length to pass a neighbour.
 pub const PASS_MOST: f32 = 0.5;
 /// A foot starts to move aside when its stance fills this share of the room along the body it
 /// shares with a neighbour ([`Passing`]), and is all the way out when it fills all of it.
-pub const PASS_START: f32 = 0.5;
+pub const PASS_START: f32 = 0.3;
 
 /// How a foot passes its neighbours on its side: front and hind feet of one side meet in
 /// every gait but a pace (in a lateral walk, a trot, a gallop or a bound the front foot lifts
@@ -119,7 +119,7 @@ impl Passing {
 /// share the gap between their rest points less the front foot's reach behind, the hind
 /// foot's ahead and a clearance; the foot of the odd pair passes its neighbours inside them
 /// (nearer under its hip, so that its leg reaches as before), or outside them where inside
-/// would bring it within [`PASS_WIDTH`] of its widths of the middle.
+/// would bring it within 1.2 of its widths of the middle or into another part ([`LegLayout::inward`]).
 #[must_use]
 pub fn passing(legs: &[LegLayout]) -> Vec<Passing> {
     let mut out = vec![Passing { room: f32::INFINITY, out: 0.0 }; legs.len()];
