@@ -68,6 +68,110 @@ pub fn stance_limit(step: f32, length: f32, hip_to_foot: glam::Vec3, hip_height:
     let half = (r * r - d.x * d.x - dy * dy).max(0.0).sqrt() - d.z.abs();
     (2.0 * half.max(0.0)).min(length).min(hip_height).max(STANCE_SHARE * step)
 }
+/// Clearance kept between two neighbouring feet on one side along the body, in units of the
+/// smaller foot's length there ([`LegLayout::reach`]).
+pub const PASS_CLEARANCE: f32 = 0.25;
+/// How far apart across the body a foot passes its neighbour: this many times both feet's
+/// widths ([`LegLayout::width`]).
+pub const PASS_WIDTH: f32 = 2.0;
+/// A foot moves at most this share of its leg's length to pass a neighbour.
+pub const PASS_MOST: f32 = 0.5;
+/// A foot starts to move aside when its stance fills this share of the room along the body it
+/// shares with a neighbour ([`Passing`]), and is all the way out when it fills all of it.
+pub const PASS_START: f32 = 0.3;
+
+/// How a foot passes its neighbours on its side: front and hind feet of one side meet in
+/// every gait but a pace (in a lateral walk, a trot, a gallop or a bound the front foot lifts
+/// at the back of its stance while the hind foot swings to the front of its own), and where
+/// their stances are longer than the ground between them, one of them (the odd pair's foot)
+/// passes inside or outside the other, as a galloping dog's hind feet land outside its
+/// front feet.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Passing {
+    /// The ground along the body between this foot's rest point and a neighbour's, less both
+    /// feet's reach and a clearance, metres: stances longer than this meet (the smallest over
+    /// its neighbours; infinite without one).
+    pub room: f32,
+    /// How far its rest point moves to the side (model `x`, metres, signed: + is left) when
+    /// its stance fills the room, so that it stands [`PASS_WIDTH`] times both feet's widths
+    /// inside or outside its neighbour (the feet and shins turn with a turning body, and a
+    /// stance leans its leg); at most [`PASS_MOST`] of its leg, inward no nearer the middle
+    /// or another part than its width ([`LegLayout::inward`]), outward no farther than its
+    /// leg reaches its whole stance; 0 for the foot of a pair that stays.
+    pub out: f32,
+}
+
+impl Passing {
+    /// The sideways offset of the rest point for a stance `stance` long, model `x`, metres:
+    /// none up to [`PASS_START`] of the room, all of [`Passing::out`] from the whole room on,
+    /// smoothly between.
+    #[must_use]
+    pub fn offset(&self, stance: f32) -> f32 {
+        if self.out == 0.0 || !self.room.is_finite() {
+            return 0.0;
+        }
+        let x = ((stance / self.room.max(1e-6) - PASS_START) / (1.0 - PASS_START)).clamp(0.0, 1.0);
+        self.out * x * x * (3.0 - 2.0 * x)
+    }
+}
+
+/// Each foot's [`Passing`]: on each side, feet ordered front to back, each neighbouring two
+/// share the gap between their rest points less the front foot's reach behind, the hind
+/// foot's ahead and a clearance; the foot of the odd pair passes its neighbours inside them
+/// (nearer under its hip, so that its leg reaches as before), or outside them where inside
+/// would bring it within 1.2 of its widths of the middle or into another part ([`LegLayout::inward`]).
+#[must_use]
+pub fn passing(legs: &[LegLayout]) -> Vec<Passing> {
+    let mut out = vec![Passing { room: f32::INFINITY, out: 0.0 }; legs.len()];
+    // Each mover's distance to go inward and outward (a foot between two neighbours passes
+    // both the same way).
+    let mut need = vec![(0.0f32, 0.0f32); legs.len()];
+    for left in [true, false] {
+        let mut side: Vec<usize> = (0..legs.len()).filter(|&i| legs[i].left == left).collect();
+        side.sort_by(|&a, &b| legs[b].foot.y.total_cmp(&legs[a].foot.y));
+        let sign = if left { 1.0 } else { -1.0 };
+        for w in side.windows(2) {
+            let (f, b) = (&legs[w[0]], &legs[w[1]]);
+            let along = PASS_CLEARANCE * (f.reach.0 + f.reach.1).min(b.reach.0 + b.reach.1);
+            let room = (f.foot.y - b.foot.y - f.reach.1 - b.reach.0 - along).max(0.0);
+            let (mover, other) =
+                if b.pair % 2 == 1 || f.pair % 2 == 0 && b.pair % 2 == 0 { (w[1], f) } else { (w[0], b) };
+            let m = &legs[mover];
+            let across = PASS_WIDTH * (m.width + other.width);
+            // How far out of the other it already stands.
+            let apart = sign * (m.foot.x - other.foot.x);
+            let n = &mut need[mover];
+            *n = (n.0.max(across + apart), n.1.max(across - apart));
+            for k in w {
+                out[*k].room = out[*k].room.min(room);
+            }
+        }
+    }
+    for ((p, l), &(inward, outward)) in out.iter_mut().zip(legs).zip(&need) {
+        let sign = if l.left { 1.0 } else { -1.0 };
+        let most = PASS_MOST * l.length;
+        // Inward as far as the foot keeps clear of the middle (its mirror on the other side).
+        let can_in = (sign * l.foot.x - 1.2 * l.width).min(l.inward).min(most).max(0.0);
+        // Outward as far as the leg still reaches its whole stance across.
+        let r = STANCE_REACH * l.length;
+        let d = l.hip_to_foot;
+        let stance = stance_limit(l.step, l.length, d, l.hip_height, l.drop);
+        let across = (r * r - d.y * d.y - (0.5 * stance + d.z.abs()).powi(2)).max(0.0).sqrt();
+        let can_out = (across - d.x.abs()).min(most).max(0.0);
+        let (inward, outward) = (inward.max(0.0), outward.max(0.0));
+        p.out = if inward <= can_in {
+            -sign * inward
+        } else if outward <= can_out {
+            sign * outward
+        } else if can_in / inward.max(1e-9) >= can_out / outward.max(1e-9) {
+            -sign * can_in
+        } else {
+            sign * can_out
+        };
+    }
+    out
+}
+
 /// Relative hysteresis around a gait threshold, so that a speed near it does not flicker
 /// between gaits.
 pub const HYSTERESIS: f32 = 0.1;
@@ -163,6 +267,16 @@ pub struct LegLayout {
     pub foot: Vec2,
     /// Hip height above the ground at rest.
     pub hip_height: f32,
+    /// How far the foot's own geometry (the pad, the lower shin, toes, claws or a hoof)
+    /// reaches ahead of the foot joint along the body, and behind it, metres: a neighbouring
+    /// foot on the same side must keep this much more room ([`passing`]).
+    pub reach: (f32, f32),
+    /// How far the same geometry reaches out to either side of the foot joint (at least the
+    /// shin's radius), metres.
+    pub width: f32,
+    /// How far the foot may move towards the middle before it meets another part (the belly,
+    /// a tail club), metres ([`f32::INFINITY`] where nothing is there).
+    pub inward: f32,
 }
 
 /// The genome's gait genes, each in `[0, 1]`.
@@ -186,6 +300,8 @@ pub struct GaitSet {
     pub rates: Vec<u8>,
     /// Each foot's longest stance travel, metres ([`stance_limit`]).
     pub stance_max: Vec<f32>,
+    /// How each foot passes its neighbours on its side ([`passing`]).
+    pub passing: Vec<Passing>,
     /// Rest foot positions relative to the root, `(x, z)`.
     pub feet: Vec<Vec2>,
     /// Mean hip height, metres: the `h` of the Froude number.
@@ -350,6 +466,7 @@ impl GaitSet {
                 .iter()
                 .map(|l| stance_limit(l.step, l.length, l.hip_to_foot, l.hip_height, l.drop))
                 .collect(),
+            passing: passing(legs),
             feet: legs.iter().map(|l| l.foot).collect(),
             hip_height,
         }
@@ -589,6 +706,9 @@ mod tests {
                     drop: 0.0,
                     foot: Vec2::new(x, z),
                     hip_height: 0.5,
+                    reach: (0.0, 0.0),
+                    width: 0.0,
+                    inward: f32::INFINITY,
                 });
             }
         }
@@ -748,6 +868,44 @@ mod tests {
         assert!((1..=99).all(|k| set.feasible(&set.cycle(0.01 * k as f32 * top, 0.0))));
         assert!(!set.feasible(&set.cycle(1.01 * top, 0.0)));
         assert!(set.run_speed() <= top);
+    }
+
+    #[test]
+    fn hind_feet_pass_front_feet_aside_once_stances_fill_the_room_between() {
+        // Two pairs 0.5 apart, feet 0.05 long either way and 0.04 wide, legs bent enough to
+        // reach out to the side.
+        let mut legs = layout(&[0.3, 0.3]);
+        for l in &mut legs {
+            (l.reach, l.width, l.hip_to_foot) = ((0.05, 0.05), 0.04, glam::Vec3::new(0.0, -0.4, 0.0));
+        }
+        let p = passing(&legs);
+        let room = 0.5 - 0.1 - PASS_CLEARANCE * 0.1;
+        for q in &p {
+            assert!((q.room - room).abs() < 1e-6, "{q:?}");
+        }
+        // The front feet stay; the hind feet move inside (nearer under the hip) by the width
+        // they need, the left one to -x, the right one to +x.
+        assert_eq!((p[0].out, p[1].out), (0.0, 0.0));
+        let need = PASS_WIDTH * 0.08;
+        assert!((p[2].out + need).abs() < 1e-6 && (p[3].out - need).abs() < 1e-6, "{p:?}");
+        // No move for short stances, all of it once a stance fills the room, smooth between.
+        assert_eq!(p[2].offset(0.99 * PASS_START * room), 0.0);
+        assert!((p[2].offset(room) - p[2].out).abs() < 1e-6 && (p[2].offset(2.0 * room) - p[2].out).abs() < 1e-6);
+        let mut last = 0.0f32;
+        for i in 0..=100 {
+            let o = p[2].offset(room * (PASS_START + (1.0 - PASS_START) * i as f32 / 100.0)).abs();
+            assert!(o >= last && o - last < 0.05 * need, "{i}: {o} after {last}");
+            last = o;
+        }
+        // A belly in the way: they go outside instead, within the leg's reach.
+        for l in &mut legs {
+            l.inward = 0.0;
+        }
+        let p = passing(&legs);
+        assert!((p[2].out - need).abs() < 1e-6 && (p[3].out + need).abs() < 1e-6, "{p:?}");
+        // One pair: nothing to pass.
+        let one = passing(&layout(&[0.3]));
+        assert!(one.iter().all(|q| q.out == 0.0 && q.room.is_infinite()));
     }
 
     #[test]
