@@ -221,13 +221,14 @@ impl MotionRig {
         let n = sk.len();
         let spine0 = sk.find("spine_00").unwrap_or(0);
         let names_with = |p: &str| -> Vec<usize> { (0..n).filter(|&i| sk.names[i].starts_with(p)).collect() };
-        // Turns bend the neck and tail, only beyond the legs: a walker's hips stay put over
-        // planted feet, and a flyer's body keeps its shape about its hanging legs (a bend
-        // between them turns the belly about the thighs).
+        // Turns bend the neck and tail, only beyond the legs and wings: a walker's hips stay
+        // put over planted feet, and a flyer's body keeps its shape about its hanging legs and
+        // its wings' roots (a bend there turns the belly about the thighs, the flank into a
+        // wing).
         let legs_on: Vec<usize> = c
             .limbs
             .iter()
-            .filter(|l| matches!(l.kind, LimbKind::Leg | LimbKind::HangingLeg))
+            .filter(|l| matches!(l.kind, LimbKind::Leg | LimbKind::HangingLeg | LimbKind::Wing))
             .map(|l| l.spine_index)
             .collect();
         let (front_leg, back_leg) = (legs_on.iter().copied().min(), legs_on.iter().copied().max());
