@@ -697,7 +697,7 @@ struct WingTest {
     head: Vec<[Vec3; 3]>,
     head_box: (Vec3, Vec3),
     /// The root and its zone's radius.
-    zone: (Vec3, f32),
+    zone: Ball,
     eps: f32,
     tolerance: f32,
 }
@@ -787,12 +787,12 @@ impl WingTest {
     }
 
     /// How far the wing may turn down from its rest pose about its flap axis before it
-    /// crosses the body, and up before it crosses its mirror over the back: for a stroke as
-    /// wide as `amp`. Down, the whole stroke where it clears (one test), else the deepest of
-    /// eighths found by halving (a wing goes only deeper into the body); up, in eighths of
-    /// twice `amp`, the steps until the first that does not clear its mirror and the head (a
-    /// wing rooted by the midline crosses its mirror on the way up and may clear it again
-    /// once past it).
+    /// crosses the body or its legs, and up before it crosses its mirror or the head: for a
+    /// stroke as wide as `amp`. Down, the whole stroke where it clears (one test), else the
+    /// deepest of eighths found by halving (a wing goes only deeper into the body); up, in
+    /// eighths of as high as the stroke would go raised over that room, the steps until the
+    /// first that does not clear (a wing rooted by the midline crosses its mirror on the way
+    /// up and may clear it again once past it).
     fn room(&self, amp: f32) -> (f32, f32) {
         let step = |k: usize, widest: f32| widest * k as f32 / 4.0;
         // Down: the whole stroke where it fits, else halving the interval three times.
@@ -807,7 +807,6 @@ impl WingTest {
             }
             lo
         };
-        // Up, in eighths of as high as the stroke would go raised over the room below.
         let top = amp.max(2.0 * amp - down);
         let up = (1..=8).find(|&k| !self.clears_above(&self.turned(0.0, step(k, 0.5 * top)))).map_or(8, |k| k - 1);
         (down, step(up, 0.5 * top))

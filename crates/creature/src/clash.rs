@@ -558,13 +558,12 @@ pub(crate) fn crossing_length(a: &[[Vec3; 3]], b: &[[Vec3; 3]], zone: Option<(Ve
 pub(crate) fn crossing_length_within(a: &[[Vec3; 3]], b: &[[Vec3; 3]], zones: &[(Vec3, f32)], eps: f32) -> f32 {
     // The box of `a` (the smaller, a limb or a head part): `pair` keeps `b`'s triangles in it.
     let (lo, hi) = a.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
-    let zones = zones.to_vec();
-    if let Some(k) = pair(a, b, (lo - eps, hi + eps), &zones, eps) {
+    if let Some(k) = pair(a, b, (lo - eps, hi + eps), zones, eps) {
         return k.length;
     }
     // Inside `b` without crossing it (a leg buried in the belly): as long as `a` is.
     let b_box = b.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
-    if inside(a, b, b_box, &zones).is_some() { lo.distance(hi) } else { 0.0 }
+    if inside(a, b, b_box, zones).is_some() { lo.distance(hi) } else { 0.0 }
 }
 
 /// The rest mesh as corners per triangle, for [`clashes`].

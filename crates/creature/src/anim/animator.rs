@@ -162,8 +162,6 @@ struct Rhythm {
     body_pitch: f32,
     /// The period of the slowest rhythm, seconds.
     period: f32,
-    /// How far a flyer is lowered towards standing.
-    lower: f32,
 }
 
 impl Animator {
@@ -598,7 +596,6 @@ impl Animator {
                     let level = if self.fly.air < 1.0 { self.fly.height_share() } else { 1.0 };
                     (r.flap, r.sweep, r.bob, r.bank, r.body_pitch, r.period) =
                         (Some(o.flap), o.sweep, o.bob * level - lower, o.bank * level, o.pitch * level, o.period);
-                    r.lower = lower;
                 }
             }
             crate::Kind::Swimming => {

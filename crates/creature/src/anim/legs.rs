@@ -112,16 +112,14 @@ pub(crate) fn solve<G: Ground + ?Sized>(
         let leg: &LegRig = rig;
         let rest_prev = *prev_slot;
         let hip = pose.world[leg.parent].transform_point3(pose.local[leg.upper].translation);
-        let mut rest = *rest_now;
-        if leg.kind != LimbKind::Leg {
-            rest.y = inp.body_y + leg.rest_tip.y;
-        }
-        if leg.kind == LimbKind::HangingLeg {
+        let rest = match leg.kind {
+            LimbKind::Leg => *rest_now,
             // Carried by the body part the hip is on, as the thigh is: a rest point kept level
             // under a body that banks into a turn, pitches up to hover, bobs with its wings or
             // bends its spine pulls the leg into the belly.
-            rest = pose.world[leg.parent].transform_point3(leg.carried.0);
-        }
+            LimbKind::HangingLeg => pose.world[leg.parent].transform_point3(leg.carried.0),
+            _ => rest_now.with_y(inp.body_y + leg.rest_tip.y),
+        };
         *prev_slot = rest;
         let target = match leg.kind {
             LimbKind::HangingLeg => {

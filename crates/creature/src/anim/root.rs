@@ -118,7 +118,8 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
     // body pitches and rolls to follow it.
     let (mut sz, mut szz, mut sg, mut szg) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
     let (mut sx, mut sxx, mut sxg) = (0.0f32, 0.0f32, 0.0f32);
-    for leg in legs.iter_mut() {
+    // Hanging legs' rest points ride with the body part their hip is on (`legs::solve`).
+    for leg in legs.iter_mut().filter(|l| l.rig.kind != LimbKind::HangingLeg) {
         let b = base + rot * leg.rig.rest_tip.with_y(0.0);
         leg.rest_now = if leg.rig.kind == LimbKind::Leg {
             let g = height(ground, b.x, b.z, body.y);
