@@ -146,7 +146,8 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                 // ways, and a foot stepped aside meets the other side's or the belly: the
                 // sideways part of its rest point's speed counts against its stance there.
                 let sideways = (inp.rot.inverse() * velocity).x.abs();
-                let stance = (velocity.length() - sideways).max(0.0) * b.duty / rate.max(1e-3);
+                let speed = velocity.length();
+                let stance = (speed - sideways).max(0.0) * b.duty / rate.max(1e-3);
                 let wide = inp.passing.get(leg.beat).map_or(0.0, |p| p.offset(stance));
                 let input = FootInput {
                     phase,
@@ -154,7 +155,7 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                     rate,
                     rest: rest + inp.rot * Vec3::X * wide,
                     velocity,
-                    moving: velocity.length() > 0.03 * inp.pace_speed,
+                    moving: speed > 0.03 * inp.pace_speed,
                     settle: 0.1 * leg.step,
                     search: 0.3 * leg.step,
                     tip_y: leg.rest_tip.y,
