@@ -113,6 +113,9 @@ enum Command {
         /// Creatures per kind.
         #[arg(long, short = 'n', default_value_t = 200)]
         count: u64,
+        /// Creatures in the batched tick's batch (made from the `--count` designs, repeated).
+        #[arg(long, default_value_t = 10_000)]
+        batch: u64,
     },
     /// Breed children of two genome files (each gene from one parent or the other), or mutants
     /// of one with --mutate; writes child_NNN.json and child_NNN.glb for each child, every
@@ -344,7 +347,7 @@ fn run(cmd: Command) -> Result<(), Failure> {
         Command::Audit { kind, count, start, thesis, motion, clips, variety: false } => {
             audit(kind.unwrap_or(Kind::Walking), count.unwrap_or(1000), start, thesis, motion, clips)
         }
-        Command::Bench { count } => bench(count),
+        Command::Bench { count, batch } => bench(count, batch),
         Command::Studio { port, host, open } => Ok(creature_studio::run(std::net::SocketAddr::new(host, port), open)?),
         Command::Breed { parents, count, seed, mutate, out, encoding } => {
             breed(&parents, count, seed, mutate, &out, encoding)
@@ -699,12 +702,19 @@ fn median(mut v: Vec<f64>) -> f64 {
     if v.is_empty() { 0.0 } else { v[v.len() / 2] }
 }
 
-fn bench(count: u64) -> Result<(), Failure> {
-    use creature::{Animator, Control, Flat, Pose};
+/// Most creatures `bench --batch` takes (about 7 KB of state each).
+const MAX_BENCH_BATCH: u64 = 1_000_000;
+
+fn bench(count: u64, batch: u64) -> Result<(), Failure> {
+    use creature::{Animator, AnimatorBatch, Control, Flat, Pose};
     use std::time::Instant;
     if count == 0 {
         return Err("--count must be at least 1".into());
     }
+    if batch == 0 || batch > MAX_BENCH_BATCH {
+        return Err(format!("--batch must be between 1 and {MAX_BENCH_BATCH}, got {batch}").into());
+    }
+    let threads = rayon::current_num_threads();
     let ground = Flat::default();
     let mut kinds = serde_json::Map::new();
     for kind in Kind::ALL {
@@ -739,12 +749,71 @@ fn bench(count: u64) -> Result<(), Failure> {
         let joints = creatures.iter().map(|c| c.skeleton.len()).sum::<usize>() as f64 / count as f64;
         let triangles = creatures.iter().map(|c| c.mesh.triangles.len()).sum::<usize>() as f64 / count as f64;
         let tick = median(tick_us);
+        // The batched runtime: `batch` creatures, the designs above repeated, ticked together
+        // on one thread and on all of them (medians of per-creature times over 30 ticks).
+        let designs: Vec<std::sync::Arc<creature::Creature>> = creatures.into_iter().map(std::sync::Arc::new).collect();
+        let mut b = AnimatorBatch::new();
+        for i in 0..batch as usize {
+            let c = &designs[i % designs.len()];
+            let at = glam::Vec3::new((i % 100) as f32 * 4.0, 0.0, (i / 100) as f32 * 4.0);
+            let id = b.add(c.clone(), &ground, at, 0.0);
+            b.set_control(id, Control { forward: c.speed, turn: 0.2 });
+        }
+        for _ in 0..30 {
+            b.tick(&ground);
+        }
+        let per = |run: &mut dyn FnMut()| {
+            let v = (0..30)
+                .map(|_| {
+                    let t = Instant::now();
+                    run();
+                    t.elapsed().as_secs_f64() * 1e6 / batch as f64
+                })
+                .collect();
+            median(v)
+        };
+        let one = per(&mut || b.tick_serial(&ground));
+        let all = per(&mut || b.tick(&ground));
+        drop(b);
+        // The same creatures as single animators, each with its own arrays and pose.
+        let mut singles: Vec<(usize, Animator, Pose)> = (0..batch as usize)
+            .map(|i| {
+                let c = &designs[i % designs.len()];
+                let mut a = Animator::new(c, &ground);
+                a.position = glam::Vec3::new((i % 100) as f32 * 4.0, 0.0, (i / 100) as f32 * 4.0);
+                a.reset(c, &ground);
+                (i % designs.len(), a, Pose::rest(c))
+            })
+            .collect();
+        let mut tick_singles = || {
+            for (d, a, pose) in &mut singles {
+                let c = &designs[*d];
+                a.tick(c, &ground, Control { forward: c.speed, turn: 0.2 }, pose);
+            }
+        };
+        for _ in 0..30 {
+            tick_singles();
+        }
+        let singles_us = per(&mut tick_singles);
+        // Sampling, building and exporting a .glb (in memory) on every core, as `creature batch`.
+        let t = Instant::now();
+        let bytes: usize = (0..count)
+            .into_par_iter()
+            .map(|s| creature_gltf::to_glb(&creature::build(&Genome::sample(kind, s))).len())
+            .sum();
+        let batch_per_s = count as f64 / t.elapsed().as_secs_f64();
         kinds.insert(
             kind.name().into(),
             serde_json::json!({
                 "build_ms_median": median(build_ms),
                 "sample_and_build_ms_median": median(sample_build_ms),
                 "tick_us_median": tick,
+                "batched_tick_us_median": one,
+                "singles_tick_us_median": singles_us,
+                "batched_tick_us_median_all_threads": all,
+                "batch_size": batch,
+                "batch_per_s": batch_per_s,
+                "glb_kb_mean": bytes as f64 / count as f64 / 1024.0,
                 "creatures_per_60hz_frame_per_core": if tick > 0.0 { (1e6 / 60.0 / tick).floor() } else { 0.0 },
                 "joints_mean": joints,
                 "triangles_mean": triangles,
@@ -754,7 +823,7 @@ fn bench(count: u64) -> Result<(), Failure> {
     let out = serde_json::json!({
         "creature_version": env!("CARGO_PKG_VERSION"),
         "count_per_kind": count,
-        "threads": 1,
+        "threads": threads,
         "kinds": kinds,
     });
     emit(&format!("{}\n", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?))

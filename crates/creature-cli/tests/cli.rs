@@ -446,6 +446,7 @@ fn batch_and_others_refuse_bad_places_and_counts_on_one_line() {
     assert_bounded_error(&creature(&["batch", "--count", "1", "--out", "/proc/creature-never"]), 1, "/proc");
     assert_bounded_error(&creature(&["audit", "--count", "0"]), 1, "--count");
     assert_bounded_error(&creature(&["bench", "--count", "0"]), 1, "--count");
+    assert_bounded_error(&creature(&["bench", "--count", "1", "--batch", "0"]), 1, "--batch");
     assert_bounded_error(&creature(&["new", "-s", "1", "-o", "/proc/creature-never.glb"]), 1, "/proc");
     assert_bounded_error(&creature(&["inspect", s(&d)]), 1, "cannot read");
     // An endless genome file is refused after a bounded read.
@@ -559,4 +560,28 @@ fn broken_glb_files_are_refused_with_one_line_naming_the_problem() {
         assert!(o.stdout.is_empty(), "{name}: nothing printed");
     }
     std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn bench_reports_single_and_batched_ticks_and_throughput_per_kind() {
+    let o = creature(&["bench", "--count", "2", "--batch", "40"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["threads"].as_u64().unwrap() >= 1);
+    for kind in ["walking", "flying", "swimming"] {
+        let k = &v["kinds"][kind];
+        assert_eq!(k["batch_size"], 40, "{kind}");
+        for key in [
+            "build_ms_median",
+            "tick_us_median",
+            "batched_tick_us_median",
+            "batched_tick_us_median_all_threads",
+            "singles_tick_us_median",
+            "batch_per_s",
+            "glb_kb_mean",
+        ] {
+            let x = k[key].as_f64().unwrap_or_else(|| panic!("{kind}: no {key}"));
+            assert!(x.is_finite() && x > 0.0, "{kind}: {key} = {x}");
+        }
+    }
 }

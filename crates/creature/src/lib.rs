@@ -65,7 +65,7 @@ pub mod rig;
 pub mod text;
 pub mod variety;
 
-pub use anim::{Animator, Control, Pose};
+pub use anim::{Animator, AnimatorBatch, Control, Pose};
 pub use body::BaseBody;
 pub use build::{build, try_build};
 pub use creature::{Corner, Creature, Eye, HeadInfo, Limb, LimbKind, Mesh, Motion, Part, Style};

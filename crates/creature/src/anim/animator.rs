@@ -58,7 +58,19 @@ pub struct Pose {
     pub world: Vec<Affine3A>,
 }
 
+/// A pose's transforms borrowed for writing: what a tick writes into, whether they live in a
+/// [`Pose`] or in a batch's arrays.
+pub(crate) struct PoseMut<'a> {
+    pub(crate) local: &'a mut [Transform],
+    pub(crate) world: &'a mut [Affine3A],
+}
+
 impl Pose {
+    /// Borrows both arrays for writing.
+    pub(crate) fn as_mut(&mut self) -> PoseMut<'_> {
+        PoseMut { local: &mut self.local, world: &mut self.world }
+    }
+
     /// The creature's rest pose, at the origin.
     #[must_use]
     pub fn rest(c: &Creature) -> Pose {
@@ -119,9 +131,9 @@ pub struct Animator {
     root: RootMotion,
     body: Body,
     roll: f32,
-    joints: Vec<Joint>,
-    legs: Vec<Leg>,
-    feet: Vec<Foot>,
+    /// Joints, limbs, feet and swimming scratch (empty in an [`super::batch::AnimatorBatch`],
+    /// which keeps them in its own arrays).
+    store: Store,
     /// The gait clock: phase, gait, blended beats, frequency.
     clock: Clock,
     /// Body pitch of hopping.
@@ -130,10 +142,6 @@ pub struct Animator {
     period: f32,
     /// A swimmer's body wave, fast start, C bend and bank.
     swim: SwimState,
-    /// Scratch: each spine bone's local yaw from the body wave this tick.
-    swim_angles: Vec<f32>,
-    /// Scratch: each spine bone's heading from the body wave and C bend.
-    swim_headings: Vec<f32>,
     /// A flyer's wingbeat phase, bank and pitch.
     fly: FlyState,
     /// Where the head is asked to look (world), if anywhere.
@@ -141,6 +149,40 @@ pub struct Animator {
     /// The head's turn from the body's heading: yaw (left positive), pitch (nose down
     /// positive), radians.
     look: glam::Vec2,
+}
+
+/// An animator's arrays: one entry per joint, per limb, per walking foot, and per swimming
+/// spine segment.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Store {
+    pub(crate) joints: Vec<Joint>,
+    pub(crate) legs: Vec<Leg>,
+    pub(crate) feet: Vec<Foot>,
+    /// Scratch: each spine bone's local yaw from the body wave this tick.
+    pub(crate) swim_angles: Vec<f32>,
+    /// Scratch: each spine bone's heading from the body wave and C bend.
+    pub(crate) swim_headings: Vec<f32>,
+}
+
+impl Store {
+    pub(crate) fn arrays(&mut self) -> Arrays<'_> {
+        Arrays {
+            joints: &mut self.joints,
+            legs: &mut self.legs,
+            feet: &mut self.feet,
+            swim_angles: &mut self.swim_angles,
+            swim_headings: &mut self.swim_headings,
+        }
+    }
+}
+
+/// An animator's arrays borrowed, from its own [`Store`] or from a batch's.
+pub(crate) struct Arrays<'a> {
+    pub(crate) joints: &'a mut [Joint],
+    pub(crate) legs: &'a mut [Leg],
+    pub(crate) feet: &'a mut [Foot],
+    pub(crate) swim_angles: &'a mut [f32],
+    pub(crate) swim_headings: &'a mut [f32],
 }
 
 /// The rhythm of a creature's kind in one tick (see [`Animator::rhythm`]).
@@ -179,20 +221,22 @@ impl Animator {
             root: RootMotion::default(),
             body: Body { y: height(ground, 0.0, 0.0, 0.0), ..Body::default() },
             roll: 0.0,
-            joints: rig.joints.iter().map(Joint::new).collect(),
-            legs: rig.legs.iter().map(|&r| Leg::new(r)).collect(),
-            feet: rig
-                .legs
-                .iter()
-                .filter(|l| l.kind != LimbKind::HangingLeg)
-                .map(|l| Foot::planted_at(l.rest_tip))
-                .collect(),
+            store: Store {
+                joints: vec![Joint::new(); rig.joints.len()],
+                legs: rig.legs.iter().map(Leg::new).collect(),
+                feet: rig
+                    .legs
+                    .iter()
+                    .filter(|l| l.kind != LimbKind::HangingLeg)
+                    .map(|l| Foot::planted_at(l.rest_tip))
+                    .collect(),
+                swim_angles: vec![0.0; c.motion.swim.as_ref().map_or(0, |r| r.segments.len())],
+                swim_headings: vec![0.0; c.motion.swim.as_ref().map_or(0, |r| r.segments.len())],
+            },
             clock: Clock::new(&c.motion.gaits),
             pitch: 0.0,
             period: 1.0 / BREATH_HZ,
             swim: SwimState::default(),
-            swim_angles: vec![0.0; c.motion.swim.as_ref().map_or(0, |r| r.segments.len())],
-            swim_headings: vec![0.0; c.motion.swim.as_ref().map_or(0, |r| r.segments.len())],
             fly: FlyState::default(),
             look_at: None,
             look: glam::Vec2::ZERO,
@@ -203,24 +247,30 @@ impl Animator {
 
     /// Puts the creature back at rest at its current position and heading, feet planted.
     pub fn reset<G: Ground + ?Sized>(&mut self, c: &Creature, ground: &G) {
+        let mut store = std::mem::take(&mut self.store);
+        self.reset_in(&mut store.arrays(), c, ground);
+        self.store = store;
+    }
+
+    /// [`Animator::reset`] on arrays kept elsewhere.
+    pub(crate) fn reset_in<G: Ground + ?Sized>(&mut self, arr: &mut Arrays<'_>, c: &Creature, ground: &G) {
         let rot = Quat::from_rotation_y(self.yaw);
         self.body.y =
             height(ground, self.position.x, self.position.z, if self.body.y.is_finite() { self.body.y } else { 0.0 });
-        for k in 0..self.legs.len() {
-            let rig = self.legs[k].rig;
-            let p = self.rest_target(&rig, rot, ground);
-            let leg = &mut self.legs[k];
+        for (k, rig) in c.motion.rig.legs.iter().enumerate() {
+            let p = self.rest_target(rig, rot, ground);
+            let leg = &mut arr.legs[k];
             leg.rest_prev = p;
             leg.last = None;
             leg.knee_turn = 0.0;
             match rig.kind {
                 LimbKind::HangingLeg => leg.hang = p,
-                _ => self.feet[rig.foot] = Foot::planted_at(p),
+                _ => arr.feet[rig.foot] = Foot::planted_at(p),
             }
         }
         // Damped bones start at their rest world rotation.
-        for (joint, r) in self.joints.iter_mut().zip(&c.motion.rig.joints) {
-            if let JointMode::Damped { .. } = joint.mode {
+        for (joint, r) in arr.joints.iter_mut().zip(&c.motion.rig.joints) {
+            if let JointMode::Damped { .. } = r.mode {
                 joint.damp = rot * r.rest_rotation;
             }
         }
@@ -253,15 +303,22 @@ impl Animator {
     /// Puts a flyer down at once: standing, wings folded, feet on the ground under them (as
     /// after a landing). No effect on other kinds.
     pub fn land_now<G: Ground + ?Sized>(&mut self, c: &Creature, ground: &G) {
+        let mut store = std::mem::take(&mut self.store);
+        self.land_now_in(&mut store.arrays(), c, ground);
+        self.store = store;
+    }
+
+    /// [`Animator::land_now`] on arrays kept elsewhere.
+    pub(crate) fn land_now_in<G: Ground + ?Sized>(&mut self, arr: &mut Arrays<'_>, c: &Creature, ground: &G) {
         if c.kind() != crate::Kind::Flying {
             return;
         }
         self.fly = FlyState::landed();
         let rot = Quat::from_rotation_y(self.yaw);
-        for leg in self.legs.iter_mut().filter(|l| l.rig.kind == LimbKind::HangingLeg) {
-            let b = self.position.with_y(0.0) + rot * leg.rig.rest_tip.with_y(0.0);
+        for (leg, rig) in arr.legs.iter_mut().zip(&c.motion.rig.legs).filter(|(_, r)| r.kind == LimbKind::HangingLeg) {
+            let b = self.position.with_y(0.0) + rot * rig.rest_tip.with_y(0.0);
             let g = height(ground, b.x, b.z, self.body.y);
-            leg.hang = b.with_y(g + super::rig::STAND_FOOT * (leg.rig.l1 + leg.rig.l2));
+            leg.hang = b.with_y(g + super::rig::STAND_FOOT * (rig.l1 + rig.l2));
             leg.last = None;
         }
     }
@@ -341,16 +398,37 @@ impl Animator {
         dt: f32,
         pose: &mut Pose,
     ) -> u32 {
+        let mut store = std::mem::take(&mut self.store);
+        let n = self.advance_in(&mut store.arrays(), c, ground, control, dt, &mut pose.as_mut());
+        self.store = store;
+        n
+    }
+
+    /// [`Animator::advance`] on arrays kept elsewhere.
+    pub(crate) fn advance_in<G: Ground + ?Sized>(
+        &mut self,
+        arr: &mut Arrays<'_>,
+        c: &Creature,
+        ground: &G,
+        control: Control,
+        dt: f32,
+        pose: &mut PoseMut<'_>,
+    ) -> u32 {
         // Counted in ticks, with a tolerance of a ten-thousandth of a tick, so that 1/30 s is
         // exactly two ticks of 1/60 s whatever the rounding of either.
         self.accumulator += f64::from(dt.max(0.0)) / f64::from(self.step);
         let mut n = 0;
         while self.accumulator >= 1.0 - 1e-4 {
             self.accumulator -= 1.0;
-            self.tick(c, ground, control, pose);
+            self.tick_in(arr, c, ground, control, pose);
             n += 1;
         }
         n
+    }
+
+    /// The animator's own arrays (taken out when a batch adopts it).
+    pub(crate) fn store_mut(&mut self) -> &mut Store {
+        &mut self.store
     }
 
     fn rest_target<G: Ground + ?Sized>(&self, leg: &LegRig, rot: Quat, ground: &G) -> Vec3 {
@@ -369,17 +447,31 @@ impl Animator {
     /// # Panics
     /// If `pose` was not made for this creature.
     pub fn tick<G: Ground + ?Sized>(&mut self, c: &Creature, ground: &G, control: Control, pose: &mut Pose) {
+        let mut store = std::mem::take(&mut self.store);
+        self.tick_in(&mut store.arrays(), c, ground, control, &mut pose.as_mut());
+        self.store = store;
+    }
+
+    /// [`Animator::tick`] on arrays kept elsewhere (its own [`Store`], or a batch's).
+    pub(crate) fn tick_in<G: Ground + ?Sized>(
+        &mut self,
+        arr: &mut Arrays<'_>,
+        c: &Creature,
+        ground: &G,
+        control: Control,
+        pose: &mut PoseMut<'_>,
+    ) {
         let rig = &c.motion.rig;
         let h = self.step;
-        let n = self.joints.len();
+        let n = arr.joints.len();
         debug_assert_eq!(c.skeleton.len(), n, "animator made for another creature");
         assert!(pose.local.len() == n && pose.world.len() == n, "pose made for another creature");
         self.ticks += 1;
         let t = self.time() as f32;
         if self.factors.0 != h {
             self.factors = (h, [0.25, 0.2, 0.08, 0.15, 0.1, 0.03, 0.15, 0.2].map(|tau| damped::follow_factor(h, tau)));
-            for j in &mut self.joints {
-                if let JointMode::Damped { tau, max_lag } = j.mode {
+            for (j, r) in arr.joints.iter_mut().zip(&rig.joints) {
+                if let JointMode::Damped { tau, max_lag } = r.mode {
                     j.follow = damped::Follow::new(h, tau, max_lag);
                 }
             }
@@ -407,7 +499,7 @@ impl Animator {
             belly_probes: &rig.belly_probes,
             f_body,
         };
-        let bump = root::follow_ground(&mut self.body, &mut self.legs, ground, &inp);
+        let bump = root::follow_ground(&mut self.body, &rig.legs, arr.legs, ground, &inp);
 
         // 2. The gait clock: the Froude number picks the gait, a change blends phases and
         // duties over two cycles, and speed sets the frequency. Then the kind's rhythm.
@@ -418,13 +510,13 @@ impl Animator {
         // (15% over it, so that a swing of exactly the shortest, cut into whole ticks, lands
         // on time).
         let max_rate = 1.15 / gaits.shortest_swing().max(1e-3);
-        let r = self.rhythm(c, t, pace, want, hopping);
+        let r = self.rhythm(c, t, pace, want, hopping, arr);
         self.period = r.period;
         // Turning bends neck and tail towards the turn, more for longer spines (a swimmer's
         // whole spine bends into a C with its body wave).
         let bend = self.root.turn.clamp(-1.5, 1.5) * 0.07;
         let q_bend = (bend != 0.0).then(|| Quat::from_rotation_y(bend));
-        let drop = root::lowering(&self.legs, &self.feet, (self.position, self.body.y, rot), rig.belly_clearance, bump);
+        let drop = root::lowering(&rig.legs, arr.feet, (self.position, self.body.y, rot), rig.belly_clearance, bump);
         let f_drop = if drop > self.body.drop { f_drop_down } else { f_hang };
         self.body.drop += (drop - self.body.drop) * f_drop;
         self.body.drop = self.body.drop.min((self.body.y - bump).max(0.0));
@@ -444,7 +536,7 @@ impl Animator {
             },
         };
 
-        let head = self.head_motion(rig, t, pace, rot, f_look, pose);
+        let head = self.head_motion(rig, t, pace, rot, f_look, pose.world);
 
         // 3. Local to world.
         let motions = Motions {
@@ -456,16 +548,16 @@ impl Animator {
                 pitch: self.pitch,
             }),
             wave: r.wave,
-            swim_angles: &self.swim_angles,
-            swim_headings: &self.swim_headings,
-            fin_heading: self.fin_heading(rig),
+            swim_angles: arr.swim_angles,
+            swim_headings: arr.swim_headings,
+            fin_heading: fin_heading(rig, arr.swim_headings),
             flap: r.flap,
             sweep: r.sweep,
             bend: q_bend,
             head,
             root,
         };
-        pass::forward(&mut self.joints, &motions, pose);
+        pass::forward(&rig.joints, arr.joints, &motions, pose);
 
         // 4. Feet step, chains are solved; the hips roll over the lifted feet.
         let inp = LegsInput {
@@ -483,7 +575,7 @@ impl Animator {
             max_rate,
             f_hang,
         };
-        let out = legs::solve(&mut self.legs, &mut self.feet, &self.joints, pose, ground, &inp);
+        let out = legs::solve(&rig.legs, arr.legs, arr.feet, arr.joints, pose, ground, &inp);
         if out.count > 0.0 {
             // Hip roll: the body dips towards the planted side, rises over a lifted foot.
             let width = rig.body_length * 0.25;
@@ -505,14 +597,14 @@ impl Animator {
         pace: f32,
         rot: Quat,
         f_look: f32,
-        pose: &Pose,
+        world: &[Affine3A],
     ) -> Option<[(Quat, Vec3); 4]> {
         use std::f32::consts::{PI, TAU};
         let hr = rig.head.as_ref()?;
         let still = if rig.kind == crate::Kind::Walking { (1.0 - 4.0 * pace).clamp(0.0, 1.0) } else { 0.0 };
         let breath = TAU * BREATH_HZ * t;
         let want = if let Some(p) = self.look_at {
-            let d = rot.inverse() * (p - Vec3::from(pose.world[hr.head].translation));
+            let d = rot.inverse() * (p - Vec3::from(world[hr.head].translation));
             let flat = d.with_y(0.0).length();
             if flat + d.y.abs() < 1e-6 {
                 glam::Vec2::ZERO
@@ -557,7 +649,7 @@ impl Animator {
     /// This tick's rhythm of the creature's kind: a walker breathes standing, slithers
     /// without legs and rises with hops; a flyer beats its wings; a swimmer sends its body
     /// wave (writing `swim_angles`).
-    fn rhythm(&mut self, c: &Creature, t: f32, pace: f32, want: f32, hopping: bool) -> Rhythm {
+    fn rhythm(&mut self, c: &Creature, t: f32, pace: f32, want: f32, hopping: bool, arr: &mut Arrays<'_>) -> Rhythm {
         let rig = &c.motion.rig;
         let h = self.step;
         let mut r = Rhythm { period: 1.0, ..Rhythm::default() };
@@ -600,7 +692,7 @@ impl Animator {
             }
             crate::Kind::Swimming => {
                 if let Some(sr) = &c.motion.swim {
-                    let (angles, headings) = (&mut self.swim_angles, &mut self.swim_headings);
+                    let (angles, headings) = (&mut *arr.swim_angles, &mut *arr.swim_headings);
                     let o = swim::tick(sr, &mut self.swim, self.root.speed, want, self.root.turn, h, angles, headings);
                     (r.head_offset, r.flap, r.sweep, r.bank, r.body_pitch, r.period) =
                         (o.head_offset, Some(o.scull.0), o.scull.1, o.bank, o.pitch, o.period);
@@ -608,12 +700,6 @@ impl Animator {
             }
         }
         r
-    }
-
-    /// The heading a swimmer's pectoral fins hold this tick: the mean of their segments'.
-    fn fin_heading(&self, rig: &MotionRig) -> f32 {
-        let sum: f32 = rig.fin_stations.iter().filter_map(|&k| self.swim_headings.get(usize::from(k))).sum();
-        sum / rig.fin_stations.len().max(1) as f32
     }
 
     /// Height of the ground the body follows (under the feet for walkers, under the body
@@ -628,13 +714,19 @@ impl Animator {
     /// footstep sounds (a foot lands when `stepping` turns false).
     #[must_use]
     pub fn feet(&self) -> &[Foot] {
-        &self.feet
+        &self.store.feet
     }
 
     /// Whether the foot of leg limb `limb` (an index into [`Creature::limbs`]) is in the air.
     #[must_use]
     pub fn foot_stepping(&self, c: &Creature, limb: usize) -> Option<bool> {
         let idx = c.limbs.iter().take(limb).filter(|l| matches!(l.kind, LimbKind::Leg | LimbKind::Arm)).count();
-        matches!(c.limbs.get(limb)?.kind, LimbKind::Leg | LimbKind::Arm).then(|| self.feet[idx].stepping)
+        matches!(c.limbs.get(limb)?.kind, LimbKind::Leg | LimbKind::Arm).then(|| self.store.feet[idx].stepping)
     }
+}
+
+/// The heading a swimmer's pectoral fins hold this tick: the mean of their segments'.
+fn fin_heading(rig: &MotionRig, swim_headings: &[f32]) -> f32 {
+    let sum: f32 = rig.fin_stations.iter().filter_map(|&k| swim_headings.get(usize::from(k))).sum();
+    sum / rig.fin_stations.len().max(1) as f32
 }

@@ -6,7 +6,7 @@
 
 use glam::{Quat, Vec3};
 
-use super::animator::{BREATH_HZ, MAX_TICK_TURN, Pose};
+use super::animator::{BREATH_HZ, MAX_TICK_TURN, PoseMut};
 use super::feet::{Foot, FootInput};
 use super::gait::{self, Beat};
 use super::ik;
@@ -28,10 +28,10 @@ pub(crate) fn height<G: Ground + ?Sized>(ground: &G, x: f32, z: f32, fallback: f
     if y.is_finite() { y } else { fallback }
 }
 
-/// One limb's rig and state.
+/// One limb's state (its constants are the creature's [`LegRig`], shared by every animator
+/// of that creature).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Leg {
-    pub rig: LegRig,
     /// Rest point on the previous tick, for its velocity.
     pub rest_prev: Vec3,
     /// Rest point this tick (set by the body-height phase).
@@ -45,9 +45,8 @@ pub(crate) struct Leg {
 }
 
 impl Leg {
-    pub fn new(rig: LegRig) -> Leg {
+    pub fn new(rig: &LegRig) -> Leg {
         Leg {
-            rig,
             rest_prev: Vec3::ZERO,
             rest_now: Vec3::ZERO,
             hang: if rig.kind == LimbKind::HangingLeg { rig.rest_tip } else { Vec3::ZERO },
@@ -97,19 +96,19 @@ pub(crate) struct LegsOutput {
 /// Steps and solves every limb; `joints` holds this tick's world rotations from the forward
 /// pass (the chains' parents').
 pub(crate) fn solve<G: Ground + ?Sized>(
+    rigs: &[LegRig],
     legs: &mut [Leg],
     feet: &mut [Foot],
     joints: &[Joint],
-    pose: &mut Pose,
+    pose: &mut PoseMut<'_>,
     ground: &G,
     inp: &LegsInput,
 ) -> LegsOutput {
     let mut out = LegsOutput::default();
     let h = inp.h;
-    for (k, state) in legs.iter_mut().enumerate() {
-        // Borrowed field by field: a limb's rig is large, and copying it costs more than using it.
-        let Leg { rig, rest_now, rest_prev: prev_slot, hang, last, knee_turn } = state;
-        let leg: &LegRig = rig;
+    for (k, (state, leg)) in legs.iter_mut().zip(rigs).enumerate() {
+        // Borrowed field by field.
+        let Leg { rest_now, rest_prev: prev_slot, hang, last, knee_turn } = state;
         let rest_prev = *prev_slot;
         let hip = pose.world[leg.parent].transform_point3(pose.local[leg.upper].translation);
         let rest = match leg.kind {
@@ -288,7 +287,7 @@ fn arc(from: Vec3, to: Vec3) -> Quat {
 /// knee fast). Returns the local rotations written.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn aim(
-    pose: &mut Pose,
+    pose: &mut PoseMut<'_>,
     joints: &[Joint],
     leg: &LegRig,
     hip: Vec3,
@@ -351,6 +350,7 @@ pub(crate) fn aim(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::anim::Pose;
     use crate::anim::clock::Clock;
     use crate::anim::pass::{self, Motions};
     use crate::ground::Flat;
@@ -358,20 +358,18 @@ mod tests {
 
     /// A creature's joints after the forward pass at rest, its limbs and planted feet.
     fn at_rest(c: &Creature) -> (Vec<Joint>, Pose, Vec<Leg>, Vec<Foot>) {
-        let mut joints: Vec<Joint> = c.motion.rig.joints.iter().map(Joint::new).collect();
+        let mut joints = vec![Joint::new(); c.skeleton.len()];
         let mut pose = Pose::rest(c);
         let m = Motions::still(c.skeleton.rest[0]);
-        pass::forward(&mut joints, &m, &mut pose);
-        let mut legs: Vec<Leg> = c.motion.rig.legs.iter().map(|&r| Leg::new(r)).collect();
-        for l in &mut legs {
-            l.rest_now = l.rig.rest_tip;
-            l.rest_prev = l.rig.rest_tip;
+        pass::forward(&c.motion.rig.joints, &mut joints, &m, &mut pose.as_mut());
+        let rigs = &c.motion.rig.legs;
+        let mut legs: Vec<Leg> = rigs.iter().map(Leg::new).collect();
+        for (l, r) in legs.iter_mut().zip(rigs) {
+            l.rest_now = r.rest_tip;
+            l.rest_prev = r.rest_tip;
         }
-        let feet = legs
-            .iter()
-            .filter(|l| l.rig.kind != LimbKind::HangingLeg)
-            .map(|l| Foot::planted_at(l.rig.rest_tip))
-            .collect();
+        let feet =
+            rigs.iter().filter(|l| l.kind != LimbKind::HangingLeg).map(|l| Foot::planted_at(l.rest_tip)).collect();
         (joints, pose, legs, feet)
     }
 
@@ -396,14 +394,17 @@ mod tests {
                 max_rate: 10.0,
                 f_hang: 0.1,
             };
-            let out = solve(&mut legs, &mut feet, &joints, &mut pose, &Flat::default(), &inp);
-            assert_eq!(out.count as usize, legs.iter().filter(|l| l.rig.kind == LimbKind::Leg).count());
-            for l in legs.iter().filter(|l| l.rig.kind == LimbKind::Leg) {
-                let f = feet[l.rig.foot];
+            let out =
+                solve(&c.motion.rig.legs, &mut legs, &mut feet, &joints, &mut pose.as_mut(), &Flat::default(), &inp);
+            let rigs = &c.motion.rig.legs;
+            assert_eq!(legs.len(), rigs.len());
+            assert_eq!(out.count as usize, rigs.iter().filter(|l| l.kind == LimbKind::Leg).count());
+            for l in rigs.iter().filter(|l| l.kind == LimbKind::Leg) {
+                let f = feet[l.foot];
                 assert!(!f.stepping, "seed {seed}: a standing foot lifted");
-                let tip = pose.world[l.rig.tip].translation;
-                let knee = pose.world[l.rig.lower].translation;
-                assert!((Vec3::from(tip) - l.rig.rest_tip).length() < 1e-3, "seed {seed}: the foot left its rest");
+                let tip = pose.world[l.tip].translation;
+                let knee = pose.world[l.lower].translation;
+                assert!((Vec3::from(tip) - l.rest_tip).length() < 1e-3, "seed {seed}: the foot left its rest");
                 assert!(knee.y >= tip.y, "seed {seed}: knee under its foot");
             }
         }
@@ -412,21 +413,21 @@ mod tests {
     #[test]
     fn aim_reaches_the_solution_and_limits_a_tick() {
         let c = build(&Genome::sample(Kind::Walking, 5));
-        let (joints, mut pose, legs, _) = at_rest(&c);
-        let leg = legs.iter().find(|l| l.rig.kind == LimbKind::Leg).unwrap().rig;
+        let (joints, mut pose, _, _) = at_rest(&c);
+        let leg = *c.motion.rig.legs.iter().find(|l| l.kind == LimbKind::Leg).unwrap();
         let hip = Vec3::from(pose.world[leg.upper].translation);
         let pole = leg.pole;
         // A reachable target ahead: with no last tick, the chain lands exactly on IK's knee
         // and tip.
         let target = leg.rest_tip + Vec3::new(0.0, 0.2 * leg.l2, 0.4 * leg.l1);
         let (knee, tip) = ik::solve_soft(hip, target, leg.l1, leg.l2, pole, 0.97);
-        let rest = aim(&mut pose, &joints, &leg, hip, knee, tip, Quat::IDENTITY, None);
+        let rest = aim(&mut pose.as_mut(), &joints, &leg, hip, knee, tip, Quat::IDENTITY, None);
         assert!((Vec3::from(pose.world[leg.lower].translation) - knee).length() < 1e-4);
         assert!((Vec3::from(pose.world[leg.tip].translation) - tip).length() < 1e-4);
         // From there, a target far behind: no joint turns more than the tick's limit.
         let target = leg.rest_tip + Vec3::new(0.0, 0.0, -0.9 * (leg.l1 + leg.l2));
         let (knee, tip) = ik::solve_soft(hip, target, leg.l1, leg.l2, pole, 0.97);
-        let now = aim(&mut pose, &joints, &leg, hip, knee, tip, Quat::IDENTITY, Some(rest));
+        let now = aim(&mut pose.as_mut(), &joints, &leg, hip, knee, tip, Quat::IDENTITY, Some(rest));
         for (a, b) in rest.iter().zip(&now) {
             assert!(a.angle_between(*b) <= MAX_TICK_TURN + 1e-3, "{}", a.angle_between(*b));
         }

@@ -17,6 +17,7 @@
 //!   pectorals scull when hovering, and turns bend the body into a C.
 
 pub mod animator;
+pub mod batch;
 pub mod clock;
 pub mod damped;
 pub mod feet;
@@ -30,3 +31,4 @@ pub mod root;
 pub mod swim;
 
 pub use animator::{Animator, Control, DEFAULT_STEP, Pose};
+pub use batch::{AnimatorBatch, Instance};

@@ -6,43 +6,26 @@
 
 use glam::{Affine3A, Mat3A, Quat, Vec3, Vec3A};
 
-use super::animator::Pose;
+use super::animator::PoseMut;
 use super::damped;
 use super::rig::{FIN_HOLD, JointMode, JointMoves, JointRig};
 use crate::rig::Transform;
 
-/// No parent: the root.
-const NO_PARENT: u32 = u32::MAX;
-
-/// One joint's constants and state, side by side so that a tick walks one array.
+/// One joint's state: what changes from tick to tick (its constants are the creature's
+/// [`JointRig`], shared by every animator of that creature).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Joint {
-    pub rest: Transform,
     /// Scratch: world rotation this tick (transforms are rigid, so this saves decomposing
     /// matrices).
     pub rot: Quat,
     /// Damped joints: the lagging world rotation, and how it follows for the current step.
     pub damp: Quat,
     pub follow: damped::Follow,
-    parent: u32,
-    pub mode: JointMode,
-    moves: JointMoves,
-    /// Whether any of the tick's motions can move it (most joints only follow their parent).
-    moved: bool,
 }
 
 impl Joint {
-    pub fn new(r: &JointRig) -> Joint {
-        Joint {
-            rest: r.rest,
-            rot: Quat::IDENTITY,
-            damp: Quat::IDENTITY,
-            follow: damped::Follow::with_factor(0.0, 0.0),
-            parent: r.parent.unwrap_or(NO_PARENT),
-            mode: r.mode,
-            moves: r.moves,
-            moved: r.moves != JointMoves::default(),
-        }
+    pub fn new() -> Joint {
+        Joint { rot: Quat::IDENTITY, damp: Quat::IDENTITY, follow: damped::Follow::with_factor(0.0, 0.0) }
     }
 }
 
@@ -103,7 +86,7 @@ impl Motions<'_> {
 
 /// Writes every joint's local and world transform except IK chains' (see the
 /// [module](self)).
-pub(crate) fn forward(joints: &mut [Joint], m: &Motions, pose: &mut Pose) {
+pub(crate) fn forward(rigs: &[JointRig], joints: &mut [Joint], m: &Motions, pose: &mut PoseMut<'_>) {
     // Turns shared by many joints are made once a tick: the wing roots' sweep (about `y`) then
     // flap (about `z`), for the left side and the right.
     let wings = m.flap.map(|flap| {
@@ -116,19 +99,19 @@ pub(crate) fn forward(joints: &mut [Joint], m: &Motions, pose: &mut Pose) {
     let spine = m.spine.map_or(usize::MAX, |s| s.joint);
     // Slices of the joints' length, so that indexing by the joint needs no bounds checks.
     let n = joints.len();
-    let (locals, worlds) = (&mut pose.local[..n], &mut pose.world[..n]);
+    let (rigs, locals, worlds) = (&rigs[..n], &mut pose.local[..n], &mut pose.world[..n]);
     for i in 0..n {
         // Fields read one by one: copying the whole joint costs more than the pass's maths.
-        let j = &joints[i];
+        let j = &rigs[i];
         let (parent, mode) = (j.parent, j.mode);
         let mut local = if i == 0 {
             m.root
-        } else if j.moved || i == spine {
+        } else if j.moves.any() || i == spine {
             moved_local(j.rest, i, &j.moves, m, wings.as_ref())
         } else {
             j.rest
         };
-        let parent = (parent != NO_PARENT).then_some(parent as usize);
+        let parent = parent.map(|p| p as usize);
         // A damped joint's world rotation is its lagging one; its local follows from it (both
         // unit, from unit quaternions made fresh each tick, so neither drifts).
         let mut lagging = None;
@@ -223,6 +206,7 @@ fn moved_local(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::anim::Pose;
     use crate::{Genome, Kind, build};
 
     #[test]
@@ -243,20 +227,20 @@ mod tests {
         for kind in [Kind::Walking, Kind::Flying, Kind::Swimming] {
             for seed in 0..10 {
                 let c = build(&Genome::sample(kind, seed));
-                let mut joints: Vec<Joint> = c.motion.rig.joints.iter().map(Joint::new).collect();
+                let mut joints = vec![Joint::new(); c.skeleton.len()];
                 let mut pose = Pose::rest(&c);
                 let rest = c.skeleton.rest_model();
                 let m = Motions::still(c.skeleton.rest[0]);
                 // Damped joints start at their rest world rotation, as `Animator::reset` sets.
                 for (j, r) in joints.iter_mut().zip(&c.motion.rig.joints) {
                     j.damp = r.rest_rotation;
-                    if let JointMode::Damped { max_lag, .. } = j.mode {
+                    if let JointMode::Damped { max_lag, .. } = r.mode {
                         j.follow = damped::Follow::with_factor(0.5, max_lag);
                     }
                 }
-                forward(&mut joints, &m, &mut pose);
+                forward(&c.motion.rig.joints, &mut joints, &m, &mut pose.as_mut());
                 for (i, j) in joints.iter().enumerate() {
-                    if j.mode == JointMode::Ik {
+                    if c.motion.rig.joints[i].mode == JointMode::Ik {
                         continue;
                     }
                     let d = (pose.world[i].translation - rest[i].translation).length();
@@ -274,19 +258,19 @@ mod tests {
     #[test]
     fn bend_moves_only_bending_joints() {
         let c = build(&Genome::sample(Kind::Walking, 3));
-        let mut joints: Vec<Joint> = c.motion.rig.joints.iter().map(Joint::new).collect();
+        let mut joints = vec![Joint::new(); c.skeleton.len()];
         let (mut a, mut b) = (Pose::rest(&c), Pose::rest(&c));
         let mut m = Motions::still(c.skeleton.rest[0]);
-        forward(&mut joints, &m, &mut a);
+        forward(&c.motion.rig.joints, &mut joints, &m, &mut a.as_mut());
         m.bend = Some(Quat::from_rotation_y(0.1));
-        forward(&mut joints, &m, &mut b);
+        forward(&c.motion.rig.joints, &mut joints, &m, &mut b.as_mut());
         let bending: Vec<usize> = (0..joints.len()).filter(|&i| c.motion.rig.joints[i].moves.bend).collect();
         assert!(!bending.is_empty());
         for i in 0..joints.len() {
             let turned = a.local[i].rotation.angle_between(b.local[i].rotation);
             if bending.contains(&i) {
                 assert!((turned - 0.1).abs() < 1e-3, "joint {i} turned {turned}");
-            } else if joints[i].mode != JointMode::Ik {
+            } else if c.motion.rig.joints[i].mode != JointMode::Ik {
                 assert!(turned < 1e-6, "joint {i} turned {turned}");
             }
         }

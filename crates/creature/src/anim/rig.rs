@@ -75,6 +75,16 @@ pub struct JointMoves {
     pub head: Option<u8>,
 }
 
+impl JointMoves {
+    /// Whether any of the tick's motions move the joint (most joints only follow their
+    /// parent).
+    #[inline]
+    #[must_use]
+    pub fn any(&self) -> bool {
+        self.wave.is_some() | self.flap.is_some() | self.steady.is_some() | self.bend | self.head.is_some()
+    }
+}
+
 /// One joint's constants.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JointRig {

@@ -13,6 +13,7 @@ use glam::{Quat, Vec3};
 use super::animator::Control;
 use super::feet::Foot;
 use super::legs::{Leg, height};
+use super::rig::LegRig;
 use crate::creature::LimbKind;
 use crate::ground::Ground;
 
@@ -106,6 +107,7 @@ pub(crate) struct GroundInput<'a> {
 /// there is none).
 pub(crate) fn follow_ground<G: Ground + ?Sized>(
     body: &mut Body,
+    rigs: &[LegRig],
     legs: &mut [Leg],
     ground: &G,
     inp: &GroundInput,
@@ -119,17 +121,17 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
     let (mut sz, mut szz, mut sg, mut szg) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
     let (mut sx, mut sxx, mut sxg) = (0.0f32, 0.0f32, 0.0f32);
     // Hanging legs' rest points ride with the body part their hip is on (`legs::solve`).
-    for leg in legs.iter_mut().filter(|l| l.rig.kind != LimbKind::HangingLeg) {
-        let b = base + rot * leg.rig.rest_tip.with_y(0.0);
-        leg.rest_now = if leg.rig.kind == LimbKind::Leg {
+    for (leg, rig) in legs.iter_mut().zip(rigs).filter(|(_, r)| r.kind != LimbKind::HangingLeg) {
+        let b = base + rot * rig.rest_tip.with_y(0.0);
+        leg.rest_now = if rig.kind == LimbKind::Leg {
             let g = height(ground, b.x, b.z, body.y);
             sum += g;
             k += 1.0;
-            let z = leg.rig.rest_tip.z;
+            let z = rig.rest_tip.z;
             (sz, szz, sg, szg) = (sz + z, szz + z * z, sg + g, szg + z * g);
-            let x = leg.rig.rest_tip.x;
+            let x = rig.rest_tip.x;
             (sx, sxx, sxg) = (sx + x, sxx + x * x, sxg + x * g);
-            b.with_y(g + leg.rig.rest_tip.y)
+            b.with_y(g + rig.rest_tip.y)
         } else {
             b
         };
@@ -177,25 +179,25 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
 /// [`MAX_DROP_OF_HIP`] of the hip's height, [`MIN_BELLY_SHARE`] of the belly's clearance, and
 /// never below a bump's floor.
 pub(crate) fn lowering(
-    legs: &[Leg],
+    rigs: &[LegRig],
     feet: &[Foot],
     (position, body_y, rot): (Vec3, f32, Quat),
     belly_clearance: f32,
     bump: f32,
 ) -> f32 {
     let mut drop = 0.0f32;
-    for leg in legs {
-        if leg.rig.kind != LimbKind::Leg {
+    for leg in rigs {
+        if leg.kind != LimbKind::Leg {
             continue;
         }
-        let f = feet[leg.rig.foot];
+        let f = feet[leg.foot];
         let foot = if f.stepping { f.target } else { f.planted };
-        let hip = Vec3::new(position.x, body_y, position.z) + rot * leg.rig.rest_hip;
-        let reach = REACH_SHARE * (leg.rig.l1 + leg.rig.l2);
+        let hip = Vec3::new(position.x, body_y, position.z) + rot * leg.rest_hip;
+        let reach = REACH_SHARE * (leg.l1 + leg.l2);
         let flat2 = (hip - foot).with_y(0.0).length_squared();
         let up = (reach * reach - flat2).max(0.0).sqrt();
         let weight = if f.stepping { f.progress * f.progress } else { 1.0 };
-        drop = drop.max(weight * (hip.y - foot.y - up).clamp(0.0, MAX_DROP_OF_HIP * leg.rig.rest_hip.y));
+        drop = drop.max(weight * (hip.y - foot.y - up).clamp(0.0, MAX_DROP_OF_HIP * leg.rest_hip.y));
     }
     drop = drop.min(MIN_BELLY_SHARE * belly_clearance);
     drop.min((body_y - bump).max(0.0))
@@ -247,7 +249,7 @@ mod tests {
     }
 
     fn legs_of(c: &crate::Creature) -> Vec<Leg> {
-        c.motion.rig.legs.iter().map(|&r| Leg::new(r)).collect()
+        c.motion.rig.legs.iter().map(Leg::new).collect()
     }
 
     #[test]
@@ -259,17 +261,17 @@ mod tests {
         // Flat ground 0.3 m up: the body settles at 0.3, level.
         let mut body = Body::default();
         for _ in 0..300 {
-            follow_ground(&mut body, &mut legs, &Flat { height: 0.3 }, &inp);
+            follow_ground(&mut body, &rig.legs, &mut legs, &Flat { height: 0.3 }, &inp);
         }
         assert!((body.y - 0.3).abs() < 1e-3 && body.slope_pitch.abs() < 1e-4, "{body:?}");
-        for leg in legs.iter().filter(|l| l.rig.kind == LimbKind::Leg) {
-            assert!((leg.rest_now.y - 0.3 - leg.rig.rest_tip.y).abs() < 1e-5);
+        for (leg, r) in legs.iter().zip(&rig.legs).filter(|(_, r)| r.kind == LimbKind::Leg) {
+            assert!((leg.rest_now.y - 0.3 - r.rest_tip.y).abs() < 1e-5);
         }
         // A bump higher than the belly's clearance under the body but not under the feet: the
         // body's height rises at once (no lag) so that the belly keeps 35% of its clearance.
         // (A ridge along the middle, between the feet.)
         let clear = rig.belly_clearance;
-        let foot_x = legs.iter().map(|l| l.rig.rest_tip.x.abs()).fold(f32::MAX, f32::min);
+        let foot_x = rig.legs.iter().map(|l| l.rest_tip.x.abs()).fold(f32::MAX, f32::min);
         assert!(clear > 1e-3 && foot_x > 1e-3, "{clear} {foot_x}");
         let cell = foot_x / 8.0;
         let ridge = HeightField::from_fn((-64.0 * cell, -64.0 * cell), cell, 129, 129, |x, _| {
@@ -277,16 +279,16 @@ mod tests {
         })
         .unwrap();
         let mut body = Body::default();
-        let bump = follow_ground(&mut body, &mut legs, &ridge, &inp);
+        let bump = follow_ground(&mut body, &rig.legs, &mut legs, &ridge, &inp);
         assert!(bump > 0.2 * clear && body.y >= bump, "{body:?} {bump} {clear}");
         assert!(body.y < 0.9 * clear, "the feet's ground is lower: {body:?}");
         // A ramp rising forwards: the body pitches nose up (negative about x), at most 15°.
         let ramp = HeightField::from_fn((-3.2, -3.2), 0.05, 129, 129, |_, z| 0.5 * z).unwrap();
         let mut body = Body::default();
         for _ in 0..300 {
-            follow_ground(&mut body, &mut legs, &ramp, &inp);
+            follow_ground(&mut body, &rig.legs, &mut legs, &ramp, &inp);
         }
-        if legs.iter().filter(|l| l.rig.kind == LimbKind::Leg).count() >= 4 {
+        if rig.legs.iter().filter(|l| l.kind == LimbKind::Leg).count() >= 4 {
             assert!(body.slope_pitch < -0.1 && body.slope_pitch >= -MAX_SLOPE_PITCH, "{body:?}");
         }
     }
@@ -303,7 +305,7 @@ mod tests {
         let side = HeightField::from_fn((-3.2, -3.2), 0.05, 129, 129, |x, _| slope.tan() * x).unwrap();
         let mut body = Body::default();
         for _ in 0..300 {
-            follow_ground(&mut body, &mut legs, &side, &inp);
+            follow_ground(&mut body, &rig.legs, &mut legs, &side, &inp);
         }
         assert!((body.slope_roll - SLOPE_PITCH_SHARE * slope).abs() < 0.02, "{body:?}");
         assert!(body.slope_pitch.abs() < 0.02, "{body:?}");
@@ -311,7 +313,7 @@ mod tests {
         assert!(up.x < 0.0, "{up}");
         // Flat ground: no roll at all (so level ground's poses keep their bits).
         let mut body = Body::default();
-        follow_ground(&mut body, &mut legs, &Flat::default(), &inp);
+        follow_ground(&mut body, &rig.legs, &mut legs, &Flat::default(), &inp);
         assert_eq!(body.slope_roll, 0.0);
     }
 
@@ -319,24 +321,21 @@ mod tests {
     fn lowering_keeps_planted_legs_in_reach() {
         let c = build(&Genome::sample(Kind::Walking, 11));
         let rig = &c.motion.rig;
-        let legs = legs_of(&c);
-        let mut feet: Vec<Foot> = legs
-            .iter()
-            .filter(|l| l.rig.kind != LimbKind::HangingLeg)
-            .map(|l| Foot::planted_at(l.rig.rest_tip))
-            .collect();
+        let legs = &rig.legs;
+        let mut feet: Vec<Foot> =
+            legs.iter().filter(|l| l.kind != LimbKind::HangingLeg).map(|l| Foot::planted_at(l.rest_tip)).collect();
         // Feet at rest: no lowering needed.
-        let d0 = lowering(&legs, &feet, (Vec3::ZERO, 0.0, Quat::IDENTITY), rig.belly_clearance, f32::MIN);
+        let d0 = lowering(legs, &feet, (Vec3::ZERO, 0.0, Quat::IDENTITY), rig.belly_clearance, f32::MIN);
         assert!(d0 < 1e-3, "{d0}");
         // One foot far out: the body lowers, within its bounds.
-        let leg = legs.iter().find(|l| l.rig.kind == LimbKind::Leg).unwrap();
-        feet[leg.rig.foot].planted = leg.rig.rest_tip + Vec3::new(0.0, 0.0, 0.9 * (leg.rig.l1 + leg.rig.l2));
-        let d = lowering(&legs, &feet, (Vec3::ZERO, 0.0, Quat::IDENTITY), rig.belly_clearance, f32::MIN);
+        let leg = legs.iter().find(|l| l.kind == LimbKind::Leg).unwrap();
+        feet[leg.foot].planted = leg.rest_tip + Vec3::new(0.0, 0.0, 0.9 * (leg.l1 + leg.l2));
+        let d = lowering(legs, &feet, (Vec3::ZERO, 0.0, Quat::IDENTITY), rig.belly_clearance, f32::MIN);
         assert!(d > d0, "{d} {d0}");
         assert!(d <= MIN_BELLY_SHARE * rig.belly_clearance + 1e-6);
-        assert!(d <= MAX_DROP_OF_HIP * leg.rig.rest_hip.y + 1e-6);
+        assert!(d <= MAX_DROP_OF_HIP * leg.rest_hip.y + 1e-6);
         // Never below a bump's floor.
-        let d = lowering(&legs, &feet, (Vec3::ZERO, 0.0, Quat::IDENTITY), rig.belly_clearance, -0.001);
+        let d = lowering(legs, &feet, (Vec3::ZERO, 0.0, Quat::IDENTITY), rig.belly_clearance, -0.001);
         assert!(d <= 0.001 + 1e-6);
     }
 }
