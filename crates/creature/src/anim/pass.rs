@@ -8,7 +8,7 @@ use glam::{Affine3A, Mat3A, Quat, Vec3, Vec3A};
 
 use super::animator::PoseMut;
 use super::damped;
-use super::rig::{FIN_HOLD, JointMode, JointMoves, JointRig};
+use super::rig::{FIN_HOLD, JointMode, JointMoves, JointRig, TAIL_COUNTER};
 use crate::rig::Transform;
 
 /// One joint's state: what changes from tick to tick (its constants are the creature's
@@ -194,6 +194,11 @@ fn moved_local(
     }
     if let (Some(q), true) = (m.bend, moves.bend) {
         local.rotation *= q;
+    }
+    if let (true, Some(s)) = (moves.counter, m.spine)
+        && s.pitch != 0.0
+    {
+        local.rotation *= Quat::from_rotation_x(-TAIL_COUNTER * s.pitch);
     }
     if let (Some(h), Some(k)) = (&m.head, moves.head) {
         let (q, t) = h[usize::from(k)];

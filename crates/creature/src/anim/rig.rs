@@ -70,6 +70,9 @@ pub struct JointMoves {
     pub steady: Option<u16>,
     /// Neck or tail: bends towards a turn.
     pub bend: bool,
+    /// A hopping walker's tail root: the tail swings from it against the body's pitch with
+    /// each hop ([`TAIL_COUNTER`]).
+    pub counter: bool,
     /// Head, jaw or eye: moved by the tick's head motion ([`HeadRig`]), this slot of it
     /// (0 head, 1 jaw, 2 and 3 the eyes).
     pub head: Option<u8>,
@@ -81,9 +84,19 @@ impl JointMoves {
     #[inline]
     #[must_use]
     pub fn any(&self) -> bool {
-        self.wave.is_some() | self.flap.is_some() | self.steady.is_some() | self.bend | self.head.is_some()
+        self.wave.is_some()
+            | self.flap.is_some()
+            | self.steady.is_some()
+            | self.bend
+            | self.head.is_some()
+            | self.counter
     }
 }
+
+/// How far a hopper's tail turns against the body's pitch, in all, as a multiple of that
+/// pitch: 1.5, so that the tail tilts the other way from the body (by half the body's pitch),
+/// a counterweight to each hop.
+pub const TAIL_COUNTER: f32 = 1.5;
 
 /// One joint's constants.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -365,6 +378,13 @@ impl MotionRig {
         }
         for &j in neck.iter().chain(&tail) {
             joints[j].moves.bend = true;
+        }
+        // A hopper's tail is its counterweight: it swings from its root against the body's
+        // pitch.
+        if c.motion.gaits.gaits.iter().any(|g| g.name == crate::anim::gait::GaitName::Hop)
+            && let Some(&j) = tail.first()
+        {
+            joints[j].moves.counter = true;
         }
         let head = head_rig(c, &rest);
         if let Some(h) = &head {
