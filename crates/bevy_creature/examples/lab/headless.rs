@@ -13,7 +13,7 @@ use bevy::render::render_resource::TextureFormat;
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 use bevy::time::TimeUpdateStrategy;
 use bevy::window::ExitCondition;
-use bevy_creature::creature::Kind;
+use bevy_creature::creature::{Creature, Genome, Kind, build};
 use bevy_creature::prelude::*;
 
 use crate::scene::{self, Framing, SKY, Subject};
@@ -277,14 +277,26 @@ pub fn sheet(
     let rows = (count as u32).div_ceil(cols);
     let mut app = app();
     app.world_mut().resource_mut::<CreatureDebug>().enabled = debug;
+    // Swimmers swim in water: a sandy seabed, and each tile's camera in a haze sized for its
+    // swimmer. (No surface: one plane over creatures of many sizes would lie between some
+    // tiles' cameras and their swimmers, washing those tiles out.)
+    let swimmers: Vec<Creature> = if kind == Kind::Swimming {
+        (0..count).map(|i| build(&Genome::sample(kind, seed + i as u64))).collect()
+    } else {
+        Vec::new()
+    };
+    let water = !swimmers.is_empty();
     app.add_systems(
         Startup,
-        |mut commands: Commands, mut meshes: ResMut<Assets<Mesh>>, mut materials: ResMut<Assets<StandardMaterial>>| {
+        move |mut commands: Commands,
+              mut meshes: ResMut<Assets<Mesh>>,
+              mut materials: ResMut<Assets<StandardMaterial>>| {
             let plane = meshes.add(Plane3d::default().mesh().size(2000.0, 2000.0));
+            let ground = if water { Color::srgb(0.78, 0.72, 0.53) } else { Color::srgb(0.42, 0.50, 0.30) };
             commands.spawn((
                 Mesh3d(plane),
                 MeshMaterial3d(materials.add(StandardMaterial {
-                    base_color: Color::srgb(0.42, 0.50, 0.30),
+                    base_color: ground,
                     perceptual_roughness: 1.0,
                     reflectance: 0.1,
                     ..default()
@@ -299,6 +311,9 @@ pub fn sheet(
     for i in 0..count {
         let (c, r) = (i as u32 % cols, i as u32 / cols);
         let camera = spawn_camera(&mut app, &target, (c * tile, r * tile, tile, tile), i);
+        if let Some(swimmer) = swimmers.get(i) {
+            app.world_mut().entity_mut(camera).insert(scene::water_fog(swimmer));
+        }
         spawn_subject(&mut app, kind, seed + i as u64, i, Vec3::new(40.0 * i as f32, 0.0, 0.0));
         label(&mut app, camera, format!("{kind}, seed {}", seed + i as u64), (tile as f32 / 22.0).clamp(8.0, 20.0));
     }
