@@ -5,6 +5,7 @@ use glam::{Affine3A, Quat, Vec2, Vec3};
 
 use crate::attach::walking::{Fixes, WalkInput, WalkPlan};
 use crate::attach::{MIN_KNEE_ALONG, Station, flying, swimming, unfolded_share};
+use crate::clash::Soup;
 use crate::creature::{Limb, LimbKind, Part};
 use crate::limb_genes::{DorsalStyle, FlyGenes, Knee, PectoralStyle, SwimGenes, WalkGenes};
 use crate::parts::leg::{self, LegSpec, Tip};
@@ -412,7 +413,7 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
                             hanging_leg(asm, info, (pair, h), turned(k, 1.0) * pair_foot(h, Side::Left), Side::Left);
                         let free =
                             !in_body(&body, &m, info.socket(h.station, Side::Left).position, h.upper + h.radius, l);
-                        (soup(&m), free)
+                        (Soup::new(soup(&m)), free)
                     });
                     if *free {
                         any = true;
@@ -524,7 +525,6 @@ fn fin_mesh(asm: &mut Assembly, spec: &fin::FinSpec) -> PartMesh {
 }
 
 /// Triangles as their corners.
-type Soup = Vec<[Vec3; 3]>;
 
 /// A mesh's triangles as corners.
 fn soup(mesh: &PartMesh) -> Vec<[Vec3; 3]> {
@@ -532,14 +532,14 @@ fn soup(mesh: &PartMesh) -> Vec<[Vec3; 3]> {
 }
 
 /// The body's (part 0's) triangles as corners.
-fn body_soup(asm: &Assembly) -> Vec<[Vec3; 3]> {
-    asm.triangles[asm.parts[0].triangles.clone()].iter().map(|t| t.map(|i| asm.positions[i as usize])).collect()
+fn body_soup(asm: &Assembly) -> Soup {
+    Soup::of_mesh(&asm.positions, &asm.triangles[asm.parts[0].triangles.clone()])
 }
 
 /// Whether a limb's mesh crosses the body's triangles `body` beyond `reach` of its root (the zone
 /// [`crate::clash`] allows it) by more than a quarter of
 /// [`crate::quality::PARTS_TOLERANCE`].
-fn in_body(body: &[[Vec3; 3]], mesh: &PartMesh, root: Vec3, reach: f32, length: f32) -> bool {
+fn in_body(body: &Soup, mesh: &PartMesh, root: Vec3, reach: f32, length: f32) -> bool {
     let b = body;
     let eps = crate::clash::EPS * length;
     crate::clash::crossing_length(&soup(mesh), b, Some((root, reach)), eps)
@@ -553,8 +553,7 @@ fn in_wing(asm: &Assembly, mesh: &PartMesh, length: f32) -> bool {
     let eps = crate::clash::EPS * length;
     asm.limbs.iter().filter(|w| w.kind == LimbKind::Wing).any(|w| {
         let part = &asm.parts[w.part];
-        let t: Vec<[Vec3; 3]> =
-            asm.triangles[part.triangles.clone()].iter().map(|t| t.map(|i| asm.positions[i as usize])).collect();
+        let t = Soup::of_mesh(&asm.positions, &asm.triangles[part.triangles.clone()]);
         crate::clash::crossing_length(&l, &t, None, eps) > 0.25 * crate::quality::PARTS_TOLERANCE * length
     })
 }
@@ -584,9 +583,9 @@ pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
         outline: fin::tail(t.style),
         bones: fin::TAIL_FIN_BONES,
     };
-    let tail_fin = soup(&fin_mesh(asm, &tail_spec));
+    let tail_fin = Soup::new(soup(&fin_mesh(asm, &tail_spec)));
     let (eps, tolerance) = (crate::clash::EPS * l, 0.25 * crate::quality::PARTS_TOLERANCE * l);
-    let mut dorsals: Vec<Vec<[Vec3; 3]>> = Vec::new();
+    let mut dorsals: Vec<Soup> = Vec::new();
     for (i, f) in plan.dorsal.iter().enumerate() {
         let gene = &g.dorsal[f.gene];
         let root = info.socket(f.station, Side::Top).position;
@@ -607,9 +606,9 @@ pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
                 bones: fin::FIN_BONES,
             };
             let fin = soup(&fin_mesh(asm, &spec));
-            let clear = |other: &Vec<[Vec3; 3]>| crate::clash::crossing_length(&fin, other, None, eps) <= tolerance;
+            let clear = |other: &Soup| crate::clash::crossing_length(&fin, other, None, eps) <= tolerance;
             if size < 0.25 || clear(&tail_fin) && dorsals.iter().all(clear) {
-                dorsals.push(fin);
+                dorsals.push(Soup::new(fin));
                 break spec;
             }
             size -= 0.1;
@@ -617,7 +616,7 @@ pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
         add_fin(asm, &spec, LimbKind::DorsalFin, i, None, info.stations[f.station].spine_index);
     }
     // A pectoral fin that reaches back into the one behind it on its side shrinks the same way.
-    let mut pectorals: Vec<Vec<[Vec3; 3]>> = Vec::new();
+    let mut pectorals: Vec<Soup> = Vec::new();
     for (i, f) in plan.pectoral.iter().enumerate() {
         let gene = &g.pectoral[f.gene];
         let spec = |side: Side, size: f32| fin::FinSpec {
@@ -634,9 +633,9 @@ pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
         let mut size = 1.0f32;
         loop {
             let fin = soup(&fin_mesh(asm, &spec(Side::Left, size)));
-            let clear = |other: &Vec<[Vec3; 3]>| crate::clash::crossing_length(&fin, other, None, eps) <= tolerance;
+            let clear = |other: &Soup| crate::clash::crossing_length(&fin, other, None, eps) <= tolerance;
             if size < 0.55 || pectorals.iter().all(clear) {
-                pectorals.push(fin);
+                pectorals.push(Soup::new(fin));
                 break;
             }
             size -= 0.1;

@@ -10,6 +10,7 @@ use crate::attach::Station;
 use crate::attach::walking::Fixes;
 use crate::body::base;
 use crate::body::ffd::{self, CREATURE_DEGREE, Lattice};
+use crate::clash::Soup;
 use crate::creature::{Creature, LimbKind, Mesh, Motion, Part};
 use crate::genome::{Genome, GenomeError, Kind};
 use crate::head;
@@ -689,12 +690,12 @@ struct WingTest {
     r: glam::Quat,
     t: Vec3,
     wing: Vec<[Vec3; 3]>,
-    body: Vec<[Vec3; 3]>,
+    body: Soup,
     /// Its side's hanging legs (they hang at rest in flight), each with its zone (the wing
     /// and a thigh may meet within both parts' zones).
-    legs: Vec<(Vec<[Vec3; 3]>, Ball)>,
+    legs: Vec<(Soup, Ball)>,
     /// The head and what it carries (eyes, ears, horns, antennae, jaw, beak), and their box.
-    head: Vec<[Vec3; 3]>,
+    head: Soup,
     head_box: (Vec3, Vec3),
     /// The root and its zone's radius.
     zone: Ball,
@@ -724,18 +725,20 @@ impl WingTest {
             r,
             t,
             wing: corners(part.triangles.clone()),
-            body: c.parts.iter().find(|p| p.name == "body").map(|p| corners(p.triangles.clone())).unwrap_or_default(),
+            body: Soup::new(
+                c.parts.iter().find(|p| p.name == "body").map(|p| corners(p.triangles.clone())).unwrap_or_default(),
+            ),
             legs: c
                 .limbs
                 .iter()
                 .filter(|l| l.kind == LimbKind::HangingLeg && l.side == w.side)
                 .map(|l| {
                     let reach = l.lengths.first().copied().unwrap_or(0.0) + l.radius;
-                    (corners(c.parts[l.part].triangles.clone()), (l.root, reach))
+                    (Soup::new(corners(c.parts[l.part].triangles.clone())), (l.root, reach))
                 })
                 .collect(),
             head_box: bounds(&head),
-            head,
+            head: Soup::new(head),
             zone: (w.root, zone),
             eps: crate::clash::EPS * c.body_length,
             tolerance: 0.5 * crate::quality::PARTS_TOLERANCE * c.body_length,
@@ -763,7 +766,7 @@ impl WingTest {
         if wing.iter().flatten().all(|p| p.x > 0.0) {
             return true;
         }
-        let mirror: Vec<[Vec3; 3]> = wing.iter().map(|tri| tri.map(|p| Vec3::new(-p.x, p.y, p.z))).collect();
+        let mirror = Soup::new(wing.iter().map(|tri| tri.map(|p| Vec3::new(-p.x, p.y, p.z))).collect());
         crate::clash::crossing_length(wing, &mirror, Some(self.zone), self.eps) <= self.tolerance
     }
 
@@ -966,7 +969,7 @@ fn head_clashes(asm: &Assembly, head: &[(String, PartMesh)], anchor: Vec3, reach
         if pl.cmpgt(hi).any() || ph.cmplt(lo).any() {
             return false;
         }
-        let other = soup(&asm.positions, &asm.triangles[p.triangles.clone()]);
+        let other = Soup::of_mesh(&asm.positions, &asm.triangles[p.triangles.clone()]);
         let zone = (k == 0).then_some((anchor, reach));
         heads.iter().any(|(b, h)| {
             !(b.0.cmpgt(ph).any() || b.1.cmplt(pl).any())

@@ -408,20 +408,31 @@ pub fn clashes(c: &Creature, atts: &[Attachment], tris: &[[Vec3; 3]], world: &[A
 /// lies inside the closed triangles `b` (bounds `b_box`): `a` is then inside `b` where it may
 /// not be, if it does not cross it.
 fn inside(a: &[[Vec3; 3]], b: &[[Vec3; 3]], b_box: (Vec3, Vec3), zones: &[(Vec3, f32)]) -> Option<Vec3> {
-    let free = |p: &Vec3| zones.iter().all(|(c, r)| p.distance_squared(*c) > r * r);
-    let from = zones.first().map_or(Vec3::ZERO, |z| z.0);
-    let p = a
-        .iter()
-        .flatten()
-        .filter(|p| free(p))
-        .max_by(|x, y| x.distance_squared(from).total_cmp(&y.distance_squared(from)))?;
+    let p = farthest_free(a, zones)?;
     if p.cmplt(b_box.0).any() || p.cmpgt(b_box.1).any() {
         return None;
     }
     // Parity of crossings of a ray in a fixed, slightly skewed direction.
-    let dir = Vec3::new(0.8732, 0.3123, 0.3746).normalize();
-    let hits = b.iter().filter(|t| crate::geometry::ray_triangle(*p, dir, t[0], t[1], t[2]).is_some()).count();
-    (hits % 2 == 1).then_some(*p)
+    let dir = inside_dir();
+    let hits = b.iter().filter(|t| crate::geometry::ray_triangle(p, dir, t[0], t[1], t[2]).is_some()).count();
+    (hits % 2 == 1).then_some(p)
+}
+
+/// The corner of `a` outside the balls `zones` farthest from their first centre.
+fn farthest_free(a: &[[Vec3; 3]], zones: &[(Vec3, f32)]) -> Option<Vec3> {
+    let free = |p: &Vec3| zones.iter().all(|(c, r)| p.distance_squared(*c) > r * r);
+    let from = zones.first().map_or(Vec3::ZERO, |z| z.0);
+    a.iter()
+        .flatten()
+        .filter(|p| free(p))
+        .max_by(|x, y| x.distance_squared(from).total_cmp(&y.distance_squared(from)))
+        .copied()
+}
+
+/// The inside test's ray: a fixed direction, slightly skewed so that it does not graze the
+/// mesh's edges, every component positive.
+fn inside_dir() -> Vec3 {
+    Vec3::new(0.8732, 0.3123, 0.3746).normalize()
 }
 
 fn tri_box(t: &[Vec3; 3]) -> (Vec3, Vec3) {
@@ -436,25 +447,44 @@ fn pair(a: &[[Vec3; 3]], b: &[[Vec3; 3]], within: (Vec3, Vec3), zones: &[(Vec3, 
         let (l, h) = tri_box(t);
         l.cmple(hi).all() && h.cmpge(lo).all()
     };
-    // A triangle inside every ball crosses nothing outside them (balls are convex).
-    let held = |t: &[Vec3; 3]| {
-        !zones.is_empty() && zones.iter().all(|(c, r)| t.iter().all(|p| p.distance_squared(*c) <= r * r))
-    };
-    let ta: Vec<&[Vec3; 3]> = a.iter().filter(|t| touches(t) && !held(t)).collect();
-    let tb: Vec<&[Vec3; 3]> = b.iter().filter(|t| touches(t) && !held(t)).collect();
+    let ta: Vec<&[Vec3; 3]> = a.iter().filter(|t| touches(t) && !held(t, zones)).collect();
+    let tb: Vec<&[Vec3; 3]> = b.iter().filter(|t| touches(t) && !held(t, zones)).collect();
+    let boxes: Vec<(Vec3, Vec3)> = tb.iter().map(|t| tri_box(t)).collect();
+    crossings(&ta, &tb, &boxes, within, zones, eps)
+}
+
+/// A triangle inside every ball of `zones` crosses nothing outside them (balls are convex).
+fn held(t: &[Vec3; 3], zones: &[(Vec3, f32)]) -> bool {
+    !zones.is_empty() && zones.iter().all(|(c, r)| t.iter().all(|p| p.distance_squared(*c) <= r * r))
+}
+
+/// The crossing of triangles `ta` and `tb` (boxes `boxes`), both already kept to the box
+/// `within` and to what the balls `zones` do not hold, outside where every ball holds it.
+fn crossings(
+    ta: &[&[Vec3; 3]],
+    tb: &[&[Vec3; 3]],
+    boxes: &[(Vec3, Vec3)],
+    within: (Vec3, Vec3),
+    zones: &[(Vec3, f32)],
+    eps: f32,
+) -> Option<Clash> {
+    let (lo, hi) = within;
     if ta.is_empty() || tb.is_empty() {
         return None;
     }
     // A uniform grid over the box holds b's triangles; a's visit the cells they overlap.
     let n = ((tb.len() as f32).cbrt().ceil() as usize).clamp(1, 16);
     let size = (hi - lo).max(Vec3::splat(1e-9));
+    // The cell of a point: its place in the box over the cell size, rounded down and held to
+    // the grid (a cast to an unsigned integer rounds towards zero and takes what is below zero
+    // to zero, which for a place held to the grid is the same as the floor).
+    let top = (n - 1) as u32;
     let cell = |p: Vec3| {
-        let r = ((p - lo) / size * n as f32).floor();
-        r.clamp(Vec3::ZERO, Vec3::splat((n - 1) as f32)).as_uvec3()
+        let r = (p - lo) / size * n as f32;
+        glam::UVec3::new((r.x as u32).min(top), (r.y as u32).min(top), (r.z as u32).min(top))
     };
     let at = |x: u32, y: u32, z: u32| (x as usize * n + y as usize) * n + z as usize;
     // The grid as one list: each cell's triangles at `items[start[c]..start[c + 1]]`.
-    let boxes: Vec<(Vec3, Vec3)> = tb.iter().map(|t| tri_box(t)).collect();
     let spans: Vec<(glam::UVec3, glam::UVec3)> = boxes.iter().map(|(l, h)| (cell(*l), cell(*h))).collect();
     let mut start = vec![0u32; n * n * n + 1];
     for (c0, c1) in &spans {
@@ -482,11 +512,16 @@ fn pair(a: &[[Vec3; 3]], b: &[[Vec3; 3]], within: (Vec3, Vec3), zones: &[(Vec3, 
             }
         }
     }
+    // An `a` triangle beyond the box of all of `b`'s meets none of their boxes.
+    let (ul, uh) = boxes.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h), b| (l.min(b.0), h.max(b.1)));
     let mut seen = vec![usize::MAX; tb.len()];
     let mut length = 0.0f32;
     let mut best = (0.0f32, Vec3::ZERO);
     for (ka, t) in ta.iter().enumerate() {
         let (l, h) = tri_box(t);
+        if ul.cmpgt(h + eps).any() || uh.cmplt(l - eps).any() {
+            continue;
+        }
         let (c0, c1) = (cell(l), cell(h));
         for x in c0.x..=c1.x {
             for y in c0.y..=c1.y {
@@ -515,6 +550,93 @@ fn pair(a: &[[Vec3; 3]], b: &[[Vec3; 3]], within: (Vec3, Vec3), zones: &[(Vec3, 
         }
     }
     (length > 0.0).then_some(Clash { parts: (0, 0), length, at: best.1 })
+}
+
+/// How many consecutive triangles of a [`Soup`] share one box.
+const CHUNK: usize = 16;
+
+/// A part's triangles as corners, with each triangle's box, the box of each run of
+/// [`CHUNK`] consecutive triangles (a part's triangles are built strip by strip, so
+/// neighbours in the list are neighbours on the surface) and the box of all: tested against
+/// many times (a body against each try of a moving limb), the boxes are made once, and a
+/// run's box keeps a query from looking at its triangles one by one.
+#[derive(Clone)]
+pub(crate) struct Soup {
+    tris: Vec<[Vec3; 3]>,
+    boxes: Vec<(Vec3, Vec3)>,
+    chunks: Vec<(Vec3, Vec3)>,
+    bound: (Vec3, Vec3),
+}
+
+impl Soup {
+    /// The boxes of triangles `tris`.
+    pub(crate) fn new(tris: Vec<[Vec3; 3]>) -> Soup {
+        let boxes: Vec<(Vec3, Vec3)> = tris.iter().map(tri_box).collect();
+        let join = |(l, h): (Vec3, Vec3), b: &(Vec3, Vec3)| (l.min(b.0), h.max(b.1));
+        let chunks: Vec<(Vec3, Vec3)> =
+            boxes.chunks(CHUNK).map(|c| c.iter().fold((Vec3::MAX, Vec3::MIN), join)).collect();
+        let bound = chunks.iter().fold((Vec3::MAX, Vec3::MIN), join);
+        Soup { tris, boxes, chunks, bound }
+    }
+
+    /// The triangles of mesh `positions`, `triangles`.
+    pub(crate) fn of_mesh(positions: &[Vec3], triangles: &[[u32; 3]]) -> Soup {
+        Soup::new(triangles.iter().map(|t| t.map(|i| positions[i as usize])).collect())
+    }
+
+    /// The box of all the triangles (inverted when there are none).
+    pub(crate) fn bound(&self) -> (Vec3, Vec3) {
+        self.bound
+    }
+
+    /// The triangles whose boxes meet the box `lo`–`hi` and that the balls `zones` do not
+    /// hold, in order, with their boxes.
+    fn select(&self, lo: Vec3, hi: Vec3, zones: &[(Vec3, f32)]) -> (Vec<&[Vec3; 3]>, Vec<(Vec3, Vec3)>) {
+        let (mut tris, mut boxes) = (Vec::with_capacity(self.tris.len()), Vec::with_capacity(self.tris.len()));
+        let meets = |(l, h): &(Vec3, Vec3)| l.cmple(hi).all() && h.cmpge(lo).all();
+        for (k, chunk) in self.chunks.iter().enumerate() {
+            if !meets(chunk) {
+                continue;
+            }
+            let range = k * CHUNK..((k + 1) * CHUNK).min(self.tris.len());
+            for (t, b) in self.tris[range.clone()].iter().zip(&self.boxes[range]) {
+                if meets(b) && !held(t, zones) {
+                    tris.push(t);
+                    boxes.push(*b);
+                }
+            }
+        }
+        (tris, boxes)
+    }
+
+    /// How many of the triangles the ray from `p` along `dir` (every component positive)
+    /// passes through; runs wholly behind `p` on some axis, by more than `margin`, are skipped
+    /// (the ray only climbs on each axis, so it cannot reach them).
+    fn ray_hits(&self, p: Vec3, dir: Vec3, margin: f32) -> usize {
+        let behind = p - Vec3::splat(margin);
+        let mut hits = 0;
+        for (k, chunk) in self.chunks.iter().enumerate() {
+            if chunk.1.cmplt(behind).any() {
+                continue;
+            }
+            let range = k * CHUNK..((k + 1) * CHUNK).min(self.tris.len());
+            for (t, b) in self.tris[range.clone()].iter().zip(&self.boxes[range]) {
+                if b.1.cmplt(behind).any() {
+                    continue;
+                }
+                if crate::geometry::ray_triangle(p, dir, t[0], t[1], t[2]).is_some() {
+                    hits += 1;
+                }
+            }
+        }
+        hits
+    }
+}
+
+impl From<Vec<[Vec3; 3]>> for Soup {
+    fn from(tris: Vec<[Vec3; 3]>) -> Soup {
+        Soup::new(tris)
+    }
 }
 
 /// The length of segment `s`–`e` outside the common part of the balls `zones` (all of it
@@ -548,22 +670,43 @@ fn outside_length(s: Vec3, e: Vec3, zones: &[(Vec3, f32)]) -> f32 {
 /// The length of the crossing of triangles `a` and `b` outside the ball `zone` (all of it
 /// without one), intersections shorter than `eps` counted as touches, or the size of `a` if it
 /// lies inside `b` there without crossing it: for the build's own repairs.
-pub(crate) fn crossing_length(a: &[[Vec3; 3]], b: &[[Vec3; 3]], zone: Option<(Vec3, f32)>, eps: f32) -> f32 {
+pub(crate) fn crossing_length(a: &[[Vec3; 3]], b: &Soup, zone: Option<(Vec3, f32)>, eps: f32) -> f32 {
     let zones: Vec<(Vec3, f32)> = zone.into_iter().collect();
     crossing_length_within(a, b, &zones, eps)
 }
 
 /// [`crossing_length`] where crossing is allowed only inside every ball of `zones` (two
 /// siblings: both their zones).
-pub(crate) fn crossing_length_within(a: &[[Vec3; 3]], b: &[[Vec3; 3]], zones: &[(Vec3, f32)], eps: f32) -> f32 {
-    // The box of `a` (the smaller, a limb or a head part): `pair` keeps `b`'s triangles in it.
+pub(crate) fn crossing_length_within(a: &[[Vec3; 3]], b: &Soup, zones: &[(Vec3, f32)], eps: f32) -> f32 {
+    // The box of `a` (the smaller, a limb or a head part): only `b`'s triangles in it count.
     let (lo, hi) = a.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
-    if let Some(k) = pair(a, b, (lo - eps, hi + eps), zones, eps) {
-        return k.length;
+    let within = (lo - eps, hi + eps);
+    let (tb, boxes) = b.select(within.0, within.1, zones);
+    if !tb.is_empty() {
+        let touches = |t: &[Vec3; 3]| {
+            let (l, h) = tri_box(t);
+            l.cmple(within.1).all() && h.cmpge(within.0).all()
+        };
+        let ta: Vec<&[Vec3; 3]> = a.iter().filter(|t| touches(t) && !held(t, zones)).collect();
+        if let Some(k) = crossings(&ta, &tb, &boxes, within, zones, eps) {
+            return k.length;
+        }
     }
     // Inside `b` without crossing it (a leg buried in the belly): as long as `a` is.
-    let b_box = b.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
-    if inside(a, b, b_box, zones).is_some() { lo.distance(hi) } else { 0.0 }
+    if inside_soup(a, b, zones).is_some() { lo.distance(hi) } else { 0.0 }
+}
+
+/// [`inside`] against a [`Soup`]: its runs wholly behind the tested corner are not looked at.
+fn inside_soup(a: &[[Vec3; 3]], b: &Soup, zones: &[(Vec3, f32)]) -> Option<Vec3> {
+    let p = farthest_free(a, zones)?;
+    let b_box = b.bound();
+    if p.cmplt(b_box.0).any() || p.cmpgt(b_box.1).any() {
+        return None;
+    }
+    // Far enough behind that no rounding of the ray test could reach: a thousandth of the
+    // box's size.
+    let margin = 1e-3 * b_box.0.distance(b_box.1);
+    (b.ray_hits(p, inside_dir(), margin) % 2 == 1).then_some(p)
 }
 
 /// The rest mesh as corners per triangle, for [`clashes`].

@@ -3,6 +3,7 @@
 //! show them by one step of midpoint subdivision (four triangles for each, same shape).
 
 use std::collections::HashMap;
+use std::hash::BuildHasherDefault;
 
 use glam::Vec3;
 use rand::Rng;
@@ -64,18 +65,25 @@ fn mix(
     jb: [u16; INFLUENCES],
     wb: [f32; INFLUENCES],
 ) -> ([u16; 4], [f32; 4]) {
-    let mut acc: Vec<(u16, f32)> = Vec::with_capacity(8);
+    // At most eight merged influences, kept on the stack.
+    let mut acc = [(0u16, 0f32); 2 * INFLUENCES];
+    let mut len = 0;
     for (j, w) in ja.iter().zip(wa).chain(jb.iter().zip(wb)) {
         if w <= 0.0 {
             continue;
         }
-        match acc.iter_mut().find(|(k, _)| k == j) {
+        match acc[..len].iter_mut().find(|(k, _)| k == j) {
             Some(e) => e.1 += 0.5 * w,
-            None => acc.push((*j, 0.5 * w)),
+            None => {
+                acc[len] = (*j, 0.5 * w);
+                len += 1;
+            }
         }
     }
-    acc.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-    acc.truncate(INFLUENCES);
+    // Heaviest first, ties by joint (the joints differ, so the order is total).
+    let acc = &mut acc[..len];
+    acc.sort_unstable_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    let acc = &acc[..len.min(INFLUENCES)];
     let sum: f32 = acc.iter().map(|e| e.1).sum();
     let mut j = [0u16; INFLUENCES];
     let mut w = [0f32; INFLUENCES];
@@ -89,6 +97,27 @@ fn mix(
     (j, w)
 }
 
+/// A hasher for edge keys (two vertex indices): multiply and rotate, as the map's keys are
+/// small integers from the build itself, not from outside.
+#[derive(Default)]
+struct EdgeHasher(u64);
+
+impl std::hash::Hasher for EdgeHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.write_u32(u32::from(*b));
+        }
+    }
+
+    fn write_u32(&mut self, x: u32) {
+        self.0 = (self.0.rotate_left(26) ^ u64::from(x)).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
+}
+
 /// One step of midpoint subdivision: every triangle into four, each edge's midpoint shared by
 /// the triangles on both sides (the surface stays closed), its skin the mean of the edge's ends.
 pub(crate) fn subdivide(m: &Fine) -> Fine {
@@ -99,7 +128,8 @@ pub(crate) fn subdivide(m: &Fine) -> Fine {
         joints: m.joints.clone(),
         weights: m.weights.clone(),
     };
-    let mut mid: HashMap<(u32, u32), u32> = HashMap::with_capacity(3 * m.triangles.len() / 2);
+    let mut mid: HashMap<(u32, u32), u32, BuildHasherDefault<EdgeHasher>> =
+        HashMap::with_capacity_and_hasher(3 * m.triangles.len() / 2, BuildHasherDefault::default());
     let mut midpoint = |a: u32, b: u32, out: &mut Fine| -> u32 {
         let key = if a < b { (a, b) } else { (b, a) };
         *mid.entry(key).or_insert_with(|| {
@@ -132,12 +162,29 @@ fn hash3(x: i32, y: i32, z: i32, salt: u32) -> f32 {
     (h >> 8) as f32 / 16_777_216.0
 }
 
+/// `x` rounded down, as an integer: the same as `x.floor() as i32`, without the call to the
+/// software floor that a baseline x86-64 build makes.
+fn floor_i32(x: f32) -> i32 {
+    if x.abs() < 1e9 {
+        let i = x as i32;
+        if i as f32 > x { i - 1 } else { i }
+    } else {
+        x.floor() as i32
+    }
+}
+
+/// The cell of `p` (each coordinate rounded down) and its corner.
+fn cell_of(p: Vec3) -> ((i32, i32, i32), Vec3) {
+    let (x, y, z) = (floor_i32(p.x), floor_i32(p.y), floor_i32(p.z));
+    let corner = if p.abs().max_element() < 1e9 { Vec3::new(x as f32, y as f32, z as f32) } else { p.floor() };
+    ((x, y, z), corner)
+}
+
 /// Smooth value noise in `[0, 1]`.
 fn value_noise(p: Vec3, salt: u32) -> f32 {
-    let f = p.floor();
+    let ((x, y, z), f) = cell_of(p);
     let t = p - f;
     let s = t * t * (Vec3::splat(3.0) - 2.0 * t);
-    let (x, y, z) = (f.x as i32, f.y as i32, f.z as i32);
     let mut acc = 0.0;
     for dz in 0..2 {
         for dy in 0..2 {
@@ -154,19 +201,39 @@ fn value_noise(p: Vec3, salt: u32) -> f32 {
 
 /// Distance from `p` to the nearest of one jittered point per unit cell (Worley noise).
 fn cell_distance(p: Vec3, salt: u32) -> f32 {
-    let f = p.floor();
-    let (x, y, z) = (f.x as i32, f.y as i32, f.z as i32);
-    let mut best = f32::MAX;
+    let ((x, y, z), f) = cell_of(p);
+    // How far `p` lies from each side of its cell: a neighbour's point is at least this far
+    // away on each axis where the neighbour lies off the cell.
+    let below = p - f;
+    let above = Vec3::ONE - below;
+    let gap = |d: i32, lo: f32, hi: f32| match d {
+        -1 => lo,
+        1 => hi,
+        _ => 0.0,
+    };
+    let point = |cx: i32, cy: i32, cz: i32| {
+        Vec3::new(
+            cx as f32 + hash3(cx, cy, cz, salt),
+            cy as f32 + hash3(cx, cy, cz, salt ^ 0x9e37),
+            cz as f32 + hash3(cx, cy, cz, salt ^ 0x7f4a),
+        )
+    };
+    // The own cell first: its point is usually the nearest, and it leaves most neighbours too
+    // far to look at (the nearest is the same whatever the order they are looked at in).
+    let mut best = point(x, y, z).distance_squared(p);
     for dz in -1..=1 {
         for dy in -1..=1 {
             for dx in -1..=1 {
-                let (cx, cy, cz) = (x + dx, y + dy, z + dz);
-                let q = Vec3::new(
-                    cx as f32 + hash3(cx, cy, cz, salt),
-                    cy as f32 + hash3(cx, cy, cz, salt ^ 0x9e37),
-                    cz as f32 + hash3(cx, cy, cz, salt ^ 0x7f4a),
-                );
-                best = best.min(q.distance_squared(p));
+                if (dx, dy, dz) == (0, 0, 0) {
+                    continue;
+                }
+                let g = Vec3::new(gap(dx, below.x, above.x), gap(dy, below.y, above.y), gap(dz, below.z, above.z));
+                // Skipped only when farther by a margin well above the rounding of either
+                // distance (coordinates here stay below a few hundred).
+                if g.length_squared() > best * 1.001 + 1e-3 {
+                    continue;
+                }
+                best = best.min(point(x + dx, y + dy, z + dz).distance_squared(p));
             }
         }
     }
