@@ -219,12 +219,13 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             .fold(f32::MIN, f32::max);
         // A head sunk in a bulging chest moves forward out of it.
         let (body_p, body_t) = (&asm.positions[..], &asm.triangles[..]);
+        let body_rays = crate::geometry::RayMesh::new(body_p, body_t);
         let inside = |frame: &head::HeadFrame| {
             let cc = head_size.cranium_centre();
             crate::geometry::contains(frame.at(cc), body_p, body_t)
                 || head::eye_places(&g.head, kind, beak, &head_size, frame)
                     .iter()
-                    .any(|(c, r, d)| !head::seen(*c + *d * (1.1 * r), d.x.signum(), body_p, body_t, 4.0 * length))
+                    .any(|(c, r, d)| !head::seen_by(*c + *d * (1.1 * r), d.x.signum(), &body_rays, 4.0 * length))
         };
         for _ in 0..60 {
             if !inside(&frame) {

@@ -33,7 +33,21 @@ pub fn ray_triangle(origin: Vec3, dir: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Optio
 #[must_use]
 pub fn ray_mesh(origin: Vec3, dir: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> Option<(f32, usize)> {
     let mut best: Option<(f32, usize)> = None;
-    for (i, t) in triangles.iter().enumerate() {
+    ray_triangles(origin, dir, positions, triangles, 0..triangles.len(), &mut best);
+    best
+}
+
+/// [`ray_mesh`] over triangles `range`, keeping the nearest hit in `best`.
+fn ray_triangles(
+    origin: Vec3,
+    dir: Vec3,
+    positions: &[Vec3],
+    triangles: &[[u32; 3]],
+    range: std::ops::Range<usize>,
+    best: &mut Option<(f32, usize)>,
+) {
+    for i in range {
+        let t = &triangles[i];
         let (a, b, c) = (positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]);
         // Cheap rejection: the ray's line must pass within the triangle's bounds on the two
         // axes the ray does not move along (exact for axis-aligned rays, conservative otherwise).
@@ -49,10 +63,57 @@ pub fn ray_mesh(origin: Vec3, dir: Vec3, positions: &[Vec3], triangles: &[[u32; 
         if let Some(d) = ray_triangle(origin, dir, a, b, c)
             && best.is_none_or(|(bd, _)| d < bd)
         {
-            best = Some((d, i));
+            *best = Some((d, i));
         }
     }
-    best
+}
+
+/// How many consecutive triangles of a [`RayMesh`] share one box.
+const RAY_CHUNK: usize = 16;
+
+/// A mesh made ready for many ray casts: the box of each run of consecutive triangles, so
+/// that a ray along an axis passes over every run its line misses without looking at its
+/// triangles. [`RayMesh::cast`] gives what [`ray_mesh`] gives.
+pub struct RayMesh<'a> {
+    positions: &'a [Vec3],
+    triangles: &'a [[u32; 3]],
+    chunks: Vec<(Vec3, Vec3)>,
+}
+
+impl<'a> RayMesh<'a> {
+    /// The runs' boxes of mesh `positions`, `triangles`.
+    #[must_use]
+    pub fn new(positions: &'a [Vec3], triangles: &'a [[u32; 3]]) -> RayMesh<'a> {
+        let chunks = triangles
+            .chunks(RAY_CHUNK)
+            .map(|run| {
+                run.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(lo, hi), &i| {
+                    let p = positions[i as usize];
+                    (lo.min(p), hi.max(p))
+                })
+            })
+            .collect();
+        RayMesh { positions, triangles, chunks }
+    }
+
+    /// The nearest hit of a ray: `(distance, triangle index)`, as [`ray_mesh`].
+    #[must_use]
+    pub fn cast(&self, origin: Vec3, dir: Vec3) -> Option<(f32, usize)> {
+        let mut best: Option<(f32, usize)> = None;
+        for (k, (lo, hi)) in self.chunks.iter().enumerate() {
+            // A run whose box the ray's line misses on an axis the ray does not move along
+            // has no triangle that [`ray_mesh`]'s own rejection would keep.
+            if dir.x == 0.0 && (origin.x < lo.x || origin.x > hi.x)
+                || dir.y == 0.0 && (origin.y < lo.y || origin.y > hi.y)
+                || dir.z == 0.0 && (origin.z < lo.z || origin.z > hi.z)
+            {
+                continue;
+            }
+            let range = k * RAY_CHUNK..((k + 1) * RAY_CHUNK).min(self.triangles.len());
+            ray_triangles(origin, dir, self.positions, self.triangles, range, &mut best);
+        }
+        best
+    }
 }
 
 /// Whether `p` is inside the closed mesh, by the parity of crossings of a ray in a fixed,

@@ -90,14 +90,14 @@ impl Lattice {
         bernstein(m, stu.y, &mut bt);
         bernstein(n, stu.z, &mut bu);
         let mut out = Vec3::ZERO;
-        let mut idx = 0;
+        // The points row by row (`i` fastest), as `index` orders them.
+        let mut rows = self.points.chunks_exact(l + 1);
         for wk in &bu[..=n] {
             let mut slice = Vec3::ZERO;
             for wj in &bt[..=m] {
                 let mut row = Vec3::ZERO;
-                for wi in &bs[..=l] {
-                    row += *wi * self.points[idx];
-                    idx += 1;
+                for (wi, p) in bs[..=l].iter().zip(rows.next().unwrap_or_default()) {
+                    row += *wi * *p;
                 }
                 slice += *wj * row;
             }

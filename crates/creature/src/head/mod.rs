@@ -271,10 +271,14 @@ pub fn eye_places(g: &HeadGenes, kind: Kind, beak: bool, size: &HeadSize, frame:
 /// past the mesh `(positions, triangles)`; `far` is the cameras' distance.
 #[must_use]
 pub fn seen(q: Vec3, sx: f32, positions: &[Vec3], triangles: &[[u32; 3]], far: f32) -> bool {
-    [Vec3::X * sx, Vec3::Z].iter().any(|&cam| {
-        crate::geometry::ray_mesh(q + cam * far, -cam, positions, triangles)
-            .is_none_or(|(t, _)| t >= far * (1.0 - 1e-6))
-    })
+    seen_by(q, sx, &crate::geometry::RayMesh::new(positions, triangles), far)
+}
+
+/// [`seen`] against a mesh made ready for many rays.
+pub(crate) fn seen_by(q: Vec3, sx: f32, mesh: &crate::geometry::RayMesh, far: f32) -> bool {
+    [Vec3::X * sx, Vec3::Z]
+        .iter()
+        .any(|&cam| mesh.cast(q + cam * far, -cam).is_none_or(|(t, _)| t >= far * (1.0 - 1e-6)))
 }
 
 /// Vertices around a lofted ring.
@@ -645,14 +649,6 @@ pub struct FishBody<'a> {
     pub occluders: (&'a [Vec3], &'a [[u32; 3]]),
 }
 
-impl FishBody<'_> {
-    /// Where a ray from outside towards `target` along `dir` first meets the body.
-    fn surface(&self, target: Vec3, dir: Vec3) -> Option<Vec3> {
-        let from = target - dir * self.length;
-        crate::geometry::ray_mesh(from, dir, self.positions, self.triangles).map(|(t, _)| from + dir * t)
-    }
-}
-
 /// Adds a fish head to the front of a swimmer's body: eyes on the sides, a terminal mouth on
 /// a `jaw` joint under `parent` and a gill line each side. `skin_at` gives the body's
 /// influences at a point, so that the gills follow the body as it bends.
@@ -672,15 +668,22 @@ pub fn grow_fish(
     // The body's height and width a little behind the nose, the eyes moved forward where a
     // fin would hide them from the side and the front.
     let (op, ot) = body.occluders;
-    let seen = |q: Vec3, sx: f32| seen(q, sx, op, ot, 4.0 * l);
+    let occluders = crate::geometry::RayMesh::new(op, ot);
+    let seen = |q: Vec3, sx: f32| seen_by(q, sx, &occluders, 4.0 * l);
+    // Where a ray from outside towards `target` along `dir` first meets the body.
+    let body_rays = crate::geometry::RayMesh::new(body.positions, body.triangles);
+    let surface = |target: Vec3, dir: Vec3| {
+        let from = target - dir * body.length;
+        body_rays.cast(from, dir).map(|(t, _)| from + dir * t)
+    };
     let mut z_eye = nose.z - (0.08 + 0.04 * g.snout) * l;
-    let top = body.surface(Vec3::new(0.0, nose.y, z_eye), Vec3::NEG_Y).map_or(nose.y + 0.05 * l, |p| p.y);
-    let bottom = body.surface(Vec3::new(0.0, nose.y, z_eye), Vec3::Y).map_or(nose.y - 0.05 * l, |p| p.y);
+    let top = surface(Vec3::new(0.0, nose.y, z_eye), Vec3::NEG_Y).map_or(nose.y + 0.05 * l, |p| p.y);
+    let bottom = surface(Vec3::new(0.0, nose.y, z_eye), Vec3::Y).map_or(nose.y - 0.05 * l, |p| p.y);
     let half_h = 0.5 * (top - bottom).max(1e-4);
     let mid = 0.5 * (top + bottom);
     let r_eye = (0.16 + 0.1 * g.eye_size) * half_h;
     let eye_at = |z: f32, up: f32, sx: f32| {
-        let on = body.surface(Vec3::new(0.0, mid + up * half_h, z), Vec3::new(-sx, 0.0, 0.0))?;
+        let on = surface(Vec3::new(0.0, mid + up * half_h, z), Vec3::new(-sx, 0.0, 0.0))?;
         let d = Vec3::new(sx, 0.15 + 0.5 * (up - 0.3), 0.2).normalize();
         Some((on - d * (0.4 * r_eye), d))
     };
@@ -715,8 +718,7 @@ pub fn grow_fish(
     let rings: Vec<Vec<Vec3>> = stations(hinge.z, nose.z + 0.005 * l, 5)
         .map(|z| {
             let t = (z - hinge.z) / (nose.z - hinge.z);
-            let w = body
-                .surface(Vec3::new(0.0, nose.y - 0.1 * half_h, z), Vec3::NEG_X)
+            let w = surface(Vec3::new(0.0, nose.y - 0.1 * half_h, z), Vec3::NEG_X)
                 .map_or(0.2 * half_h, |p| p.x.abs())
                 .max(0.15 * half_h);
             let y = nose.y - 0.15 * half_h - 0.5 * depth;
@@ -733,7 +735,7 @@ pub fn grow_fish(
             .filter_map(|i| {
                 let s = -0.7 + 1.4 * i as f32 / 6.0;
                 let z = z_gill + 0.05 * l * (1.0 - s * s);
-                body.surface(Vec3::new(0.0, mid + s * half_h, z), Vec3::new(-sx, 0.0, 0.0))
+                surface(Vec3::new(0.0, mid + s * half_h, z), Vec3::new(-sx, 0.0, 0.0))
             })
             .collect();
         if pts.len() < 2 {

@@ -151,11 +151,20 @@ pub(crate) fn subdivide(m: &Fine) -> Fine {
     out
 }
 
+/// The hash's factor for each axis.
+const HASH_AXES: [u32; 3] = [0x8da6_b343, 0xd816_3841, 0xcb1a_b31f];
+
 fn hash3(x: i32, y: i32, z: i32, salt: u32) -> f32 {
-    let mut h = (x as u32).wrapping_mul(0x8da6_b343)
-        ^ (y as u32).wrapping_mul(0xd816_3841)
-        ^ (z as u32).wrapping_mul(0xcb1a_b31f)
-        ^ salt;
+    finish_hash(
+        (x as u32).wrapping_mul(HASH_AXES[0])
+            ^ (y as u32).wrapping_mul(HASH_AXES[1])
+            ^ (z as u32).wrapping_mul(HASH_AXES[2])
+            ^ salt,
+    )
+}
+
+/// [`hash3`] from its three axes' products and the salt, xored together.
+fn finish_hash(mut h: u32) -> f32 {
     h ^= h >> 13;
     h = h.wrapping_mul(0x5bd1_e995);
     h ^= h >> 15;
@@ -185,14 +194,16 @@ fn value_noise(p: Vec3, salt: u32) -> f32 {
     let ((x, y, z), f) = cell_of(p);
     let t = p - f;
     let s = t * t * (Vec3::splat(3.0) - 2.0 * t);
+    // Each axis' two products made once ([`hash3`] of a corner xors one of each).
+    let axis = |v: i32, k: usize| [(v as u32).wrapping_mul(HASH_AXES[k]), ((v + 1) as u32).wrapping_mul(HASH_AXES[k])];
+    let (hx, hy, hz) = (axis(x, 0), axis(y, 1), axis(z, 2));
+    let (wx, wy, wz) = ([1.0 - s.x, s.x], [1.0 - s.y, s.y], [1.0 - s.z, s.z]);
     let mut acc = 0.0;
     for dz in 0..2 {
         for dy in 0..2 {
             for dx in 0..2 {
-                let w = (if dx == 1 { s.x } else { 1.0 - s.x })
-                    * (if dy == 1 { s.y } else { 1.0 - s.y })
-                    * (if dz == 1 { s.z } else { 1.0 - s.z });
-                acc += w * hash3(x + dx, y + dy, z + dz, salt);
+                let w = wx[dx] * wy[dy] * wz[dz];
+                acc += w * finish_hash(hx[dx] ^ hy[dy] ^ hz[dz] ^ salt);
             }
         }
     }

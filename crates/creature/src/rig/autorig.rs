@@ -7,7 +7,6 @@ use serde::{Deserialize, Serialize};
 use super::skeleton::{Skeleton, Transform};
 use super::skin::SkinBone;
 use crate::genome::Kind;
-use crate::geometry::ray_mesh;
 
 /// Rest length of one spine bone, in body lengths before scaling; the bone count is the body
 /// length divided by this, rounded, clamped to [`MIN_BONES`]`..=`[`MAX_BONES`].
@@ -224,6 +223,7 @@ pub fn sockets(
     let mut out = Vec::with_capacity(3 * n.saturating_sub(2));
     let mut widths = vec![0.0; n];
     let mut surface = Vec::with_capacity(out.capacity());
+    let mesh = crate::geometry::RayMesh::new(positions, triangles);
     for k in 1..n.saturating_sub(1) {
         let bone = rig.bones[k];
         let from = 0.5 * (bone.start + bone.end);
@@ -231,7 +231,7 @@ pub fn sockets(
         let mut lr = [Vec3::ZERO; 2];
         for side in [Side::Left, Side::Right, Side::Top] {
             let dir = side.direction();
-            let (hit, on) = match ray_mesh(from, dir, positions, triangles) {
+            let (hit, on) = match mesh.cast(from, dir) {
                 Some((d, tri)) => {
                     let hit = from + dir * d;
                     let [a, b, c] = triangles[tri].map(|i| positions[i as usize]);
