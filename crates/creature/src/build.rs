@@ -93,9 +93,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     } else {
         ffd::shape_slices(&mut lattice, &g.ffd_x, &g.ffd_y, &g.ffd_z);
     }
-    for v in &mut p {
-        *v = lattice.deform(*v);
-    }
+    lattice.deform_all(&mut p);
 
     // 4.1.3: head and tail vertices, centred body, straight spine.
     let (head_vertex, tail_vertex) = autorig::head_and_tail(&p);

@@ -449,8 +449,9 @@ fn pair(a: &[[Vec3; 3]], b: &[[Vec3; 3]], within: (Vec3, Vec3), zones: &[(Vec3, 
     };
     let ta: Vec<&[Vec3; 3]> = a.iter().filter(|t| touches(t) && !held(t, zones)).collect();
     let tb: Vec<&[Vec3; 3]> = b.iter().filter(|t| touches(t) && !held(t, zones)).collect();
+    let a_boxes: Vec<(Vec3, Vec3)> = ta.iter().map(|t| tri_box(t)).collect();
     let boxes: Vec<(Vec3, Vec3)> = tb.iter().map(|t| tri_box(t)).collect();
-    crossings(&ta, &tb, &boxes, within, zones, eps)
+    crossings((&ta, &a_boxes), (&tb, &boxes), within, zones, eps)
 }
 
 /// A triangle inside every ball of `zones` crosses nothing outside them (balls are convex).
@@ -458,12 +459,12 @@ fn held(t: &[Vec3; 3], zones: &[(Vec3, f32)]) -> bool {
     !zones.is_empty() && zones.iter().all(|(c, r)| t.iter().all(|p| p.distance_squared(*c) <= r * r))
 }
 
-/// The crossing of triangles `ta` and `tb` (boxes `boxes`), both already kept to the box
-/// `within` and to what the balls `zones` do not hold, outside where every ball holds it.
+/// The crossing of triangles `ta` and `tb`, each with its triangles' boxes, both already
+/// kept to the box `within` and to what the balls `zones` do not hold, outside where every
+/// ball holds it.
 fn crossings(
-    ta: &[&[Vec3; 3]],
-    tb: &[&[Vec3; 3]],
-    boxes: &[(Vec3, Vec3)],
+    (ta, a_boxes): (&[&[Vec3; 3]], &[(Vec3, Vec3)]),
+    (tb, boxes): (&[&[Vec3; 3]], &[(Vec3, Vec3)]),
     within: (Vec3, Vec3),
     zones: &[(Vec3, f32)],
     eps: f32,
@@ -517,8 +518,7 @@ fn crossings(
     let mut seen = vec![usize::MAX; tb.len()];
     let mut length = 0.0f32;
     let mut best = (0.0f32, Vec3::ZERO);
-    for (ka, t) in ta.iter().enumerate() {
-        let (l, h) = tri_box(t);
+    for (ka, (t, &(l, h))) in ta.iter().zip(a_boxes).enumerate() {
         if ul.cmpgt(h + eps).any() || uh.cmplt(l - eps).any() {
             continue;
         }
@@ -681,14 +681,26 @@ pub(crate) fn crossing_length_within(a: &[[Vec3; 3]], b: &Soup, zones: &[(Vec3, 
     // The box of `a` (the smaller, a limb or a head part): only `b`'s triangles in it count.
     let (lo, hi) = a.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
     let within = (lo - eps, hi + eps);
+    // Boxes apart: nothing crosses, and no corner of `a` lies in `b`'s box.
+    let (bl, bh) = b.bound();
+    if within.0.cmpgt(bh).any() || within.1.cmplt(bl).any() {
+        return 0.0;
+    }
     let (tb, boxes) = b.select(within.0, within.1, zones);
     if !tb.is_empty() {
-        let touches = |t: &[Vec3; 3]| {
+        // Every triangle of `a` lies in `within` (its own box, widened). One beyond the box
+        // of the `b` triangles kept meets none of them (`crossings` would pass over it).
+        let (ul, uh) = boxes.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h), b| (l.min(b.0), h.max(b.1)));
+        let (mut ta, mut a_boxes) = (Vec::with_capacity(a.len()), Vec::with_capacity(a.len()));
+        for t in a {
             let (l, h) = tri_box(t);
-            l.cmple(within.1).all() && h.cmpge(within.0).all()
-        };
-        let ta: Vec<&[Vec3; 3]> = a.iter().filter(|t| touches(t) && !held(t, zones)).collect();
-        if let Some(k) = crossings(&ta, &tb, &boxes, within, zones, eps) {
+            if ul.cmpgt(h + eps).any() || uh.cmplt(l - eps).any() || held(t, zones) {
+                continue;
+            }
+            ta.push(t);
+            a_boxes.push((l, h));
+        }
+        if let Some(k) = crossings((&ta, &a_boxes), (&tb, &boxes), within, zones, eps) {
             return k.length;
         }
     }

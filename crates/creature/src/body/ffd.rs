@@ -107,6 +107,39 @@ impl Lattice {
     }
 }
 
+impl Lattice {
+    /// [`Lattice::deform`] of every point of `ps`, in place: the same sums in the same order,
+    /// on the control points copied once into SIMD vectors (each lane's product and sum is
+    /// the scalar one, so the results are the same to the bit).
+    pub fn deform_all(&self, ps: &mut [Vec3]) {
+        let [l, m, n] = self.degree;
+        let points: Vec<glam::Vec3A> = self.points.iter().map(|p| glam::Vec3A::from(*p)).collect();
+        let mut bs = [0.0; MAX_DEGREE + 1];
+        let mut bt = [0.0; MAX_DEGREE + 1];
+        let mut bu = [0.0; MAX_DEGREE + 1];
+        for p in ps {
+            let stu = self.local(*p);
+            bernstein(l, stu.x, &mut bs);
+            bernstein(m, stu.y, &mut bt);
+            bernstein(n, stu.z, &mut bu);
+            let mut out = glam::Vec3A::ZERO;
+            let mut rows = points.chunks_exact(l + 1);
+            for wk in &bu[..=n] {
+                let mut slice = glam::Vec3A::ZERO;
+                for wj in &bt[..=m] {
+                    let mut row = glam::Vec3A::ZERO;
+                    for (wi, q) in bs[..=l].iter().zip(rows.next().unwrap_or_default()) {
+                        row += *wi * *q;
+                    }
+                    slice += *wj * row;
+                }
+                out += *wk * slice;
+            }
+            *p = Vec3::from(out);
+        }
+    }
+}
+
 /// Highest lattice degree supported along one axis.
 pub const MAX_DEGREE: usize = 16;
 
@@ -254,5 +287,27 @@ mod tests {
         let (lo1, hi1) = bounds(&d);
         assert!(((hi1.x - lo1.x) / (hi0.x - lo0.x) - 1.5).abs() < 1e-3);
         assert!(((hi1.y - lo1.y) / (hi0.y - lo0.y) - 0.5).abs() < 1e-3);
+    }
+
+    #[test]
+    fn deforming_all_at_once_gives_each_point_s_deform_to_the_bit() {
+        for body in BaseBody::ALL {
+            let p = body.positions();
+            let mut lat = Lattice::around(&p, CREATURE_DEGREE);
+            let sx: Vec<f32> = (0..11).map(|k| 0.6 + 0.09 * k as f32).collect();
+            let sy: Vec<f32> = (0..11).map(|k| 1.4 - 0.07 * k as f32).collect();
+            let dz: Vec<f32> = (0..10).map(|k| 0.7 + 0.05 * (k % 4) as f32).collect();
+            shape_slices(&mut lat, &sx, &sy, &dz);
+            let one_by_one: Vec<Vec3> = p.iter().map(|v| lat.deform(*v)).collect();
+            let mut all = p.clone();
+            lat.deform_all(&mut all);
+            assert!(
+                one_by_one
+                    .iter()
+                    .zip(&all)
+                    .all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits))
+            );
+            assert!(one_by_one.iter().zip(&p).any(|(a, b)| a != b), "the lattice moved nothing");
+        }
     }
 }

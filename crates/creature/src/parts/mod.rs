@@ -131,6 +131,10 @@ impl PartMesh {
         let x = axis.any_orthonormal_vector();
         let y = axis.cross(x);
         let skin = rigid(joint);
+        self.positions.reserve(2 * sides + 2);
+        self.joints.reserve(2 * sides + 2);
+        self.weights.reserve(2 * sides + 2);
+        self.triangles.reserve(4 * sides);
         let ca = self.push(a, skin);
         let ring_a: Vec<u32> = (0..sides)
             .map(|i| {
