@@ -123,17 +123,32 @@ impl Lattice {
             bernstein(m, stu.y, &mut bt);
             bernstein(n, stu.z, &mut bu);
             let mut out = glam::Vec3A::ZERO;
-            let mut rows = points.chunks_exact(l + 1);
-            for wk in &bu[..=n] {
-                let mut slice = glam::Vec3A::ZERO;
-                for wj in &bt[..=m] {
-                    let mut row = glam::Vec3A::ZERO;
-                    for (wi, q) in bs[..=l].iter().zip(rows.next().unwrap_or_default()) {
-                        row += *wi * *q;
+            if l == 2 && m == 2 {
+                // The creature lattice's rows of three, unrolled (the same sums in the same order).
+                for (wk, layer) in bu[..=n].iter().zip(points.chunks_exact(9)) {
+                    let mut slice = glam::Vec3A::ZERO;
+                    for (wj, q) in bt[..3].iter().zip(layer.chunks_exact(3)) {
+                        let mut row = glam::Vec3A::ZERO;
+                        row += bs[0] * q[0];
+                        row += bs[1] * q[1];
+                        row += bs[2] * q[2];
+                        slice += *wj * row;
                     }
-                    slice += *wj * row;
+                    out += *wk * slice;
                 }
-                out += *wk * slice;
+            } else {
+                let mut rows = points.chunks_exact(l + 1);
+                for wk in &bu[..=n] {
+                    let mut slice = glam::Vec3A::ZERO;
+                    for wj in &bt[..=m] {
+                        let mut row = glam::Vec3A::ZERO;
+                        for (wi, q) in bs[..=l].iter().zip(rows.next().unwrap_or_default()) {
+                            row += *wi * *q;
+                        }
+                        slice += *wj * row;
+                    }
+                    out += *wk * slice;
+                }
             }
             *p = Vec3::from(out);
         }
@@ -309,5 +324,17 @@ mod tests {
             );
             assert!(one_by_one.iter().zip(&p).any(|(a, b)| a != b), "the lattice moved nothing");
         }
+        // Another degree takes the general path.
+        let p = BaseBody::Hound.positions();
+        let mut lat = Lattice::around(&p, [3, 1, 4]);
+        for (k, q) in lat.points.iter_mut().enumerate() {
+            *q += Vec3::new(0.01 * (k % 5) as f32, -0.02 * (k % 3) as f32, 0.015 * (k % 7) as f32);
+        }
+        let one_by_one: Vec<Vec3> = p.iter().map(|v| lat.deform(*v)).collect();
+        let mut all = p.clone();
+        lat.deform_all(&mut all);
+        assert!(
+            one_by_one.iter().zip(&all).all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits))
+        );
     }
 }
