@@ -182,16 +182,19 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         s.offset = bent[s.joint].inverse().transform_point3(s.position);
     }
 
+    // Room for a large creature's mesh from the start (the body subdivided, head, limbs and
+    // accessories), so that adding parts does not copy the arrays as they grow.
+    const VERTICES: usize = 4096;
     let mut asm = Assembly {
         skeleton,
         model: bent.clone(),
-        positions: Vec::new(),
-        triangles: Vec::new(),
-        joints: Vec::new(),
-        weights: Vec::new(),
-        parts: Vec::new(),
+        positions: Vec::with_capacity(VERTICES),
+        triangles: Vec::with_capacity(VERTICES),
+        joints: Vec::with_capacity(VERTICES),
+        weights: Vec::with_capacity(VERTICES),
+        parts: Vec::with_capacity(64),
         limbs: Vec::new(),
-        paint: Vec::new(),
+        paint: Vec::with_capacity(VERTICES),
     };
     asm.add_part("body".into(), PartMesh { positions: p, triangles: tris, joints, weights, colours: Vec::new() }, None);
 
