@@ -351,7 +351,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         Limbs::Walking(w) => {
             // Accessories a leg would strike come off, and the legs are placed again under
             // the centre of mass of what is left (after a second try, every accessory).
-            let mark = asm.mark();
+            let mut mark = asm.mark();
             let mut plan = assemble::walking(&mut asm, &info, w, g.speed_factor, fixes);
             for round in 0..3 {
                 let mut struck = struck_accessories(&asm, length);
@@ -368,6 +368,9 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
                 for (k, gone) in struck.iter().rev() {
                     asm.remove_vertices(*k, gone);
                 }
+                // The legs of the next round go on what is left: a mark taken before the
+                // accessories shrank would keep some of them when taken back.
+                mark = asm.mark();
                 plan = assemble::walking(&mut asm, &info, w, g.speed_factor, fixes);
             }
             Some(plan)
