@@ -524,8 +524,6 @@ fn fin_mesh(asm: &mut Assembly, spec: &fin::FinSpec) -> PartMesh {
     mesh
 }
 
-/// Triangles as their corners.
-
 /// A mesh's triangles as corners.
 fn soup(mesh: &PartMesh) -> Vec<[Vec3; 3]> {
     mesh.triangles.iter().map(|t| t.map(|i| mesh.positions[i as usize])).collect()
