@@ -10,6 +10,7 @@ use crate::attach::Station;
 use crate::attach::walking::Fixes;
 use crate::body::base;
 use crate::body::ffd::{self, CREATURE_DEGREE, Lattice};
+use crate::clash::Soup;
 use crate::creature::{Creature, LimbKind, Mesh, Motion, Part};
 use crate::genome::{Genome, GenomeError, Kind};
 use crate::head;
@@ -92,9 +93,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     } else {
         ffd::shape_slices(&mut lattice, &g.ffd_x, &g.ffd_y, &g.ffd_z);
     }
-    for v in &mut p {
-        *v = lattice.deform(*v);
-    }
+    lattice.deform_all(&mut p);
 
     // 4.1.3: head and tail vertices, centred body, straight spine.
     let (head_vertex, tail_vertex) = autorig::head_and_tail(&p);
@@ -183,16 +182,19 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         s.offset = bent[s.joint].inverse().transform_point3(s.position);
     }
 
+    // Room for a large creature's mesh from the start (the body subdivided, head, limbs and
+    // accessories), so that adding parts does not copy the arrays as they grow.
+    const VERTICES: usize = 4096;
     let mut asm = Assembly {
         skeleton,
         model: bent.clone(),
-        positions: Vec::new(),
-        triangles: Vec::new(),
-        joints: Vec::new(),
-        weights: Vec::new(),
-        parts: Vec::new(),
+        positions: Vec::with_capacity(VERTICES),
+        triangles: Vec::with_capacity(VERTICES),
+        joints: Vec::with_capacity(VERTICES),
+        weights: Vec::with_capacity(VERTICES),
+        parts: Vec::with_capacity(64),
         limbs: Vec::new(),
-        paint: Vec::new(),
+        paint: Vec::with_capacity(VERTICES),
     };
     asm.add_part("body".into(), PartMesh { positions: p, triangles: tris, joints, weights, colours: Vec::new() }, None);
 
@@ -218,12 +220,13 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             .fold(f32::MIN, f32::max);
         // A head sunk in a bulging chest moves forward out of it.
         let (body_p, body_t) = (&asm.positions[..], &asm.triangles[..]);
+        let body_rays = crate::geometry::RayMesh::new(body_p, body_t);
         let inside = |frame: &head::HeadFrame| {
             let cc = head_size.cranium_centre();
             crate::geometry::contains(frame.at(cc), body_p, body_t)
                 || head::eye_places(&g.head, kind, beak, &head_size, frame)
                     .iter()
-                    .any(|(c, r, d)| !head::seen(*c + *d * (1.1 * r), d.x.signum(), body_p, body_t, 4.0 * length))
+                    .any(|(c, r, d)| !head::seen_by(*c + *d * (1.1 * r), d.x.signum(), &body_rays, 4.0 * length))
         };
         for _ in 0..60 {
             if !inside(&frame) {
@@ -348,7 +351,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         Limbs::Walking(w) => {
             // Accessories a leg would strike come off, and the legs are placed again under
             // the centre of mass of what is left (after a second try, every accessory).
-            let mark = asm.mark();
+            let mut mark = asm.mark();
             let mut plan = assemble::walking(&mut asm, &info, w, g.speed_factor, fixes);
             for round in 0..3 {
                 let mut struck = struck_accessories(&asm, length);
@@ -365,6 +368,9 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
                 for (k, gone) in struck.iter().rev() {
                     asm.remove_vertices(*k, gone);
                 }
+                // The legs of the next round go on what is left: a mark taken before the
+                // accessories shrank would keep some of them when taken back.
+                mark = asm.mark();
                 plan = assemble::walking(&mut asm, &info, w, g.speed_factor, fixes);
             }
             Some(plan)
@@ -689,12 +695,12 @@ struct WingTest {
     r: glam::Quat,
     t: Vec3,
     wing: Vec<[Vec3; 3]>,
-    body: Vec<[Vec3; 3]>,
+    body: Soup,
     /// Its side's hanging legs (they hang at rest in flight), each with its zone (the wing
     /// and a thigh may meet within both parts' zones).
-    legs: Vec<(Vec<[Vec3; 3]>, Ball)>,
+    legs: Vec<(Soup, Ball)>,
     /// The head and what it carries (eyes, ears, horns, antennae, jaw, beak), and their box.
-    head: Vec<[Vec3; 3]>,
+    head: Soup,
     head_box: (Vec3, Vec3),
     /// The root and its zone's radius.
     zone: Ball,
@@ -724,18 +730,20 @@ impl WingTest {
             r,
             t,
             wing: corners(part.triangles.clone()),
-            body: c.parts.iter().find(|p| p.name == "body").map(|p| corners(p.triangles.clone())).unwrap_or_default(),
+            body: Soup::new(
+                c.parts.iter().find(|p| p.name == "body").map(|p| corners(p.triangles.clone())).unwrap_or_default(),
+            ),
             legs: c
                 .limbs
                 .iter()
                 .filter(|l| l.kind == LimbKind::HangingLeg && l.side == w.side)
                 .map(|l| {
                     let reach = l.lengths.first().copied().unwrap_or(0.0) + l.radius;
-                    (corners(c.parts[l.part].triangles.clone()), (l.root, reach))
+                    (Soup::new(corners(c.parts[l.part].triangles.clone())), (l.root, reach))
                 })
                 .collect(),
             head_box: bounds(&head),
-            head,
+            head: Soup::new(head),
             zone: (w.root, zone),
             eps: crate::clash::EPS * c.body_length,
             tolerance: 0.5 * crate::quality::PARTS_TOLERANCE * c.body_length,
@@ -763,7 +771,7 @@ impl WingTest {
         if wing.iter().flatten().all(|p| p.x > 0.0) {
             return true;
         }
-        let mirror: Vec<[Vec3; 3]> = wing.iter().map(|tri| tri.map(|p| Vec3::new(-p.x, p.y, p.z))).collect();
+        let mirror = Soup::new(wing.iter().map(|tri| tri.map(|p| Vec3::new(-p.x, p.y, p.z))).collect());
         crate::clash::crossing_length(wing, &mirror, Some(self.zone), self.eps) <= self.tolerance
     }
 
@@ -966,7 +974,7 @@ fn head_clashes(asm: &Assembly, head: &[(String, PartMesh)], anchor: Vec3, reach
         if pl.cmpgt(hi).any() || ph.cmplt(lo).any() {
             return false;
         }
-        let other = soup(&asm.positions, &asm.triangles[p.triangles.clone()]);
+        let other = Soup::of_mesh(&asm.positions, &asm.triangles[p.triangles.clone()]);
         let zone = (k == 0).then_some((anchor, reach));
         heads.iter().any(|(b, h)| {
             !(b.0.cmpgt(ph).any() || b.1.cmplt(pl).any())
