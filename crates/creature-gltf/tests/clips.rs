@@ -145,3 +145,25 @@ fn clips_loop_and_limbs_turn_smoothly_in_the_file() {
         }
     }
 }
+
+/// Walkers' looping clips, turns above all, are whole gait cycles that come round to where
+/// they began: the seam each file records (measured before it is closed) is under 0.5° for
+/// every clip of 200 walkers (seeds 0–199; seed 42's turns, whose middle foot stood by the
+/// turn's centre and drifted round it once a turn, had 2.1° and 1.9°).
+#[test]
+fn walkers_clips_loop_over_200_seeds() {
+    let mut worst = (0.0f64, String::new());
+    for seed in 0..200 {
+        let c = creature::build(&Genome::sample(Kind::Walking, seed));
+        let g = creature_gltf::read::read_glb(&creature_gltf::to_glb(&c)).unwrap();
+        assert!(g.clips.iter().any(|k| k.name == "turn_left") && g.clips.iter().any(|k| k.name == "turn_right"));
+        for clip in &g.clips {
+            let seam = clip.extras["seam_deg"].as_f64().expect("a seam in the clip's extras");
+            if seam > worst.0 {
+                worst = (seam, format!("seed {seed} {}", clip.name));
+            }
+            assert!(seam < 0.5, "seed {seed} {}: seam {seam}°", clip.name);
+        }
+    }
+    println!("worst seam {:.3}° ({})", worst.0, worst.1);
+}

@@ -67,6 +67,51 @@ fn a_standing_walker_plants_every_foot() {
     }
 }
 
+/// Walking while turning, every foot steps on its clock, once a cycle (twice for a small pair
+/// stepping twice): also a foot that stands near the turn's centre (seed 42's middle left
+/// foot, which used to stand and drift round its rest point once a turn), so a steady turn
+/// repeats every cycle and its baked clip loops.
+#[test]
+fn turning_walkers_step_every_foot_every_cycle() {
+    for seed in (0..40).chain([42, 169]) {
+        let c = creature::build(&Genome::sample(Kind::Walking, seed));
+        if c.motion.gaits.is_empty() {
+            continue;
+        }
+        for turn in [0.9f32, -0.9] {
+            // The bake's turning speed.
+            let control = Control { forward: 0.5 * c.motion.run_speed.min(1.3 * c.speed), turn };
+            let g = Flat::default();
+            let mut a = Animator::new(&c, &g);
+            let mut pose = Pose::rest(&c);
+            for _ in 0..240 {
+                a.tick(&c, &g, control, &mut pose);
+            }
+            let legs: Vec<_> = c.motion.rig.legs.iter().filter(|l| l.kind == LimbKind::Leg).collect();
+            let mut lifts = vec![0u32; a.feet().len()];
+            let mut was: Vec<bool> = a.feet().iter().map(|f| f.stepping).collect();
+            let ticks = 600;
+            for _ in 0..ticks {
+                a.tick(&c, &g, control, &mut pose);
+                for (f, (n, w)) in a.feet().iter().zip(lifts.iter_mut().zip(&mut was)) {
+                    *n += u32::from(f.stepping && !*w);
+                    *w = f.stepping;
+                }
+            }
+            let cycles = ticks as f32 * a.step * a.frequency();
+            for l in legs {
+                let want = cycles * l.rate;
+                let got = lifts[l.foot] as f32;
+                assert!(
+                    (got - want).abs() <= 1.0,
+                    "seed {seed} turn {turn}: foot {} lifted {got} times in {want} cycles",
+                    l.foot
+                );
+            }
+        }
+    }
+}
+
 const SEEDS: u64 = 150;
 
 /// The motion audit on flat and rough ground: every check passes for every creature.

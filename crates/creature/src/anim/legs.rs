@@ -155,7 +155,10 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                     rate,
                     rest: rest + inp.rot * Vec3::X * wide,
                     velocity,
-                    moving: speed > 0.03 * inp.pace_speed,
+                    // A walking body steps every foot on its clock, also one that its turn
+                    // hardly moves (near the turn's centre): one that stood would drift round
+                    // its rest point once a turn, not once a cycle.
+                    moving: speed > 0.03 * inp.pace_speed || inp.pace > 0.03,
                     settle: 0.1 * leg.step,
                     search: 0.3 * leg.step,
                     tip_y: leg.rest_tip.y,
@@ -187,7 +190,11 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                 let amount = inp.pace.min(1.0);
                 let mut p =
                     rest + inp.rot * Vec3::new(0.0, 0.25 * leg.lift * amount * (1.0 - co), 0.3 * leg.step * amount * s);
-                p.y += (1.0 - amount) * 0.04 * leg.l1 * (std::f32::consts::TAU * BREATH_HZ * inp.t + k as f32).sin();
+                // The sway is on the breath, not the gait clock: it fades out as the creature
+                // starts to walk (as the breath does), so a walk or a turn stays periodic in
+                // its gait.
+                let still = (1.0 - 4.0 * inp.pace).clamp(0.0, 1.0);
+                p.y += still * 0.04 * leg.l1 * (std::f32::consts::TAU * BREATH_HZ * inp.t + k as f32).sin();
                 feet[leg.foot] = Foot::planted_at(p);
                 p
             }
