@@ -175,13 +175,15 @@ impl creature::Ground for Course {
 }
 
 /// Walkers climb a 30° ramp and stairs with risers of 40% of their legs: nothing breaks and
-/// every walker gets to the top. Not yet asserted (issue 10, open, printed here): over 300
-/// sampled walkers, a foot ends up more than 2% of the body length inside the ground at some
-/// tick for 98 (174 before swings learnt to rise over a step's edge: [`creature::anim::feet`]),
-/// mostly a swinging foot that IK cannot lift fast enough at a high step; the knee of a leg
-/// folds below its foot for 111 (on the ramp, a strongly bent leg); a planted foot hovers more
-/// than 2% over the ground for 36 (out of reach); 4 eight-legged walkers do not reach the top
-/// in a minute. The body pitches with the slope under its feet but does not roll.
+/// every walker gets to the top. Not yet asserted (issue 10, open; measured by
+/// [`course_figures`]): over 300 sampled walkers, a foot ends up more than 2% of the body
+/// length inside the ground at some tick for 99 (174 before swings learnt to rise over a step's
+/// edge: [`creature::anim::feet`]), mostly on the stairs, for a tick or two; the knee of a leg
+/// goes below its foot at some tick for 98 (126 before knees turned out in the stance too:
+/// mostly a front leg's backward knee with its foot far up the ramp); a planted foot hovers
+/// more than 2% over the ground for 26 (28 before; out of reach); 6 (eight-legged and long
+/// bodies) do not reach the top in a minute. The body pitches with the slope under its feet
+/// but does not roll.
 #[test]
 fn walkers_climb_a_ramp_and_stairs() {
     let mut climbed = 0;
@@ -214,4 +216,71 @@ fn walkers_climb_a_ramp_and_stairs() {
     }
     assert!(climbed > 20);
     println!("deepest foot below the ground: {worst} body lengths");
+}
+
+/// What a walker does on the course, climbing it straight at its cruising speed: whether it
+/// reached the top within a minute, and at any tick whether a foot was more than 2% of the body
+/// length inside the ground, a knee below its foot, or a planted foot more than 2% over the
+/// ground.
+#[derive(Clone, Copy, Debug, Default)]
+struct CourseRun {
+    top: bool,
+    inside: bool,
+    knee: bool,
+    hover: bool,
+}
+
+fn climb(c: &creature::Creature) -> CourseRun {
+    let course = Course::for_creature(c);
+    let mut a = Animator::new(c, &course);
+    let mut pose = Pose::rest(c);
+    let end = course.stairs_start + course.tread * course.steps as f32;
+    let mut run = CourseRun::default();
+    let bl = c.body_length;
+    let mut ticks = 0;
+    while a.position.z < end && ticks < 60 * 60 {
+        a.tick(c, &course, Control { forward: c.speed, turn: 0.0 }, &mut pose);
+        ticks += 1;
+        assert!(pose.world.iter().all(|m| m.is_finite()), "NaN");
+        for (i, l) in c.limbs.iter().enumerate().filter(|(_, l)| l.kind == LimbKind::Leg) {
+            let tip = glam::Vec3::from(pose.world[l.joints[2]].translation);
+            let knee = glam::Vec3::from(pose.world[l.joints[1]].translation);
+            let g = course.height(tip.z) + l.tip.y;
+            run.inside |= g - tip.y > 0.02 * bl;
+            run.knee |= knee.y < tip.y;
+            run.hover |= a.foot_stepping(c, i) == Some(false) && tip.y - g > 0.02 * bl;
+        }
+    }
+    run.top = a.position.z >= end;
+    run
+}
+
+/// The course's figures over 300 walkers (seeds 0–299): how many fail each measure.
+///     cargo test --release -p creature --test motion course_figures -- --ignored --nocapture
+#[test]
+#[ignore = "a measure (about a minute): prints the course's figures over 300 walkers"]
+fn course_figures() {
+    let (mut n, mut stuck, mut inside, mut knee, mut hover) = (0, Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for seed in 0..300 {
+        let c = creature::build(&Genome::sample(Kind::Walking, seed));
+        if !c.limbs.iter().any(|l| l.kind == LimbKind::Leg) {
+            continue;
+        }
+        n += 1;
+        let r = climb(&c);
+        for (bad, list) in [(!r.top, &mut stuck), (r.inside, &mut inside), (r.knee, &mut knee), (r.hover, &mut hover)] {
+            if bad {
+                list.push(seed);
+            }
+        }
+    }
+    println!("{n} walkers with legs on the course");
+    for (name, list) in [
+        ("not at the top", &stuck),
+        ("a foot inside", &inside),
+        ("a knee below its foot", &knee),
+        ("a planted foot hovering", &hover),
+    ] {
+        println!("{name}: {} {:?}", list.len(), &list[..list.len().min(30)]);
+    }
 }

@@ -97,6 +97,29 @@ pub fn knee_above(root: Vec3, knee: Vec3, tip: Vec3, floor: f32, turns: (f32, f3
     (centre + (e1 * c + e2 * s) * r, theta)
 }
 
+/// Turns a solved chain's knee by `theta` radians about the root-to-tip axis (the sign as
+/// [`knee_above`]'s turn), bone lengths and the tip staying as they are; a chain too straight
+/// or too short to turn is returned as it is.
+#[must_use]
+pub fn turn_knee(root: Vec3, knee: Vec3, tip: Vec3, theta: f32) -> Vec3 {
+    let axis = tip - root;
+    let len2 = axis.length_squared();
+    if theta == 0.0 || len2 < 1e-12 {
+        return knee;
+    }
+    let dir = axis / len2.sqrt();
+    let centre = root + dir * (knee - root).dot(dir);
+    let off = knee - centre;
+    let r = off.length();
+    if r < 1e-9 {
+        return knee;
+    }
+    let e1 = off / r;
+    let e2 = dir.cross(e1);
+    let (s, c) = theta.sin_cos();
+    centre + (e1 * c + e2 * s) * r
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,6 +155,24 @@ mod tests {
             assert!(k.distance(last) < 0.03, "at {d}: the knee jumped {}", k.distance(last));
             last = k;
         }
+    }
+
+    #[test]
+    fn turn_knee_turns_as_knee_above_does_and_keeps_the_chain() {
+        let root = Vec3::new(0.0, 0.6, 0.0);
+        let (k, tip) = solve(root, Vec3::new(0.05, 0.45, -0.5), 0.4, 0.4, Vec3::Z);
+        let (turned, theta) = knee_above(root, k, tip, tip.y, (-std::f32::consts::PI, std::f32::consts::PI), 0.0);
+        assert!(theta != 0.0);
+        // The same turn from the knee's plane puts it where knee_above did.
+        assert!(turn_knee(root, k, tip, theta).distance(turned) < 1e-5);
+        for a in [-1.0f32, -0.3, 0.2, 0.8] {
+            let p = turn_knee(root, k, tip, a);
+            assert!((p.distance(root) - 0.4).abs() < 1e-5 && (p.distance(tip) - 0.4).abs() < 1e-5, "lengths kept");
+            // And back again.
+            let back = turn_knee(root, p, tip, -a);
+            assert!(back.distance(k) < 1e-5, "{a}: {back} vs {k}");
+        }
+        assert_eq!(turn_knee(root, k, tip, 0.0), k);
     }
 
     #[test]

@@ -15,10 +15,11 @@ use super::rig::{LegRig, STAND_FOOT};
 use crate::creature::LimbKind;
 use crate::ground::Ground;
 
-/// The most a swinging leg's knee turns out to the side to keep above its foot, radians (45°).
+/// The most a leg's knee turns out to the side to keep above its foot, radians (45°).
 pub const KNEE_TURN: f32 = std::f32::consts::FRAC_PI_4;
-/// The most that turn changes in a tick, radians (14°).
-pub const KNEE_TICK: f32 = 0.25;
+/// The most that turn changes in a tick, radians (23°): enough for a knee that drops fast at
+/// speed over rough ground to turn clear in the tick it would go under its foot.
+pub const KNEE_TICK: f32 = 0.4;
 
 /// The ground's height under `(x, z)`, or `fallback` where it has none: a miss, or a height
 /// that is not finite (also from a [`Ground::height_or`] of the ground's own).
@@ -210,22 +211,32 @@ pub(crate) fn solve<G: Ground + ?Sized>(
         let mut tip = tip;
         if leg.kind == LimbKind::Leg {
             (knee, tip) = knee_over_foot(hip, target, knee, tip, pole, leg, ground, inp.body_y);
-            let f = feet[leg.foot];
-            *knee_turn = if f.stepping {
-                // Where holding the foot lower is not enough (the foot held on the ground), a
-                // swinging leg's knee turns out to the side (at most 45°, at most 14° more a
-                // tick, the same way while it must) rather than under its foot; fading out
-                // over the last quarter of the swing, so the knee is back in its plane when
-                // the foot lands.
-                let most = KNEE_TURN * (4.0 * (1.0 - f.progress)).min(1.0);
-                let prefer = *knee_turn;
-                let turns = ((prefer - KNEE_TICK).clamp(-most, most), (prefer + KNEE_TICK).clamp(-most, most));
-                let floor = tip.y + 0.01 * (leg.l1 + leg.l2);
-                let (turned, turn) = ik::knee_above(hip, knee, tip, floor, turns, prefer);
+            // Where holding the foot lower is not enough (the foot held on the ground), the knee
+            // turns out to the side about the hip–foot line (at most 45°, at most 23° more a
+            // tick, the same way while it must) rather than under its foot: a swinging foot far
+            // ahead of a backward knee, a planted one far up a slope. The turn carries on from
+            // the swing into the stance, where the foot stays put, and goes back into the
+            // knee's plane at most 23° a tick once the knee is clear without it, so a foot that
+            // lands ahead of a backward knee at speed lands with its knee still out.
+            let prefer = *knee_turn;
+            let floor = tip.y + 0.01 * (leg.l1 + leg.l2);
+            let turns =
+                ((prefer - KNEE_TICK).clamp(-KNEE_TURN, KNEE_TURN), (prefer + KNEE_TICK).clamp(-KNEE_TURN, KNEE_TURN));
+            let (turned, turn) = ik::knee_above(hip, knee, tip, floor, turns, prefer);
+            *knee_turn = if turn == 0.0 && prefer != 0.0 {
+                // Clear in its plane: back towards it, as far as the knee stays clear.
+                let back = prefer - prefer.signum() * prefer.abs().min(KNEE_TICK);
+                let eased = ik::turn_knee(hip, knee, tip, back);
+                if eased.y >= floor || back == 0.0 {
+                    knee = eased;
+                    back
+                } else {
+                    knee = ik::turn_knee(hip, knee, tip, prefer);
+                    prefer
+                }
+            } else {
                 knee = turned;
                 turn
-            } else {
-                0.0
             };
         }
         let now = aim(pose, joints, leg, hip, knee, tip, inp.rot, *last);
