@@ -42,7 +42,7 @@ fn uniform(seed: u64) -> Genome {
 /// Over 100 such walkers on flat and rough ground: no NaN, no slide beyond 2% (straight,
 /// turning, gait change), no joint turning more than 30° a tick, feet on the ground and in
 /// reach, the body above the ground, every one. Printed, not asserted (open in issue 10):
-/// footfall (198 of 200 runs) and knee above foot (181 of 200), which extreme legs (reach
+/// footfall (198 of 200 runs) and knee above foot (188 of 200; 181 before knees turned out in the stance too), which extreme legs (reach
 /// 0.95, short upper bones) still fail for some.
 #[test]
 fn motion_audit_over_uniformly_drawn_genomes() {
