@@ -222,7 +222,7 @@ impl Animator {
             body: Body { y: height(ground, 0.0, 0.0, 0.0), ..Body::default() },
             roll: 0.0,
             store: Store {
-                joints: vec![Joint::new(); rig.joints.len()],
+                joints: rig.joints.iter().map(Joint::new).collect(),
                 legs: rig.legs.iter().map(Leg::new).collect(),
                 feet: rig
                     .legs

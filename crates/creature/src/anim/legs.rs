@@ -376,7 +376,7 @@ mod tests {
 
     /// A creature's joints after the forward pass at rest, its limbs and planted feet.
     fn at_rest(c: &Creature) -> (Vec<Joint>, Pose, Vec<Leg>, Vec<Foot>) {
-        let mut joints = vec![Joint::new(); c.skeleton.len()];
+        let mut joints: Vec<Joint> = c.motion.rig.joints.iter().map(Joint::new).collect();
         let mut pose = Pose::rest(c);
         let m = Motions::still(c.skeleton.rest[0]);
         pass::forward(&c.motion.rig.joints, &mut joints, &m, &mut pose.as_mut());

@@ -21,11 +21,19 @@ pub(crate) struct Joint {
     /// Damped joints: the lagging world rotation, and how it follows for the current step.
     pub damp: Quat,
     pub follow: damped::Follow,
+    /// Whether any of the tick's motions can move it ([`JointMoves::any`] of its rig, read
+    /// once here, in what would be padding).
+    moved: bool,
 }
 
 impl Joint {
-    pub fn new() -> Joint {
-        Joint { rot: Quat::IDENTITY, damp: Quat::IDENTITY, follow: damped::Follow::with_factor(0.0, 0.0) }
+    pub fn new(r: &JointRig) -> Joint {
+        Joint {
+            rot: Quat::IDENTITY,
+            damp: Quat::IDENTITY,
+            follow: damped::Follow::with_factor(0.0, 0.0),
+            moved: r.moves.any(),
+        }
     }
 }
 
@@ -106,7 +114,7 @@ pub(crate) fn forward(rigs: &[JointRig], joints: &mut [Joint], m: &Motions, pose
         let (parent, mode) = (j.parent, j.mode);
         let mut local = if i == 0 {
             m.root
-        } else if j.moves.any() || i == spine {
+        } else if joints[i].moved || i == spine {
             moved_local(j.rest, i, &j.moves, m, wings.as_ref())
         } else {
             j.rest
@@ -232,7 +240,7 @@ mod tests {
         for kind in [Kind::Walking, Kind::Flying, Kind::Swimming] {
             for seed in 0..10 {
                 let c = build(&Genome::sample(kind, seed));
-                let mut joints = vec![Joint::new(); c.skeleton.len()];
+                let mut joints: Vec<Joint> = c.motion.rig.joints.iter().map(Joint::new).collect();
                 let mut pose = Pose::rest(&c);
                 let rest = c.skeleton.rest_model();
                 let m = Motions::still(c.skeleton.rest[0]);
@@ -263,7 +271,7 @@ mod tests {
     #[test]
     fn bend_moves_only_bending_joints() {
         let c = build(&Genome::sample(Kind::Walking, 3));
-        let mut joints = vec![Joint::new(); c.skeleton.len()];
+        let mut joints: Vec<Joint> = c.motion.rig.joints.iter().map(Joint::new).collect();
         let (mut a, mut b) = (Pose::rest(&c), Pose::rest(&c));
         let mut m = Motions::still(c.skeleton.rest[0]);
         forward(&c.motion.rig.joints, &mut joints, &m, &mut a.as_mut());
