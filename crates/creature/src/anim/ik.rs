@@ -62,20 +62,9 @@ pub fn knee_above(root: Vec3, knee: Vec3, tip: Vec3, floor: f32, turns: (f32, f3
     if knee.y >= floor {
         return (knee, 0.0);
     }
-    let axis = tip - root;
-    let len2 = axis.length_squared();
-    if len2 < 1e-12 {
+    let Some((centre, e1, e2, r)) = knee_circle(root, knee, tip) else {
         return (knee, 0.0);
-    }
-    let dir = axis / len2.sqrt();
-    let centre = root + dir * (knee - root).dot(dir);
-    let off = knee - centre;
-    let r = off.length();
-    if r < 1e-9 {
-        return (knee, 0.0);
-    }
-    let e1 = off / r;
-    let e2 = dir.cross(e1);
+    };
     // The knee's height on its circle: centre.y + r·(cos θ·e1.y + sin θ·e2.y)
     // = centre.y + r·amp·cos(θ − phi).
     let amp = (e1.y * e1.y + e2.y * e2.y).sqrt();
@@ -102,22 +91,34 @@ pub fn knee_above(root: Vec3, knee: Vec3, tip: Vec3, floor: f32, turns: (f32, f3
 /// or too short to turn is returned as it is.
 #[must_use]
 pub fn turn_knee(root: Vec3, knee: Vec3, tip: Vec3, theta: f32) -> Vec3 {
+    if theta == 0.0 {
+        return knee;
+    }
+    let Some((centre, e1, e2, r)) = knee_circle(root, knee, tip) else {
+        return knee;
+    };
+    let (s, c) = theta.sin_cos();
+    centre + (e1 * c + e2 * s) * r
+}
+
+/// The circle a chain's knee can turn on about the root-to-tip axis, bone lengths kept: its
+/// centre, the unit vector from it to the knee, the unit vector a quarter turn on, and its
+/// radius; `None` for a chain too short or too straight to turn.
+fn knee_circle(root: Vec3, knee: Vec3, tip: Vec3) -> Option<(Vec3, Vec3, Vec3, f32)> {
     let axis = tip - root;
     let len2 = axis.length_squared();
-    if theta == 0.0 || len2 < 1e-12 {
-        return knee;
+    if len2 < 1e-12 {
+        return None;
     }
     let dir = axis / len2.sqrt();
     let centre = root + dir * (knee - root).dot(dir);
     let off = knee - centre;
     let r = off.length();
     if r < 1e-9 {
-        return knee;
+        return None;
     }
     let e1 = off / r;
-    let e2 = dir.cross(e1);
-    let (s, c) = theta.sin_cos();
-    centre + (e1 * c + e2 * s) * r
+    Some((centre, e1, dir.cross(e1), r))
 }
 
 #[cfg(test)]
