@@ -7,8 +7,8 @@
 //! one tick helps the next; `thousand_walkers_frame` sweeps 40 MB of other memory (untimed)
 //! before each tick, as the rest of a game frame would, so every tick starts from cold caches.
 //! `core` ticks creatures and animators made in a loop, as a game without Bevy would make them;
-//! `core_gathered` the same state copied in one go afterwards, as the plugin does with newly
-//! spawned creatures (each creature's buffers next to the last one's).
+//! `core_batch` the same creatures in the core's `AnimatorBatch`, as the plugin keeps them
+//! (`tick_serial`, or its runs on the compute threads).
 //! `plugin` stands on the default `CreatureGround` (flat, ticked through code specialised for
 //! it); `plugin_custom_ground` on a ground of the game's own type, asked through `dyn Ground`.
 //! Both run with `CreatureInterpolation` off, so that each tick writes the joints as before;
@@ -27,7 +27,7 @@ use std::time::{Duration, Instant};
 use bevy::ecs::schedule::SingleThreadedExecutor;
 use bevy::prelude::*;
 use bevy::tasks::{ComputeTaskPool, ParallelSliceMut, TaskPool, TaskPoolBuilder};
-use bevy_creature::creature::{self, Animator, Control, Creature, Flat, Genome, Kind, Pose};
+use bevy_creature::creature::{self, Animator, AnimatorBatch, Control, Creature, Flat, Genome, Kind, Pose};
 use bevy_creature::prelude::*;
 use criterion::{BenchmarkGroup, Criterion, criterion_main, measurement::WallTime};
 
@@ -125,6 +125,21 @@ fn tick_on(pool: &TaskPool, threads: usize, mut set: &mut [Live]) {
 }
 
 /// Runs `tick` as the benchmark: back to back, or (`sweep`) after evicting the caches.
+fn batch_on(pool: &TaskPool, threads: usize, batch: &mut AnimatorBatch) {
+    let ground = Flat::default();
+    if threads == 1 {
+        batch.tick_serial(&ground);
+    } else {
+        let runs = batch.runs();
+        pool.scope(|s| {
+            for run in runs {
+                s.spawn(async move { run.tick(&ground) });
+            }
+        });
+    }
+    black_box(batch.len());
+}
+
 fn measure(group: &mut BenchmarkGroup<WallTime>, name: &str, sweep: Option<&mut Vec<u64>>, mut tick: impl FnMut()) {
     match sweep {
         None => {
@@ -161,12 +176,16 @@ fn thousand_walkers(cr: &mut Criterion) {
     let built: Vec<Arc<Creature>> =
         (0..COUNT).map(|s| Arc::new(creature::build(&Genome::sample(Kind::Walking, s)))).collect();
     let mut core: Vec<Live> = built.into_iter().enumerate().map(|(i, c)| live(c, i as u64)).collect();
-    // The same state copied in one go after it was made, as the plugin does with the state
-    // of newly spawned creatures (so each creature's buffers lie next to the last one's).
-    let mut gathered: Vec<Live> = core
-        .iter()
-        .map(|l| Live { c: l.c.clone(), a: l.a.clone(), pose: l.pose.clone(), control: l.control })
-        .collect();
+    // The same creatures in the core's batch, as the plugin keeps them.
+    let mut batch = AnimatorBatch::new();
+    for (i, l) in core.iter().enumerate() {
+        let id = batch.add(l.c.clone(), &Flat::default(), place(i as u64), 0.0);
+        batch.set_control(id, l.control);
+        batch.set_step(id, step().as_secs_f32());
+    }
+    for _ in 0..WARM {
+        batch.tick_serial(&Flat::default());
+    }
     let mut plugin = app(false, false);
     let mut custom = app(true, false);
     let mut interpolated = app(false, true);
@@ -181,7 +200,7 @@ fn thousand_walkers(cr: &mut Criterion) {
             group.sample_size(60).measurement_time(Duration::from_secs(10));
         }
         measure(&mut group, "core", frame.then_some(&mut buf), || tick_on(pool, threads, &mut core));
-        measure(&mut group, "core_gathered", frame.then_some(&mut buf), || tick_on(pool, threads, &mut gathered));
+        measure(&mut group, "core_batch", frame.then_some(&mut buf), || batch_on(pool, threads, &mut batch));
         measure(&mut group, "plugin", frame.then_some(&mut buf), || plugin.world_mut().run_schedule(FixedUpdate));
         measure(&mut group, "plugin_custom_ground", frame.then_some(&mut buf), || {
             custom.world_mut().run_schedule(FixedUpdate)

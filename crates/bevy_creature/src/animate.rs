@@ -1,15 +1,20 @@
-//! Driving: the core's [`Animator`] ticks in `FixedUpdate`; its pose is written to the joint
-//! entities' `Transform`s, each frame between the last two ticks ([`CreatureInterpolation`]),
+//! Driving: the core's [`AnimatorBatch`] ticks every creature in `FixedUpdate`; the poses are
+//! written to the joint entities' `Transform`s, each frame between the last two ticks ([`CreatureInterpolation`]),
 //! before transform propagation.
 
 use std::sync::Arc;
 
+use bevy::ecs::lifecycle::HookContext;
 use bevy::ecs::prelude::*;
 use bevy::ecs::system::SystemParam;
-use bevy::math::{Quat, Vec3};
+use bevy::ecs::world::DeferredWorld;
+use bevy::math::{Affine3A, Quat, Vec3};
+use bevy::tasks::ComputeTaskPool;
 use bevy::time::{Fixed, Time};
 use bevy::transform::components::Transform;
-use creature::{Animator, Control, Creature, Ground, Pose};
+use creature::anim::Instance;
+use creature::anim::feet::Foot;
+use creature::{Animator, AnimatorBatch, Control, Creature, Ground};
 
 use crate::ground::CreatureGround;
 use crate::spawn::CreatureJoint;
@@ -74,18 +79,138 @@ impl Default for CreatureInterpolation {
     }
 }
 
-/// The runtime state of one creature: the core [`Animator`] and the [`Pose`] it writes.
-#[derive(Component, Clone, Debug)]
+/// Every creature's animator state, side by side: the core's [`AnimatorBatch`], a resource
+/// (the plugin adds it). Each creature entity's [`CreatureAnimator`] names its place in it.
+///
+/// The batch keeps the state of creatures of one skeleton layout in a few contiguous arrays,
+/// so a tick of many creatures streams through memory, and it ticks them in runs of
+/// [`creature::anim::batch::CHUNK`] on Bevy's compute task pool. The poses are the bits a
+/// single [`Animator`] gives (tested in the core).
+///
+/// Read a creature's state through it:
+///
+/// ```
+/// # use bevy::prelude::*;
+/// # use bevy_creature::prelude::*;
+/// fn report(batch: Res<CreatureBatch>, creatures: Query<&CreatureAnimator>) {
+///     for anim in &creatures {
+///         let animator = batch.animator(anim); // position, heading, ticks, gait
+///         let head = batch.pose(anim).world.last(); // world transforms, one per joint
+///         let planted = batch.feet(anim).iter().filter(|f| !f.stepping).count();
+///         info!("at {} with {planted} feet down", animator.position);
+///     }
+/// }
+/// ```
+///
+/// A creature enters the batch when its [`CreatureAnimator`] is inserted and leaves it when
+/// that is removed or replaced (the entity despawned, the genome removed or changed).
+#[derive(Resource, Debug, Default)]
+pub struct CreatureBatch {
+    batch: AnimatorBatch,
+}
+
+/// A creature's pose of the last tick, borrowed from the [`CreatureBatch`]: one transform per
+/// joint, indexed as [`Creature::skeleton`].
+#[derive(Clone, Copy, Debug)]
+pub struct CreaturePose<'a> {
+    /// Parent-relative transforms (the `root` joint's is the root motion: world position and
+    /// heading, raised by the body's height).
+    pub local: &'a [creature::Transform],
+    /// World transforms (in Bevy's world space).
+    pub world: &'a [Affine3A],
+}
+
+impl CreatureBatch {
+    /// The core batch, for reading (creatures by their [`CreatureAnimator::instance`]).
+    #[must_use]
+    pub fn batch(&self) -> &AnimatorBatch {
+        &self.batch
+    }
+
+    /// Creatures in the batch.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.batch.len()
+    }
+
+    /// Whether the batch has no creatures.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.batch.is_empty()
+    }
+
+    /// Whether `anim`'s creature is in this batch (it is, for a creature entity of the world
+    /// this resource belongs to).
+    #[must_use]
+    pub fn contains(&self, anim: &CreatureAnimator) -> bool {
+        anim.instance.is_some_and(|id| self.batch.contains(id))
+    }
+
+    fn id(&self, anim: &CreatureAnimator) -> Instance {
+        match anim.instance {
+            Some(id) if self.batch.contains(id) => id,
+            _ => panic!("this CreatureAnimator is not in this CreatureBatch (not inserted yet, or of another world)"),
+        }
+    }
+
+    /// The core animator of `anim`'s creature: position, heading, ticks, gait. Its arrays live
+    /// in the batch: read the feet with [`CreatureBatch::feet`].
+    ///
+    /// # Panics
+    /// If the creature is not in this batch (see [`CreatureBatch::contains`]); so for the
+    /// other accessors.
+    #[must_use]
+    pub fn animator(&self, anim: &CreatureAnimator) -> &Animator {
+        self.batch.animator(self.id(anim))
+    }
+
+    /// The pose of `anim`'s creature as of the last tick (world transforms in Bevy's world
+    /// space). With [`CreatureInterpolation`] on, the joints' `Transform`s are drawn between
+    /// this pose and the one before.
+    #[must_use]
+    pub fn pose(&self, anim: &CreatureAnimator) -> CreaturePose<'_> {
+        let id = self.id(anim);
+        CreaturePose { local: self.batch.local(id), world: self.batch.world(id) }
+    }
+
+    /// The walking feet of `anim`'s creature, as [`Animator::feet`].
+    #[must_use]
+    pub fn feet(&self, anim: &CreatureAnimator) -> &[Foot] {
+        self.batch.feet(self.id(anim))
+    }
+
+    /// Moves `anim`'s creature to `position` (its `y` is ignored) facing `yaw` (radians about
+    /// `+y`, 0 facing `+z`), at rest with its feet planted on `ground`. The entity's
+    /// `Transform` follows on the next tick; setting that `Transform` yourself does not move
+    /// the creature.
+    ///
+    /// The jump is not interpolated: from that tick on the creature is drawn at its new place.
+    pub fn teleport<G: Ground + ?Sized>(&mut self, anim: &mut CreatureAnimator, ground: &G, position: Vec3, yaw: f32) {
+        let id = self.id(anim);
+        self.batch.teleport(id, ground, position, yaw);
+        anim.jumped = true;
+    }
+}
+
+/// A creature entity's place in the [`CreatureBatch`], and what the plugin keeps beside it:
+/// the root motion and, for interpolation, the pose before the last tick.
+///
+/// It is made by spawning (a [`CreatureGenome`](crate::CreatureGenome)); inserting it puts
+/// its animator into the batch, removing or replacing it takes it out.
+#[derive(Component, Debug)]
+#[component(on_insert = enter_batch, on_discard = leave_batch)]
 pub struct CreatureAnimator {
     creature: Arc<Creature>,
-    animator: Animator,
-    pose: Pose,
+    /// Where the creature is in the batch, once inserted.
+    instance: Option<Instance>,
+    /// The animator, until the component is inserted and it moves into the batch.
+    pending: Option<Box<Animator>>,
     /// The `root` joint relative to the creature entity (whose transform is the root motion).
     root_local: creature::Transform,
     /// The creature entity's transform (root motion) as of the last tick.
     entity: Transform,
-    /// What the joints (as [`CreatureAnimator::joint_local`] gives them) and the entity were
-    /// before the last tick, for interpolation; valid where `prev_ok`.
+    /// What the joints (as their entities take them) and the entity were before the last
+    /// tick, for interpolation; valid where `prev_ok`.
     prev: Vec<creature::Transform>,
     prev_entity: Transform,
     prev_ok: bool,
@@ -93,23 +218,43 @@ pub struct CreatureAnimator {
     jumped: bool,
     /// Centre of mass at rest in the `root` joint's frame.
     com: Vec3,
-    /// Whether this state was made by [`CreatureTicks::gather_new`] (next to other creatures').
-    gathered: bool,
+}
+
+/// Hook: a [`CreatureAnimator`] inserted moves its animator into the [`CreatureBatch`].
+fn enter_batch(mut world: DeferredWorld, ctx: HookContext) {
+    let Some(mut anim) = world.get_mut::<CreatureAnimator>(ctx.entity) else { return };
+    let Some(animator) = anim.pending.take() else { return };
+    let creature = anim.creature.clone();
+    let Some(mut batch) = world.get_resource_mut::<CreatureBatch>() else {
+        panic!("no CreatureBatch resource: add CreaturePlugin (or init_resource::<CreatureBatch>()) first");
+    };
+    let id = batch.batch.add_animator(creature, *animator);
+    if let Some(mut anim) = world.get_mut::<CreatureAnimator>(ctx.entity) {
+        anim.instance = Some(id);
+    }
+}
+
+/// Hook: a [`CreatureAnimator`] removed or replaced takes its creature out of the batch.
+fn leave_batch(mut world: DeferredWorld, ctx: HookContext) {
+    let Some(id) = world.get::<CreatureAnimator>(ctx.entity).and_then(|a| a.instance) else { return };
+    if let Some(mut batch) = world.get_resource_mut::<CreatureBatch>() {
+        batch.batch.remove(id);
+    }
 }
 
 impl CreatureAnimator {
-    /// State for `creature`, with `animator` placed where it starts and `pose` made for it.
-    #[must_use]
-    pub fn new(creature: Arc<Creature>, animator: Animator, pose: Pose) -> CreatureAnimator {
+    /// State for `creature`, whose `animator` is placed where it starts (at rest, feet
+    /// planted): it joins the batch when inserted.
+    pub(crate) fn new(creature: Arc<Creature>, animator: Animator) -> CreatureAnimator {
         let root_rest = creature.skeleton.rest_model()[0];
         let com = root_rest.inverse().transform_point3(creature::quality::centre_of_mass(&creature));
-        let root_local = pose.local[0];
+        let prev = creature.skeleton.rest.clone();
+        let root_local = prev[0];
         let entity = entity_transform(&animator);
-        let prev = pose.local.clone();
         CreatureAnimator {
             creature,
-            animator,
-            pose,
+            instance: None,
+            pending: Some(Box::new(animator)),
             root_local,
             entity,
             prev,
@@ -117,7 +262,6 @@ impl CreatureAnimator {
             prev_ok: false,
             jumped: false,
             com,
-            gathered: false,
         }
     }
 
@@ -127,16 +271,11 @@ impl CreatureAnimator {
         &self.creature
     }
 
-    /// The core animator: position, heading, ticks, foot states.
+    /// The creature's handle in the [`CreatureBatch`]'s [`AnimatorBatch`] (`None` only before
+    /// the component is inserted).
     #[must_use]
-    pub fn animator(&self) -> &Animator {
-        &self.animator
-    }
-
-    /// The pose of the last tick (world transforms are in Bevy's world space).
-    #[must_use]
-    pub fn pose(&self) -> &Pose {
-        &self.pose
+    pub fn instance(&self) -> Option<Instance> {
+        self.instance
     }
 
     /// The `root` joint relative to the creature entity, as written to the `root` entity.
@@ -145,8 +284,8 @@ impl CreatureAnimator {
         self.root_local
     }
 
-    /// The centre of mass of the body at rest, in the `root` joint's frame: `pose().world[0]`
-    /// takes it to world space.
+    /// The centre of mass of the body at rest, in the `root` joint's frame: the pose's
+    /// `world[0]` takes it to world space.
     #[must_use]
     pub fn centre_of_mass(&self) -> Vec3 {
         self.com
@@ -160,23 +299,11 @@ impl CreatureAnimator {
         self.entity
     }
 
-    /// Moves the creature to `position` (its `y` is ignored) facing `yaw` (radians about
-    /// `+y`, 0 facing `+z`), at rest with its feet planted on `ground`. The entity's
-    /// `Transform` follows on the next tick; setting that `Transform` yourself does not move
-    /// the creature.
-    ///
-    /// The jump is not interpolated: from that tick on the creature is drawn at its new place.
-    pub fn teleport<G: Ground + ?Sized>(&mut self, ground: &G, position: Vec3, yaw: f32) {
-        self.animator.position = position.with_y(0.0);
-        self.animator.yaw = yaw;
-        self.animator.reset(&self.creature, ground);
-        self.jumped = true;
-    }
-
     /// The local transform of joint `i` as its entity takes it (the `root` joint relative to
-    /// the creature entity, the others relative to their parent joint).
-    fn joint_local(&self, i: usize) -> creature::Transform {
-        if i == 0 { self.root_local } else { self.pose.local[i] }
+    /// the creature entity, the others relative to their parent joint), from the pose's
+    /// `local`.
+    fn joint_local(&self, local: &[creature::Transform], i: usize) -> creature::Transform {
+        if i == 0 { self.root_local } else { local[i] }
     }
 
     /// The entity's and the joints' transforms `alpha` of the way from before the last tick to
@@ -185,8 +312,8 @@ impl CreatureAnimator {
         if self.prev_ok { lerp(self.prev_entity, self.entity, alpha) } else { self.entity }
     }
 
-    fn drawn_joint(&self, i: usize, alpha: f32) -> creature::Transform {
-        let now = self.joint_local(i);
+    fn drawn_joint(&self, local: &[creature::Transform], i: usize, alpha: f32) -> creature::Transform {
+        let now = self.joint_local(local, i);
         if self.prev_ok {
             let was = self.prev[i];
             creature::Transform {
@@ -198,29 +325,28 @@ impl CreatureAnimator {
         }
     }
 
-    /// One fixed step of `step` seconds: ticks the animator and computes the entity's root
-    /// motion; with `record`, first keeps the current state for interpolation.
-    pub(crate) fn tick<G: Ground + ?Sized>(&mut self, ground: &G, control: Control, step: f32, record: bool) {
-        if step.is_nan() || step <= 0.0 {
-            return;
-        }
+    /// Before a tick: keeps the current state for interpolation where `record` (and the
+    /// creature did not jump).
+    fn before_tick(&mut self, local: &[creature::Transform], record: bool) {
         let record = record && !self.jumped;
         self.jumped = false;
         if record {
-            self.prev.copy_from_slice(&self.pose.local);
+            self.prev.copy_from_slice(local);
             self.prev[0] = self.root_local;
             self.prev_entity = self.entity;
         }
         self.prev_ok = record;
-        self.animator.step = step;
-        self.animator.tick(&self.creature, ground, control, &mut self.pose);
+    }
+
+    /// After a tick: the entity's root motion from the new pose and ground height.
+    fn after_tick(&mut self, local: &[creature::Transform], ground_height: f32) {
         // The root joint's pose is the root motion (position, heading) raised by the body's
         // height and bob: the entity takes the first, the `root` joint keeps the rest.
-        let l0 = self.pose.local[0];
-        let at = l0.translation.with_y(self.animator.ground_height());
+        let l0 = local[0];
+        let at = l0.translation.with_y(ground_height);
         self.root_local = creature::Transform {
             translation: l0.rotation.inverse() * (l0.translation - at),
-            rotation: bevy::math::Quat::IDENTITY,
+            rotation: Quat::IDENTITY,
         };
         self.entity.translation = at;
         self.entity.rotation = l0.rotation;
@@ -255,11 +381,13 @@ pub enum CreatureSystems {
     Interpolate,
 }
 
-/// What [`tick_creatures`] reads and writes: the creatures (animator, control, root-motion
-/// `Transform`), their joint entities' `Transform`s, and [`CreatureInterpolation`].
+/// What [`tick_creatures`] reads and writes: the [`CreatureBatch`], the creatures (animator,
+/// control, root-motion `Transform`), their joint entities' `Transform`s, and
+/// [`CreatureInterpolation`].
 #[derive(SystemParam)]
 pub struct CreatureTicks<'w, 's> {
     interpolation: Option<Res<'w, CreatureInterpolation>>,
+    batch: ResMut<'w, CreatureBatch>,
     creatures: Query<
         'w,
         's,
@@ -297,23 +425,50 @@ pub struct CreatureTicks<'w, 's> {
 /// App::new().add_systems(FixedUpdate, tick_on_physics.in_set(CreatureSystems::Tick));
 /// ```
 ///
-/// Creatures tick in parallel (where Bevy's compute task pool has threads). With
-/// [`CreatureInterpolation`] on, that is all (each frame draws them); with it off, their
-/// joints are then written in a second parallel pass over the joint entities: a tick cannot
-/// reach other entities' components from a parallel task, and the joints of a creature sit
-/// together in their table, so the pass looks a creature up once a run of its joints, not
-/// once a joint.
+/// The [`CreatureBatch`] ticks in runs of creatures of one layout, in parallel on Bevy's
+/// compute task pool (where it has threads); the poses are the same bits whatever the
+/// threads. The entities' root motion is then computed in a parallel pass over the creature
+/// entities. With [`CreatureInterpolation`] on, that is all (each frame draws them); with it
+/// off, their joints are then written in a parallel pass over the joint entities: the joints
+/// of a creature sit together in their table, so the pass looks a creature up once a run of
+/// its joints, not once a joint.
+///
+/// A `step` that is not a positive number ticks nothing; the controls are taken all the same.
 pub fn tick_creatures<G: Ground + Sync + ?Sized>(ground: &G, step: f32, ticks: &mut CreatureTicks) {
-    ticks.gather_new();
     let interpolate = ticks.interpolation.as_ref().is_some_and(|i| i.enabled);
-    ticks.creatures.par_iter_mut().for_each(|(mut anim, control, mut transform)| {
+    let ticking = step > 0.0;
+    // What each creature is asked to do, into the batch.
+    let batch = &mut ticks.batch.batch;
+    for (anim, control, _) in &ticks.creatures {
+        let Some(id) = anim.instance.filter(|&id| batch.contains(id)) else { continue };
+        batch.set_control(id, (*control).into());
         if control.land {
-            anim.animator.land();
+            batch.land(id);
         } else {
-            anim.animator.take_off();
+            batch.take_off(id);
         }
-        anim.animator.look_at(control.look_at);
-        anim.tick(ground, (*control).into(), step, interpolate);
+        batch.look_at(id, control.look_at);
+        if ticking {
+            batch.set_step(id, step);
+        }
+    }
+    if ticking {
+        {
+            let batch = &ticks.batch.batch;
+            ticks.creatures.par_iter_mut().for_each(|(mut anim, ..)| {
+                if let Some(id) = anim.instance.filter(|&id| batch.contains(id)) {
+                    anim.before_tick(batch.local(id), interpolate);
+                }
+            });
+        }
+        tick_batch(&mut ticks.batch.batch, ground);
+    }
+    let batch = &ticks.batch.batch;
+    ticks.creatures.par_iter_mut().for_each(|(mut anim, _, mut transform)| {
+        let Some(id) = anim.instance.filter(|&id| batch.contains(id)) else { return };
+        if ticking {
+            anim.after_tick(batch.local(id), batch.animator(id).ground_height());
+        }
         if !interpolate
             && (transform.translation != anim.entity.translation || transform.rotation != anim.entity.rotation)
         {
@@ -325,61 +480,63 @@ pub fn tick_creatures<G: Ground + Sync + ?Sized>(ground: &G, step: f32, ticks: &
         return;
     }
     let creatures = &ticks.creatures;
-    write_joints(&mut ticks.joints, |e| creatures.get(e).ok().map(|(a, ..)| a), |a, i| a.joint_local(i));
-}
-
-/// Writes every joint entity's `Transform` from its creature's animator (`local` of the
-/// animator and the joint's index), in one parallel pass over the joint entities: the joints
-/// of a creature sit together in their table, so `animator` is asked once a run of them.
-fn write_joints<'a>(
-    joints: &mut Query<(&CreatureJoint, &mut Transform)>,
-    animator: impl Fn(Entity) -> Option<&'a CreatureAnimator> + Sync,
-    local: impl Fn(&CreatureAnimator, usize) -> creature::Transform + Sync,
-) {
-    joints.par_iter_mut().for_each_init(
-        || (Entity::PLACEHOLDER, None),
-        |cache: &mut (Entity, Option<&'a CreatureAnimator>), (joint, mut t)| {
-            if cache.0 != joint.creature {
-                *cache = (joint.creature, animator(joint.creature));
-            }
-            if let Some(a) = cache.1
-                && usize::from(joint.index) < a.prev.len()
-            {
-                write(&mut t, local(a, usize::from(joint.index)));
-            }
-        },
+    write_joints(
+        &mut ticks.joints,
+        |e| in_batch(batch, creatures.get(e).ok().map(|(a, ..)| a)),
+        |(a, local), i| a.joint_local(local, i),
     );
 }
 
-impl CreatureTicks<'_, '_> {
-    /// Moves the runtime state of creatures spawned since the last tick next to each other.
-    ///
-    /// Spawning makes a creature's animator and pose among the allocations of its build, mesh
-    /// and entities, so the state of creatures spawned together ends up pages apart, and a
-    /// tick of many creatures pays cache and TLB misses for the scatter (about a third more
-    /// time for 1,000 walkers, measured). Copied here in one go (all copies made
-    /// before any original is freed, so no copy takes an original's place) they lie side by
-    /// side, as they would in a game loop that made them together. Nothing changes but where
-    /// the state lives.
-    fn gather_new(&mut self) {
-        let fresh: Vec<CreatureAnimator> = self
-            .creatures
-            .iter()
-            .filter(|(a, ..)| !a.gathered)
-            .map(|(a, ..)| CreatureAnimator { gathered: true, ..a.clone() })
-            .collect();
-        if fresh.is_empty() {
-            return;
+/// One tick of the whole batch: its runs as tasks on Bevy's compute pool (on this thread
+/// where there is no pool, or one run).
+fn tick_batch<G: Ground + Sync + ?Sized>(batch: &mut AnimatorBatch, ground: &G) {
+    let runs = batch.runs();
+    match ComputeTaskPool::try_get() {
+        Some(pool) if runs.len() > 1 && pool.thread_num() > 1 => {
+            pool.scope(|s| {
+                for run in runs {
+                    s.spawn(async move { run.tick(ground) });
+                }
+            });
         }
-        let mut fresh = fresh.into_iter();
-        for (mut anim, ..) in &mut self.creatures {
-            if !anim.gathered
-                && let Some(copy) = fresh.next()
-            {
-                *anim = copy;
-            }
-        }
+        _ => runs.into_iter().for_each(|run| run.tick(ground)),
     }
+}
+
+/// `anim` with its pose's local transforms, where its creature is in `batch`.
+fn in_batch<'a>(
+    batch: &'a AnimatorBatch,
+    anim: Option<&'a CreatureAnimator>,
+) -> Option<(&'a CreatureAnimator, &'a [creature::Transform])> {
+    let a = anim?;
+    let id = a.instance.filter(|&id| batch.contains(id))?;
+    Some((a, batch.local(id)))
+}
+
+/// A creature as the joint pass reads it: its animator and its pose's local transforms.
+type Posed<'a> = (&'a CreatureAnimator, &'a [creature::Transform]);
+
+/// Writes every joint entity's `Transform` from its creature (`local` of the creature and the
+/// joint's index), in one parallel pass over the joint entities: the joints of a creature sit
+/// together in their table, so `creature` is asked once a run of them.
+fn write_joints<'a>(
+    joints: &mut Query<(&CreatureJoint, &mut Transform)>,
+    creature: impl Fn(Entity) -> Option<Posed<'a>> + Sync,
+    local: impl Fn(Posed<'a>, usize) -> creature::Transform + Sync,
+) {
+    joints.par_iter_mut().for_each_init(
+        || (Entity::PLACEHOLDER, None),
+        |cache: &mut (Entity, Option<Posed<'a>>), (joint, mut t)| {
+            if cache.0 != joint.creature {
+                *cache = (joint.creature, creature(joint.creature));
+            }
+            if let Some(posed) = cache.1
+                && usize::from(joint.index) < posed.1.len()
+            {
+                write(&mut t, local(posed, usize::from(joint.index)));
+            }
+        },
+    );
 }
 
 /// Writes `l` into `t`, without comparing first: the first spine joint moves every tick
@@ -397,6 +554,7 @@ type Drawn<'w, 's> = Query<'w, 's, (&'static CreatureAnimator, &'static mut Tran
 /// drawn `overstep_fraction` of the way from before the last tick to after it.
 pub(crate) fn interpolate(
     time: Res<Time<Fixed>>,
+    batch: Res<CreatureBatch>,
     mut last: Local<Option<(std::time::Duration, std::time::Duration)>>,
     mut creatures: Drawn,
     mut joints: Query<(&CreatureJoint, &mut Transform)>,
@@ -412,8 +570,12 @@ pub(crate) fn interpolate(
         t.translation = d.translation;
         t.rotation = d.rotation;
     });
-    let creatures = &creatures;
-    write_joints(&mut joints, |e| creatures.get(e).ok().map(|(a, _)| a), |a, i| a.drawn_joint(i, alpha));
+    let (creatures, batch) = (&creatures, &batch.batch);
+    write_joints(
+        &mut joints,
+        |e| in_batch(batch, creatures.get(e).ok().map(|(a, _)| a)),
+        |(a, local), i| a.drawn_joint(local, i, alpha),
+    );
 }
 
 /// The plugin's tick: every creature on the [`CreatureGround`].
@@ -431,9 +593,9 @@ pub(crate) fn tick(time: Res<Time>, ground: Res<CreatureGround>, mut ticks: Crea
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spawn::{CreatureGenome, CreatureRig, build_creature};
+    use crate::spawn::{CreatureGenome, CreatureRig, build_creature, remove_creature};
     use bevy::ecs::system::RunSystemOnce;
-    use creature::{Flat, Kind};
+    use creature::{Flat, Kind, Pose};
 
     /// A world of creatures of every kind, walking and turning, on a two-thread pool (so the
     /// parallel passes really split).
@@ -441,7 +603,9 @@ mod tests {
         bevy::tasks::ComputeTaskPool::get_or_init(|| bevy::tasks::TaskPoolBuilder::new().num_threads(2).build());
         let mut world = World::new();
         world.init_resource::<CreatureGround>();
+        world.init_resource::<CreatureBatch>();
         world.add_observer(build_creature);
+        world.add_observer(remove_creature);
         let mut spawned = Vec::new();
         for (k, kind) in Kind::ALL.into_iter().enumerate() {
             for seed in 0..4 {
@@ -467,16 +631,52 @@ mod tests {
         for _ in 0..60 {
             tick(&mut world);
         }
+        let batch = world.resource::<CreatureBatch>();
         for &e in &spawned {
             let a = world.get::<CreatureAnimator>(e).unwrap();
-            assert_eq!(a.animator().ticks(), 60);
+            assert_eq!(batch.animator(a).ticks(), 60);
             let joints = &world.get::<CreatureRig>(e).unwrap().joints;
             for (i, &j) in joints.iter().enumerate() {
                 let t = world.get::<Transform>(j).unwrap();
-                let want = a.joint_local(i);
+                let want = a.joint_local(batch.pose(a).local, i);
                 assert_eq!((t.translation, t.rotation), (want.translation, want.rotation), "joint {i}");
             }
             assert_eq!(*world.get::<Transform>(e).unwrap(), a.entity_transform());
+        }
+    }
+
+    #[test]
+    fn the_batch_moves_creatures_as_single_animators_do() {
+        let (mut world, spawned) = world();
+        for _ in 0..90 {
+            tick(&mut world);
+        }
+        let batch = world.resource::<CreatureBatch>();
+        let ground = Flat::default();
+        for (n, &e) in spawned.iter().enumerate() {
+            let c = &world.get::<CreatureRig>(e).unwrap().creature;
+            let control = *world.get::<CreatureControl>(e).unwrap();
+            // The same creature alone, from where `world` spawned it (facing +z).
+            let mut single = Animator::new(c, &ground);
+            single.position = Vec3::new(3.0 * (n % 4) as f32, 0.0, 3.0 * (n / 4) as f32);
+            single.yaw = 0.0;
+            single.reset(c, &ground);
+            single.step = 1.0 / 60.0;
+            let mut pose = Pose::rest(c);
+            for _ in 0..90 {
+                single.take_off();
+                single.look_at(None);
+                single.tick(c, &ground, control.into(), &mut pose);
+            }
+            let a = world.get::<CreatureAnimator>(e).unwrap();
+            let got = batch.pose(a);
+            assert_eq!(got.world, &pose.world[..], "creature {n}: world pose");
+            assert_eq!(got.local, &pose.local[..], "creature {n}: local pose");
+            assert_eq!(batch.animator(a).position, single.position, "creature {n}");
+            assert_eq!(batch.feet(a).len(), single.feet().len());
+            for (f, g) in batch.feet(a).iter().zip(single.feet()) {
+                assert_eq!((f.planted, f.stepping), (g.planted, g.stepping), "creature {n}: feet");
+            }
         }
     }
 
@@ -490,20 +690,31 @@ mod tests {
     }
 
     #[test]
-    fn new_creatures_state_is_gathered_once() {
+    fn creatures_enter_and_leave_the_batch_with_their_animator() {
         let (mut world, spawned) = world();
-        let at = |world: &World| -> Vec<usize> {
-            let a = |e| world.get::<CreatureAnimator>(e).unwrap();
-            spawned.iter().map(|&e| a(e).pose().local.as_ptr() as usize).collect()
-        };
-        let spawned_at = at(&world);
         tick(&mut world);
-        let first = at(&world);
-        // Every creature's state moved on its first tick, and stays put afterwards.
-        assert!(spawned_at.iter().zip(&first).all(|(a, b)| a != b));
-        for _ in 0..5 {
-            tick(&mut world);
+        assert_eq!(world.resource::<CreatureBatch>().len(), spawned.len());
+        // Despawned: out of the batch; the others go on ticking.
+        world.despawn(spawned[0]);
+        assert_eq!(world.resource::<CreatureBatch>().len(), spawned.len() - 1);
+        // Rebuilt with another genome: the old creature leaves, the new one enters.
+        let old = world.get::<CreatureAnimator>(spawned[1]).unwrap().instance();
+        world.entity_mut(spawned[1]).insert(CreatureGenome::sample(Kind::Flying, 9));
+        world.flush();
+        let new = world.get::<CreatureAnimator>(spawned[1]).unwrap();
+        assert!(world.resource::<CreatureBatch>().contains(new));
+        assert_eq!(world.resource::<CreatureBatch>().len(), spawned.len() - 1);
+        assert_eq!(world.resource::<CreatureBatch>().animator(new).ticks(), 0);
+        assert!(old.is_some() && new.instance().is_some());
+        // The genome removed: out of the batch.
+        world.entity_mut(spawned[2]).remove::<CreatureGenome>();
+        world.flush();
+        assert_eq!(world.resource::<CreatureBatch>().len(), spawned.len() - 2);
+        tick(&mut world);
+        let batch = world.resource::<CreatureBatch>();
+        for &e in &spawned[3..] {
+            assert_eq!(batch.animator(world.get::<CreatureAnimator>(e).unwrap()).ticks(), 2);
         }
-        assert_eq!(at(&world), first);
+        assert_eq!(batch.animator(world.get::<CreatureAnimator>(spawned[1]).unwrap()).ticks(), 1);
     }
 }

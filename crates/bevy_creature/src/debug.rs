@@ -10,7 +10,7 @@ use bevy::reflect::Reflect;
 use creature::LimbKind;
 use creature::geometry::{convex_hull, inside_distance};
 
-use crate::animate::CreatureAnimator;
+use crate::animate::{CreatureAnimator, CreatureBatch};
 use crate::spawn::CreatureRig;
 
 /// Which debug drawings are on. Nothing is drawn while `enabled` is false (the default); the
@@ -53,15 +53,19 @@ const OUTSIDE: Color = Color::srgb(1.0, 0.2, 0.2);
 
 pub(crate) fn draw(
     settings: Res<CreatureDebug>,
+    batch: Res<CreatureBatch>,
     creatures: Query<(&CreatureAnimator, &CreatureRig)>,
     globals: Query<&bevy::transform::components::GlobalTransform>,
     mut g: Gizmos<CreatureGizmos>,
 ) {
     for (anim, rig) in &creatures {
+        if !batch.contains(anim) {
+            continue;
+        }
         let c = &rig.creature;
         // Joints where they are drawn (between ticks, with interpolation on), so that the
         // bones sit in the skin; the last tick's pose where a joint has no world transform.
-        let world = &anim.pose().world;
+        let world = batch.pose(anim).world;
         let global = |j: usize| globals.get(rig.joints[j]).ok().map(|g| g.affine());
         let matrix = |j: usize| global(j).unwrap_or(world[j]);
         let at = |j: usize| Vec3::from(matrix(j).translation);
@@ -82,7 +86,7 @@ pub(crate) fn draw(
             }
         }
         let walking = c.limbs.iter().filter(|l| matches!(l.kind, LimbKind::Leg | LimbKind::Arm));
-        let feet = anim.animator().feet();
+        let feet = batch.feet(anim);
         if settings.feet {
             for (limb, foot) in walking.clone().zip(feet) {
                 g.circle(flat(foot.planted), limb.foot_radius.max(size), PLANT);
@@ -100,7 +104,7 @@ pub(crate) fn draw(
                 .map(|(_, f)| f.planted)
                 .collect();
             let com = matrix(0).transform_point3(anim.centre_of_mass());
-            let ground = anim.animator().ground_height();
+            let ground = batch.animator(anim).ground_height();
             let shadow = com.with_y(ground + 1e-3);
             let hull = convex_hull(&planted.iter().map(|p| Vec2::new(p.x, p.z)).collect::<Vec<_>>());
             let inside = hull.len() >= 3 && inside_distance(&hull, Vec2::new(com.x, com.z)) > 0.0;

@@ -32,8 +32,11 @@
 //!   (`root`, `spine_00`, `neck_00`, `leg0_upper_L`, …), socket entities under their joints
 //!   (`socket_05_L`, …, for attaching props), a [`CreatureRig`] listing them, a
 //!   [`CreatureAnimator`] and a [`CreatureControl`].
-//! - **Driving**: in `FixedUpdate` the core's [`creature::Animator`] ticks once a fixed step
-//!   ([`CreatureSystems::Tick`]). Nothing is re-implemented here. The creature entity's
+//! - **Driving**: in `FixedUpdate` the core's [`creature::AnimatorBatch`] ticks every creature
+//!   once a fixed step ([`CreatureSystems::Tick`]), in parallel on Bevy's compute task pool;
+//!   the [`CreatureBatch`] resource holds it, and reads each creature's animator, pose and
+//!   feet. Nothing is re-implemented here: a batch gives a single [`creature::Animator`]'s
+//!   poses bit for bit. The creature entity's
 //!   `Transform` is the root motion: on the ground under the creature, turned to its heading.
 //!   [`CreatureControl`] (forward speed, turn rate) is the only input.
 //! - **Drawing between ticks** ([`CreatureInterpolation`], on by default): each frame the
@@ -73,7 +76,8 @@ use bevy::app::{App, FixedUpdate, Plugin, PostUpdate, RunFixedMainLoop, RunFixed
 use bevy::ecs::schedule::IntoScheduleConfigs;
 
 pub use animate::{
-    CreatureAnimator, CreatureControl, CreatureInterpolation, CreatureSystems, CreatureTicks, tick_creatures,
+    CreatureAnimator, CreatureBatch, CreatureControl, CreatureInterpolation, CreaturePose, CreatureSystems,
+    CreatureTicks, tick_creatures,
 };
 /// The engine-agnostic core, re-exported so its version always matches the plugin's.
 pub use creature;
@@ -88,16 +92,16 @@ pub mod prelude {
     #[cfg(feature = "debug_draw")]
     pub use crate::CreatureDebug;
     pub use crate::{
-        CreatureAnimator, CreatureControl, CreatureGenome, CreatureGround, CreatureInterpolation, CreaturePlugin,
-        CreatureRig, CreatureStyle, CreatureSystems, HeightFieldGround,
+        CreatureAnimator, CreatureBatch, CreatureControl, CreatureGenome, CreatureGround, CreatureInterpolation,
+        CreaturePlugin, CreatureRig, CreatureStyle, CreatureSystems, HeightFieldGround,
     };
     pub use creature::{Genome, Kind};
 }
 
 /// Adds creatures to an app: the observers that build, rebuild and remove creatures (and a
 /// `PostUpdate` system for genomes changed in place), the `FixedUpdate` tick, the
-/// interpolation between ticks, the [`CreatureGround`] and [`CreatureInterpolation`]
-/// resources (unless they are already there) and, with `debug_draw`, [`CreatureDebug`].
+/// interpolation between ticks, the [`CreatureGround`], [`CreatureInterpolation`] and
+/// [`CreatureBatch`] resources (unless they are already there) and, with `debug_draw`, [`CreatureDebug`].
 ///
 /// The app must have `AssetPlugin` and `MeshPlugin` (both in `DefaultPlugins`) for creatures
 /// to get meshes; without them creatures are still built and animated (a server, a test).
@@ -128,6 +132,7 @@ impl Plugin for CreaturePlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<CreatureGround>()
             .init_resource::<CreatureInterpolation>()
+            .init_resource::<CreatureBatch>()
             .add_observer(spawn::build_creature)
             .add_observer(spawn::remove_creature)
             .add_systems(

@@ -9,9 +9,9 @@ use bevy::math::{Quat, Vec3};
 use bevy::mesh::skinning::{SkinnedMesh, SkinnedMeshInverseBindposes};
 use bevy::mesh::{Mesh, Mesh3d};
 use bevy::transform::components::Transform;
-use creature::{Animator, Creature, Genome, GenomeError, Kind, Pose, Style};
+use creature::{Animator, Creature, Genome, GenomeError, Kind, Style};
 
-use crate::animate::{CreatureAnimator, CreatureControl};
+use crate::animate::{CreatureAnimator, CreatureBatch, CreatureControl};
 use crate::ground::CreatureGround;
 use crate::mesh::{creature_mesh_styled, inverse_bindposes};
 
@@ -176,6 +176,7 @@ pub(crate) struct Builder<'w, 's> {
     parts: Query<'w, 's, (), Part>,
     names: Query<'w, 's, &'static Name>,
     ground: Res<'w, CreatureGround>,
+    batch: Option<Res<'w, CreatureBatch>>,
     meshes: Option<ResMut<'w, Assets<Mesh>>>,
     binds: Option<ResMut<'w, Assets<SkinnedMeshInverseBindposes>>>,
     #[cfg(feature = "pbr")]
@@ -269,8 +270,9 @@ impl Builder<'_, '_> {
             }
         };
         // Where it stands: the simulation's place for a creature that is there already.
-        let (position, yaw) = match old_anim {
-            Some(a) => (a.animator().position, a.animator().yaw),
+        let old = old_anim.zip(self.batch.as_deref()).filter(|(a, b)| b.contains(a)).map(|(a, b)| b.animator(a));
+        let (position, yaw) = match old {
+            Some(a) => (a.position, a.yaw),
             None => (start.translation, yaw_of(start.rotation)),
         };
         let old_kind = old_rig.map(|r| r.creature.kind());
@@ -322,7 +324,6 @@ fn spawn_creature(
     animator.position = position.with_y(0.0);
     animator.yaw = yaw;
     animator.reset(&c, ground);
-    let pose = Pose::rest(&c);
     let commands = &mut b.commands;
 
     // Joints: each spawned under its parent (parents come first in the skeleton).
@@ -384,6 +385,6 @@ fn spawn_creature(
             }
         }
     }
-    let anim = CreatureAnimator::new(c.clone(), animator, pose);
+    let anim = CreatureAnimator::new(c.clone(), animator);
     entity.insert((anim.entity_transform(), anim, CreatureRig { creature: c, joints, sockets }));
 }

@@ -53,8 +53,14 @@ fn rig(app: &App, e: Entity) -> CreatureRig {
     app.world().get::<CreatureRig>(e).expect("no CreatureRig: the creature was not built").clone()
 }
 
+/// The core animator of creature `e`, from the plugin's batch.
+fn animator(app: &App, e: Entity) -> &creature::Animator {
+    let w = app.world();
+    w.resource::<CreatureBatch>().animator(w.get::<CreatureAnimator>(e).expect("no animator"))
+}
+
 fn ticks(app: &App, e: Entity) -> u64 {
-    app.world().get::<CreatureAnimator>(e).expect("no animator").animator().ticks()
+    animator(app, e).ticks()
 }
 
 #[test]
@@ -144,7 +150,8 @@ fn walking_forward_moves_the_root_forward_and_keeps_joints_finite() {
         }
         // The world transforms Bevy propagates put the root where the animator has it.
         let root = app.world().get::<GlobalTransform>(r.joints[0]).unwrap().translation();
-        let pose = &app.world().get::<CreatureAnimator>(e).unwrap().pose().world[0];
+        let w = app.world();
+        let pose = &w.resource::<CreatureBatch>().pose(w.get::<CreatureAnimator>(e).unwrap()).world[0];
         assert!((root - Vec3::from(pose.translation)).length() < 1e-4);
     }
 }
@@ -236,7 +243,8 @@ fn creatures_walk_on_the_height_field_ground() {
         let a = app.world().get::<CreatureAnimator>(e).unwrap();
         let c = a.creature();
         // Planted feet stand on the field: the foot joint at its rest height above the surface.
-        for (limb, foot) in c.limbs.iter().filter(|l| l.kind == LimbKind::Leg).zip(a.animator().feet()) {
+        let feet = app.world().resource::<CreatureBatch>().feet(a);
+        for (limb, foot) in c.limbs.iter().filter(|l| l.kind == LimbKind::Leg).zip(feet) {
             if !foot.stepping {
                 let h = field.ray_down(foot.planted.with_y(100.0)).unwrap().point.y;
                 lows.push((foot.planted.y - h - limb.tip.y).abs());
@@ -331,9 +339,11 @@ fn interpolated_joints_lie_between_the_last_two_ticks() {
         app.update();
         let a = app.world().get::<CreatureAnimator>(e).unwrap();
         let alpha = app.world().resource::<Time<Fixed>>().overstep_fraction();
-        let ticks = a.animator().ticks();
+        let batch = app.world().resource::<CreatureBatch>();
+        let ticks = batch.animator(a).ticks();
         if history.last().is_none_or(|(t, _)| *t != ticks) {
-            history.push((ticks, a.pose().clone()));
+            let pose = batch.pose(a);
+            history.push((ticks, Pose { local: pose.local.to_vec(), world: pose.world.to_vec() }));
             if history.len() > 2 {
                 history.remove(0);
             }
@@ -369,7 +379,7 @@ fn replacing_the_genome_rebuilds_the_creature_where_it_stands() {
     // Something of the game's under the root joint, which the flyer has too.
     let prop = app.world_mut().spawn((Name::new("hat"), Transform::default(), ChildOf(old.joints[0]))).id();
     let (position, yaw) = {
-        let a = app.world().get::<CreatureAnimator>(e).unwrap().animator();
+        let a = animator(&app, e);
         (a.position, a.yaw)
     };
     assert!(position.distance(start.translation) > 0.5, "did not walk");
@@ -398,9 +408,9 @@ fn replacing_the_genome_rebuilds_the_creature_where_it_stands() {
     assert_eq!(mesh.count_vertices(), 3 * want.mesh.triangles.len());
     assert_eq!(w.get::<Name>(e).map(Name::as_str), Some("creature_flying"));
     // Where it stood, facing where it faced, with the same controls.
-    let a = w.get::<CreatureAnimator>(e).unwrap();
-    assert_eq!((a.animator().position.xz(), a.animator().yaw), (position.xz(), yaw));
-    assert_eq!(a.animator().ticks(), 0);
+    let a = animator(&app, e);
+    assert_eq!((a.position.xz(), a.yaw), (position.xz(), yaw));
+    assert_eq!(a.ticks(), 0);
     let t = *w.get::<Transform>(e).unwrap();
     assert_eq!(t.translation.xz(), position.xz());
     assert!((t.rotation * Vec3::Z).dot(Vec3::new(yaw.sin(), 0.0, yaw.cos())) > 0.9999);
@@ -414,7 +424,7 @@ fn replacing_the_genome_rebuilds_the_creature_where_it_stands() {
         wing_rotations.push(app.world().get::<Transform>(wing).unwrap().rotation);
     }
     assert!(ticks(&app, e) >= 119);
-    let a = app.world().get::<CreatureAnimator>(e).unwrap().animator();
+    let a = animator(&app, e);
     assert!(a.position.distance(position) > 0.3 * want.speed, "the flyer did not move");
     let spread = wing_rotations.iter().map(|q| q.angle_between(wing_rotations[0])).fold(0.0, f32::max);
     assert!(spread > 0.1, "the wing does not flap");
@@ -535,7 +545,7 @@ fn creatures_walk_off_a_ground_with_no_answer_and_stay_finite_for_20_s() {
             }
         }
         for &e in &creatures {
-            let x = app.world().get::<CreatureAnimator>(e).unwrap().animator().position.x;
+            let x = animator(&app, e).position.x;
             assert!(x > 6.0, "{beyond:?}: only walked to x = {x}");
         }
     }

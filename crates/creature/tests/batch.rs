@@ -136,6 +136,22 @@ fn the_same_bits_on_any_number_of_threads() {
             assert_eq!(one.local(id), many.local(id), "{threads} threads, {id:?}");
         }
     }
+    // Runs ticked on threads of our own, in reverse order, give the same bits too.
+    let mut own = make();
+    for _ in 0..90 {
+        let runs = own.runs();
+        assert!(runs.iter().all(|r| !r.is_empty() && r.len() <= CHUNK));
+        assert_eq!(runs.iter().map(|r| r.len()).sum::<usize>(), ids.len());
+        std::thread::scope(|s| {
+            for run in runs.into_iter().rev() {
+                s.spawn(|| run.tick(&ground));
+            }
+        });
+    }
+    for &id in &ids {
+        assert_eq!(one.world(id), own.world(id), "own runs, {id:?}");
+        assert_eq!(one.animator(id).ticks(), own.animator(id).ticks());
+    }
 }
 
 #[test]

@@ -259,12 +259,13 @@ fn keys(
 
 fn describe(
     lab: Res<Lab>,
+    batch: Res<CreatureBatch>,
     creatures: Query<(&Subject, &CreatureRig, &CreatureAnimator, &CreatureControl)>,
     mut info: Query<&mut Text, With<Info>>,
 ) {
     for (subject, rig, anim, control) in &creatures {
         let c = &rig.creature;
-        let a = anim.animator();
+        let a = batch.animator(anim);
         let gait = match a.gait_name(c) {
             Some(name) => format!(
                 "gait {}, Froude {:.2}, {:.2} m/s (pace {:.2} x cruise, top {:.2} m/s)",

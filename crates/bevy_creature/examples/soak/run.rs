@@ -189,7 +189,9 @@ pub fn soak(cfg: Soak) -> Result<Report, String> {
     for frame in 0..frames {
         let now = frame as f64 * FRAME;
         for d in &mut drivers {
-            let a = app.world().get::<CreatureAnimator>(d.entity).ok_or("an animator went missing")?.animator();
+            let w = app.world();
+            let anim = w.get::<CreatureAnimator>(d.entity).ok_or("an animator went missing")?;
+            let a = w.resource::<CreatureBatch>().animator(anim);
             let (position, yaw) = (a.position, a.yaw);
             let control = d.drive(now, position, yaw);
             *app.world_mut().get_mut::<CreatureControl>(d.entity).ok_or("a control went missing")? = control;
@@ -218,11 +220,12 @@ pub fn soak(cfg: Soak) -> Result<Report, String> {
             let Some(anim) = app.world().get::<CreatureAnimator>(d.entity) else {
                 return Err("an animator went missing".into());
             };
+            let batch = app.world().resource::<CreatureBatch>();
             if frame == frames - 1 {
-                report.ticks += anim.animator().ticks();
+                report.ticks += batch.animator(anim).ticks();
             }
             let reach = report.worst_reach;
-            check_walker(anim, &field, &mut report).map_err(|e| format!("{}: {e}", at(d.entity, &app)))?;
+            check_walker(anim, batch, &field, &mut report).map_err(|e| format!("{}: {e}", at(d.entity, &app)))?;
             if report.worst_reach > reach {
                 report.worst_reach_at = at(d.entity, &app);
             }
@@ -238,16 +241,21 @@ pub fn soak(cfg: Soak) -> Result<Report, String> {
 
 /// The walker checks on one creature's last tick (nothing for flyers, swimmers and walkers
 /// without legs).
-fn check_walker(anim: &CreatureAnimator, ground: &HeightFieldGround, report: &mut Report) -> Result<(), String> {
+fn check_walker(
+    anim: &CreatureAnimator,
+    batch: &CreatureBatch,
+    ground: &HeightFieldGround,
+    report: &mut Report,
+) -> Result<(), String> {
     let c = anim.creature();
-    if c.kind() != Kind::Walking || anim.animator().ticks() == 0 {
+    if c.kind() != Kind::Walking || batch.animator(anim).ticks() == 0 {
         return Ok(());
     }
-    let pose = anim.pose();
+    let pose = batch.pose(anim);
     let rest = c.skeleton.rest_model();
     let walking = c.limbs.iter().filter(|l| matches!(l.kind, LimbKind::Leg | LimbKind::Arm));
     let (mut feet, mut rest_feet, mut legs, mut n) = (0.0, 0.0, 0.0, 0.0);
-    for (limb, foot) in walking.zip(anim.animator().feet()) {
+    for (limb, foot) in walking.zip(batch.feet(anim)) {
         if limb.kind != LimbKind::Leg || foot.stepping {
             continue;
         }

@@ -165,6 +165,31 @@ impl<'a> Rows<'a> {
     }
 }
 
+/// A run of at most [`CHUNK`] creatures of one layout, borrowed from an [`AnimatorBatch`]
+/// ([`AnimatorBatch::runs`]): one piece of a tick, for a task pool of your own.
+pub struct Run<'a>(Rows<'a>);
+
+impl Run<'_> {
+    /// Creatures in the run.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.0.animators.len()
+    }
+
+    /// Whether the run has no creatures.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// One fixed step of the run's creatures, as [`AnimatorBatch::tick`] does for them.
+    pub fn tick<G: Ground + ?Sized>(self, ground: &G) {
+        self.0.each(&|a: &mut Animator, arr: &mut Arrays<'_>, c: &Creature, k: Control, p: &mut PoseMut<'_>| {
+            a.tick_in(arr, c, ground, k, p);
+        });
+    }
+}
+
 impl Group {
     fn rows(&mut self) -> Rows<'_> {
         Rows {
@@ -483,6 +508,43 @@ impl AnimatorBatch {
             a.tick_in(arr, c, ground, k, p);
         };
         self.groups.par_iter_mut().for_each(|g| g.rows().each_parallel(&f));
+    }
+
+    /// The batch cut into runs of at most [`CHUNK`] creatures of one layout, for ticking on a
+    /// task pool other than rayon's (a game engine's): [`Run::tick`] every run, in any order
+    /// and on any threads, and the batch has ticked once, with the same bits as
+    /// [`AnimatorBatch::tick`].
+    ///
+    /// ```
+    /// # use std::sync::Arc;
+    /// # use creature::{AnimatorBatch, Flat, Genome, Kind, build};
+    /// let ground = Flat::default();
+    /// let mut batch = AnimatorBatch::new();
+    /// let walker = Arc::new(build(&Genome::sample(Kind::Walking, 3)));
+    /// for i in 0..200 {
+    ///     batch.add(walker.clone(), &ground, glam::Vec3::new(i as f32, 0.0, 0.0), 0.0);
+    /// }
+    /// std::thread::scope(|s| {
+    ///     for run in batch.runs() {
+    ///         s.spawn(|| run.tick(&ground));
+    ///     }
+    /// });
+    /// assert!(batch.instances().all(|id| batch.animator(id).ticks() == 1));
+    /// ```
+    pub fn runs(&mut self) -> Vec<Run<'_>> {
+        let mut runs = Vec::new();
+        for g in &mut self.groups {
+            let mut rows = g.rows();
+            while rows.animators.len() > CHUNK {
+                let (run, rest) = rows.split(CHUNK);
+                runs.push(Run(run));
+                rows = rest;
+            }
+            if !rows.animators.is_empty() {
+                runs.push(Run(rows));
+            }
+        }
+        runs
     }
 
     /// [`AnimatorBatch::tick`] on the calling thread alone.

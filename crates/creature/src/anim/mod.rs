@@ -31,4 +31,4 @@ pub mod root;
 pub mod swim;
 
 pub use animator::{Animator, Control, DEFAULT_STEP, Pose};
-pub use batch::{AnimatorBatch, Instance};
+pub use batch::{AnimatorBatch, Instance, Run};
