@@ -174,48 +174,31 @@ impl creature::Ground for Course {
     }
 }
 
-/// Walkers climb a 30° ramp and stairs with risers of 40% of their legs: nothing breaks and
-/// every walker gets to the top. Not yet asserted (issue 10, open; measured by
-/// [`course_figures`]): over 300 sampled walkers, a foot ends up more than 2% of the body
-/// length inside the ground at some tick for 99 (174 before swings learnt to rise over a step's
-/// edge: [`creature::anim::feet`]), mostly on the stairs, for a tick or two; the knee of a leg
-/// goes below its foot at some tick for 98 (126 before knees turned out in the stance too:
-/// mostly a front leg's backward knee with its foot far up the ramp); a planted foot hovers
-/// more than 2% over the ground for 26 (28 before; out of reach); 6 (eight-legged and long
-/// bodies) do not reach the top in a minute. The body pitches with the slope under its feet
-/// but does not roll.
+/// Walkers climb a 30° ramp and stairs with risers of 40% of their legs: nothing breaks, every
+/// walker gets to the top, no foot goes more than 2% of the body length into the ground and
+/// no planted foot hovers more than 2% over it at any tick (seeds 0–29; 12 of them put a foot
+/// into a step before landing points kept clear of steps' edges and swings stopped being held
+/// low before one). Over 300 walkers ([`course_figures`]): a foot goes inside for 7 (99
+/// before), 4 of them among the 6 (eight-legged and long bodies) that do not reach the top in
+/// a minute; a planted foot hovers for 1 (26 before). Not yet asserted (issue 10, open): the
+/// knee of a leg goes below its foot at some tick for 123 of 300 (98 before; a median of 0.8%
+/// of the body length, at most 14%), a folded leg's backward knee with its foot swung up high
+/// on the ramp or a step. The body pitches with the slope under its feet but does not roll.
 #[test]
 fn walkers_climb_a_ramp_and_stairs() {
     let mut climbed = 0;
-    let mut worst = 0.0f32;
     for seed in 0..30 {
         let c = creature::build(&Genome::sample(Kind::Walking, seed));
         if !c.limbs.iter().any(|l| l.kind == LimbKind::Leg) {
             continue;
         }
-        let course = Course::for_creature(&c);
-        let mut a = Animator::new(&c, &course);
-        let mut pose = Pose::rest(&c);
-        let end = course.stairs_start + course.tread * course.steps as f32;
-        let mut ticks = 0;
-        let mut deepest = 0.0f32;
-        while a.position.z < end && ticks < 60 * 60 {
-            a.tick(&c, &course, Control { forward: c.speed, turn: 0.0 }, &mut pose);
-            ticks += 1;
-            assert!(pose.world.iter().all(|m| m.is_finite()), "seed {seed}: NaN");
-            for l in c.limbs.iter().filter(|l| l.kind == LimbKind::Leg) {
-                let tip = glam::Vec3::from(pose.world[l.joints[2]].translation);
-                let g = course.height(tip.z) + l.tip.y;
-                let d = (g - tip.y) / c.body_length;
-                deepest = deepest.max(d);
-            }
-        }
-        assert!(a.position.z >= end, "seed {seed}: stuck at z {}", a.position.z);
-        worst = worst.max(deepest);
+        let r = climb(&c);
+        assert!(r.top, "seed {seed}: stuck");
+        assert!(!r.inside, "seed {seed}: a foot more than 2% of the body length inside the ground");
+        assert!(!r.hover, "seed {seed}: a planted foot more than 2% of the body length over the ground");
         climbed += 1;
     }
     assert!(climbed > 20);
-    println!("deepest foot below the ground: {worst} body lengths");
 }
 
 /// What a walker does on the course, climbing it straight at its cruising speed: whether it

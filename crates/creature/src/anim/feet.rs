@@ -71,6 +71,9 @@ pub struct FootInput {
     pub hip: Vec3,
     /// See `hip`.
     pub reach: f32,
+    /// How far a landing point keeps from a step's edge along the foot's travel (about the
+    /// foot's radius), metres: see [`Foot::footing`].
+    pub footing: f32,
 }
 
 impl Foot {
@@ -162,7 +165,7 @@ impl Foot {
         let swing_left = (1.0 - progress) * (1.0 - inp.duty) / rate;
         let ahead = swing_left + 0.5 * inp.duty / rate;
         let p = inp.rest + v * ahead;
-        let p = p.with_y(height(p.x, p.z) + inp.tip_y);
+        let p = Foot::footing(p, v, inp, height);
         let hip = inp.hip + v * swing_left;
         // The stance's own margin (0.95 of the leg for a reach of 0.98): it lands where the
         // rest of its stance stays within reach too.
@@ -212,6 +215,36 @@ impl Foot {
         if q.distance_squared(hip) < p.distance_squared(hip) { q } else { p }
     }
 
+    /// `p` (ground under it) on footing clear of a step's edge: a point within
+    /// [`FootInput::footing`] of an edge along the travel `v` (the ground one footing ahead
+    /// and behind does not continue its slope: it bends by more than half the footing, a
+    /// riser, not a ramp or a bump) moves a footing away from it, back where the edge is
+    /// ahead and on where it is behind, so the foot lands on the tread rather than against
+    /// the riser or over the nosing. Where that does not clear it either (treads shorter
+    /// than two footings), `p` stays. Flat ground costs two ray casts and changes nothing.
+    fn footing(p: Vec3, v: Vec3, inp: &FootInput, height: &mut impl FnMut(f32, f32) -> f32) -> Vec3 {
+        let at = |q: Vec3, height: &mut dyn FnMut(f32, f32) -> f32| q.with_y(height(q.x, q.z) + inp.tip_y);
+        let here = at(p, height);
+        let speed = v.length();
+        if inp.footing <= 0.0 || speed < 1e-6 {
+            return here;
+        }
+        let d = v * (inp.footing / speed);
+        let bend = 0.5 * inp.footing;
+        let edge = |q: Vec3, height: &mut dyn FnMut(f32, f32) -> f32| {
+            let (a, b, c) = (height(q.x - d.x, q.z - d.z), height(q.x, q.z), height(q.x + d.x, q.z + d.z));
+            if (a - 2.0 * b + c).abs() <= bend {
+                None
+            } else {
+                // The larger rise is on the side of the edge.
+                Some((c - b).abs() > (b - a).abs())
+            }
+        };
+        let Some(ahead) = edge(p, height) else { return here };
+        let moved = if ahead { p - d } else { p + d };
+        if edge(moved, height).is_none() { at(moved, height) } else { here }
+    }
+
     /// Advances the foot by one tick: lifts it when its phase leaves the stance (unless it is
     /// standing where it would step), moves a swinging foot on by the share of the remaining
     /// swing phase that passed (so it lands exactly when its phase wraps, whatever the
@@ -237,6 +270,11 @@ impl Foot {
             }
             // Aim at where the body will be: the rest of the swing plus half a stance ahead.
             let to = Foot::predict(inp, self.progress, Some(self.target), height);
+            // Coming down (the last quarter of the swing), the aim no longer moves onto ground
+            // of another height (over a step's edge): the foot would land low and be lifted
+            // onto the step in one tick, through the riser.
+            let to =
+                if self.progress > 0.75 && (to.y - self.target.y).abs() > 0.5 * inp.footing { self.target } else { to };
             // The aim moves at most a quarter of the search radius a tick along the ground
             // (a landing point that jumps, from a dip to the nearest reachable point and
             // back, would drag the foot with it).
@@ -310,6 +348,7 @@ mod tests {
                 stance_max: 10.0,
                 hip: rest + Vec3::Y,
                 reach: 10.0,
+                footing: 0.0,
             };
             foot.update(&inp, &mut |_, _| 0.0);
             out.push((foot.stepping, foot.position(0.1)));
@@ -406,6 +445,7 @@ mod tests {
                 stance_max: 10.0,
                 hip: rest + 0.95 * Vec3::Y,
                 reach,
+                footing: 0.0,
             };
             let was = foot.stepping;
             foot.update(&inp, &mut |x, z| ditch(x, z));
@@ -417,6 +457,45 @@ mod tests {
             }
         }
         assert!(landings > 15);
+    }
+
+    /// A landing point within a footing of a step's edge moves a footing off it, back where
+    /// the edge is ahead and on where it is behind; ramps and flat ground leave it where it is.
+    #[test]
+    fn landing_points_keep_clear_of_step_edges() {
+        let inp = FootInput {
+            phase: 0.0,
+            duty: 0.6,
+            rate: 1.0,
+            rest: Vec3::ZERO,
+            velocity: Vec3::new(0.0, 0.0, 1.0),
+            moving: true,
+            settle: 0.01,
+            search: 0.1,
+            tip_y: 0.05,
+            max_rate: 20.0,
+            dt: H,
+            stance_max: 1.0,
+            hip: Vec3::Y,
+            reach: 2.0,
+            footing: 0.1,
+        };
+        let v = inp.velocity;
+        let mut step = |_: f32, z: f32| if z >= 1.0 { 0.3 } else { 0.0 };
+        // Before the edge: back onto the lower tread, clear of the riser.
+        let p = Foot::footing(Vec3::new(0.0, 0.0, 0.95), v, &inp, &mut step);
+        assert!((p.z - 0.85).abs() < 1e-6 && (p.y - 0.05).abs() < 1e-6, "{p}");
+        // Just past it: on onto the upper tread.
+        let p = Foot::footing(Vec3::new(0.0, 0.0, 1.04), v, &inp, &mut step);
+        assert!((p.z - 1.14).abs() < 1e-6 && (p.y - 0.35).abs() < 1e-6, "{p}");
+        // Clear of it, on a ramp, or on flat ground: where it was, on the ground.
+        let p = Foot::footing(Vec3::new(0.0, 0.0, 1.3), v, &inp, &mut step);
+        assert!(p.distance(Vec3::new(0.0, 0.35, 1.3)) < 1e-6, "{p}");
+        let mut ramp = |_: f32, z: f32| 0.577 * z;
+        let p = Foot::footing(Vec3::new(0.0, 0.0, 1.0), v, &inp, &mut ramp);
+        assert_eq!(p.z, 1.0);
+        let p = Foot::footing(Vec3::new(0.3, 9.0, 0.5), v, &inp, &mut |_, _| 0.0);
+        assert_eq!(p, Vec3::new(0.3, 0.05, 0.5));
     }
 
     #[test]
@@ -449,6 +528,7 @@ mod tests {
                 stance_max: 10.0,
                 hip: Vec3::new(0.0, 1.0, 0.01 * k as f32),
                 reach: 10.0,
+                footing: 0.0,
             };
             let was = foot.stepping;
             foot.update(&inp, &mut |_, _| 0.0);

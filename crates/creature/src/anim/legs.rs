@@ -20,6 +20,9 @@ pub const KNEE_TURN: f32 = std::f32::consts::FRAC_PI_4;
 /// The most that turn changes in a tick, radians (23°): enough for a knee that drops fast at
 /// speed over rough ground to turn clear in the tick it would go under its foot.
 pub const KNEE_TICK: f32 = 0.4;
+/// How far a foot lands from a step's edge, per unit of leg length: about a foot's radius
+/// (0.085–0.12 of the leg over walkers 0–11), so the sole lands on the tread.
+pub const FOOTING: f32 = 0.1;
 
 /// The ground's height under `(x, z)`, or `fallback` where it has none: a miss, or a height
 /// that is not finite (also from a [`Ground::height_or`] of the ground's own).
@@ -121,6 +124,8 @@ pub(crate) fn solve<G: Ground + ?Sized>(
             _ => rest_now.with_y(inp.body_y + leg.rest_tip.y),
         };
         *prev_slot = rest;
+        // A swinging foot's landing point (see `knee_over_foot`).
+        let mut ahead = None;
         let target = match leg.kind {
             LimbKind::HangingLeg => {
                 // The damped foot rides along with the body (a flyer cruises at tens of body
@@ -167,6 +172,7 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                     stance_max: inp.stance_max[leg.beat],
                     hip,
                     reach: 0.98 * (leg.l1 + leg.l2),
+                    footing: FOOTING * (leg.l1 + leg.l2),
                 };
                 let body_y = inp.body_y;
                 let mut f = feet[leg.foot];
@@ -176,6 +182,7 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                 if f.stepping {
                     // A swinging foot never dips into the ground (a step's edge).
                     p.y = p.y.max(height(ground, p.x, p.z, body_y) + leg.rest_tip.y);
+                    ahead = Some(f.target);
                     if leg.beat == 0 {
                         out.flight = f.progress;
                     }
@@ -209,7 +216,7 @@ pub(crate) fn solve<G: Ground + ?Sized>(
         let (mut knee, tip) = ik::solve_soft(hip, target, leg.l1, leg.l2, pole, 0.97);
         let mut tip = tip;
         if leg.kind == LimbKind::Leg {
-            (knee, tip) = knee_over_foot(hip, target, knee, tip, pole, leg, ground, inp.body_y);
+            (knee, tip) = knee_over_foot(hip, target, knee, tip, pole, leg, ground, inp.body_y, ahead);
             // Where holding the foot lower is not enough (the foot held on the ground), the knee
             // turns out to the side about the hip–foot line (at most 45°, at most 23° more a
             // tick, the same way while it must) rather than under its foot: a swinging foot far
@@ -250,7 +257,9 @@ pub(crate) fn solve<G: Ground + ?Sized>(
 }
 
 /// A swinging foot far ahead of a backward knee (or behind a forward one) would lift above
-/// its knee: holds the target lower (three times at most), never below the ground under it.
+/// its knee: holds the target lower (three times at most), never below the ground under it
+/// nor below the ground on the rest of its way to `ahead`, its landing point: a foot held low
+/// before a step's edge would meet the riser, as the chain cannot rise over it in a tick.
 /// Returns the knee and tip solved for the lowered target.
 #[allow(clippy::too_many_arguments)]
 fn knee_over_foot<G: Ground + ?Sized>(
@@ -262,6 +271,7 @@ fn knee_over_foot<G: Ground + ?Sized>(
     leg: &LegRig,
     ground: &G,
     body_y: f32,
+    ahead: Option<Vec3>,
 ) -> (Vec3, Vec3) {
     let mut t = target;
     let mut floor = None;
@@ -273,7 +283,15 @@ fn knee_over_foot<G: Ground + ?Sized>(
         if under <= 0.0 {
             break;
         }
-        let floor = *floor.get_or_insert_with(|| height(ground, target.x, target.z, body_y) + leg.rest_tip.y);
+        let floor = *floor.get_or_insert_with(|| {
+            let way = ahead.map_or(0.0, |to| {
+                [1.0 / 3.0, 2.0 / 3.0, 1.0]
+                    .map(|s| target.lerp(to, s))
+                    .iter()
+                    .fold(f32::MIN, |m, q| m.max(height(ground, q.x, q.z, body_y)))
+            });
+            height(ground, target.x, target.z, body_y).max(way) + leg.rest_tip.y
+        });
         if t.y <= floor {
             break;
         }
