@@ -23,6 +23,11 @@ pub const KNEE_TICK: f32 = 0.4;
 /// How far a foot lands from a step's edge, per unit of leg length: about a foot's radius
 /// (0.085–0.12 of the leg over walkers 0–11), so the sole lands on the tread.
 pub const FOOTING: f32 = 0.1;
+/// How far under its hip a swinging foot stays at least, per unit of leg length. On flat
+/// ground no walker's swing comes near it (over walkers 0–999 the peak of a swing at rest
+/// height keeps at least 0.067 of the leg below it); it holds down swings up a slope or a
+/// step, where a folded leg's knee would drop below its foot.
+pub const SWING_UNDER_HIP: f32 = 0.4;
 
 /// The ground's height under `(x, z)`, or `fallback` where it has none: a miss, or a height
 /// that is not finite (also from a [`Ground::height_or`] of the ground's own).
@@ -180,7 +185,10 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                 feet[leg.foot] = f;
                 let mut p = f.position(leg.lift);
                 if f.stepping {
-                    // A swinging foot never dips into the ground (a step's edge).
+                    // A swinging foot rises no higher than [`SWING_UNDER_HIP`] of the leg under
+                    // its hip (higher, a folded leg's knee drops below it: a swing up a ramp or
+                    // a step), and never dips into the ground (a step's edge).
+                    p.y = p.y.min(hip.y - SWING_UNDER_HIP * (leg.l1 + leg.l2));
                     p.y = p.y.max(height(ground, p.x, p.z, body_y) + leg.rest_tip.y);
                     ahead = Some(f.target);
                     if leg.beat == 0 {
