@@ -29,3 +29,19 @@ fn most_walkers_legs_pass_each_other_in_every_clip() {
     let bad: Vec<Vec<String>> = seeds.clone().map(crossing_legs).filter(|b| !b.is_empty()).collect();
     assert!(bad.len() <= 5, "{} of {} walkers cross legs: {bad:?}", bad.len(), seeds.count());
 }
+
+#[test]
+fn walkers_whose_feet_could_not_pass_whole_clear_every_clip() {
+    // In these walkers neither the hind foot going in nor going out could pass the front foot
+    // of its side whole (the belly or the middle in the way, the leg too straight to reach
+    // out): the hind foot went in part of the way, onto the front foot's line, and the two
+    // crossed in a clip (leg × leg, toes, claws or hooves). Now the front foot moves the rest
+    // of the way the other way, and no part crosses another in any clip.
+    for seed in [1, 19, 39, 58, 102, 209, 241, 294, 347, 363] {
+        let c = creature::build(&Genome::sample(Kind::Walking, seed));
+        let glb = creature_gltf::to_glb(&c);
+        for k in creature_gltf::clear::clips_clear(&c, &glb, creature_gltf::clear::FRAMES_PER_CLIP).unwrap() {
+            assert!(k.margin >= 0.0, "walker {seed} {}: {:?} cross by {} at {} s", k.name, k.parts, k.margin, k.time);
+        }
+    }
+}

@@ -76,6 +76,10 @@ pub const PASS_CLEARANCE: f32 = 0.25;
 pub const PASS_WIDTH: f32 = 2.0;
 /// A foot moves at most this share of its leg's length to pass a neighbour.
 pub const PASS_MOST: f32 = 0.5;
+/// A foot moves at most this share of its leg's length to make room for a neighbour that
+/// cannot pass it whole on its own (more unsettles its steps: the walk does not come round to
+/// where it began).
+pub const PASS_HELP: f32 = 0.2;
 /// A foot starts to move aside when its stance fills this share of the room along the body it
 /// shares with a neighbour ([`Passing`]), and is all the way out when it fills all of it.
 pub const PASS_START: f32 = 0.3;
@@ -120,54 +124,91 @@ impl Passing {
 /// foot's ahead and a clearance; the foot of the odd pair passes its neighbours inside them
 /// (nearer under its hip, so that its leg reaches as before), or outside them where inside
 /// would bring it within 1.2 of its widths of the middle or into another part ([`LegLayout::inward`]).
+/// Where neither fits whole, a side's feet share the move: the odd pair's feet go as far as
+/// they can one way and their neighbours the rest of it the other way, as far as they can and
+/// at most [`PASS_HELP`] of their leg (a front foot in as a hind foot goes out), whichever
+/// way (or none) leaves the pairs of that side farthest apart for the width they need; where
+/// both ways pass whole, the one that moves the feet least.
 #[must_use]
 pub fn passing(legs: &[LegLayout]) -> Vec<Passing> {
     let mut out = vec![Passing { room: f32::INFINITY, out: 0.0 }; legs.len()];
-    // Each mover's distance to go inward and outward (a foot between two neighbours passes
-    // both the same way).
-    let mut need = vec![(0.0f32, 0.0f32); legs.len()];
+    // How far each foot may go inward and outward.
+    let can: Vec<(f32, f32)> = legs
+        .iter()
+        .map(|l| {
+            let sign = if l.left { 1.0 } else { -1.0 };
+            let most = PASS_MOST * l.length;
+            // Inward as far as the foot keeps clear of the middle (its mirror on the other side).
+            let can_in = (sign * l.foot.x - 1.2 * l.width).min(l.inward).min(most).max(0.0);
+            // Outward as far as the leg still reaches its whole stance across.
+            let r = STANCE_REACH * l.length;
+            let d = l.hip_to_foot;
+            let stance = stance_limit(l.step, l.length, d, l.hip_height, l.drop);
+            let across = (r * r - d.y * d.y - (0.5 * stance + d.z.abs()).powi(2)).max(0.0).sqrt();
+            (can_in, (across - d.x.abs()).min(most).max(0.0))
+        })
+        .collect();
     for left in [true, false] {
         let mut side: Vec<usize> = (0..legs.len()).filter(|&i| legs[i].left == left).collect();
         side.sort_by(|&a, &b| legs[b].foot.y.total_cmp(&legs[a].foot.y));
         let sign = if left { 1.0 } else { -1.0 };
+        // Each neighbouring two: the mover, the other, how far out of the other the mover
+        // already stands and how far apart they must be.
+        let mut pairs = Vec::new();
         for w in side.windows(2) {
             let (f, b) = (&legs[w[0]], &legs[w[1]]);
             let along = PASS_CLEARANCE * (f.reach.0 + f.reach.1).min(b.reach.0 + b.reach.1);
             let room = (f.foot.y - b.foot.y - f.reach.1 - b.reach.0 - along).max(0.0);
             let (mover, other) =
-                if b.pair % 2 == 1 || f.pair % 2 == 0 && b.pair % 2 == 0 { (w[1], f) } else { (w[0], b) };
-            let m = &legs[mover];
-            let across = PASS_WIDTH * (m.width + other.width);
-            // How far out of the other it already stands.
-            let apart = sign * (m.foot.x - other.foot.x);
-            let n = &mut need[mover];
-            *n = (n.0.max(across + apart), n.1.max(across - apart));
+                if b.pair % 2 == 1 || f.pair % 2 == 0 && b.pair % 2 == 0 { (w[1], w[0]) } else { (w[0], w[1]) };
+            let (m, o) = (&legs[mover], &legs[other]);
+            let apart = sign * (m.foot.x - o.foot.x);
+            pairs.push((mover, other, apart, PASS_WIDTH * (m.width + o.width)));
             for k in w {
                 out[*k].room = out[*k].room.min(room);
             }
         }
-    }
-    for ((p, l), &(inward, outward)) in out.iter_mut().zip(legs).zip(&need) {
-        let sign = if l.left { 1.0 } else { -1.0 };
-        let most = PASS_MOST * l.length;
-        // Inward as far as the foot keeps clear of the middle (its mirror on the other side).
-        let can_in = (sign * l.foot.x - 1.2 * l.width).min(l.inward).min(most).max(0.0);
-        // Outward as far as the leg still reaches its whole stance across.
-        let r = STANCE_REACH * l.length;
-        let d = l.hip_to_foot;
-        let stance = stance_limit(l.step, l.length, d, l.hip_height, l.drop);
-        let across = (r * r - d.y * d.y - (0.5 * stance + d.z.abs()).powi(2)).max(0.0).sqrt();
-        let can_out = (across - d.x.abs()).min(most).max(0.0);
-        let (inward, outward) = (inward.max(0.0), outward.max(0.0));
-        p.out = if inward <= can_in {
-            -sign * inward
-        } else if outward <= can_out {
-            sign * outward
-        } else if can_in / inward.max(1e-9) >= can_out / outward.max(1e-9) {
-            -sign * can_in
-        } else {
-            sign * can_out
+        // The feet's outward moves passing one way (or none), and the least share of the
+        // width they need that any two stand apart with them.
+        let plan = |way: Option<bool>| {
+            let mut off = vec![0.0f32; legs.len()];
+            let Some(inward) = way else {
+                let worst = pairs.iter().map(|&(_, _, a, w)| a.abs() / w).fold(f32::INFINITY, f32::min);
+                return (worst, off);
+            };
+            let need = |apart: f32, width: f32| if inward { width + apart } else { width - apart }.max(0.0);
+            for &(m, _, a, w) in &pairs {
+                let go = need(a, w).min(if inward { can[m].0 } else { can[m].1 });
+                off[m] = if inward { off[m].min(-go) } else { off[m].max(go) };
+            }
+            for &(m, o, a, w) in &pairs {
+                let rest = (need(a, w) - off[m].abs()).max(0.0);
+                let go = rest.min(if inward { can[o].1 } else { can[o].0 }).min(PASS_HELP * legs[o].length);
+                off[o] = if inward { off[o].max(go) } else { off[o].min(-go) };
+            }
+            let worst = pairs.iter().map(|&(m, o, a, w)| (a + off[m] - off[o]).abs() / w).fold(f32::INFINITY, f32::min);
+            (worst, off)
         };
+        // The odd pair's feet alone, inside or else outside, where they pass whole.
+        let whole = 1.0 - 1e-4;
+        let (inside, outside) = (plan(Some(true)), plan(Some(false)));
+        let alone = |p: &(f32, Vec<f32>)| p.0 >= whole && pairs.iter().all(|&(_, o, _, _)| p.1[o] == 0.0);
+        let moved = |p: &(f32, Vec<f32>)| p.1.iter().map(|x| x.abs()).sum::<f32>();
+        let best = if alone(&inside) {
+            inside
+        } else if alone(&outside) {
+            outside
+        } else if inside.0 >= whole && outside.0 >= whole {
+            // Both pass whole with help: the one that moves the feet least.
+            if moved(&inside) <= moved(&outside) { inside } else { outside }
+        } else {
+            [plan(None), inside, outside]
+                .into_iter()
+                .fold((f32::NEG_INFINITY, Vec::new()), |b, p| if p.0 > b.0 { p } else { b })
+        };
+        for &k in &side {
+            out[k].out = sign * best.1[k];
+        }
     }
     out
 }
@@ -903,6 +944,29 @@ mod tests {
         }
         let p = passing(&legs);
         assert!((p[2].out - need).abs() < 1e-6 && (p[3].out + need).abs() < 1e-6, "{p:?}");
+        // Neither whole: the hind feet (0.1 outside the front ones, 0.06 wide) can go 0.1 in
+        // and not out (straight legs), so going in would put them on the front feet's line; the
+        // front feet go in instead, by what the pair needs as far as they may help.
+        let mut legs = layout(&[0.3, 0.3]);
+        for l in &mut legs {
+            (l.reach, l.width) = ((0.05, 0.05), 0.06);
+            if l.pair == 1 {
+                (l.foot.x, l.inward) = (l.foot.x * 4.0 / 3.0, 0.1);
+            }
+        }
+        let p = passing(&legs);
+        let need = (PASS_WIDTH * 0.12 - 0.1).min(PASS_HELP * 0.55);
+        assert_eq!((p[2].out, p[3].out), (0.0, 0.0), "{p:?}");
+        assert!((p[0].out + need).abs() < 1e-6 && (p[1].out - need).abs() < 1e-6, "{p:?}");
+        // The front feet can go in only a little: as far as they can, still farther apart
+        // than standing.
+        for l in &mut legs {
+            if l.pair == 0 {
+                l.inward = 0.05;
+            }
+        }
+        let p = passing(&legs);
+        assert!((p[0].out + 0.05).abs() < 1e-6 && (p[1].out - 0.05).abs() < 1e-6 && p[2].out == 0.0, "{p:?}");
         // One pair: nothing to pass.
         let one = passing(&layout(&[0.3]));
         assert!(one.iter().all(|q| q.out == 0.0 && q.room.is_infinite()));
