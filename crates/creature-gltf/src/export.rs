@@ -109,20 +109,27 @@ fn f32_bytes(values: impl IntoIterator<Item = f32>) -> Vec<u8> {
 /// |---|---|---|---|
 /// | rotation keys | float | normalized `i16` | normalized `i16` |
 /// | positions | float | float | normalized `u16` (`KHR_mesh_quantization`) |
-/// | normals | float | float | normalized `i8` (`KHR_mesh_quantization`) |
+/// | normals | float | float | none for flat facets (clients compute flat normals), normalized `i8` (`KHR_mesh_quantization`) for [`creature::Style::Smooth`] |
 /// | colours | float | normalized `u8` | normalized `u8` |
-/// | skin weights | float | normalized `u16` | normalized `u16` |
+/// | skin weights | float | normalized `u16` | normalized `u8`, chosen per vertex for the clips' poses |
 /// | joint indices | `u16` | `u8` | `u8` |
 ///
 /// (Joint indices stay `u16` for a skeleton of more than 256 joints.) Whatever the
 /// encoding, a joint that no clip moves gets no channel, and a channel that holds still
-/// through a clip is written with one key.
+/// through a clip is written with one key; JSON numbers are the shortest decimals that read
+/// back as the same `f32`.
 ///
-/// `Quantized` is the default: the smallest files, within 0.01° of the baked rotations and a
-/// small fraction of a millimetre of the float geometry (see [`crate::error::measure`]), and
-/// loaded by Blender, three.js and other loaders that implement `KHR_mesh_quantization`.
-/// Loaders that do not (Bevy 0.19's among them) refuse such a file: for them, `Compact` keeps
-/// to core glTF 2.0 and is still about half the size of `Precise`.
+/// `Quantized` is the default: the smallest files, within 0.01° of the baked rotations and
+/// under half a millimetre of the float geometry at every key (see [`crate::error::measure`]),
+/// and loaded by Blender, three.js and other loaders that implement `KHR_mesh_quantization`.
+/// Its flat-faceted mesh has no `NORMAL`: glTF tells a client to compute flat normals then,
+/// and as every corner of the unwelded mesh is its own vertex even a client that averages
+/// normals per vertex gets the faces' own (three.js turns on flat shading, Blender and
+/// Bevy 0.19 compute flat normals). A client that keeps a mesh without normals unlit or
+/// welds its vertices first (Godot 4's importer re-indexes a surface and computes no
+/// normals) needs `Compact`. Loaders without `KHR_mesh_quantization` (Bevy 0.19's among
+/// them) refuse a quantized file: for them, `Compact` keeps to core glTF 2.0, with normals,
+/// and is still about half the size of `Precise`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Encoding {
     /// Every attribute, key and matrix as a 32-bit float.
@@ -132,7 +139,8 @@ pub enum Encoding {
     Compact,
     /// `Compact` plus `KHR_mesh_quantization` positions (normalized 16-bit integers, the
     /// dequantizing scale and offset folded into the skin's inverse bind matrices, as the
-    /// extension prescribes for skinned meshes) and normals (normalized 8-bit).
+    /// extension prescribes for skinned meshes), 8-bit skin weights, and no normals for flat
+    /// facets (normalized 8-bit ones for smooth shading).
     #[default]
     Quantized,
 }
@@ -268,14 +276,21 @@ pub fn glb_from_clips(c: &Creature, clips: &[crate::bake::Clip], options: Export
         let v = bin.view(&f32_bytes(corners.iter().flat_map(|k| k.position.to_array())), Some(ARRAY_BUFFER), None);
         (bin.accessor(v, 0, FLOAT, n, "VEC3", json!({ "min": lo.to_array(), "max": hi.to_array() })), Mat4::IDENTITY)
     };
-    let a_nor = if enc == Encoding::Quantized {
+    // Flat facets in the quantized encoding carry no normals: a glTF client computes flat
+    // normals for a primitive without them (the spec's rule), and every corner of this
+    // unwelded mesh is its own vertex, so even a client that averages normals per vertex
+    // gets the faces' own.
+    let flat_normals = enc == Encoding::Quantized && options.style == creature::Style::Lowpoly;
+    let a_nor = if flat_normals {
+        None
+    } else if enc == Encoding::Quantized {
         let bytes: Vec<[u8; 3]> =
             corners.iter().map(|k| quant::normal_snorm8(k.normal).map(|x| x.to_le_bytes()[0])).collect();
         let refs: Vec<&[u8]> = bytes.iter().map(|b| b.as_slice()).collect();
-        bin.attribute(&refs, BYTE, "VEC3", json!({ "normalized": true }))
+        Some(bin.attribute(&refs, BYTE, "VEC3", json!({ "normalized": true })))
     } else {
         let v = bin.view(&f32_bytes(corners.iter().flat_map(|k| k.normal.to_array())), Some(ARRAY_BUFFER), None);
-        bin.accessor(v, 0, FLOAT, n, "VEC3", json!({}))
+        Some(bin.accessor(v, 0, FLOAT, n, "VEC3", json!({})))
     };
     let a_col = if small {
         let bytes: Vec<[u8; 3]> = corners.iter().map(|k| k.colour.map(quant::unorm8)).collect();
@@ -286,7 +301,14 @@ pub fn glb_from_clips(c: &Creature, clips: &[crate::bake::Clip], options: Export
         bin.accessor(v, 0, FLOAT, n, "VEC3", json!({}))
     };
     let (a_jnt, a_wgt) = if small {
-        let weights: Vec<[u16; 4]> = corners.iter().map(|k| quant::weights_unorm16(k.weights)).collect();
+        // Quantized: 8-bit weights; compact: 16-bit (as integers summing to 255 or 65535).
+        let byte_weights = enc == Encoding::Quantized;
+        let weights: Vec<[u16; 4]> = if byte_weights {
+            let per_vertex = byte_weights_for_clips(c, clips);
+            c.mesh.triangles.iter().flatten().map(|&v| per_vertex[v as usize].map(u16::from)).collect()
+        } else {
+            corners.iter().map(|k| quant::weights_unorm16(k.weights)).collect()
+        };
         // An influence whose weight rounds to 0 names joint 0 (the validator's
         // ACCESSOR_JOINTS_USED_ZERO_WEIGHT).
         let joints: Vec<[u16; 4]> = corners
@@ -303,9 +325,16 @@ pub fn glb_from_clips(c: &Creature, clips: &[crate::bake::Clip], options: Export
             let v = bin.view(&bytes, Some(ARRAY_BUFFER), None);
             bin.accessor(v, 0, UNSIGNED_SHORT, n, "VEC4", json!({}))
         };
-        let bytes: Vec<u8> = weights.iter().flatten().flat_map(|w| w.to_le_bytes()).collect();
-        let v = bin.view(&bytes, Some(ARRAY_BUFFER), None);
-        (a_jnt, bin.accessor(v, 0, UNSIGNED_SHORT, n, "VEC4", json!({ "normalized": true })))
+        let a_wgt = if byte_weights {
+            let bytes: Vec<u8> = weights.iter().flatten().map(|&w| w as u8).collect();
+            let v = bin.view(&bytes, Some(ARRAY_BUFFER), None);
+            bin.accessor(v, 0, UNSIGNED_BYTE, n, "VEC4", json!({ "normalized": true }))
+        } else {
+            let bytes: Vec<u8> = weights.iter().flatten().flat_map(|w| w.to_le_bytes()).collect();
+            let v = bin.view(&bytes, Some(ARRAY_BUFFER), None);
+            bin.accessor(v, 0, UNSIGNED_SHORT, n, "VEC4", json!({ "normalized": true }))
+        };
+        (a_jnt, a_wgt)
     } else {
         let bytes: Vec<u8> = corners.iter().flat_map(|k| k.joints).flat_map(|j| j.to_le_bytes()).collect();
         let v = bin.view(&bytes, Some(ARRAY_BUFFER), None);
@@ -364,6 +393,10 @@ pub fn glb_from_clips(c: &Creature, clips: &[crate::bake::Clip], options: Export
         "scale": c.scale,
         "speed": c.speed,
     }});
+    let mut attributes = json!({ "POSITION": a_pos, "COLOR_0": a_col, "JOINTS_0": a_jnt, "WEIGHTS_0": a_wgt });
+    if let Some(a) = a_nor {
+        attributes["NORMAL"] = a.into();
+    }
     let mut root = json!({
         "asset": {
             "version": "2.0",
@@ -374,9 +407,7 @@ pub fn glb_from_clips(c: &Creature, clips: &[crate::bake::Clip], options: Export
         "scenes": [{ "name": c.kind().name(), "nodes": [0, mesh_node] }],
         "nodes": nodes,
         "meshes": [{ "name": "creature", "primitives": [{
-            "attributes": {
-                "POSITION": a_pos, "NORMAL": a_nor, "COLOR_0": a_col, "JOINTS_0": a_jnt, "WEIGHTS_0": a_wgt,
-            },
+            "attributes": attributes,
             "material": 0,
         }]}],
         "materials": [{
@@ -393,7 +424,72 @@ pub fn glb_from_clips(c: &Creature, clips: &[crate::bake::Clip], options: Export
         root["extensionsUsed"] = json!([KHR_MESH_QUANTIZATION]);
         root["extensionsRequired"] = json!([KHR_MESH_QUANTIZATION]);
     }
+    shorten_floats(&mut root);
     pack_glb(&serde_json::to_vec(&root).expect("JSON always serialises"), bin.data)
+}
+
+/// Every mesh vertex's skin weights as normalized `u8`, each chosen for the rest pose and
+/// every key of `clips` (see `quant::weights_unorm8_for`).
+fn byte_weights_for_clips(c: &Creature, clips: &[crate::bake::Clip]) -> Vec<[u8; 4]> {
+    let n = c.skeleton.len();
+    let rest_inv: Vec<Mat4> = c.skeleton.rest_model().iter().map(|a| Mat4::from(a.inverse())).collect();
+    // Skin matrices (world × inverse bind) at every key of every clip; the rest pose's are
+    // the identity and move no vertex apart, so they are left out.
+    let mut poses: Vec<Vec<Mat4>> = Vec::new();
+    for clip in clips {
+        for k in 0..clip.times.len() {
+            let mut world = vec![Mat4::IDENTITY; n];
+            for j in 0..n {
+                let t = if j == 0 { clip.root_translation[k] } else { c.skeleton.rest[j].translation };
+                let m = Mat4::from_rotation_translation(clip.rotations[j][k].normalize(), t);
+                world[j] = c.skeleton.parents[j].map_or(m, |p| world[p] * m);
+            }
+            poses.push(world.iter().zip(&rest_inv).map(|(w, i)| *w * *i).collect());
+        }
+    }
+    c.mesh
+        .positions
+        .iter()
+        .zip(c.mesh.joints.iter().zip(&c.mesh.weights))
+        .map(|(&p, (j, &w))| {
+            if w.iter().filter(|&&x| x > 0.0).count() < 2 {
+                // One bone: nothing to choose.
+                return crate::quant::weights_unorm8(w);
+            }
+            let skinned: Vec<[Vec3; 4]> = poses
+                .iter()
+                .map(|m| std::array::from_fn(|i| m.get(j[i] as usize).map_or(p, |m| m.transform_point3(p))))
+                .collect();
+            crate::quant::weights_unorm8_for(w, &skinned)
+        })
+        .collect()
+}
+
+/// Writes every JSON number that holds an `f32` (they all do here: positions, rotations,
+/// bounds, the genome's genes) as the shortest decimal that reads back as the same `f32`
+/// (an `f32` widened to `f64` prints with up to 17 digits: `0.1f32` as
+/// `0.10000000149011612`). Numbers that are not exactly an `f32`, and those whose short form
+/// would not read back through `serde_json` as the same `f32`, stay as they are.
+fn shorten_floats(v: &mut Value) {
+    match v {
+        Value::Number(n) if n.is_f64() => {
+            let Some(x) = n.as_f64() else { return };
+            let f = x as f32;
+            if f64::from(f) != x || !f.is_finite() {
+                return;
+            }
+            let short = format!("{f}");
+            if serde_json::from_str::<f32>(&short).ok() != Some(f) {
+                return;
+            }
+            if let Ok(Value::Number(m)) = serde_json::from_str::<Value>(&short) {
+                *n = m;
+            }
+        }
+        Value::Array(a) => a.iter_mut().for_each(shorten_floats),
+        Value::Object(o) => o.values_mut().for_each(shorten_floats),
+        _ => {}
+    }
 }
 
 /// Which channels the clips need, decided over all of them: a joint that some clip turns
@@ -530,7 +626,7 @@ impl Animations {
                     bin.accessor(view, offset, FLOAT, count, "VEC4", json!({}))
                 };
                 let input = if count == 1 { self.one_key(bin) } else { input };
-                samplers.push(json!({ "input": input, "output": out, "interpolation": "LINEAR" }));
+                samplers.push(json!({ "input": input, "output": out }));
                 channels
                     .push(json!({ "sampler": samplers.len() - 1, "target": { "node": joint, "path": "rotation" } }));
             }
@@ -542,7 +638,7 @@ impl Animations {
             let v = bin.view(&f32_bytes(used.iter().flat_map(|p| p.to_array())), None, None);
             let out = bin.accessor(v, 0, FLOAT, used.len(), "VEC3", json!({}));
             let input = if still { self.one_key(bin) } else { input };
-            samplers.push(json!({ "input": input, "output": out, "interpolation": "LINEAR" }));
+            samplers.push(json!({ "input": input, "output": out }));
             channels.push(json!({ "sampler": samplers.len() - 1, "target": { "node": 0, "path": "translation" } }));
         }
         json!({
@@ -553,11 +649,47 @@ impl Animations {
                 "seam_deg": clip.seam_deg,
                 "loop": clip.looping,
                 "cycles": clip.cycles,
-                // Per leg foot: 1 where it is planted at that key, 0 in the air.
-                "contacts": clip.contacts.iter().map(|(name, on)| (name.clone(), json!(on.iter().map(|&p| u8::from(p)).collect::<Vec<u8>>()))).collect::<serde_json::Map<String, Value>>(),
+                // Per leg foot: the runs of keys where it is planted (see [`stance_runs`]).
+                "contacts": clip.contacts.iter().map(|(name, on)| (name.clone(), json!(stance_runs(on)))).collect::<serde_json::Map<String, Value>>(),
             },
         })
     }
+}
+
+/// A foot's contact curve as the runs of keys where it is planted: `[first, end]` pairs,
+/// `end` exclusive, in key order (`[[0, 12], [30, 41]]`: planted at keys 0 to 11 and 30 to
+/// 40). [`contacts_from_runs`] reads it back.
+#[must_use]
+pub fn stance_runs(on: &[bool]) -> Vec<[usize; 2]> {
+    let mut runs = Vec::new();
+    let mut start = None;
+    for (k, &p) in on.iter().chain([&false]).enumerate() {
+        match (p, start) {
+            (true, None) => start = Some(k),
+            (false, Some(s)) => {
+                runs.push([s, k]);
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    runs
+}
+
+/// A contact curve of `keys` keys from its runs (as [`stance_runs`] writes them, read from a
+/// clip's `contacts` extras); `None` if the value is not a list of `[first, end]` pairs
+/// within `0..=keys`.
+#[must_use]
+pub fn contacts_from_runs(runs: &Value, keys: usize) -> Option<Vec<bool>> {
+    let mut on = vec![false; keys];
+    for r in runs.as_array()? {
+        let (a, b) = (r.get(0)?.as_u64()? as usize, r.get(1)?.as_u64()? as usize);
+        if a > b || b > keys {
+            return None;
+        }
+        on[a..b].fill(true);
+    }
+    Some(on)
 }
 
 /// Packs a JSON chunk and a binary chunk into a GLB container (version 2), padding the JSON

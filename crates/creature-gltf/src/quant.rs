@@ -79,31 +79,88 @@ pub(crate) fn normal_snorm8(n: Vec3) -> [i8; 3] {
 }
 
 /// Skin weights as four normalized `u16` that sum to exactly 65535: each rounded down, the
-/// remainder given to the largest fractions (ties to the first slot). (Eight bits are not
-/// enough: a bending swimmer's vertices, weighted over four bones, move up to a millimetre
-/// from where float weights put them.)
+/// remainder given to the largest fractions (ties to the first slot). (Eight bits plainly
+/// rounded are not enough: a bending swimmer's vertices, weighted over four bones, move up to
+/// a millimetre from where float weights put them; [`weights_unorm8_for`] chooses 8-bit codes
+/// for the poses instead.)
 pub(crate) fn weights_unorm16(w: [f32; 4]) -> [u16; 4] {
-    const FULL: u32 = 65535;
+    weights_unorm(w, 65535).map(|x| x as u16)
+}
+
+/// Skin weights as four normalized `u8` that sum to exactly 255, rounded as
+/// [`weights_unorm16`] rounds.
+pub(crate) fn weights_unorm8(w: [f32; 4]) -> [u8; 4] {
+    weights_unorm(w, 255).map(|x| x as u8)
+}
+
+/// Skin weights as four normalized `u8` summing to 255, chosen for the poses the mesh will be
+/// drawn in: of the codes within a step and a half of `w × 255` in each used slot (unused
+/// slots stay 0), the one whose skinned position strays least, at worst over `poses`, from
+/// where the float weights put it. `skinned[pose][slot]` is the vertex moved by that slot's
+/// joint alone. (Plain rounding leaves a swimmer's vertex weighted over bones that bend far
+/// apart up to a millimetre off; the choice takes that below half of one.)
+pub(crate) fn weights_unorm8_for(w: [f32; 4], skinned: &[[Vec3; 4]]) -> [u8; 4] {
+    let round = weights_unorm8(w);
+    let total: f32 = w.iter().map(|x| x.max(0.0)).sum();
+    if total.is_nan() || total <= 0.0 || skinned.is_empty() {
+        return round;
+    }
+    let exact = w.map(|x| x.max(0.0) / total * 255.0);
+    let err = |c: [i32; 4]| {
+        skinned
+            .iter()
+            .map(|q| (0..4).map(|i| (c[i] as f32 - exact[i]) / 255.0 * q[i]).sum::<Vec3>().length_squared())
+            .fold(0.0f32, f32::max)
+    };
+    let options = |i: usize| -> Vec<i32> {
+        if exact[i] <= 0.0 {
+            return vec![0];
+        }
+        let f = exact[i].floor() as i32;
+        (f - 1..=f + 2).filter(|&x| (0..=255).contains(&x) && (x as f32 - exact[i]).abs() < 1.5).collect()
+    };
+    let mut best = (round.map(i32::from), err(round.map(i32::from)));
+    for a in options(0) {
+        for b in options(1) {
+            for c in options(2) {
+                let d = 255 - a - b - c;
+                if !options(3).contains(&d) {
+                    continue;
+                }
+                let cand = [a, b, c, d];
+                let e = err(cand);
+                if e < best.1 {
+                    best = (cand, e);
+                }
+            }
+        }
+    }
+    best.0.map(|x| x as u8)
+}
+
+/// Skin weights as four integers that sum to exactly `full`: each rounded down, the
+/// remainder given to the largest fractions (ties to the first slot).
+fn weights_unorm(w: [f32; 4], full: u32) -> [u32; 4] {
     let w = w.map(|x| if x.is_finite() { f64::from(x.max(0.0)) } else { 0.0 });
     let total: f64 = w.iter().sum();
     if total <= 0.0 {
-        return [u16::MAX, 0, 0, 0];
+        return [full, 0, 0, 0];
     }
-    let scaled = w.map(|x| x / total * f64::from(FULL));
-    let mut out = scaled.map(|x| (x.floor() as u32).min(FULL));
-    let mut left = FULL.saturating_sub(out.iter().sum::<u32>());
+    let scaled = w.map(|x| x / total * f64::from(full));
+    let mut out = scaled.map(|x| (x.floor() as u32).min(full));
+    let mut left = full.saturating_sub(out.iter().sum::<u32>());
     let mut order = [0usize, 1, 2, 3];
     order.sort_by(|&a, &b| (scaled[b] - scaled[b].floor()).total_cmp(&(scaled[a] - scaled[a].floor())).then(a.cmp(&b)));
     for &i in order.iter().cycle() {
         if left == 0 {
             break;
         }
-        if out[i] < FULL {
+        if out[i] < full {
             out[i] += 1;
             left -= 1;
         }
     }
-    out.map(|x| x as u16)
+    out
 }
 
 /// Positions as normalized `u16` codes on a uniform grid over the cube around the box
@@ -159,6 +216,37 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn byte_weights_sum_to_255_and_stray_no_further_than_plain_rounding() {
+        // Three bones pulling a vertex far apart in two poses.
+        let poses = [
+            [Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.4, 0.0, 0.0), Vec3::new(0.0, 0.5, 0.0), Vec3::ZERO],
+            [Vec3::new(0.0, 0.0, 0.0), Vec3::new(-0.3, 0.2, 0.0), Vec3::new(0.1, -0.4, 0.3), Vec3::ZERO],
+        ];
+        let stray = |w: [f32; 4], c: [u8; 4]| {
+            poses
+                .iter()
+                .map(|q| (0..4).map(|i| (f32::from(c[i]) / 255.0 - w[i]) * q[i]).sum::<Vec3>().length())
+                .fold(0.0f32, f32::max)
+        };
+        let mut better = 0;
+        for k in 0..200 {
+            let t = k as f32 * 0.618_034;
+            let a = 0.2 + 0.5 * (t * 3.7).sin().abs();
+            let b = (1.0 - a) * (0.3 + 0.6 * (t * 1.9).cos().abs());
+            let w = [a, b, 1.0 - a - b, 0.0];
+            let plain = weights_unorm8(w);
+            let chosen = weights_unorm8_for(w, &poses);
+            assert_eq!(chosen.iter().map(|&x| u32::from(x)).sum::<u32>(), 255, "{w:?} → {chosen:?}");
+            assert_eq!(chosen[3], 0, "an unused slot stays unused");
+            assert!(stray(w, chosen) <= stray(w, plain) + 1e-7, "{w:?}: {chosen:?} vs {plain:?}");
+            better += usize::from(stray(w, chosen) < 0.9 * stray(w, plain));
+        }
+        assert!(better > 20, "the choice beats rounding in only {better} of 200");
+        // No poses: plain rounding.
+        assert_eq!(weights_unorm8_for([0.5, 0.25, 0.25, 0.0], &[]), weights_unorm8([0.5, 0.25, 0.25, 0.0]));
     }
 
     #[test]

@@ -40,7 +40,8 @@ pub struct Node {
 pub struct Skinned {
     /// `POSITION`.
     pub positions: Vec<Vec3>,
-    /// `NORMAL`, if present.
+    /// `NORMAL`; for a primitive without it, the flat normals a client computes (glTF's
+    /// rule): each triangle's from its corners as stored.
     pub normals: Vec<Vec3>,
     /// `COLOR_0` as RGBA.
     pub colours: Vec<[f32; 4]>,
@@ -222,7 +223,10 @@ pub fn read_glb(bytes: &[u8]) -> Result<Glb, String> {
         let positions = vec3s(&attr(gltf::Semantic::Positions)?, &blob)?;
         let normals = match prim.get(&gltf::Semantic::Normals) {
             Some(a) => vec3s(&a, &blob)?,
-            None => Vec::new(),
+            None => positions
+                .chunks_exact(3)
+                .flat_map(|t| [(t[1] - t[0]).cross(t[2] - t[0]).try_normalize().unwrap_or(Vec3::Y); 3])
+                .collect(),
         };
         let colours = match prim.get(&gltf::Semantic::Colors(0)) {
             Some(a) => vec4s(&a, &blob)?,

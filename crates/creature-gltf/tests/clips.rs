@@ -59,8 +59,7 @@ fn planted_feet_stay_put_in_every_exported_clip() {
             let travel: f32 = clip.root.windows(2).map(|w| (w[1] - w[0]).with_y(0.0).length()).sum();
             let contacts = clip.extras["contacts"].as_object().expect("contact curves");
             for l in c.limbs.iter().filter(|l| l.kind == LimbKind::Leg) {
-                let on: Vec<bool> =
-                    contacts[&l.name].as_array().unwrap().iter().map(|v| v.as_u64() == Some(1)).collect();
+                let on = creature_gltf::contacts_from_runs(&contacts[&l.name], clip.world.len()).expect("stance runs");
                 assert_eq!(on.len(), clip.world.len(), "a contact per key");
                 let foot = &c.skeleton.names[l.joints[2]];
                 let (mut slide, mut drift, mut step) = (0.0, 0.0f32, 0.0f32);

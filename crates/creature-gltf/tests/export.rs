@@ -136,14 +136,18 @@ fn mesh_is_flat_shaded_with_valid_attributes() {
             assert_eq!(pos.len(), 3 * c.mesh.triangles.len());
             // Normals within their encoding's precision of unit length and of the face's
             // normal (taken from the float mesh: a tiny face's own quantized corners tilt it).
-            let (len_tol, dot_min) = if encoding == Encoding::Quantized { (0.005, 0.9995) } else { (1e-5, 0.99999) };
+            // The quantized encoding stores none: clients compute flat ones (glTF's rule).
+            let stored = prim.get(&gltf::Semantic::Normals).is_some();
+            assert_eq!(stored, encoding != Encoding::Quantized, "{kind} {encoding}: NORMAL stored");
             for (t, tri) in c.mesh.triangles.iter().enumerate() {
                 let [a, b, cc] = tri.map(|i| c.mesh.positions[i as usize]);
                 let face = (b - a).cross(cc - a).try_normalize().unwrap_or(Vec3::Y);
                 for k in 0..3 {
-                    let n = m.normals[3 * t + k];
-                    assert!((n.length() - 1.0).abs() <= len_tol, "{kind} {encoding}: |n| = {}", n.length());
-                    assert!(n.normalize().dot(face) > dot_min, "{kind} {encoding}: face normal");
+                    if stored {
+                        let n = m.normals[3 * t + k];
+                        assert!((n.length() - 1.0).abs() <= 1e-5, "{kind} {encoding}: |n| = {}", n.length());
+                        assert!(n.normalize().dot(face) > 0.99999, "{kind} {encoding}: face normal");
+                    }
                     assert_eq!(m.colours[3 * t + k], m.colours[3 * t], "one colour per face");
                 }
             }

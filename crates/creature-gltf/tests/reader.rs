@@ -74,14 +74,14 @@ fn each_malformation_is_named() {
         (
             edited(|j| {
                 let attrs = &mut j["meshes"][0]["primitives"][0]["attributes"];
-                let normal = attrs["NORMAL"].as_u64().unwrap() as usize;
+                let colour = attrs["COLOR_0"].as_u64().unwrap() as usize;
                 // A second accessor over the same data, one element short.
-                let mut short = j["accessors"][normal].clone();
+                let mut short = j["accessors"][colour].clone();
                 short["count"] = json!(short["count"].as_u64().unwrap() - 1);
                 let arr = j["accessors"].as_array_mut().unwrap();
                 arr.push(short);
                 let idx = arr.len() - 1;
-                j["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = json!(idx);
+                j["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = json!(idx);
             }),
             "elements".into(),
         ),
