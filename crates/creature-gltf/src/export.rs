@@ -301,10 +301,12 @@ pub fn glb_from_clips(c: &Creature, clips: &[crate::bake::Clip], options: Export
         bin.accessor(v, 0, FLOAT, n, "VEC3", json!({}))
     };
     let (a_jnt, a_wgt) = if small {
-        // Quantized: 8-bit weights; compact: 16-bit (as integers summing to 255 or 65535).
-        let byte_weights = enc == Encoding::Quantized;
-        let weights: Vec<[u16; 4]> = if byte_weights {
-            let per_vertex = byte_weights_for_clips(c, clips);
+        // Quantized: 8-bit weights where they keep every vertex within BYTE_WEIGHTS_M of
+        // the float skin at every key; else, and in compact, 16-bit (integers summing to
+        // 255 or 65535).
+        let bytes = if enc == Encoding::Quantized { byte_weights_for_clips(c, clips) } else { None };
+        let byte_weights = bytes.is_some();
+        let weights: Vec<[u16; 4]> = if let Some(per_vertex) = bytes {
             c.mesh.triangles.iter().flatten().map(|&v| per_vertex[v as usize].map(u16::from)).collect()
         } else {
             corners.iter().map(|k| quant::weights_unorm16(k.weights)).collect()
@@ -428,14 +430,21 @@ pub fn glb_from_clips(c: &Creature, clips: &[crate::bake::Clip], options: Export
     pack_glb(&serde_json::to_vec(&root).expect("JSON always serialises"), bin.data)
 }
 
-/// Every mesh vertex's skin weights as normalized `u8`, each chosen for the rest pose and
-/// every key of `clips` (see `quant::weights_unorm8_for`).
-fn byte_weights_for_clips(c: &Creature, clips: &[crate::bake::Clip]) -> Vec<[u8; 4]> {
+/// The most that 8-bit skin weights may move a vertex from where float weights put it, at
+/// any key of any clip, metres: past it a file keeps 16-bit weights (a few swimmers, whose
+/// bodies bend far between bones that share vertices). The rest of the half millimetre
+/// allowed is for the positions' and rotation keys' own rounding.
+const BYTE_WEIGHTS_M: f32 = 0.3e-3;
+
+/// Every mesh vertex's skin weights as normalized `u8`, each chosen for the poses of
+/// `clips` (every key; see `quant::weights_unorm8_for`), or `None` where some vertex would
+/// still stray more than [`BYTE_WEIGHTS_M`].
+fn byte_weights_for_clips(c: &Creature, clips: &[crate::bake::Clip]) -> Option<Vec<[u8; 4]>> {
     let n = c.skeleton.len();
     let rest_inv: Vec<Mat4> = c.skeleton.rest_model().iter().map(|a| Mat4::from(a.inverse())).collect();
-    // Skin matrices (world × inverse bind) at every key of every clip; the rest pose's are
-    // the identity and move no vertex apart, so they are left out.
-    let mut poses: Vec<Vec<Mat4>> = Vec::new();
+    // Skin matrices (world × inverse bind) at every key of every clip;
+    // the rest pose's are the identity and move no vertex apart, so they are left out.
+    let mut poses: Vec<Vec<glam::Affine3A>> = Vec::new();
     for clip in clips {
         for k in 0..clip.times.len() {
             let mut world = vec![Mat4::IDENTITY; n];
@@ -444,7 +453,7 @@ fn byte_weights_for_clips(c: &Creature, clips: &[crate::bake::Clip]) -> Vec<[u8;
                 let m = Mat4::from_rotation_translation(clip.rotations[j][k].normalize(), t);
                 world[j] = c.skeleton.parents[j].map_or(m, |p| world[p] * m);
             }
-            poses.push(world.iter().zip(&rest_inv).map(|(w, i)| *w * *i).collect());
+            poses.push(world.iter().zip(&rest_inv).map(|(w, i)| glam::Affine3A::from_mat4(*w * *i)).collect());
         }
     }
     c.mesh
@@ -454,13 +463,18 @@ fn byte_weights_for_clips(c: &Creature, clips: &[crate::bake::Clip]) -> Vec<[u8;
         .map(|(&p, (j, &w))| {
             if w.iter().filter(|&&x| x > 0.0).count() < 2 {
                 // One bone: nothing to choose.
-                return crate::quant::weights_unorm8(w);
+                return Some(crate::quant::weights_unorm8(w));
             }
             let skinned: Vec<[Vec3; 4]> = poses
                 .iter()
-                .map(|m| std::array::from_fn(|i| m.get(j[i] as usize).map_or(p, |m| m.transform_point3(p))))
+                .map(|m| {
+                    std::array::from_fn(|i| {
+                        if w[i] > 0.0 { m.get(j[i] as usize).map_or(p, |m| m.transform_point3(p)) } else { p }
+                    })
+                })
                 .collect();
-            crate::quant::weights_unorm8_for(w, &skinned)
+            let (codes, off) = crate::quant::weights_unorm8_for(w, &skinned);
+            (off <= BYTE_WEIGHTS_M).then_some(codes)
         })
         .collect()
 }

@@ -93,17 +93,23 @@ pub(crate) fn weights_unorm8(w: [f32; 4]) -> [u8; 4] {
     weights_unorm(w, 255).map(|x| x as u8)
 }
 
+/// A vertex that plain rounding of its 8-bit weights leaves within this distance (metres) of
+/// where the float weights put it, in every pose, keeps the rounded codes.
+const GOOD_ENOUGH_M: f32 = 1e-4;
+
 /// Skin weights as four normalized `u8` summing to 255, chosen for the poses the mesh will be
-/// drawn in: of the codes within a step and a half of `w × 255` in each used slot (unused
-/// slots stay 0), the one whose skinned position strays least, at worst over `poses`, from
-/// where the float weights put it. `skinned[pose][slot]` is the vertex moved by that slot's
+/// drawn in: the rounded codes where they stray less than [`GOOD_ENOUGH_M`], else of the
+/// codes within a step and a half of each used slot's `w × 255` (unused slots stay 0), the one
+/// whose skinned position strays least, at worst over `poses`, from where the float weights
+/// put it. `skinned[pose][slot]` is the vertex moved by that slot's
 /// joint alone. (Plain rounding leaves a swimmer's vertex weighted over bones that bend far
 /// apart up to a millimetre off; the choice takes that below half of one.)
-pub(crate) fn weights_unorm8_for(w: [f32; 4], skinned: &[[Vec3; 4]]) -> [u8; 4] {
+/// Also returns how far, at worst over `poses`, the chosen codes put the vertex, metres.
+pub(crate) fn weights_unorm8_for(w: [f32; 4], skinned: &[[Vec3; 4]]) -> ([u8; 4], f32) {
     let round = weights_unorm8(w);
     let total: f32 = w.iter().map(|x| x.max(0.0)).sum();
     if total.is_nan() || total <= 0.0 || skinned.is_empty() {
-        return round;
+        return (round, 0.0);
     }
     let exact = w.map(|x| x.max(0.0) / total * 255.0);
     let err = |c: [i32; 4]| {
@@ -120,6 +126,9 @@ pub(crate) fn weights_unorm8_for(w: [f32; 4], skinned: &[[Vec3; 4]]) -> [u8; 4] 
         (f - 1..=f + 2).filter(|&x| (0..=255).contains(&x) && (x as f32 - exact[i]).abs() < 1.5).collect()
     };
     let mut best = (round.map(i32::from), err(round.map(i32::from)));
+    if best.1 <= GOOD_ENOUGH_M * GOOD_ENOUGH_M {
+        return (round, best.1.sqrt());
+    }
     for a in options(0) {
         for b in options(1) {
             for c in options(2) {
@@ -135,7 +144,7 @@ pub(crate) fn weights_unorm8_for(w: [f32; 4], skinned: &[[Vec3; 4]]) -> [u8; 4] 
             }
         }
     }
-    best.0.map(|x| x as u8)
+    (best.0.map(|x| x as u8), best.1.sqrt())
 }
 
 /// Skin weights as four integers that sum to exactly `full`: each rounded down, the
@@ -238,7 +247,8 @@ mod tests {
             let b = (1.0 - a) * (0.3 + 0.6 * (t * 1.9).cos().abs());
             let w = [a, b, 1.0 - a - b, 0.0];
             let plain = weights_unorm8(w);
-            let chosen = weights_unorm8_for(w, &poses);
+            let (chosen, off) = weights_unorm8_for(w, &poses);
+            assert!((off - stray(w, chosen)).abs() < 1e-6, "{w:?}: reports {off}, strays {}", stray(w, chosen));
             assert_eq!(chosen.iter().map(|&x| u32::from(x)).sum::<u32>(), 255, "{w:?} → {chosen:?}");
             assert_eq!(chosen[3], 0, "an unused slot stays unused");
             assert!(stray(w, chosen) <= stray(w, plain) + 1e-7, "{w:?}: {chosen:?} vs {plain:?}");
@@ -246,7 +256,7 @@ mod tests {
         }
         assert!(better > 20, "the choice beats rounding in only {better} of 200");
         // No poses: plain rounding.
-        assert_eq!(weights_unorm8_for([0.5, 0.25, 0.25, 0.0], &[]), weights_unorm8([0.5, 0.25, 0.25, 0.0]));
+        assert_eq!(weights_unorm8_for([0.5, 0.25, 0.25, 0.0], &[]).0, weights_unorm8([0.5, 0.25, 0.25, 0.0]));
     }
 
     #[test]
