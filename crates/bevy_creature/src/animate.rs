@@ -63,10 +63,10 @@ impl From<CreatureControl> for Control {
 /// frame that repeats the last one (the game paused) writes nothing.
 ///
 /// With interpolation on, the `Transform`s of creatures and joints are what is drawn: read
-/// the simulation from [`CreatureAnimator`] ([`CreatureAnimator::pose`],
-/// [`CreatureAnimator::entity_transform`]). With it off (or where the resource is missing, as
-/// in a bare `World`), each tick writes its pose to the `Transform`s itself, in
-/// [`CreatureSystems::Tick`], exactly as the core computes it.
+/// the simulation from [`CreatureBatch::pose`] and [`CreatureAnimator::entity_transform`].
+/// With it off (or where the resource is missing, as in a bare `World`), each tick writes its
+/// pose to the `Transform`s itself, in [`CreatureSystems::Tick`], exactly as the core
+/// computes it.
 #[derive(Resource, Clone, Copy, Debug, PartialEq, Eq)]
 pub struct CreatureInterpolation {
     /// The switch. The default is `true`.

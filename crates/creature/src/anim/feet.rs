@@ -72,7 +72,8 @@ pub struct FootInput {
     /// See `hip`.
     pub reach: f32,
     /// How far a landing point keeps from a step's edge along the foot's travel (about the
-    /// foot's radius), metres: see [`Foot::footing`].
+    /// foot's radius), metres: a landing point within it of an edge moves back onto the lower
+    /// tread or on onto the upper one.
     pub footing: f32,
 }
 
