@@ -23,10 +23,10 @@ pub const KNEE_TICK: f32 = 0.4;
 /// How far a foot lands from a step's edge, per unit of leg length: about a foot's radius
 /// (0.085–0.12 of the leg over walkers 0–11), so the sole lands on the tread.
 pub const FOOTING: f32 = 0.1;
-/// How far under its hip a swinging foot stays at least, per unit of leg length. On flat
-/// ground no walker's swing comes near it (over walkers 0–999 the peak of a swing at rest
-/// height keeps at least 0.067 of the leg below it); it holds down swings up a slope or a
-/// step, where a folded leg's knee would drop below its foot.
+/// How far under its hip a swinging foot stays at least, per unit of leg length. It holds
+/// down swings up a slope or a step, where a folded leg's knee would drop below its foot. On
+/// flat ground it touches only the highest swings of a few fast gaits (5 `run`s of walkers
+/// 0–999, by at most 0.018 of the leg; no walk or turn).
 pub const SWING_UNDER_HIP: f32 = 0.4;
 
 /// The ground's height under `(x, z)`, or `fallback` where it has none: a miss, or a height
