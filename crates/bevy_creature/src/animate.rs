@@ -143,14 +143,13 @@ impl CreatureBatch {
     /// this resource belongs to).
     #[must_use]
     pub fn contains(&self, anim: &CreatureAnimator) -> bool {
-        anim.instance.is_some_and(|id| self.batch.contains(id))
+        anim.id_in(&self.batch).is_some()
     }
 
     fn id(&self, anim: &CreatureAnimator) -> Instance {
-        match anim.instance {
-            Some(id) if self.batch.contains(id) => id,
-            _ => panic!("this CreatureAnimator is not in this CreatureBatch (not inserted yet, or of another world)"),
-        }
+        anim.id_in(&self.batch).unwrap_or_else(|| {
+            panic!("this CreatureAnimator is not in this CreatureBatch (not inserted yet, or of another world)")
+        })
     }
 
     /// The core animator of `anim`'s creature: position, heading, ticks, gait. Its arrays live
@@ -276,6 +275,11 @@ impl CreatureAnimator {
     #[must_use]
     pub fn instance(&self) -> Option<Instance> {
         self.instance
+    }
+
+    /// Its handle, where its creature is in `batch`.
+    fn id_in(&self, batch: &AnimatorBatch) -> Option<Instance> {
+        self.instance.filter(|&id| batch.contains(id))
     }
 
     /// The `root` joint relative to the creature entity, as written to the `root` entity.
@@ -440,7 +444,7 @@ pub fn tick_creatures<G: Ground + Sync + ?Sized>(ground: &G, step: f32, ticks: &
     // What each creature is asked to do, into the batch.
     let batch = &mut ticks.batch.batch;
     for (anim, control, _) in &ticks.creatures {
-        let Some(id) = anim.instance.filter(|&id| batch.contains(id)) else { continue };
+        let Some(id) = anim.id_in(batch) else { continue };
         batch.set_control(id, (*control).into());
         if control.land {
             batch.land(id);
@@ -456,7 +460,7 @@ pub fn tick_creatures<G: Ground + Sync + ?Sized>(ground: &G, step: f32, ticks: &
         {
             let batch = &ticks.batch.batch;
             ticks.creatures.par_iter_mut().for_each(|(mut anim, ..)| {
-                if let Some(id) = anim.instance.filter(|&id| batch.contains(id)) {
+                if let Some(id) = anim.id_in(batch) {
                     anim.before_tick(batch.local(id), interpolate);
                 }
             });
@@ -465,7 +469,7 @@ pub fn tick_creatures<G: Ground + Sync + ?Sized>(ground: &G, step: f32, ticks: &
     }
     let batch = &ticks.batch.batch;
     ticks.creatures.par_iter_mut().for_each(|(mut anim, _, mut transform)| {
-        let Some(id) = anim.instance.filter(|&id| batch.contains(id)) else { return };
+        let Some(id) = anim.id_in(batch) else { return };
         if ticking {
             anim.after_tick(batch.local(id), batch.animator(id).ground_height());
         }
@@ -504,12 +508,9 @@ fn tick_batch<G: Ground + Sync + ?Sized>(batch: &mut AnimatorBatch, ground: &G) 
 }
 
 /// `anim` with its pose's local transforms, where its creature is in `batch`.
-fn in_batch<'a>(
-    batch: &'a AnimatorBatch,
-    anim: Option<&'a CreatureAnimator>,
-) -> Option<(&'a CreatureAnimator, &'a [creature::Transform])> {
+fn in_batch<'a>(batch: &'a AnimatorBatch, anim: Option<&'a CreatureAnimator>) -> Option<Posed<'a>> {
     let a = anim?;
-    let id = a.instance.filter(|&id| batch.contains(id))?;
+    let id = a.id_in(batch)?;
     Some((a, batch.local(id)))
 }
 

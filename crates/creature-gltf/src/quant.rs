@@ -129,11 +129,12 @@ pub(crate) fn weights_unorm8_for(w: [f32; 4], skinned: &[[Vec3; 4]]) -> ([u8; 4]
     if best.1 <= GOOD_ENOUGH_M * GOOD_ENOUGH_M {
         return (round, best.1.sqrt());
     }
-    for a in options(0) {
-        for b in options(1) {
-            for c in options(2) {
+    let [o0, o1, o2, o3] = [0, 1, 2, 3].map(options);
+    for &a in &o0 {
+        for &b in &o1 {
+            for &c in &o2 {
                 let d = 255 - a - b - c;
-                if !options(3).contains(&d) {
+                if !o3.contains(&d) {
                     continue;
                 }
                 let cand = [a, b, c, d];

@@ -222,18 +222,21 @@ impl Foot {
     /// riser, not a ramp or a bump) moves a footing away from it, back where the edge is
     /// ahead and on where it is behind, so the foot lands on the tread rather than against
     /// the riser or over the nosing. Where that does not clear it either (treads shorter
-    /// than two footings), `p` stays. Flat ground costs two ray casts and changes nothing.
+    /// than two footings), `p` stays. Flat ground costs two ray casts more than the ground
+    /// under `p` and changes nothing.
     fn footing(p: Vec3, v: Vec3, inp: &FootInput, height: &mut impl FnMut(f32, f32) -> f32) -> Vec3 {
-        let at = |q: Vec3, height: &mut dyn FnMut(f32, f32) -> f32| q.with_y(height(q.x, q.z) + inp.tip_y);
-        let here = at(p, height);
+        let b = height(p.x, p.z);
+        let here = p.with_y(b + inp.tip_y);
         let speed = v.length();
         if inp.footing <= 0.0 || speed < 1e-6 {
             return here;
         }
         let d = v * (inp.footing / speed);
         let bend = 0.5 * inp.footing;
-        let edge = |q: Vec3, height: &mut dyn FnMut(f32, f32) -> f32| {
-            let (a, b, c) = (height(q.x - d.x, q.z - d.z), height(q.x, q.z), height(q.x + d.x, q.z + d.z));
+        // Whether the ground at `q` (of height `b`) is within a footing of an edge, and if so
+        // whether the edge is ahead.
+        let edge = |q: Vec3, b: f32, height: &mut dyn FnMut(f32, f32) -> f32| {
+            let (a, c) = (height(q.x - d.x, q.z - d.z), height(q.x + d.x, q.z + d.z));
             if (a - 2.0 * b + c).abs() <= bend {
                 None
             } else {
@@ -241,9 +244,10 @@ impl Foot {
                 Some((c - b).abs() > (b - a).abs())
             }
         };
-        let Some(ahead) = edge(p, height) else { return here };
+        let Some(ahead) = edge(p, b, height) else { return here };
         let moved = if ahead { p - d } else { p + d };
-        if edge(moved, height).is_none() { at(moved, height) } else { here }
+        let b = height(moved.x, moved.z);
+        if edge(moved, b, height).is_none() { moved.with_y(b + inp.tip_y) } else { here }
     }
 
     /// Advances the foot by one tick: lifts it when its phase leaves the stance (unless it is
