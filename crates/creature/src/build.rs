@@ -39,6 +39,10 @@ pub const NECK_DOWN: f32 = 0.35;
 /// A standing walker's cranium centre clears its shoulders by this much, in body lengths.
 const HEAD_ABOVE: f32 = 0.005;
 
+/// A mane's locks keep this many cranium widths (or half head lengths, the larger) from the
+/// cranium's centre, clear of the head, its ears and horns' roots.
+const MANE_HEAD_ROOM: f32 = 0.75;
+
 /// Skin falloff: distances below this fraction of the body length count as "on the bone".
 const SKIN_FALLOFF: f32 = 0.03;
 
@@ -295,7 +299,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         keratin: g.head.keratin,
         leg: pal.back.map(|x| x * 0.6),
     };
-    let grow_accessories = |asm: &mut Assembly| {
+    let grow_accessories = |asm: &mut Assembly, head: Option<&crate::HeadInfo>| {
         let nv = asm.parts[0].vertices.end;
         let mut out = Vec::new();
         let surface = accessories::BodySurface {
@@ -303,6 +307,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             joints: &asm.joints[..nv],
             weights: &asm.weights[..nv],
             length,
+            head: head.map(|h| (h.centre, MANE_HEAD_ROOM * h.width.max(0.5 * h.length))),
         };
         accessories::grow(&g.accessories, kind, &surface, &acc_colours, &mut out);
         for (name, mesh) in out {
@@ -310,7 +315,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         }
     };
     if kind == Kind::Walking {
-        grow_accessories(&mut asm);
+        grow_accessories(&mut asm, head_info.as_ref());
     }
 
     // Ride height: the belly clears the ground by the genome's gap, raised if the bend or the
@@ -386,7 +391,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     };
     if kind == Kind::Flying {
         (head_info, eyes) = grow_head(&mut asm);
-        grow_accessories(&mut asm);
+        grow_accessories(&mut asm, head_info.as_ref());
     }
     // Pieces of accessories that a wing's sweep or a hanging leg's swing would strike come off.
     if kind == Kind::Flying {
@@ -951,7 +956,7 @@ fn struck_accessories(asm: &Assembly, length: f32) -> Vec<(usize, Vec<bool>)> {
             }
         }
         if struck.iter().any(|s| *s) {
-            let whole = !matches!(part.name.as_str(), "plates" | "spines");
+            let whole = !matches!(part.name.as_str(), "plates" | "spines" | "mane");
             out.push((k, ids.iter().map(|&p| whole || struck[p]).collect()));
         }
     }

@@ -282,7 +282,7 @@ pub fn attachments(c: &Creature) -> Vec<Attachment> {
             if crate::fish::PART_NAMES.contains(&name) {
                 return seated(body);
             }
-            for prefix in ["toes_", "claws_", "hoof_"] {
+            for prefix in crate::accessories::FOOT_PREFIXES {
                 if let Some(leg) = name.strip_prefix(prefix) {
                     return seated(index(leg));
                 }

@@ -111,7 +111,9 @@ choice!(crate::fish::Profile: Fusiform = "fusiform", Deep = "deep", Slender = "s
 choice!(crate::accessories::BackStyle: None = "none", Plates = "plates", Spines = "spines", Sail = "sail",
     Shell = "shell");
 choice!(crate::accessories::TailTip: None = "none", Club = "club", Tuft = "tuft");
-choice!(crate::accessories::FootStyle: Pad = "pad", Toes = "toes", Claws = "claws", Hooves = "hooves");
+choice!(crate::accessories::ManeStyle: None = "none", Crest = "crest", Flowing = "flowing");
+choice!(crate::accessories::FootStyle: Pad = "pad", Toes = "toes", Claws = "claws", Hooves = "hooves",
+    Paws = "paws");
 choice!(BaseBody: Hound = "hound", Boar = "boar", Lizard = "lizard", Beetle = "beetle", Serpent = "serpent",
     Toad = "toad", Hare = "hare", Bird = "bird", Shark = "shark");
 
@@ -257,6 +259,8 @@ pub fn walk(g: &mut Genome, f: &mut dyn FnMut(&str, Gene<'_>)) {
     f("accessories.tint", Gene::Number(&mut a.tint, 0.0, 1.0));
     f("accessories.feet", Gene::Choice(&mut a.feet));
     f("accessories.toe_length", Gene::Number(&mut a.toe_length, 0.0, 1.0));
+    f("accessories.mane", Gene::Choice(&mut a.mane));
+    f("accessories.mane_size", Gene::Number(&mut a.mane_size, 0.0, 1.0));
     let fish = &mut g.fish;
     f("fish.profile", Gene::Choice(&mut fish.profile));
     for (name, v) in [

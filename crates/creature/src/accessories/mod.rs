@@ -1,6 +1,6 @@
-//! The accessories stage: plates, spines, a sail or a shell along a walker's back, a club or
-//! a tuft at the end of a tail, and toes, claws or hooves on a walker's feet, chosen by the
-//! genes of [`AccessoryGenes`].
+//! The accessories stage: plates, spines, a sail or a shell along a walker's back, a mane on
+//! its neck, a club or a tuft at the end of a tail, and toes, claws, hooves or paws on a
+//! walker's feet, chosen by the genes of [`AccessoryGenes`].
 //!
 //! Back and tail pieces are fitted to the body's rings (the base bodies share one topology,
 //! [`crate::body::base`]): each piece stands on the ring vertices it grows from, sunk a little
@@ -47,6 +47,18 @@ pub enum TailTip {
     Tuft,
 }
 
+/// What grows along a walker's neck, from behind its head towards the shoulders.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ManeStyle {
+    /// Nothing.
+    None,
+    /// A short upright brush along the top of the neck (a zebra's or a foal's).
+    Crest,
+    /// Long locks falling back and down over both sides of the neck (a horse's or a lion's).
+    Flowing,
+}
+
 /// What a walker's feet end in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -59,6 +71,9 @@ pub enum FootStyle {
     Claws,
     /// A hoof around the pad.
     Hooves,
+    /// Four short round toes close together in an arc on the front of the pad (a cat's or a
+    /// dog's paw).
+    Paws,
 }
 
 /// Accessory genes. Genomes written before accessories had genes read as
@@ -85,6 +100,20 @@ pub struct AccessoryGenes {
     pub feet: FootStyle,
     /// Length of toes and claws, in `[0, 1]`.
     pub toe_length: f32,
+    /// What grows along the neck (walkers only). Genomes written before manes read as none.
+    #[serde(default = "no_mane")]
+    pub mane: ManeStyle,
+    /// Length of the mane's locks, in `[0, 1]`.
+    #[serde(default = "half")]
+    pub mane_size: f32,
+}
+
+fn no_mane() -> ManeStyle {
+    ManeStyle::None
+}
+
+fn half() -> f32 {
+    0.5
 }
 
 impl Default for AccessoryGenes {
@@ -99,6 +128,8 @@ impl Default for AccessoryGenes {
             tint: 0.5,
             feet: FootStyle::Pad,
             toe_length: 0.5,
+            mane: ManeStyle::None,
+            mane_size: 0.5,
         }
     }
 }
@@ -127,15 +158,27 @@ impl AccessoryGenes {
                 &[FootStyle::Pad, FootStyle::Toes, FootStyle::Claws, FootStyle::Hooves],
             ),
             toe_length: u(),
+            mane: ManeStyle::None,
+            mane_size: 0.5,
         };
+        // Drawn after every earlier gene, so adding them moved none of those.
+        let (mane, mane_size, paws) = (u(), u(), u());
+        g.mane = pick(mane, &[0.6, 0.18, 0.22], &[ManeStyle::None, ManeStyle::Crest, ManeStyle::Flowing]);
+        g.mane_size = mane_size;
+        // Half the plain pads become paws.
+        if g.feet == FootStyle::Pad && paws < 0.5 {
+            g.feet = FootStyle::Paws;
+        }
         match kind {
             Kind::Walking => {}
             Kind::Flying => {
+                g.mane = ManeStyle::None;
                 g.back = BackStyle::None;
                 g.feet = FootStyle::Pad;
                 g.tail = if tail < 0.4 { TailTip::Tuft } else { TailTip::None };
             }
             Kind::Swimming => {
+                g.mane = ManeStyle::None;
                 g.back = BackStyle::None;
                 g.tail = TailTip::None;
                 g.feet = FootStyle::Pad;
@@ -157,7 +200,7 @@ fn pick<T: Copy>(x: f32, odds: &[f32], of: &[T]) -> T {
 }
 
 /// Names of the back and tail parts this stage adds (each at most once).
-pub const PART_NAMES: [&str; 6] = ["plates", "spines", "sail", "shell", "tail_club", "tail_tuft"];
+pub const PART_NAMES: [&str; 7] = ["plates", "spines", "sail", "shell", "mane", "tail_club", "tail_tuft"];
 
 /// Whether a part is a back or tail accessory (one of [`PART_NAMES`]).
 #[must_use]
@@ -165,11 +208,14 @@ pub fn is_accessory(name: &str) -> bool {
     PART_NAMES.contains(&name)
 }
 
-/// Whether a part is a foot accessory (`toes_…`, `claws_…`, `hoof_…`, one per leg).
+/// Whether a part is a foot accessory (`toes_…`, `claws_…`, `hoof_…`, `paw_…`, one per leg).
 #[must_use]
 pub fn is_foot(name: &str) -> bool {
-    ["toes_", "claws_", "hoof_"].iter().any(|p| name.starts_with(p))
+    FOOT_PREFIXES.iter().any(|p| name.starts_with(p))
 }
+
+/// The prefixes of foot accessories' names; the rest of the name is the leg's.
+pub const FOOT_PREFIXES: [&str; 4] = ["toes_", "claws_", "hoof_", "paw_"];
 
 /// The colours accessories are painted with.
 #[derive(Clone, Copy, Debug)]
@@ -195,6 +241,9 @@ pub struct BodySurface<'a> {
     pub weights: &'a [[f32; INFLUENCES]],
     /// Body length.
     pub length: f32,
+    /// The head's cranium centre and a radius about it that a mane keeps out of, where the
+    /// head is on already.
+    pub head: Option<(Vec3, f32)>,
 }
 
 type Skin = ([u16; INFLUENCES], [f32; INFLUENCES]);
@@ -269,6 +318,9 @@ pub fn grow(
             BackStyle::Spines => out.push(("spines".into(), spines(g, body, colours))),
             BackStyle::Sail => out.push(("sail".into(), sail(g, body, colours))),
             BackStyle::Shell => out.push(("shell".into(), shell(g, body, colours))),
+        }
+        if g.mane != ManeStyle::None {
+            out.push(("mane".into(), mane(g, body, colours)));
         }
     }
     match (g.tail, kind) {
@@ -485,6 +537,58 @@ fn shell(g: &AccessoryGenes, body: &BodySurface, c: &AccessoryColours) -> PartMe
     m
 }
 
+/// The rings a mane grows from: the neck's, from behind the head to in front of the
+/// shoulders, where the back's pieces (which end at `t = 0.76`) do not reach.
+const MANE_RINGS: (f32, f32) = (0.79, 0.95);
+
+/// A mane: locks or bristles standing on the top segments of the neck's rings, each on the
+/// skin of the vertex it grows from, longest in the middle of the row; none closer to the
+/// head than [`BodySurface::head`] allows.
+fn mane(g: &AccessoryGenes, body: &BodySurface, c: &AccessoryColours) -> PartMesh {
+    let mut m = PartMesh::default();
+    let rings: Vec<usize> = BodySurface::rings(MANE_RINGS.0, MANE_RINGS.1).into_iter().rev().collect();
+    let l = body.length;
+    let n = rings.len();
+    let flowing = g.mane == ManeStyle::Flowing;
+    // A flowing mane covers the top five segments, a crest the top one twice (two bristles
+    // a ring, front and back).
+    let segs: &[usize] = if flowing { &[TOP, TOP - 1, TOP + 1, TOP - 2, TOP + 2] } else { &[TOP] };
+    for (i, &r) in rings.iter().enumerate() {
+        let along = profile(i, n);
+        for &s in segs {
+            let v = BodySurface::index(r, s);
+            let base = body.positions[v];
+            let out = body.normal(r, s);
+            let back = -body.forward(r);
+            let side = (s as f32 - TOP as f32) / 2.0;
+            let locks: &[f32] = if flowing { &[0.0] } else { &[-0.25, 0.25] };
+            for &shift in locks {
+                let (len, dir, rb) = if flowing {
+                    // Back and down the side it hangs on; the top locks part to either side.
+                    let len = l * (0.07 + 0.11 * g.mane_size) * along * (1.0 - 0.15 * side.abs());
+                    let drop = if s == TOP { 0.1 } else { 0.35 + 0.2 * side.abs() };
+                    let dir = (0.8 * out + back - Vec3::Y * drop).normalize_or(out);
+                    (len, dir, 0.13 * len + 0.005 * l)
+                } else {
+                    let len = l * (0.02 + 0.035 * g.mane_size) * along;
+                    (len, (out + 0.3 * back).normalize_or(out), 0.18 * len + 0.003 * l)
+                };
+                let foot = base + body.forward(r) * (shift * 0.04 * l) - out * (0.6 * rb);
+                let tip = foot + dir * len;
+                if body.head.is_some_and(|(centre, reach)| {
+                    crate::geometry::point_segment_distance(centre, foot, tip) < reach + rb
+                }) {
+                    continue;
+                }
+                let t0 = m.triangles.len();
+                cone(&mut m, foot, tip, rb, 4, body.skin(v));
+                m.paint_from(t0, if flowing { c.dark } else { lerp3(c.dark, c.main, 0.3) }, c.dark);
+            }
+        }
+    }
+    m
+}
+
 /// The tail's end: the tail pole vertex, the direction the tail points there, and the tail's
 /// radius near its end.
 fn tail_end(body: &BodySurface) -> (Vec3, Vec3, f32) {
@@ -553,8 +657,8 @@ pub struct FootSite {
     pub half_length: f32,
 }
 
-/// Toes, claws or a hoof for the foot at `site`, rigid on its foot joint, or nothing for
-/// [`FootStyle::Pad`]. The name is `toes_…`, `claws_…` or `hoof_…`.
+/// Toes, claws, a hoof or a paw's toes for the foot at `site`, rigid on its foot joint, or
+/// nothing for [`FootStyle::Pad`]. The name is `toes_…`, `claws_…`, `hoof_…` or `paw_…`.
 #[must_use]
 pub fn foot(g: &AccessoryGenes, site: &FootSite, colours: &AccessoryColours) -> Option<(&'static str, PartMesh)> {
     let mut m = PartMesh::default();
@@ -582,6 +686,23 @@ pub fn foot(g: &AccessoryGenes, site: &FootSite, colours: &AccessoryColours) -> 
             );
             m.paint_from(0, colours.keratin, colours.keratin);
             Some(("hoof_", m))
+        }
+        FootStyle::Paws => {
+            // Four toes across the pad's width, the outer two set back, each a short
+            // tapered prism resting on the ground, a little darker than the leg.
+            let r = (0.42 * height).min(0.27 * site.radius).max(1e-4);
+            let y = site.ground + r;
+            let colour = lerp3(colours.leg, [0.02; 3], 0.25);
+            for k in [-1.5f32, -0.5, 0.5, 1.5] {
+                let a = 0.16 * k;
+                let d = Vec3::new(a.sin(), 0.0, a.cos());
+                let back = 0.18 * (k.abs() - 0.5) * site.half_length;
+                let from = Vec3::new(site.tip.x + 0.5 * k * site.radius, y, site.tip.z + 0.5 * site.half_length - back);
+                let t0 = m.triangles.len();
+                m.prism(from, from + d * (0.4 * site.half_length + 0.6 * r), r, 0.7 * r, 5, site.joint);
+                m.paint_from(t0, colour, colour);
+            }
+            Some(("paw_", m))
         }
         FootStyle::Toes | FootStyle::Claws => {
             let r = (0.32 * height).min(0.3 * site.radius).max(1e-4);
@@ -635,7 +756,9 @@ mod tests {
         let rows = crate::genes::range_table(Kind::Walking);
         let back = rows.iter().find(|r| r.path == "accessories.back").expect("a row for the back");
         assert_eq!(back.choices, ["none", "plates", "spines", "sail", "shell"]);
-        assert!(rows.iter().any(|r| r.path == "accessories.feet" && r.choices.len() == 4));
+        assert!(rows.iter().any(|r| r.path == "accessories.feet" && r.choices.len() == 5));
+        let mane = rows.iter().find(|r| r.path == "accessories.mane").expect("a row for the mane");
+        assert_eq!(mane.choices, ["none", "crest", "flowing"]);
         let mut g = crate::Genome::sample(Kind::Walking, 2);
         assert!(g.set_gene("accessories.tail", crate::genes::GeneValue::Choice(1)));
         assert_eq!(g.accessories.tail, TailTip::Club);
@@ -654,6 +777,74 @@ mod tests {
         let mut v: serde_json::Value = serde_json::from_str(&g.to_json()).unwrap();
         v.as_object_mut().unwrap().remove("accessories");
         assert_eq!(crate::Genome::from_json(&v.to_string()).unwrap(), g);
+        // And genomes written before manes as having none.
+        let mut g = crate::Genome::sample(Kind::Walking, 0);
+        assert_ne!(g.accessories.mane, ManeStyle::None, "seed 0 has a mane");
+        let mut v: serde_json::Value = serde_json::from_str(&g.to_json()).unwrap();
+        let a = v["accessories"].as_object_mut().unwrap();
+        a.remove("mane");
+        a.remove("mane_size");
+        g.accessories.mane = ManeStyle::None;
+        g.accessories.mane_size = 0.5;
+        assert_eq!(crate::Genome::from_json(&v.to_string()).unwrap(), g);
+    }
+
+    #[test]
+    fn manes_grow_on_the_neck_clear_of_the_head() {
+        for seed in 0..8 {
+            for style in [ManeStyle::Crest, ManeStyle::Flowing] {
+                let mut g = crate::Genome::sample(Kind::Walking, seed);
+                g.accessories.mane = style;
+                g.accessories.mane_size = 0.8;
+                let c = crate::build(&g);
+                let mane = c.part("mane").unwrap_or_else(|| panic!("a {style:?} mane on seed {seed}"));
+                let head = c.head.as_ref().expect("walkers have heads");
+                let neck: std::collections::HashSet<usize> = c
+                    .skeleton
+                    .names
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, n)| n.starts_with("neck"))
+                    .map(|(k, _)| k)
+                    .collect();
+                let body = c.part("body").unwrap();
+                let body_mid = c.mesh.positions[body.vertices.clone()].iter().map(|p| p.z).sum::<f32>()
+                    / body.vertices.len() as f32;
+                let mut on_neck = 0.0;
+                for v in mane.vertices.clone() {
+                    let p = c.mesh.positions[v];
+                    assert!(p.distance(head.centre) > 0.5 * head.width, "seed {seed}: a lock in the head");
+                    assert!(p.z > body_mid, "seed {seed}: {style:?} behind the body's middle");
+                    let (j, w) = (c.mesh.joints[v], c.mesh.weights[v]);
+                    on_neck +=
+                        j.iter().zip(w).filter(|(j, _)| neck.contains(&(**j as usize))).map(|(_, w)| w).sum::<f32>();
+                }
+                // The locks follow the neck as the skin under them does.
+                assert!(on_neck > 0.5 * mane.vertices.len() as f32, "seed {seed}: {style:?} not on the neck");
+            }
+        }
+    }
+
+    #[test]
+    fn paws_have_four_toes_on_the_ground_in_front_of_each_foot() {
+        for seed in 0..6 {
+            let mut g = crate::Genome::sample(Kind::Walking, seed);
+            g.accessories.feet = FootStyle::Paws;
+            let c = crate::build(&g);
+            let ground = c.mesh.positions.iter().map(|p| p.y).fold(f32::MAX, f32::min);
+            let model = c.skeleton.rest_model();
+            for leg in c.limbs.iter().filter(|l| l.kind == crate::LimbKind::Leg) {
+                let paw = c.part(&format!("paw_{}", leg.name)).unwrap_or_else(|| panic!("a paw on {}", leg.name));
+                let tris = &c.mesh.triangles[paw.triangles.clone()];
+                let (_, toes) = crate::quality::piece_ids(tris, paw.vertices.start, paw.vertices.len());
+                assert_eq!(toes, 4, "seed {seed} {}", leg.name);
+                let foot = Vec3::from(model[leg.joints[2]].translation);
+                let v = &c.mesh.positions[paw.vertices.clone()];
+                let low = v.iter().map(|p| p.y).fold(f32::MAX, f32::min);
+                assert!((low - ground).abs() < 0.01 * c.body_length, "seed {seed}: paw {low} above ground {ground}");
+                assert!(v.iter().all(|p| p.z > foot.z), "seed {seed}: a toe behind the foot joint");
+            }
+        }
     }
 
     #[test]

@@ -261,15 +261,10 @@ fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
 }
 
 /// The body colour at a point of the straight body: `rel` is its place in the body's bounds
-/// (`0..1` on each axis), `p` the point itself, `length` the body length.
-pub(crate) fn body_colour(
-    g: &PaintGenes,
-    pal: &crate::Palette,
-    stripes: u8,
-    rel: Vec3,
-    p: Vec3,
-    length: f32,
-) -> [f32; 3] {
+/// (`0..1` on each axis), `p` the point itself, `length` the body length. The build paints
+/// each body face with the colour at its centroid (and a ±4% shade of its own).
+#[must_use]
+pub fn body_colour(g: &PaintGenes, pal: &crate::Palette, stripes: u8, rel: Vec3, p: Vec3, length: f32) -> [f32; 3] {
     let up = rel.y;
     let u = rel.z;
     // Countershading: the belly colour underneath, shading into the back.
@@ -302,6 +297,40 @@ pub(crate) fn body_colour(
         c = c.map(|x| x * shade);
     }
     c.map(|x| x.clamp(0.0, 1.0))
+}
+
+/// The body's pattern as a `width × height` texture for a cylindrical mapping of a body with
+/// bounds `lo..hi` (the straight body's, `z` along it): column `i` lies `(i + ½) / width` of
+/// the way from the tail end to the head end, row `j` at the angle `τ (j + ½) / height` about
+/// the body's axis, from the belly's midline round by the left side, on the ellipse that
+/// fits the bounds' cross-section. Linear RGB, row after row.
+///
+/// The exporter does not use it: a body carries its pattern as per-face colours on a
+/// surface subdivided to show it. This is the other way the looks issue asked to measure —
+/// a generated texture with UVs — for `creature-gltf`'s `texture_study` example and the
+/// `paint/` benches.
+#[must_use]
+pub fn cylinder_texture(
+    g: &PaintGenes,
+    pal: &crate::Palette,
+    stripes: u8,
+    (lo, hi): (Vec3, Vec3),
+    width: usize,
+    height: usize,
+) -> Vec<[f32; 3]> {
+    let size = (hi - lo).max(Vec3::splat(1e-6));
+    let mut out = Vec::with_capacity(width * height);
+    for j in 0..height {
+        let a = std::f32::consts::TAU * (j as f32 + 0.5) / height as f32;
+        let (s, c) = a.sin_cos();
+        // From the belly (rel y 0) up the left side (rel x 1) to the back and down the right.
+        let (x, y) = (0.5 + 0.5 * s, 0.5 - 0.5 * c);
+        for i in 0..width {
+            let rel = Vec3::new(x, y, (i as f32 + 0.5) / width as f32);
+            out.push(body_colour(g, pal, stripes, rel, lo + rel * size, size.z));
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -341,6 +370,25 @@ mod tests {
         // Same volume: midpoints of flat triangles change no shape.
         let vol = |pos: &[Vec3], tris: &[[u32; 3]]| crate::geometry::volume_centroid(pos, tris).0;
         assert!((vol(&f.positions, &f.triangles) - vol(&m.positions, &m.triangles)).abs() < 1e-5);
+    }
+
+    #[test]
+    fn the_texture_is_the_pattern_around_the_body() {
+        let pal = crate::Palette { back: [0.5, 0.3, 0.2], belly: [0.9, 0.85, 0.8], accent: [0.1, 0.1, 0.1] };
+        let g = PaintGenes { countershade: 1.0, ..PaintGenes::default() };
+        let (w, h) = (16, 8);
+        let tex = cylinder_texture(&g, &pal, 0, (Vec3::splat(-1.0), Vec3::splat(1.0)), w, h);
+        assert_eq!(tex.len(), w * h);
+        // The first and last rows lie by the belly's midline, the middle rows on the back.
+        let lum = |c: [f32; 3]| c.iter().sum::<f32>();
+        assert!(lum(tex[0]) > lum(tex[(h / 2) * w]) && lum(tex[(h - 1) * w]) > lum(tex[(h / 2 - 1) * w]));
+        // Each texel is the colour at its place on the body.
+        let rel = Vec3::new(
+            0.5 + 0.5 * (std::f32::consts::TAU * 2.5 / 8.0).sin(),
+            0.5 - 0.5 * (std::f32::consts::TAU * 2.5 / 8.0).cos(),
+            3.5 / 16.0,
+        );
+        assert_eq!(tex[2 * w + 3], body_colour(&g, &pal, 0, rel, Vec3::splat(-1.0) + rel * 2.0, 2.0));
     }
 
     #[test]

@@ -2,7 +2,7 @@
 
 #![allow(dead_code)]
 
-use creature::accessories::{AccessoryGenes, BackStyle, FootStyle, TailTip};
+use creature::accessories::{AccessoryGenes, BackStyle, FootStyle, ManeStyle, TailTip};
 use creature::fish::{FishGenes, Profile};
 use creature::genome::GaitGenes;
 use creature::limb_genes::{
@@ -121,11 +121,35 @@ fn accessories() -> BoxedStrategy<AccessoryGenes> {
         gene3(0.0, 1.0),
         select(vec![TailTip::None, TailTip::Club, TailTip::Tuft]),
         gene3(0.0, 1.0),
-        select(vec![FootStyle::Pad, FootStyle::Toes, FootStyle::Claws, FootStyle::Hooves]),
+        select(vec![FootStyle::Pad, FootStyle::Toes, FootStyle::Claws, FootStyle::Hooves, FootStyle::Paws]),
+        select(vec![ManeStyle::None, ManeStyle::Crest, ManeStyle::Flowing]),
+        gene(0.0, 1.0),
     )
-        .prop_map(|(back, [back_size, back_count, back_extent], tail, [tail_size, tint, toe_length], feet)| {
-            AccessoryGenes { back, back_size, back_count, back_extent, tail, tail_size, tint, feet, toe_length }
-        })
+        .prop_map(
+            |(
+                back,
+                [back_size, back_count, back_extent],
+                tail,
+                [tail_size, tint, toe_length],
+                feet,
+                mane,
+                mane_size,
+            )| {
+                AccessoryGenes {
+                    back,
+                    back_size,
+                    back_count,
+                    back_extent,
+                    tail,
+                    tail_size,
+                    tint,
+                    feet,
+                    toe_length,
+                    mane,
+                    mane_size,
+                }
+            },
+        )
         .boxed()
 }
 
