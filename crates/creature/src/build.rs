@@ -311,7 +311,13 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         };
         accessories::grow(&g.accessories, kind, &surface, &acc_colours, &mut out);
         for (name, mesh) in out {
-            asm.add_part(name, mesh, None);
+            let k = asm.add_part(name, mesh, None);
+            if asm.parts[k].name == "mane" {
+                let gone = locks_in_head(asm, k, length);
+                if gone.iter().any(|g| *g) {
+                    asm.remove_vertices(k, &gone);
+                }
+            }
         }
     };
     if kind == Kind::Walking {
@@ -961,6 +967,35 @@ fn struck_accessories(asm: &Assembly, length: f32) -> Vec<(usize, Vec<bool>)> {
         }
     }
     out
+}
+
+/// The vertices of the mane (part `k`) whose locks cross or lie in a head part (every part
+/// on already but the body and the back's accessories: the head, its jaw, eyes, ears, horns
+/// and crest), for [`Assembly::remove_vertices`].
+fn locks_in_head(asm: &Assembly, k: usize, length: f32) -> Vec<bool> {
+    let head: Vec<[Vec3; 3]> = asm
+        .parts
+        .iter()
+        .enumerate()
+        .filter(|(i, p)| *i != 0 && *i != k && !accessories::is_accessory(&p.name))
+        .flat_map(|(_, p)| asm.triangles[p.triangles.clone()].iter().map(|t| t.map(|v| asm.positions[v as usize])))
+        .collect();
+    let part = &asm.parts[k];
+    let n = part.vertices.len();
+    if head.is_empty() {
+        return vec![false; n];
+    }
+    let soup = Soup::new(head);
+    let tris = &asm.triangles[part.triangles.clone()];
+    let (ids, count) = crate::quality::piece_ids(tris, part.vertices.start, n);
+    let mut pieces = vec![Vec::new(); count];
+    for t in tris {
+        pieces[ids[t[0] as usize - part.vertices.start]].push(t.map(|v| asm.positions[v as usize]));
+    }
+    let eps = crate::clash::EPS * length;
+    let struck: Vec<bool> =
+        pieces.iter().map(|p| crate::clash::crossing_length(p, &soup, None, eps) > 0.0).collect();
+    ids.iter().map(|&p| struck[p]).collect()
 }
 
 /// Whether a head's parts cross the body (part 0) farther than `reach` from the neck's tip
