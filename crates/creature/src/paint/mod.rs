@@ -264,6 +264,7 @@ fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
 /// (`0..1` on each axis), `p` the point itself, `length` the body length. The build paints
 /// each body face with the colour at its centroid (and a ±4% shade of its own).
 #[must_use]
+#[inline]
 pub fn body_colour(g: &PaintGenes, pal: &crate::Palette, stripes: u8, rel: Vec3, p: Vec3, length: f32) -> [f32; 3] {
     let up = rel.y;
     let u = rel.z;
