@@ -993,8 +993,7 @@ fn locks_in_head(asm: &Assembly, k: usize, length: f32) -> Vec<bool> {
         pieces[ids[t[0] as usize - part.vertices.start]].push(t.map(|v| asm.positions[v as usize]));
     }
     let eps = crate::clash::EPS * length;
-    let struck: Vec<bool> =
-        pieces.iter().map(|p| crate::clash::crossing_length(p, &soup, None, eps) > 0.0).collect();
+    let struck: Vec<bool> = pieces.iter().map(|p| crate::clash::crossing_length(p, &soup, None, eps) > 0.0).collect();
     ids.iter().map(|&p| struck[p]).collect()
 }
 

@@ -181,9 +181,11 @@ impl creature::Ground for Course {
 /// low before one). Over 300 walkers ([`course_figures`]): a foot goes inside for 6 (99
 /// before), 4 of them among the 6 (eight-legged and long bodies) that do not reach the top in
 /// a minute; a planted foot hovers for 1 (26 before). Not yet asserted (issue 10, open): the
-/// knee of a leg goes below its foot at some tick for 82 of 300 (98 before the footing, 123
+/// knee of a leg goes below its foot at some tick for 58 of 300 (98 before the footing, 123
 /// with it until swinging feet were kept 0.4 of their leg under their hips,
-/// `SWING_UNDER_HIP`), a folded leg's backward knee with its foot high on the ramp or a step.
+/// `SWING_UNDER_HIP`, 81 until a knee could turn out 40° a tick, `KNEE_TICK`), a folded
+/// leg's backward knee with its foot high on the ramp or a step; the deepest 0.106 of the
+/// body length (walker 66).
 /// The body pitches with the slope under its feet but does not roll.
 #[test]
 fn walkers_climb_a_ramp_and_stairs() {
@@ -211,6 +213,8 @@ struct CourseRun {
     top: bool,
     inside: bool,
     knee: bool,
+    /// How far the lowest knee went below its foot, in body lengths (0 if never).
+    knee_depth: f32,
     hover: bool,
 }
 
@@ -232,6 +236,7 @@ fn climb(c: &creature::Creature) -> CourseRun {
             let g = course.height(tip.z) + l.tip.y;
             run.inside |= g - tip.y > 0.02 * bl;
             run.knee |= knee.y < tip.y;
+            run.knee_depth = run.knee_depth.max((tip.y - knee.y) / bl);
             run.hover |= a.foot_stepping(c, i) == Some(false) && tip.y - g > 0.02 * bl;
         }
     }
@@ -245,6 +250,7 @@ fn climb(c: &creature::Creature) -> CourseRun {
 #[ignore = "a measure (about a minute): prints the course's figures over 300 walkers"]
 fn course_figures() {
     let (mut n, mut stuck, mut inside, mut knee, mut hover) = (0, Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut deepest = (0.0f32, 0u64);
     for seed in 0..300 {
         let c = creature::build(&Genome::sample(Kind::Walking, seed));
         if !c.limbs.iter().any(|l| l.kind == LimbKind::Leg) {
@@ -252,6 +258,9 @@ fn course_figures() {
         }
         n += 1;
         let r = climb(&c);
+        if r.knee_depth > deepest.0 {
+            deepest = (r.knee_depth, seed);
+        }
         for (bad, list) in [(!r.top, &mut stuck), (r.inside, &mut inside), (r.knee, &mut knee), (r.hover, &mut hover)] {
             if bad {
                 list.push(seed);
@@ -267,4 +276,5 @@ fn course_figures() {
     ] {
         println!("{name}: {} {:?}", list.len(), &list[..list.len().min(30)]);
     }
+    println!("the deepest knee: {:.3} of the body length below its foot (walker {})", deepest.0, deepest.1);
 }

@@ -17,9 +17,12 @@ use crate::ground::Ground;
 
 /// The most a leg's knee turns out to the side to keep above its foot, radians (45°).
 pub const KNEE_TURN: f32 = std::f32::consts::FRAC_PI_4;
-/// The most that turn changes in a tick, radians (23°): enough for a knee that drops fast at
-/// speed over rough ground to turn clear in the tick it would go under its foot.
-pub const KNEE_TICK: f32 = 0.4;
+/// The most that turn changes in a tick, radians (40°): enough for a knee that drops fast at
+/// speed over rough ground to turn clear in the tick it would go under its foot (at 23°, the
+/// hind knees of ten walkers in 10,000 dipped under their feet, by up to 1.5% of the body
+/// length, speeding up to a run over the motion audit's rough ground). The chain's own turn
+/// limit ([`MAX_TICK_TURN`]) still holds each joint.
+pub const KNEE_TICK: f32 = 0.7;
 /// How far a foot lands from a step's edge, per unit of leg length: about a foot's radius
 /// (0.085–0.12 of the leg over walkers 0–11), so the sole lands on the tread.
 pub const FOOTING: f32 = 0.1;
