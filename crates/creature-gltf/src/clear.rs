@@ -86,7 +86,7 @@ mod tests {
         assert_eq!(clips.iter().map(|k| k.name.clone()).collect::<Vec<_>>(), names);
         // Claws (or toes, or hooves) of one leg moved onto another leg's knee: no attachment
         // lets them cross it, and standing idle they stay there.
-        let feet = c.parts.iter().find(|p| creature::accessories::is_foot(&p.name)).unwrap();
+        let feet = c.parts.iter().find(|p| p.kind.is_foot()).unwrap();
         let own = feet.name.split_once('_').unwrap().1;
         let other = c.limbs.iter().find(|l| l.kind == creature::LimbKind::Leg && l.name != own).unwrap();
         let knee = Vec3::from(c.skeleton.rest_model()[other.joints[1]].translation);

@@ -11,7 +11,9 @@ fn crossing_legs(seed: u64) -> Vec<String> {
     let c = creature::build(&Genome::sample(Kind::Walking, seed));
     let glb = creature_gltf::to_glb(&c);
     let clips = creature_gltf::clear::clips_clear(&c, &glb, creature_gltf::clear::FRAMES_PER_CLIP).unwrap();
-    let leg = |n: &str| n.starts_with("leg") || creature::accessories::is_foot(n);
+    let leg = |n: &str| {
+        c.part(n).is_some_and(|p| p.kind == creature::PartKind::Limb(creature::LimbKind::Leg) || p.kind.is_foot())
+    };
     clips
         .into_iter()
         .filter(|k| k.margin < 0.0)

@@ -6,7 +6,7 @@ use glam::{Affine3A, Quat, Vec2, Vec3};
 use crate::attach::walking::{Fixes, WalkInput, WalkPlan};
 use crate::attach::{MIN_KNEE_ALONG, Station, flying, swimming, unfolded_share};
 use crate::clash::Soup;
-use crate::creature::{Limb, LimbKind, Part};
+use crate::creature::{Limb, LimbKind, Part, PartKind};
 use crate::limb_genes::{DorsalStyle, FlyGenes, Knee, PectoralStyle, SwimGenes, WalkGenes};
 use crate::parts::leg::{self, LegSpec, Tip};
 use crate::parts::wing::{self, WingSpec};
@@ -32,7 +32,7 @@ pub(crate) struct Assembly {
 
 impl Assembly {
     /// Appends a part's mesh; returns the part's index.
-    pub fn add_part(&mut self, name: String, mesh: PartMesh, anchor: Option<Vec3>) -> usize {
+    pub fn add_part(&mut self, name: String, kind: PartKind, mesh: PartMesh, anchor: Option<Vec3>) -> usize {
         let v0 = self.positions.len();
         let t0 = self.triangles.len();
         self.positions.extend_from_slice(&mesh.positions);
@@ -44,7 +44,13 @@ impl Assembly {
         } else {
             self.paint.extend(std::iter::repeat_n(None, mesh.triangles.len()));
         }
-        self.parts.push(Part { name, anchor, vertices: v0..self.positions.len(), triangles: t0..self.triangles.len() });
+        self.parts.push(Part {
+            name,
+            kind,
+            anchor,
+            vertices: v0..self.positions.len(),
+            triangles: t0..self.triangles.len(),
+        });
         self.parts.len() - 1
     }
 
@@ -281,7 +287,7 @@ fn add_leg(
     let mut mesh = PartMesh::default();
     let j = leg::build(spec, &mut asm.skeleton, &mut asm.model, &mut mesh);
     let name = format!("{}_{}", spec.prefix, spec.side.suffix());
-    let part = asm.add_part(name.clone(), mesh, Some(spec.hip));
+    let part = asm.add_part(name.clone(), PartKind::Limb(kind), mesh, Some(spec.hip));
     let tip = asm.position(j.tip);
     asm.limbs.push(Limb {
         kind,
@@ -317,7 +323,7 @@ struct ChainLimb {
 }
 
 fn chain_limb(asm: &mut Assembly, c: ChainLimb, mesh: PartMesh) {
-    let part = asm.add_part(c.name.clone(), mesh, Some(c.root));
+    let part = asm.add_part(c.name.clone(), PartKind::Limb(c.kind), mesh, Some(c.root));
     let last = *c.chain.last().expect("chains have a joint");
     let mut lengths: Vec<f32> = c.chain.windows(2).map(|w| asm.position(w[0]).distance(asm.position(w[1]))).collect();
     lengths.push(asm.position(last).distance(c.tip));

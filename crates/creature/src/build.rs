@@ -11,7 +11,7 @@ use crate::attach::walking::Fixes;
 use crate::body::base;
 use crate::body::ffd::{self, CREATURE_DEGREE, Lattice};
 use crate::clash::Soup;
-use crate::creature::{Creature, LimbKind, Mesh, Motion, Part};
+use crate::creature::{Creature, LimbKind, Mesh, Motion, Part, PartKind};
 use crate::genome::{Genome, GenomeError, Kind};
 use crate::head;
 use crate::limb_genes::Limbs;
@@ -200,7 +200,12 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         limbs: Vec::new(),
         paint: Vec::with_capacity(VERTICES),
     };
-    asm.add_part("body".into(), PartMesh { positions: p, triangles: tris, joints, weights, colours: Vec::new() }, None);
+    asm.add_part(
+        "body".into(),
+        PartKind::Body,
+        PartMesh { positions: p, triangles: tris, joints, weights, colours: Vec::new() },
+        None,
+    );
 
     // The head: a procedural head at the neck tip, or a fish head on the body's front.
     let pal = g.palette;
@@ -278,9 +283,9 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             centre: frame.at(head_size.cranium_centre()),
             shoulder,
         };
-        for (name, mesh) in head_parts {
-            let anchor = if name == "head" { Some(frame.origin) } else { None };
-            asm.add_part(name, mesh, anchor);
+        for (name, kind, mesh) in head_parts {
+            let anchor = if kind == PartKind::Head { Some(frame.origin) } else { None };
+            asm.add_part(name, kind, mesh, anchor);
         }
         (Some(info), built.eyes)
     };
@@ -310,9 +315,9 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             head: head.map(|h| (h.centre, MANE_HEAD_ROOM * h.width.max(0.5 * h.length))),
         };
         accessories::grow(&g.accessories, kind, &surface, &acc_colours, &mut out);
-        for (name, mesh) in out {
-            let k = asm.add_part(name, mesh, None);
-            if asm.parts[k].name == "mane" {
+        for (name, kind, mesh) in out {
+            let k = asm.add_part(name, kind, mesh, None);
+            if kind == PartKind::Mane {
                 let gone = locks_in_head(asm, k, length);
                 if gone.iter().any(|g| *g) {
                     asm.remove_vertices(k, &gone);
@@ -371,7 +376,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
                 }
                 if round == 2 {
                     struck = (0..asm.parts.len())
-                        .filter(|&k| accessories::is_accessory(&asm.parts[k].name))
+                        .filter(|&k| asm.parts[k].kind.is_accessory())
                         .map(|k| (k, vec![true; asm.parts[k].vertices.len()]))
                         .collect();
                 }
@@ -408,11 +413,12 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     // Toes, claws or hooves on the standing legs' feet.
     if kind == Kind::Walking && g.accessories.feet != accessories::FootStyle::Pad {
         let ground = -ride + 1e-4 * length;
-        let sites: Vec<(String, accessories::FootSite)> = asm
+        let sites: Vec<(usize, String, accessories::FootSite)> = asm
             .limbs
             .iter()
-            .filter(|l| l.kind == LimbKind::Leg)
-            .map(|l| {
+            .enumerate()
+            .filter(|(_, l)| l.kind == LimbKind::Leg)
+            .map(|(i, l)| {
                 let site = accessories::FootSite {
                     joint: l.joints[2],
                     tip: l.tip,
@@ -420,12 +426,12 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
                     radius: l.foot_radius,
                     half_length: l.foot_length,
                 };
-                (l.name.clone(), site)
+                (i, l.name.clone(), site)
             })
             .collect();
-        for (name, site) in sites {
+        for (limb, name, site) in sites {
             if let Some((prefix, mesh)) = accessories::foot(&g.accessories, &site, &acc_colours) {
-                asm.add_part(format!("{prefix}{name}"), mesh, None);
+                asm.add_part(format!("{prefix}{name}"), PartKind::Foot { limb }, mesh, None);
             }
         }
     }
@@ -435,18 +441,18 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     } else {
         let skin_at = |v: Vec3| skin::weigh(v, &rig.bones, falloff);
         // A ridge, anal and pelvic fins first: they could hide the eyes too.
-        let z_ranges = |prefix: &str| -> Vec<(f32, f32)> {
+        let z_ranges = |fin: LimbKind| -> Vec<(f32, f32)> {
             asm.parts
                 .iter()
-                .filter(|p| p.name.starts_with(prefix))
+                .filter(|p| p.kind == PartKind::Limb(fin))
                 .map(|p| {
                     let z = asm.positions[p.vertices.clone()].iter().map(|v| v.z);
                     (z.clone().fold(f32::MAX, f32::min), z.fold(f32::MIN, f32::max))
                 })
                 .collect()
         };
-        let dorsal = z_ranges("fin_dorsal");
-        let pectoral_end = z_ranges("fin_pectoral").iter().map(|r| r.0).reduce(f32::min);
+        let dorsal = z_ranges(LimbKind::DorsalFin);
+        let pectoral_end = z_ranges(LimbKind::PectoralFin).iter().map(|r| r.0).reduce(f32::min);
         let body = &asm.parts[0];
         let fins_body = crate::fish::FishBody {
             positions: &asm.positions[body.vertices.clone()],
@@ -460,7 +466,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         let extra = crate::fish::fins(&g.fish, &fins_body, &skin_at);
         let sword = crate::fish::sword(&g.fish, &fins_body, rig.spine[0], colours.skin);
         for (name, mesh) in extra {
-            asm.add_part(name, mesh, None);
+            asm.add_part(name, PartKind::FishFin, mesh, None);
         }
         let (bp, bt) = (asm.positions.clone(), asm.triangles.clone());
         let body = &asm.parts[0];
@@ -482,8 +488,8 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             &skin_at,
             &mut fish_parts,
         );
-        for (name, mesh) in fish_parts {
-            asm.add_part(name, mesh, None);
+        for (name, kind, mesh) in fish_parts {
+            asm.add_part(name, kind, mesh, None);
         }
         // The sword after the head, so that the eyes are placed by the body and fins alone;
         // none where it would stand before an eye seen from the front (a small, flat head).
@@ -495,7 +501,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             })
         });
         if let Some(mesh) = sword {
-            asm.add_part("sword".into(), mesh, None);
+            asm.add_part("sword".into(), PartKind::Sword, mesh, None);
         }
         built.eyes
     };
@@ -731,10 +737,7 @@ impl WingTest {
         let head: Vec<[Vec3; 3]> = c
             .parts
             .iter()
-            .filter(|p| {
-                ["head", "jaw", "beak"].contains(&p.name.as_str())
-                    || ["eye_", "ear_", "horn", "antenna"].iter().any(|x| p.name.starts_with(x))
-            })
+            .filter(|p| p.kind.on_head() && p.kind != PartKind::Gill)
             .flat_map(|p| corners(p.triangles.clone()))
             .collect();
         WingTest {
@@ -742,7 +745,11 @@ impl WingTest {
             t,
             wing: corners(part.triangles.clone()),
             body: Soup::new(
-                c.parts.iter().find(|p| p.name == "body").map(|p| corners(p.triangles.clone())).unwrap_or_default(),
+                c.parts
+                    .iter()
+                    .find(|p| p.kind == PartKind::Body)
+                    .map(|p| corners(p.triangles.clone()))
+                    .unwrap_or_default(),
             ),
             legs: c
                 .limbs
@@ -845,15 +852,14 @@ fn foot_reach(
 ) -> Vec<(f32, f32, f32)> {
     limbs
         .iter()
-        .map(|l| {
+        .enumerate()
+        .map(|(i, l)| {
             if l.kind != LimbKind::Leg {
                 return (0.0, 0.0, 0.0);
             }
             let top = l.tip.y + l.radius;
             let own = parts.get(l.part).into_iter();
-            let foot = parts.iter().filter(|p| {
-                accessories::is_foot(&p.name) && p.name.split_once('_').is_some_and(|(_, leg)| leg == l.name)
-            });
+            let foot = parts.iter().filter(|p| matches!(p.kind, PartKind::Foot { limb } if limb == i));
             own.chain(foot)
                 .flat_map(|p| positions[p.vertices.clone()].iter().map(|v| place(*v)))
                 .filter(|v| v.y <= top)
@@ -880,7 +886,7 @@ fn inward_room(
     let others: Vec<Vec3> = parts
         .iter()
         .enumerate()
-        .filter(|(k, p)| !legs.contains(k) && !accessories::is_foot(&p.name))
+        .filter(|(k, p)| !legs.contains(k) && !p.kind.is_foot())
         .flat_map(|(_, p)| positions[p.vertices.clone()].iter().map(|v| place(*v)))
         .collect();
     limbs
@@ -949,7 +955,7 @@ fn struck_accessories(asm: &Assembly, length: f32) -> Vec<(usize, Vec<bool>)> {
     let margin = 0.003 * length;
     let mut out = Vec::new();
     for (k, part) in asm.parts.iter().enumerate() {
-        if !accessories::is_accessory(&part.name) {
+        if !part.kind.is_accessory() {
             continue;
         }
         let (ids, count) =
@@ -962,7 +968,11 @@ fn struck_accessories(asm: &Assembly, length: f32) -> Vec<(usize, Vec<bool>)> {
             }
         }
         if struck.iter().any(|s| *s) {
-            let whole = !matches!(part.name.as_str(), "plates" | "spines" | "mane");
+            // Plates, spikes and locks come off one by one; a sail, a shell, a club or a tuft whole.
+            let whole = !matches!(
+                part.kind,
+                PartKind::Back(accessories::BackStyle::Plates | accessories::BackStyle::Spines) | PartKind::Mane
+            );
             out.push((k, ids.iter().map(|&p| whole || struck[p]).collect()));
         }
     }
@@ -977,7 +987,7 @@ fn locks_in_head(asm: &Assembly, k: usize, length: f32) -> Vec<bool> {
         .parts
         .iter()
         .enumerate()
-        .filter(|(i, p)| *i != 0 && *i != k && !accessories::is_accessory(&p.name))
+        .filter(|(i, p)| *i != 0 && *i != k && !p.kind.is_accessory())
         .flat_map(|(_, p)| asm.triangles[p.triangles.clone()].iter().map(|t| t.map(|v| asm.positions[v as usize])))
         .collect();
     let part = &asm.parts[k];
@@ -1000,13 +1010,13 @@ fn locks_in_head(asm: &Assembly, k: usize, length: f32) -> Vec<bool> {
 /// Whether a head's parts cross the body (part 0) farther than `reach` from the neck's tip
 /// `anchor` (the zone [`crate::clash`] allows the head), or any other part already on, by more
 /// than a quarter of [`crate::quality::PARTS_TOLERANCE`].
-fn head_clashes(asm: &Assembly, head: &[(String, PartMesh)], anchor: Vec3, reach: f32, length: f32) -> bool {
+fn head_clashes(asm: &Assembly, head: &[(String, PartKind, PartMesh)], anchor: Vec3, reach: f32, length: f32) -> bool {
     let soup = |p: &[Vec3], t: &[[u32; 3]]| -> Vec<[Vec3; 3]> { t.iter().map(|t| t.map(|i| p[i as usize])).collect() };
     let (eps, tolerance) = (crate::clash::EPS * length, 0.25 * crate::quality::PARTS_TOLERANCE * length);
     let bounds = |p: &[Vec3]| p.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h), q| (l.min(*q), h.max(*q)));
     type Bounded = ((Vec3, Vec3), Vec<[Vec3; 3]>);
     let heads: Vec<Bounded> =
-        head.iter().map(|(_, m)| (bounds(&m.positions), soup(&m.positions, &m.triangles))).collect();
+        head.iter().map(|(_, _, m)| (bounds(&m.positions), soup(&m.positions, &m.triangles))).collect();
     let (lo, hi) = heads.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h), (b, _)| (l.min(b.0), h.max(b.1)));
     asm.parts.iter().enumerate().any(|(k, p)| {
         let (pl, ph) = bounds(&asm.positions[p.vertices.clone()]);
@@ -1086,7 +1096,7 @@ fn colour_faces(
     let centroid = |p: &[Vec3], t: &[u32; 3]| (p[t[0] as usize] + p[t[1] as usize] + p[t[2] as usize]) / 3.0;
     let mut out = vec![[0.0; 3]; tris.len()];
     for part in parts {
-        let (lo, hi) = if part.name == "body" {
+        let (lo, hi) = if part.kind == PartKind::Body {
             ffd::bounds(&straight[part.vertices.clone()])
         } else {
             ffd::bounds(&bent[part.vertices.clone()])
@@ -1097,21 +1107,21 @@ fn colour_faces(
             let c = if let Some(c) = paint[i] {
                 c
             } else {
-                match part.name.as_str() {
-                    "body" => {
+                match part.kind {
+                    PartKind::Body => {
                         let cs = centroid(straight, t);
                         let rel = ((cs - lo) / size).clamp(Vec3::ZERO, Vec3::ONE);
                         crate::paint::body_colour(&g.paint, &pal, g.stripes, rel, cs, size.z)
                     }
-                    "head" => {
+                    PartKind::Head => {
                         let up = ((centroid(bent, t).y - lo.y) / size.y).clamp(0.0, 1.0);
                         lerp3(lerp3(pal.belly, pal.back, smoothstep(0.15, 0.55, up)), pal.accent, 0.15)
                     }
-                    name if name.starts_with("leg") || name.starts_with("arm") => {
+                    PartKind::Limb(LimbKind::Leg | LimbKind::Arm | LimbKind::HangingLeg) => {
                         let up = ((centroid(bent, t).y - lo.y) / size.y).clamp(0.0, 1.0);
                         pal.back.map(|x| x * (0.55 + 0.25 * up))
                     }
-                    name if name.starts_with("wing") => lerp3(pal.accent, pal.belly, 0.45),
+                    PartKind::Limb(LimbKind::Wing) => lerp3(pal.accent, pal.belly, 0.45),
                     _ => lerp3(pal.accent, pal.back, 0.25),
                 }
             };

@@ -45,7 +45,7 @@
 
 use glam::{Affine3A, Vec3};
 
-use crate::creature::{Creature, LimbKind};
+use crate::creature::{Creature, LimbKind, PartKind};
 
 /// A part's attachment zone reaches this many times the part's own radius from its root
 /// (legs and arms excepted: theirs reaches the knee).
@@ -220,9 +220,9 @@ impl Zone {
 pub fn attachments(c: &Creature) -> Vec<Attachment> {
     let m = &c.mesh;
     let model = c.skeleton.rest_model();
-    let index = |name: &str| c.parts.iter().position(|p| p.name == name);
-    let body = index("body");
-    let head = index("head");
+    let index = |kind: PartKind| c.parts.iter().position(|p| p.kind == kind);
+    let body = index(PartKind::Body);
+    let head = index(PartKind::Head);
     // A ball about `root`, carried by the main joint of part `k`'s vertex nearest it.
     let ball = |k: usize, root: Vec3, own: f32| {
         let part = &c.parts[k];
@@ -242,7 +242,6 @@ pub fn attachments(c: &Creature) -> Vec<Attachment> {
         .iter()
         .enumerate()
         .map(|(k, part)| {
-            let name = part.name.as_str();
             let seated = |parent: Option<usize>| Attachment { parent, zone: Zone::Seated };
             if let Some(limb) = c.limbs.iter().find(|l| l.part == k) {
                 let reach = match limb.kind {
@@ -257,65 +256,53 @@ pub fn attachments(c: &Creature) -> Vec<Attachment> {
                 };
                 return Attachment { parent: body, zone: ball(k, limb.root, reach.max(floor)) };
             }
-            if name == "body" {
-                return Attachment { parent: None, zone: Zone::Seated };
-            }
-            if name == "head" {
-                let (root, own) = match (&part.anchor, &c.head) {
-                    (Some(a), Some(h)) => (*a, 0.5 * h.width),
-                    _ => return seated(body),
-                };
-                return Attachment { parent: body, zone: ball(k, root, ATTACH_REACH * own.max(floor)) };
-            }
             let on_head = head.or(body);
-            if name == "jaw" || name == "beak" {
-                return seated(on_head);
-            }
-            if name.starts_with("gill_") || crate::accessories::is_accessory(name) {
-                return seated(body);
-            }
-            // A fish's ridge, anal and pelvic fins sit on the body along their whole base, its
-            // sword on the head (the body's front).
-            if name == "sword" {
-                return seated(on_head);
-            }
-            if crate::fish::PART_NAMES.contains(&name) {
-                return seated(body);
-            }
-            for prefix in crate::accessories::FOOT_PREFIXES {
-                if let Some(leg) = name.strip_prefix(prefix) {
-                    return seated(index(leg));
+            match part.kind {
+                PartKind::Body | PartKind::Limb(_) => Attachment { parent: None, zone: Zone::Seated },
+                PartKind::Head => match (&part.anchor, &c.head) {
+                    (Some(a), Some(h)) => {
+                        Attachment { parent: body, zone: ball(k, *a, ATTACH_REACH * (0.5 * h.width).max(floor)) }
+                    }
+                    _ => seated(body),
+                },
+                PartKind::Jaw | PartKind::Beak => seated(on_head),
+                // Gills and accessories sit on the body along their whole base; so do a
+                // fish's ridge, anal and pelvic fins; its sword on the head (the body's front).
+                PartKind::Gill | PartKind::Back(_) | PartKind::Mane | PartKind::TailTip | PartKind::FishFin => {
+                    seated(body)
                 }
-            }
-            if let Some(side) = name.strip_prefix("eye_") {
-                let eye = match side {
-                    "L" => c.eyes.first(),
-                    _ => c.eyes.get(1),
-                };
-                if let Some(e) = eye {
-                    return Attachment { parent: on_head, zone: ball(k, e.centre, ATTACH_REACH * e.radius.max(floor)) };
-                }
-            }
-            if ["ear_", "horn", "antenna"].iter().any(|p| name.starts_with(p))
-                && let (Some(h), Some(hk)) = (&c.head, head)
-            {
-                // The base: the vertex nearest the cranium's centre; its radius, the root
-                // section's towards the farthest vertex.
-                let verts = &m.positions[part.vertices.clone()];
-                let root = verts
-                    .iter()
-                    .copied()
-                    .min_by(|a, b| a.distance_squared(h.centre).total_cmp(&b.distance_squared(h.centre)));
-                if let Some(root) = root {
-                    let tip = verts
+                PartKind::Sword => seated(on_head),
+                PartKind::Foot { limb } => seated(c.limbs.get(limb).map(|l| l.part)),
+                PartKind::Eye(e) => match c.eyes.get(e) {
+                    Some(e) => {
+                        Attachment { parent: on_head, zone: ball(k, e.centre, ATTACH_REACH * e.radius.max(floor)) }
+                    }
+                    None => Attachment { parent: None, zone: Zone::Seated },
+                },
+                PartKind::Ear | PartKind::Horn | PartKind::Antenna => {
+                    let (Some(h), Some(hk)) = (&c.head, head) else {
+                        return Attachment { parent: None, zone: Zone::Seated };
+                    };
+                    // The base: the vertex nearest the cranium's centre; its radius, the root
+                    // section's towards the farthest vertex.
+                    let verts = &m.positions[part.vertices.clone()];
+                    let root = verts
                         .iter()
                         .copied()
-                        .fold(root, |f, p| if p.distance(root) > f.distance(root) { p } else { f });
-                    let own = root_section(verts, root, tip - root).max(floor);
-                    return Attachment { parent: Some(hk), zone: ball(k, root, ATTACH_REACH * own) };
+                        .min_by(|a, b| a.distance_squared(h.centre).total_cmp(&b.distance_squared(h.centre)));
+                    match root {
+                        Some(root) => {
+                            let tip = verts
+                                .iter()
+                                .copied()
+                                .fold(root, |f, p| if p.distance(root) > f.distance(root) { p } else { f });
+                            let own = root_section(verts, root, tip - root).max(floor);
+                            Attachment { parent: Some(hk), zone: ball(k, root, ATTACH_REACH * own) }
+                        }
+                        None => Attachment { parent: None, zone: Zone::Seated },
+                    }
                 }
             }
-            Attachment { parent: None, zone: Zone::Seated }
         })
         .collect()
 }

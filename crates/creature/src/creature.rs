@@ -146,14 +146,90 @@ impl Mesh {
 /// A named piece of the mesh: the body, the head, each limb.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Part {
-    /// What the part is, e.g. `body`, `head`, `leg0_L`, `wing0_R`, `fin_dorsal1`.
+    /// Its name, e.g. `body`, `head`, `leg0_L`, `wing0_R`, `fin_dorsal1` (the `.glb`'s and
+    /// the checks' reports use it).
     pub name: String,
+    /// What the part is: the build's stages say so as they add it, and the checks and the
+    /// build's repairs tell parts apart by it, not by their names.
+    pub kind: PartKind,
     /// Where the part attaches to the body (model space), for limbs.
     pub anchor: Option<Vec3>,
     /// Its vertices in [`Mesh::positions`].
     pub vertices: Range<usize>,
     /// Its triangles in [`Mesh::triangles`]; they index only the part's own vertices.
     pub triangles: Range<usize>,
+}
+
+/// What a [`Part`] is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PartKind {
+    /// The body (part 0).
+    Body,
+    /// A limb of this kind; [`Creature::limbs`] holds its chain (the limb whose `part` it is).
+    Limb(LimbKind),
+    /// The cranium with its muzzle or snout (`head`).
+    Head,
+    /// The lower jaw on its own joint (`jaw`).
+    Jaw,
+    /// A bird's beak (`beak`).
+    Beak,
+    /// An eye: its index in [`Creature::eyes`] (`eye_L`, `eye_R`).
+    Eye(usize),
+    /// An ear (`ear_L`).
+    Ear,
+    /// A horn (`horn0_L`).
+    Horn,
+    /// An insect's antenna (`antenna0_L`).
+    Antenna,
+    /// A fish's gill cover (`gill_L`).
+    Gill,
+    /// What grows along a walker's back (`plates`, `spines`, `sail`, `shell`).
+    Back(crate::accessories::BackStyle),
+    /// A walker's mane (`mane`).
+    Mane,
+    /// The end of a tail (`tail_club`, `tail_tuft`).
+    TailTip,
+    /// Toes, claws, a hoof or a paw on the foot of limb `limb`, an index into
+    /// [`Creature::limbs`] (`toes_leg0_L`, `claws_…`, `hoof_…`, `paw_…`).
+    Foot {
+        /// The leg's index in [`Creature::limbs`].
+        limb: usize,
+    },
+    /// A fish's ridge, anal or pelvic fin (`fin_ridge`, `fin_anal`, `fin_pelvic_L`).
+    FishFin,
+    /// A billfish's sword (`sword`).
+    Sword,
+}
+
+impl PartKind {
+    /// A back, neck or tail accessory: [`PartKind::Back`], [`PartKind::Mane`] or
+    /// [`PartKind::TailTip`].
+    #[must_use]
+    pub fn is_accessory(self) -> bool {
+        matches!(self, PartKind::Back(_) | PartKind::Mane | PartKind::TailTip)
+    }
+
+    /// Toes, claws, a hoof or a paw.
+    #[must_use]
+    pub fn is_foot(self) -> bool {
+        matches!(self, PartKind::Foot { .. })
+    }
+
+    /// A part of the head: the cranium, jaw, beak, eyes, ears, horns, antennae and gills.
+    #[must_use]
+    pub fn on_head(self) -> bool {
+        matches!(
+            self,
+            PartKind::Head
+                | PartKind::Jaw
+                | PartKind::Beak
+                | PartKind::Eye(_)
+                | PartKind::Ear
+                | PartKind::Horn
+                | PartKind::Antenna
+                | PartKind::Gill
+        )
+    }
 }
 
 /// What a limb is.

@@ -68,7 +68,7 @@ pub mod variety;
 pub use anim::{Animator, AnimatorBatch, Control, Pose};
 pub use body::BaseBody;
 pub use build::{build, try_build};
-pub use creature::{Corner, Creature, Eye, HeadInfo, Limb, LimbKind, Mesh, Motion, Part, Style};
+pub use creature::{Corner, Creature, Eye, HeadInfo, Limb, LimbKind, Mesh, Motion, Part, PartKind, Style};
 pub use genes::{GeneKind, GeneRange, GeneValue, range_table};
 pub use genome::{Genome, GenomeError, Kind, Palette};
 pub use ground::{Flat, Ground, HeightField};

@@ -172,7 +172,7 @@ pub fn head_height_margin(c: &Creature) -> f32 {
 pub fn hidden_eyes(c: &Creature) -> usize {
     let m = &c.mesh;
     let own: Vec<std::ops::Range<usize>> =
-        c.parts.iter().filter(|p| p.name.starts_with("eye_")).map(|p| p.triangles.clone()).collect();
+        c.parts.iter().filter(|p| matches!(p.kind, crate::PartKind::Eye(_))).map(|p| p.triangles.clone()).collect();
     let far = 4.0 * c.body_length;
     let blocked = |q: Vec3, cam: Vec3| {
         let from = q + cam * far;
@@ -277,7 +277,7 @@ impl Sweeps {
 /// Farthest an accessory may lie from the body at its attachment, in body lengths.
 pub const ACCESSORY_TOUCH: f32 = 0.01;
 
-/// How well the back and tail accessories ([`crate::accessories::PART_NAMES`]) sit, as a
+/// How well the back, neck and tail accessories ([`crate::PartKind::is_accessory`]) sit, as a
 /// fraction of body length; the smallest of three margins:
 /// - leg swing: the distance of every accessory vertex from every leg's, arm's and hanging
 ///   leg's swept volume (its two bones as capsules of their radii, turned about the hip's
@@ -312,7 +312,7 @@ pub struct AccessoryMargins {
 #[must_use]
 pub fn accessory_margins(c: &Creature) -> AccessoryMargins {
     let mut out = AccessoryMargins { swing: f32::INFINITY, wing: f32::INFINITY, touch: f32::INFINITY };
-    let parts: Vec<&Part> = c.parts.iter().filter(|p| crate::accessories::is_accessory(&p.name)).collect();
+    let parts: Vec<&Part> = c.parts.iter().filter(|p| p.kind.is_accessory()).collect();
     if parts.is_empty() {
         return out;
     }

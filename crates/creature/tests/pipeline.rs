@@ -185,3 +185,43 @@ fn an_invalid_genome_is_an_error_from_try_build() {
     let e = creature::try_build(&g).unwrap_err().to_string();
     assert!(e.contains("ffd_z[2]"), "{e}");
 }
+
+#[test]
+fn every_part_has_the_kind_its_stage_gave_it() {
+    use creature::{LimbKind, PartKind};
+    each_creature(|kind, seed, c| {
+        assert_eq!(c.parts[0].kind, PartKind::Body, "{kind} {seed}");
+        let (mut feet, mut eyes) = (0, 0);
+        for (k, p) in c.parts.iter().enumerate() {
+            let limb = c.limbs.iter().find(|l| l.part == k);
+            match p.kind {
+                PartKind::Body => assert_eq!(k, 0, "{kind} {seed}: a second body"),
+                PartKind::Limb(lk) => {
+                    let l = limb.unwrap_or_else(|| panic!("{kind} {seed}: {} has no limb", p.name));
+                    assert_eq!((l.kind, &l.name), (lk, &p.name), "{kind} {seed}");
+                }
+                PartKind::Foot { limb } => {
+                    // On a standing leg, named after it.
+                    let l = &c.limbs[limb];
+                    assert!(l.kind == LimbKind::Leg && p.name.ends_with(&format!("_{}", l.name)), "{}", p.name);
+                    feet += 1;
+                }
+                PartKind::Eye(i) => {
+                    // The eye's centre lies within its part's box.
+                    let e = c.eyes[i].centre;
+                    let v = &c.mesh.positions[p.vertices.clone()];
+                    let (lo, hi) = v.iter().fold((v[0], v[0]), |(l, h), q| (l.min(*q), h.max(*q)));
+                    assert!(e.cmpge(lo).all() && e.cmple(hi).all(), "{kind} {seed}: {} is not eye {i}", p.name);
+                    eyes += 1;
+                }
+                PartKind::Mane | PartKind::Back(_) => assert_eq!(kind, Kind::Walking, "{}", p.name),
+                PartKind::TailTip => assert_ne!(kind, Kind::Swimming),
+                _ => assert!(limb.is_none(), "{kind} {seed}: {} is a limb's part", p.name),
+            }
+        }
+        assert_eq!(eyes, c.eyes.len(), "{kind} {seed}: eyes");
+        if kind != Kind::Walking {
+            assert_eq!(feet, 0);
+        }
+    });
+}

@@ -15,6 +15,7 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::body::base::{RINGS, SEGMENTS, ring_t};
+use crate::creature::PartKind;
 use crate::genome::Kind;
 use crate::parts::{Outline, PartMesh, rigid};
 use crate::rig::skin::INFLUENCES;
@@ -199,24 +200,6 @@ fn pick<T: Copy>(x: f32, odds: &[f32], of: &[T]) -> T {
     of[of.len() - 1]
 }
 
-/// Names of the back and tail parts this stage adds (each at most once).
-pub const PART_NAMES: [&str; 7] = ["plates", "spines", "sail", "shell", "mane", "tail_club", "tail_tuft"];
-
-/// Whether a part is a back or tail accessory (one of [`PART_NAMES`]).
-#[must_use]
-pub fn is_accessory(name: &str) -> bool {
-    PART_NAMES.contains(&name)
-}
-
-/// Whether a part is a foot accessory (`toes_…`, `claws_…`, `hoof_…`, `paw_…`, one per leg).
-#[must_use]
-pub fn is_foot(name: &str) -> bool {
-    FOOT_PREFIXES.iter().any(|p| name.starts_with(p))
-}
-
-/// The prefixes of foot accessories' names; the rest of the name is the leg's.
-pub const FOOT_PREFIXES: [&str; 4] = ["toes_", "claws_", "hoof_", "paw_"];
-
 /// The colours accessories are painted with.
 #[derive(Clone, Copy, Debug)]
 pub struct AccessoryColours {
@@ -306,7 +289,7 @@ pub fn grow(
     kind: Kind,
     body: &BodySurface,
     colours: &AccessoryColours,
-    out: &mut Vec<(String, PartMesh)>,
+    out: &mut Vec<(String, PartKind, PartMesh)>,
 ) {
     if body.positions.len() != crate::body::base::VERTEX_COUNT {
         return;
@@ -314,21 +297,23 @@ pub fn grow(
     if kind == Kind::Walking {
         match g.back {
             BackStyle::None => {}
-            BackStyle::Plates => out.push(("plates".into(), plates(g, body, colours))),
-            BackStyle::Spines => out.push(("spines".into(), spines(g, body, colours))),
-            BackStyle::Sail => out.push(("sail".into(), sail(g, body, colours))),
-            BackStyle::Shell => out.push(("shell".into(), shell(g, body, colours))),
+            BackStyle::Plates => out.push(("plates".into(), PartKind::Back(g.back), plates(g, body, colours))),
+            BackStyle::Spines => out.push(("spines".into(), PartKind::Back(g.back), spines(g, body, colours))),
+            BackStyle::Sail => out.push(("sail".into(), PartKind::Back(g.back), sail(g, body, colours))),
+            BackStyle::Shell => out.push(("shell".into(), PartKind::Back(g.back), shell(g, body, colours))),
         }
         if g.mane != ManeStyle::None {
-            out.push(("mane".into(), mane(g, body, colours)));
+            out.push(("mane".into(), PartKind::Mane, mane(g, body, colours)));
         }
     }
     match (g.tail, kind) {
-        (TailTip::Club, Kind::Walking) => out.push(("tail_club".into(), club(g, body, colours))),
-        (TailTip::Tuft, Kind::Walking | Kind::Flying) => out.push(("tail_tuft".into(), tuft(g, body, colours))),
+        (TailTip::Club, Kind::Walking) => out.push(("tail_club".into(), PartKind::TailTip, club(g, body, colours))),
+        (TailTip::Tuft, Kind::Walking | Kind::Flying) => {
+            out.push(("tail_tuft".into(), PartKind::TailTip, tuft(g, body, colours)));
+        }
         _ => {}
     }
-    out.retain(|(_, m)| !m.triangles.is_empty());
+    out.retain(|(_, _, m)| !m.triangles.is_empty());
 }
 
 /// The rings plates and spines stand on: from behind the shoulders back, onto the tail as
@@ -772,7 +757,7 @@ mod tests {
         let mut g = crate::Genome::sample(Kind::Walking, 11);
         g.accessories = AccessoryGenes::default();
         let c = crate::build(&g);
-        assert!(c.parts.iter().all(|p| !is_accessory(&p.name) && !is_foot(&p.name)));
+        assert!(c.parts.iter().all(|p| !p.kind.is_accessory() && !p.kind.is_foot()));
         // Older genomes without the field read as the default.
         let mut v: serde_json::Value = serde_json::from_str(&g.to_json()).unwrap();
         v.as_object_mut().unwrap().remove("accessories");
@@ -869,7 +854,7 @@ mod tests {
                     }
                 }
                 let legs = c.limbs.iter().filter(|l| l.kind == crate::LimbKind::Leg).count();
-                assert_eq!(c.parts.iter().filter(|p| p.name.starts_with("claws_")).count(), legs);
+                assert_eq!(c.parts.iter().filter(|p| p.kind.is_foot() && p.name.starts_with("claws_")).count(), legs);
             }
         }
     }

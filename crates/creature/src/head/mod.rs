@@ -11,6 +11,7 @@ use glam::{Affine3A, Vec2, Vec3};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::creature::PartKind;
 use crate::genome::Kind;
 use crate::parts::{Outline, PartMesh, rigid};
 use crate::rig::Skeleton;
@@ -344,7 +345,7 @@ pub fn grow(
     skeleton: &mut Skeleton,
     model: &mut Vec<Affine3A>,
     colours: &HeadColours,
-    out: &mut Vec<(String, PartMesh)>,
+    out: &mut Vec<(String, PartKind, PartMesh)>,
 ) -> HeadParts {
     let (w, h, lc) = (size.width, size.height, size.cranium);
     let cc = size.cranium_centre();
@@ -434,7 +435,7 @@ pub fn grow(
         );
         m.paint_from(t0, colours.accent, colours.skin);
     }
-    out.push(("head".into(), m));
+    out.push(("head".into(), PartKind::Head, m));
 
     if beak {
         let mut b = PartMesh::default();
@@ -448,7 +449,7 @@ pub fn grow(
         let tip = snout_at(tip_z).map_or(cc.y, |s| s.y);
         b.loft(frame.at(Vec3::new(0.0, cc.y - 0.05 * h, z0)), &rings, frame.at(Vec3::new(0.0, tip, tip_z)), skin);
         b.paint_from(0, g.keratin, g.keratin);
-        out.push(("beak".into(), b));
+        out.push(("beak".into(), PartKind::Beak, b));
     }
 
     // The lower jaw, hinged under the back of the cranium.
@@ -472,13 +473,13 @@ pub fn grow(
     let jaw_tip_y = snout_at(jaw_end).map_or(hinge.y, |s| s.y - s.b);
     jm.loft(frame.at(hinge), &rings, frame.at(Vec3::new(0.0, jaw_tip_y - 0.3 * depth, jaw_end)), rigid(jaw));
     jm.paint_from(0, if beak { g.keratin } else { colours.jaw }, colours.jaw);
-    out.push(("jaw".into(), jm));
+    out.push(("jaw".into(), PartKind::Jaw, jm));
 
     // Eyes on the cranium, to the side or to the front.
     let mut eyes = Vec::new();
     for ((c_body, r_eye, d_body), side) in eye_places(g, kind, beak, size, frame).into_iter().zip(["L", "R"]) {
         let joint = skeleton.push_at(model, format!("eye_{side}"), head, c_body);
-        out.push((format!("eye_{side}"), eye_mesh(c_body, d_body, r_eye, joint, g)));
+        out.push((format!("eye_{side}"), PartKind::Eye(eyes.len()), eye_mesh(c_body, d_body, r_eye, joint, g)));
         eyes.push((c_body, r_eye, d_body));
     }
 
@@ -523,7 +524,7 @@ pub fn grow(
                 |_| skin,
             );
             e.paint_from(0, colours.accent, colours.accent);
-            out.push((format!("ear_{side}"), e));
+            out.push((format!("ear_{side}"), PartKind::Ear, e));
         }
     }
 
@@ -569,7 +570,7 @@ pub fn grow(
                 .collect();
             hm.loft(frame.at(base - d * (0.3 * r0)), &rings, frame.at(pts[segs]), skin);
             hm.paint_from(0, g.keratin, g.keratin);
-            out.push((format!("horn0_{side}"), hm));
+            out.push((format!("horn0_{side}"), PartKind::Horn, hm));
         }
     }
 
@@ -590,7 +591,7 @@ pub fn grow(
             }
             am.prism(frame.at(p), frame.at(p + dir * (3.0 * r)), 1.8 * r, 1.2 * r, 4, head);
             am.paint_from(0, colours.dark, colours.dark);
-            out.push((format!("antenna0_{side}"), am));
+            out.push((format!("antenna0_{side}"), PartKind::Antenna, am));
         }
     }
     HeadParts { head: Some(head), jaw, eyes }
@@ -661,7 +662,7 @@ pub fn grow_fish(
     model: &mut Vec<Affine3A>,
     colours: &HeadColours,
     skin_at: &dyn Fn(Vec3) -> ([u16; INFLUENCES], [f32; INFLUENCES]),
-    out: &mut Vec<(String, PartMesh)>,
+    out: &mut Vec<(String, PartKind, PartMesh)>,
 ) -> HeadParts {
     let l = body.length;
     let nose = body.nose;
@@ -706,7 +707,7 @@ pub fn grow_fish(
             continue;
         };
         let joint = skeleton.push_at(model, format!("eye_{side}"), parent, c);
-        out.push((format!("eye_{side}"), eye_mesh(c, d, r_eye, joint, g)));
+        out.push((format!("eye_{side}"), PartKind::Eye(eyes.len()), eye_mesh(c, d, r_eye, joint, g)));
         eyes.push((c, r_eye, d));
     }
     // A terminal mouth: a lower lip under the nose.
@@ -727,7 +728,7 @@ pub fn grow_fish(
         .collect();
     jm.loft(hinge, &rings, Vec3::new(0.0, nose.y - 0.2 * half_h - 0.5 * depth, nose.z + 0.015 * l), rigid(jaw));
     jm.paint_from(0, colours.dark, colours.dark);
-    out.push(("jaw".into(), jm));
+    out.push(("jaw".into(), PartKind::Jaw, jm));
     // Gill lines: an arc of thin prisms on the body's surface each side.
     let z_gill = nose.z - (0.2 + 0.05 * g.snout) * l;
     for (side, sx) in [("L", 1.0f32), ("R", -1.0)] {
@@ -753,7 +754,7 @@ pub fn grow_fish(
             }
         }
         gm.paint_from(0, colours.dark, colours.dark);
-        out.push((format!("gill_{side}"), gm));
+        out.push((format!("gill_{side}"), PartKind::Gill, gm));
     }
     HeadParts { head: None, jaw, eyes }
 }
