@@ -229,11 +229,11 @@ pub(crate) fn solve<G: Ground + ?Sized>(
         if leg.kind == LimbKind::Leg {
             (knee, tip) = knee_over_foot(hip, target, knee, tip, pole, leg, ground, inp.body_y, ahead);
             // Where holding the foot lower is not enough (the foot held on the ground), the knee
-            // turns out to the side about the hip–foot line (at most 45°, at most 23° more a
+            // turns out to the side about the hip–foot line (at most 45°, at most 40° more a
             // tick, the same way while it must) rather than under its foot: a swinging foot far
             // ahead of a backward knee, a planted one far up a slope. The turn carries on from
             // the swing into the stance, where the foot stays put, and goes back into the
-            // knee's plane at most 23° a tick once the knee is clear without it, so a foot that
+            // knee's plane at most 40° a tick once the knee is clear without it, so a foot that
             // lands ahead of a backward knee at speed lands with its knee still out.
             let prefer = *knee_turn;
             let floor = tip.y + 0.01 * (leg.l1 + leg.l2);
