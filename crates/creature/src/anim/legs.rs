@@ -26,10 +26,12 @@ pub const KNEE_TICK: f32 = 0.7;
 /// How far a foot lands from a step's edge, per unit of leg length: about a foot's radius
 /// (0.085–0.12 of the leg over walkers 0–11), so the sole lands on the tread.
 pub const FOOTING: f32 = 0.1;
-/// How far under its hip a swinging foot stays at least, per unit of leg length. It holds
-/// down swings up a slope or a step, where a folded leg's knee would drop below its foot. On
-/// flat ground it touches only the highest swings of a few fast gaits (5 `run`s of walkers
-/// 0–999, by at most 0.018 of the leg; no walk or turn).
+/// How far under its hip a swinging foot stays at least, per unit of leg length (more for a
+/// leg whose upper bone is the longer: [`crate::anim::rig::swing_under`]). It holds down
+/// swings up a slope or a step, where a folded leg's knee would drop below its foot. On flat
+/// ground it touches only the highest swings of a few fast gaits (5 `run`s of walkers 0–999,
+/// by at most 0.018 of the leg; no walk or turn); the longer-upper-bone rule touches 7 more
+/// `run`s (by at most 0.021 of the leg) and one turn, by nothing to speak of.
 pub const SWING_UNDER_HIP: f32 = 0.4;
 
 /// The ground's height under `(x, z)`, or `fallback` where it has none: a miss, or a height
@@ -188,10 +190,10 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                 feet[leg.foot] = f;
                 let mut p = f.position(leg.lift);
                 if f.stepping {
-                    // A swinging foot rises no higher than [`SWING_UNDER_HIP`] of the leg under
-                    // its hip (higher, a folded leg's knee drops below it: a swing up a ramp or
-                    // a step), and never dips into the ground (a step's edge).
-                    p.y = p.y.min(hip.y - SWING_UNDER_HIP * (leg.l1 + leg.l2));
+                    // A swinging foot rises no higher than `swing_under` under its hip (higher, a
+                    // folded leg's knee drops below it: a swing up a ramp or a step), and never
+                    // dips into the ground (a step's edge).
+                    p.y = p.y.min(hip.y - leg.swing_under);
                     p.y = p.y.max(height(ground, p.x, p.z, body_y) + leg.rest_tip.y);
                     ahead = Some(f.target);
                     if leg.beat == 0 {

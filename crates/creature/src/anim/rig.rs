@@ -154,6 +154,22 @@ pub struct LegRig {
     /// Hanging legs: the rest tip and the knee's bend (unit), in the parent joint's rest
     /// frame; the body carries them (zero for other limbs).
     pub carried: (Vec3, Vec3),
+    /// Legs: how far under its hip a swinging foot stays at least, metres:
+    /// `SWING_UNDER_HIP` (0.4) of the leg, or more for a leg whose upper bone
+    /// is the longer (see [`swing_under`]).
+    pub swing_under: f32,
+}
+
+/// How far under its hip a leg's swinging foot must stay, metres, for its knee to be able to
+/// stay above it: `SWING_UNDER_HIP` (0.4) of the leg, or, for an upper bone
+/// `l1` longer than the lower `l2`, √(l1² − l2²) and 2% of the leg more. Nearer its hip
+/// than √(l1² − l2²), a foot straight under the hip has its knee below it whichever way the
+/// knee turns: the knee's circle lies beyond the foot.
+#[must_use]
+pub fn swing_under(l1: f32, l2: f32) -> f32 {
+    let leg = l1 + l2;
+    let fold = (l1 * l1 - l2 * l2).max(0.0).sqrt();
+    (crate::anim::legs::SWING_UNDER_HIP * leg).max(if fold > 0.0 { fold + 0.02 * leg } else { 0.0 })
 }
 
 /// The head's joints and the axes its motions turn about, in each joint's own frame: the
@@ -348,6 +364,7 @@ impl MotionRig {
                         } else {
                             (Vec3::ZERO, Vec3::ZERO)
                         },
+                        swing_under: swing_under(l.lengths[0], l.lengths[1]),
                     });
                 }
                 LimbKind::Wing => {
@@ -501,6 +518,29 @@ fn belly_probes(c: &Creature) -> [Vec3; 8] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_foot_kept_swing_under_its_hip_keeps_its_knee_above_it() {
+        use crate::anim::ik;
+        use crate::anim::legs::SWING_UNDER_HIP;
+        let hip = Vec3::new(0.0, 1.0, 0.0);
+        for share in [0.3f32, 0.5, 0.55, 0.6, 0.65, 0.7] {
+            let (l1, l2) = (share, 1.0 - share);
+            let under = swing_under(l1, l2);
+            assert!(under >= SWING_UNDER_HIP - 1e-6, "{share}: {under}");
+            for pole in [Vec3::Z, Vec3::NEG_Z, Vec3::X] {
+                // Straight under the hip, as near as the bound allows: the knee is above the foot.
+                let (knee, tip) = ik::solve_soft(hip, hip - Vec3::Y * under, l1, l2, pole, 0.97);
+                assert!(knee.y > tip.y, "{share}: knee {knee} under its foot {tip}");
+            }
+            // Nearer than √(l1² − l2²), the knee is below it whichever way it bends.
+            if l1 > l2 {
+                let near = 0.95 * (l1 * l1 - l2 * l2).sqrt();
+                let (knee, tip) = ik::solve_soft(hip, hip - Vec3::Y * near, l1, l2, Vec3::Z, 0.97);
+                assert!(knee.y < tip.y, "{share}: the bound is not needed at {near}");
+            }
+        }
+    }
     use crate::{Genome, build};
 
     fn creature(kind: Kind, seed: u64) -> Creature {
