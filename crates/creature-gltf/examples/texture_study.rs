@@ -39,17 +39,21 @@ fn png_bytes(texels: &[[f32; 3]], w: usize, h: usize) -> usize {
     out.len()
 }
 
-fn median(v: &mut [usize]) -> f64 {
+fn median(v: &mut [usize]) -> usize {
     v.sort_unstable();
-    v[v.len() / 2] as f64 / 1000.0
+    v[v.len() / 2]
+}
+
+/// The median of byte counts `v`, in KB.
+fn median_kb(v: &mut [usize]) -> f64 {
+    median(v) as f64 / 1000.0
 }
 
 fn main() {
     let n: u64 = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(50);
     println!("medians over seeds 0..{n}, KB of 1,000 bytes; faces and vertices are the body's");
     for kind in creature::Kind::ALL {
-        let (mut files, mut faces, mut corners, mut welded, mut body_now, mut body_tex) =
-            (vec![], vec![], vec![], vec![], vec![], vec![]);
+        let (mut files, mut faces, mut welded, mut body_now, mut body_tex) = (vec![], vec![], vec![], vec![], vec![]);
         let mut pngs = vec![Vec::new(); SIZES.len()];
         let mut textured = vec![Vec::new(); SIZES.len()];
         for seed in 0..n {
@@ -84,26 +88,25 @@ fn main() {
                 textured[k].push(glb.len() - now + tex_mesh + b + TEXTURE_JSON);
             }
             files.push(glb.len());
-            faces.push(f * 1000);
-            corners.push(3 * f * 1000);
-            welded.push(v * 1000);
+            faces.push(f);
+            welded.push(v);
             body_now.push(now);
             body_tex.push(tex_mesh);
         }
+        let faces = median(&mut faces);
         println!(
-            "{kind:9} file {:6.1} KB | body: {:.0} faces, {:.0} vertices → {:.0} welded; {:5.1} KB → {:5.1} KB",
-            median(&mut files),
-            median(&mut faces),
-            median(&mut corners),
+            "{kind:9} file {:6.1} KB | body: {faces} faces, {} vertices → {} welded; {:5.1} KB → {:5.1} KB",
+            median_kb(&mut files),
+            3 * faces,
             median(&mut welded),
-            median(&mut body_now),
-            median(&mut body_tex),
+            median_kb(&mut body_now),
+            median_kb(&mut body_tex),
         );
         for (k, &(w, h)) in SIZES.iter().enumerate() {
             println!(
                 "          texture {w:3}×{h:<3} PNG {:5.1} KB → file with a textured body {:6.1} KB",
-                median(&mut pngs[k]),
-                median(&mut textured[k])
+                median_kb(&mut pngs[k]),
+                median_kb(&mut textured[k])
             );
         }
     }

@@ -86,9 +86,12 @@ mod tests {
         assert_eq!(clips.iter().map(|k| k.name.clone()).collect::<Vec<_>>(), names);
         // Claws (or toes, or hooves) of one leg moved onto another leg's knee: no attachment
         // lets them cross it, and standing idle they stay there.
-        let feet = c.parts.iter().find(|p| p.kind.is_foot()).unwrap();
-        let own = feet.name.split_once('_').unwrap().1;
-        let other = c.limbs.iter().find(|l| l.kind == creature::LimbKind::Leg && l.name != own).unwrap();
+        let (feet, own) = c
+            .parts
+            .iter()
+            .find_map(|p| if let creature::PartKind::Foot { limb } = p.kind { Some((p, limb)) } else { None })
+            .unwrap();
+        let other = c.limbs.iter().enumerate().find(|(i, l)| l.kind == creature::LimbKind::Leg && *i != own).unwrap().1;
         let knee = Vec3::from(c.skeleton.rest_model()[other.joints[1]].translation);
         let mut bad = c.clone();
         let v = &mut bad.mesh.positions[feet.vertices.clone()];

@@ -734,12 +734,8 @@ impl WingTest {
         };
         let verts = &c.mesh.positions[part.vertices.clone()];
         let zone = crate::clash::ATTACH_REACH * crate::clash::root_section(verts, w.root, w.tip - w.root);
-        let head: Vec<[Vec3; 3]> = c
-            .parts
-            .iter()
-            .filter(|p| p.kind.on_head() && p.kind != PartKind::Gill)
-            .flat_map(|p| corners(p.triangles.clone()))
-            .collect();
+        let head: Vec<[Vec3; 3]> =
+            c.parts.iter().filter(|p| p.kind.on_head()).flat_map(|p| corners(p.triangles.clone())).collect();
         WingTest {
             r,
             t,
@@ -979,16 +975,14 @@ fn struck_accessories(asm: &Assembly, length: f32) -> Vec<(usize, Vec<bool>)> {
     out
 }
 
-/// The vertices of the mane (part `k`) whose locks cross or lie in a head part (every part
-/// on already but the body and the back's accessories: the head, its jaw, eyes, ears, horns
-/// and crest), for [`Assembly::remove_vertices`].
+/// The vertices of the mane (part `k`) whose locks cross or lie in a part of the head (its
+/// cranium with any crest, jaw, eyes, ears and horns), for [`Assembly::remove_vertices`].
 fn locks_in_head(asm: &Assembly, k: usize, length: f32) -> Vec<bool> {
     let head: Vec<[Vec3; 3]> = asm
         .parts
         .iter()
-        .enumerate()
-        .filter(|(i, p)| *i != 0 && *i != k && !p.kind.is_accessory())
-        .flat_map(|(_, p)| asm.triangles[p.triangles.clone()].iter().map(|t| t.map(|v| asm.positions[v as usize])))
+        .filter(|p| p.kind.on_head())
+        .flat_map(|p| asm.triangles[p.triangles.clone()].iter().map(|t| t.map(|v| asm.positions[v as usize])))
         .collect();
     let part = &asm.parts[k];
     let n = part.vertices.len();

@@ -258,7 +258,7 @@ pub fn attachments(c: &Creature) -> Vec<Attachment> {
             }
             let on_head = head.or(body);
             match part.kind {
-                PartKind::Body | PartKind::Limb(_) => Attachment { parent: None, zone: Zone::Seated },
+                PartKind::Body | PartKind::Limb(_) => seated(None),
                 PartKind::Head => match (&part.anchor, &c.head) {
                     (Some(a), Some(h)) => {
                         Attachment { parent: body, zone: ball(k, *a, ATTACH_REACH * (0.5 * h.width).max(floor)) }
@@ -277,11 +277,11 @@ pub fn attachments(c: &Creature) -> Vec<Attachment> {
                     Some(e) => {
                         Attachment { parent: on_head, zone: ball(k, e.centre, ATTACH_REACH * e.radius.max(floor)) }
                     }
-                    None => Attachment { parent: None, zone: Zone::Seated },
+                    None => seated(None),
                 },
                 PartKind::Ear | PartKind::Horn | PartKind::Antenna => {
                     let (Some(h), Some(hk)) = (&c.head, head) else {
-                        return Attachment { parent: None, zone: Zone::Seated };
+                        return seated(None);
                     };
                     // The base: the vertex nearest the cranium's centre; its radius, the root
                     // section's towards the farthest vertex.
@@ -299,7 +299,7 @@ pub fn attachments(c: &Creature) -> Vec<Attachment> {
                             let own = root_section(verts, root, tip - root).max(floor);
                             Attachment { parent: Some(hk), zone: ball(k, root, ATTACH_REACH * own) }
                         }
-                        None => Attachment { parent: None, zone: Zone::Seated },
+                        None => seated(None),
                     }
                 }
             }

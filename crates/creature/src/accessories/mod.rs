@@ -538,15 +538,16 @@ fn mane(g: &AccessoryGenes, body: &BodySurface, c: &AccessoryColours) -> PartMes
     // A flowing mane covers the top five segments, a crest the top one twice (two bristles
     // a ring, front and back).
     let segs: &[usize] = if flowing { &[TOP, TOP - 1, TOP + 1, TOP - 2, TOP + 2] } else { &[TOP] };
+    let locks: &[f32] = if flowing { &[0.0] } else { &[-0.25, 0.25] };
     for (i, &r) in rings.iter().enumerate() {
         let along = profile(i, n);
+        let forward = body.forward(r);
+        let back = -forward;
         for &s in segs {
             let v = BodySurface::index(r, s);
             let base = body.positions[v];
             let out = body.normal(r, s);
-            let back = -body.forward(r);
             let side = (s as f32 - TOP as f32) / 2.0;
-            let locks: &[f32] = if flowing { &[0.0] } else { &[-0.25, 0.25] };
             for &shift in locks {
                 let (len, dir, rb) = if flowing {
                     // Back and down the side it hangs on; the top locks part to either side.
@@ -558,7 +559,7 @@ fn mane(g: &AccessoryGenes, body: &BodySurface, c: &AccessoryColours) -> PartMes
                     let len = l * (0.02 + 0.035 * g.mane_size) * along;
                     (len, (out + 0.3 * back).normalize_or(out), 0.18 * len + 0.003 * l)
                 };
-                let foot = base + body.forward(r) * (shift * 0.04 * l) - out * (0.6 * rb);
+                let foot = base + forward * (shift * 0.04 * l) - out * (0.6 * rb);
                 let tip = foot + dir * len;
                 if body.head.is_some_and(|(centre, reach)| {
                     crate::geometry::point_segment_distance(centre, foot, tip) < reach + rb

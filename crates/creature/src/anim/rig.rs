@@ -518,6 +518,7 @@ fn belly_probes(c: &Creature) -> [Vec3; 8] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{Genome, build};
 
     #[test]
     fn a_foot_kept_swing_under_its_hip_keeps_its_knee_above_it() {
@@ -541,7 +542,6 @@ mod tests {
             }
         }
     }
-    use crate::{Genome, build};
 
     fn creature(kind: Kind, seed: u64) -> Creature {
         build(&Genome::sample(kind, seed))
