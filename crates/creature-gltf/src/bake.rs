@@ -4,8 +4,9 @@
 //!
 //! After a warm-up the animator's time step is set so that the clip's periods span a whole
 //! number of keys exactly (two ticks a key, close to 60 Hz), and it warms up again; then the
-//! last key repeats the first but for what the motion has not settled (reported as
-//! [`Clip::seam_deg`], before any correction). That residual, a small fraction of a degree,
+//! last key repeats the first but for what the motion has not settled. Of the windows of
+//! whole spans recorded, the clip is the one whose ends match best (reported as
+//! [`Clip::seam_deg`], before any correction); that residual, a small fraction of a degree,
 //! is spread over the clip so the loop closes exactly.
 
 use creature::{Animator, Control, Creature, Flat, Kind, LimbKind, Pose};
@@ -66,6 +67,12 @@ fn same_hemisphere(rot: &mut [Quat]) {
     }
 }
 
+/// A seam small enough to stop looking for a better window, radians (0.25°).
+const GOOD_SEAM: f32 = 0.25 * std::f32::consts::PI / 180.0;
+
+/// The most spans recorded while looking for a window that closes within [`GOOD_SEAM`].
+const MAX_SPANS: usize = 32;
+
 /// Records a clip of `control` on flat ground: warm up, fit the step to whole periods, warm
 /// up again, record.
 fn record(c: &Creature, name: &str, control: Control) -> Clip {
@@ -91,8 +98,11 @@ fn record(c: &Creature, name: &str, control: Control) -> Clip {
     // whichever key, whose ends match best: a motion whose feet settle into a pattern of
     // two periods (a forced early step every other cycle) loops on two, and a turn whose
     // footfalls drift a little from cycle to cycle loops where they come round closest.
+    // Where no window closes within `GOOD_SEAM`, recording goes on, four spans at a time up
+    // to `MAX_SPANS`, and windows of three to six spans are tried too: a few walkers' legs vary
+    // from cycle to cycle by a degree or more, and come round close only now and then.
     const SPANS: usize = 4;
-    let total = SPANS * keys;
+    let mut total = SPANS * keys;
     let mut contacts: Vec<(String, Vec<bool>)> =
         legs.iter().map(|&i| (c.limbs[i].name.clone(), Vec::with_capacity(total + 1))).collect();
     let mut rotations = vec![Vec::with_capacity(total + 1); n];
@@ -101,27 +111,46 @@ fn record(c: &Creature, name: &str, control: Control) -> Clip {
     // Walkers' clips start level (their root turns only about `y` on flat ground); flyers and
     // swimmers bank and pitch, which the clip keeps: only the heading is taken out.
     let inv = if c.kind() == Kind::Walking { start.rotation.inverse() } else { Quat::from_rotation_y(-anim.yaw) };
-    for k in 0..=total {
-        push_key(&mut rotations, &mut root, &pose, inv, start.translation);
-        for (slot, &i) in contacts.iter_mut().zip(&legs) {
-            slot.1.push(!anim.foot_stepping(c, i).unwrap_or(false));
-        }
-        if k < total {
-            for _ in 0..ticks_per_key {
-                anim.tick(c, &ground, control, &mut pose);
+    let mut recorded = 0;
+    let (from, keys, cycles) = loop {
+        for k in recorded..=total {
+            if k > 0 {
+                for _ in 0..ticks_per_key {
+                    anim.tick(c, &ground, control, &mut pose);
+                }
+            }
+            push_key(&mut rotations, &mut root, &pose, inv, start.translation);
+            for (slot, &i) in contacts.iter_mut().zip(&legs) {
+                slot.1.push(!anim.foot_stepping(c, i).unwrap_or(false));
             }
         }
-    }
-    let key_dt = anim.step * ticks_per_key as f32;
-    let seam =
-        |from: usize, to: usize| rotations.iter().skip(1).map(|r| r[from].angle_between(r[to])).fold(0.0f32, f32::max);
-    // The best start for a window of `len` keys, and its seam.
-    let best = |len: usize| {
-        (0..=total - len).map(|s| (s, seam(s, s + len))).fold((0, f32::INFINITY), |a, b| if b.1 < a.1 { b } else { a })
+        recorded = total + 1;
+        let seam = |from: usize, to: usize| {
+            rotations.iter().skip(1).map(|r| r[from].angle_between(r[to])).fold(0.0f32, f32::max)
+        };
+        // The best start for a window of `len` keys, and its seam.
+        let best = |len: usize| {
+            (0..=total - len)
+                .map(|s| (s, seam(s, s + len)))
+                .fold((0, f32::INFINITY), |a, b| if b.1 < a.1 { b } else { a })
+        };
+        let (one, two) = (best(keys), best(2 * keys));
+        let mut pick = if one.1 <= 1e-3 || one.1 <= two.1 { (one, 1) } else { (two, 2) };
+        for m in 3..=6 {
+            if pick.0.1 > GOOD_SEAM && m * keys <= total {
+                let longer = best(m * keys);
+                if longer.1 < pick.0.1 {
+                    pick = (longer, m);
+                }
+            }
+        }
+        if pick.0.1 <= GOOD_SEAM || total >= MAX_SPANS * keys {
+            let ((from, _), m) = pick;
+            break (from, m * keys, m as f32 * cycles);
+        }
+        total += SPANS * keys;
     };
-    let (one, two) = (best(keys), best(2 * keys));
-    let (from, keys, cycles) =
-        if one.1 <= 1e-3 || one.1 <= two.1 { (one.0, keys, cycles) } else { (two.0, 2 * keys, 2.0 * cycles) };
+    let key_dt = anim.step * ticks_per_key as f32;
     for r in &mut rotations {
         r.drain(..from);
         r.truncate(keys + 1);
@@ -279,6 +308,19 @@ pub fn bake(c: &Creature) -> Vec<Clip> {
 mod tests {
     use super::*;
     use creature::Genome;
+
+    /// Walkers whose legs vary from cycle to cycle (a front foot at the end of its reach
+    /// lifting a tick early on some cycles, not on others) still loop within 0.5°: each had a
+    /// clip over it while the clip was chosen from four spans only.
+    #[test]
+    fn walkers_that_vary_from_cycle_to_cycle_still_loop_closely() {
+        for seed in [497, 582, 834, 915, 2342] {
+            let c = creature::build(&Genome::sample(Kind::Walking, seed));
+            for clip in bake(&c).iter().filter(|c| c.looping) {
+                assert!(clip.seam_deg < 0.5, "walker {seed} {}: raw seam {}°", clip.name, clip.seam_deg);
+            }
+        }
+    }
 
     #[test]
     fn clips_are_whole_periods_and_carry_root_motion() {
