@@ -3,11 +3,11 @@
 
 use glam::{Affine3A, Quat, Vec2, Vec3};
 
-use crate::attach::walking::{Fixes, WalkInput, WalkPlan};
+use crate::attach::walking::{Fixes, WalkInput, WalkPlan, knee_pole};
 use crate::attach::{MIN_KNEE_ALONG, Station, flying, swimming, unfolded_share};
 use crate::clash::Soup;
 use crate::creature::{Limb, LimbKind, Part, PartKind};
-use crate::limb_genes::{DorsalStyle, FlyGenes, Knee, PectoralStyle, SwimGenes, WalkGenes};
+use crate::limb_genes::{DorsalStyle, FlyGenes, PectoralStyle, SwimGenes, WalkGenes};
 use crate::parts::leg::{self, LegSpec, Tip};
 use crate::parts::wing::{self, WingSpec};
 use crate::parts::{PartMesh, fin};
@@ -193,52 +193,81 @@ fn mirror(v: Vec3, side: Side) -> Vec3 {
     if side == Side::Right { Vec3::new(-v.x, v.y, v.z) } else { v }
 }
 
-fn knee_pole(knee: Knee, side: Side) -> Vec3 {
-    let sx = if side == Side::Right { -1.0 } else { 1.0 };
-    match knee {
-        Knee::Forward => Vec3::Z,
-        Knee::Backward => Vec3::NEG_Z,
-        Knee::Sideways => Vec3::new(sx, 0.3, 0.0).normalize(),
-    }
-}
-
 const SIDES: [Side; 2] = [Side::Left, Side::Right];
 
 /// Legs and arms of a walker.
 pub(crate) fn walking(asm: &mut Assembly, info: &BodyInfo, g: &WalkGenes, speed_factor: f32, fixes: Fixes) -> WalkPlan {
     let (volume, com) = asm.centre_of_mass();
-    let input = WalkInput {
-        stations: &info.stations,
-        centre: info.centre_spine,
-        body_length: info.length,
-        ride_height: info.ride,
-        com,
-        volume,
-        genes: g,
-        speed_factor,
+    let mut genes = *g;
+    let plan_with = |genes: &WalkGenes| {
+        let input = WalkInput {
+            stations: &info.stations,
+            centre: info.centre_spine,
+            body_length: info.length,
+            ride_height: info.ride,
+            com,
+            volume,
+            genes,
+            speed_factor,
+        };
+        crate::attach::walking::plan(&input, fixes)
     };
-    let plan = crate::attach::walking::plan(&input, fixes);
+    let mut plan = plan_with(&genes);
     let ground = info.ground();
-    for (pair, p) in plan.legs.iter().enumerate() {
+    let spec = |pair: usize, p: &crate::attach::walking::PlannedPair, side: Side| {
         let d = p.dims;
+        let hip = info.socket(p.station, side).position;
+        let sx = if side == Side::Right { -1.0 } else { 1.0 };
+        LegSpec {
+            prefix: format!("leg{pair}"),
+            side,
+            parent: info.joint(p.station),
+            hip,
+            target: Vec3::new(sx * d.foot_x, ground + d.pad, hip.z),
+            upper: d.upper,
+            lower: d.lower,
+            pole: knee_pole(g.legs.knee, side),
+            radius: d.radius,
+            foot_radius: d.foot_radius,
+            tip: Tip::Foot { ground, half_length: d.foot_length, hock: d.hock },
+        }
+    };
+    // A digitigrade leg stands higher on its ankle, and its knee with it: where a knee would
+    // cross the body, the legs are planned again on half the hock, or flat on their feet.
+    if plan.legs.iter().any(|p| p.dims.hock > 0.0) {
+        let body = body_soup(asm);
+        for share in [0.5, 0.0] {
+            let clear = plan.legs.iter().enumerate().all(|(pair, p)| {
+                if p.dims.hock == 0.0 {
+                    return true;
+                }
+                let s = spec(pair, p, Side::Left);
+                let mark = asm.mark();
+                let mut mesh = PartMesh::default();
+                leg::build(&s, &mut asm.skeleton, &mut asm.model, &mut mesh);
+                asm.truncate(&mark);
+                !in_body(&body, &mesh, s.hip, s.upper + s.radius, info.length)
+            });
+            if clear {
+                break;
+            }
+            genes.legs.digitigrade = share * g.legs.digitigrade;
+            plan = plan_with(&genes);
+        }
+    }
+    for (pair, p) in plan.legs.iter().enumerate() {
         for side in SIDES {
-            let hip = info.socket(p.station, side).position;
-            let sx = if side == Side::Right { -1.0 } else { 1.0 };
-            let target = Vec3::new(sx * d.foot_x, ground + d.pad, hip.z);
-            let spec = LegSpec {
-                prefix: format!("leg{pair}"),
-                side,
-                parent: info.joint(p.station),
-                hip,
-                target,
-                upper: d.upper,
-                lower: d.lower,
-                pole: knee_pole(g.legs.knee, side),
-                radius: d.radius,
-                foot_radius: d.foot_radius,
-                tip: Tip::Foot { ground, half_length: d.foot_length },
-            };
-            add_leg(asm, &spec, LimbKind::Leg, pair, p.spine_index, d.step, d.half_extent, d.foot_length);
+            let d = p.dims;
+            add_leg(
+                asm,
+                &spec(pair, p, side),
+                LimbKind::Leg,
+                pair,
+                p.spine_index,
+                d.step,
+                d.half_extent,
+                d.foot_length,
+            );
         }
     }
     if let Some(a) = plan.arms {
@@ -306,6 +335,7 @@ fn add_leg(
         step,
         half_extent,
         pole: spec.pole,
+        hock: if let leg::Tip::Foot { hock, .. } = spec.tip { hock } else { 0.0 },
     });
 }
 
@@ -344,6 +374,7 @@ fn chain_limb(asm: &mut Assembly, c: ChainLimb, mesh: PartMesh) {
         step: 0.0,
         half_extent: 0.0,
         pole: Vec3::ZERO,
+        hock: 0.0,
     });
 }
 

@@ -421,7 +421,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             .map(|(i, l)| {
                 let site = accessories::FootSite {
                     joint: l.joints[2],
-                    tip: l.tip,
+                    tip: crate::parts::leg::sole_top(l.tip, l.hock),
                     ground,
                     radius: l.foot_radius,
                     half_length: l.foot_length,
@@ -546,6 +546,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         l.foot_length *= s;
         l.step *= s;
         l.half_extent *= s;
+        l.hock *= s;
     }
     let placement = placement.map(|mut p| {
         for pair in p.legs.iter_mut().chain(p.arms.iter_mut()) {
@@ -853,7 +854,9 @@ fn foot_reach(
             if l.kind != LimbKind::Leg {
                 return (0.0, 0.0, 0.0);
             }
-            let top = l.tip.y + l.radius;
+            // Up to a radius over the pad (a digitigrade leg's pad lies a hock under its
+            // ankle: over it, the shin and a low knee would count as the foot).
+            let top = l.tip.y - l.hock + l.radius;
             let own = parts.get(l.part).into_iter();
             let foot = parts.iter().filter(|p| matches!(p.kind, PartKind::Foot { limb } if limb == i));
             own.chain(foot)

@@ -287,6 +287,9 @@ pub struct Limb {
     pub half_extent: f32,
     /// Direction the knee or elbow bends towards (legs and arms).
     pub pole: Vec3,
+    /// A digitigrade leg's metatarsus height, from the top of its foot pad up to the foot
+    /// joint (the ankle, [`Limb::tip`]); 0 for plantigrade legs and other limbs.
+    pub hock: f32,
 }
 
 impl Limb {

@@ -318,6 +318,7 @@ fn walk_legs(at: &str, l: &mut LegGenes, f: &mut dyn FnMut(&str, Gene<'_>)) {
     f(&format!("{at}.thickness"), Gene::Number(&mut l.thickness, 0.5, 1.6));
     f(&format!("{at}.foot"), Gene::Number(&mut l.foot, 0.5, 1.6));
     f(&format!("{at}.splay"), Gene::Number(&mut l.splay, 0.0, 0.5));
+    f(&format!("{at}.digitigrade"), Gene::Number(&mut l.digitigrade, 0.0, 0.3));
 }
 
 fn walk_fin<S: Choice>(at: &str, fin: &mut Fin<S>, f: &mut dyn FnMut(&str, Gene<'_>)) {

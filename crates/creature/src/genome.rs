@@ -536,6 +536,11 @@ impl Genome {
         if let Limbs::Swimming(s) = &mut limbs {
             s.tail.style = tail_style;
         }
+        // And so does standing on the toes.
+        if let Limbs::Walking(w) = &mut limbs {
+            let mut leg_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(43) ^ 0x6c65_6773);
+            w.legs.digitigrade = crate::limb_genes::sample_digitigrade(&mut leg_rng);
+        }
 
         Genome {
             version: GENOME_VERSION,
@@ -841,6 +846,34 @@ mod tests {
         // The gait genes are drawn from their own stream: they vary over seeds.
         let hops: Vec<f32> = (0..50).map(|s| Genome::sample(Kind::Walking, s).gait.hop).collect();
         assert!(hops.iter().any(|&h| h < 0.3) && hops.iter().any(|&h| h > 0.7));
+    }
+
+    #[test]
+    fn digitigrade_defaults_to_plantigrade_for_older_files_and_is_checked() {
+        // Seed 0 is digitigrade.
+        let g = Genome::sample(Kind::Walking, 0);
+        let Limbs::Walking(w) = g.limbs else { panic!("a walker") };
+        assert!(w.legs.digitigrade > 0.0);
+        let mut v: serde_json::Value = serde_json::from_str(&g.to_json()).unwrap();
+        v["limbs"]["walking"]["legs"].as_object_mut().unwrap().remove("digitigrade");
+        let old = Genome::from_json(&v.to_string()).unwrap();
+        let Limbs::Walking(o) = old.limbs else { panic!("a walker") };
+        assert_eq!(o.legs.digitigrade, 0.0);
+        let mut bad = g.clone();
+        if let Limbs::Walking(b) = &mut bad.limbs {
+            b.legs.digitigrade = 0.5;
+        }
+        assert!(bad.validate().unwrap_err().to_string().contains("`limbs.walking.legs.digitigrade`"));
+        // About `DIGITIGRADE_ODDS` of walkers stand on their toes, each within the sampled range.
+        let hocks: Vec<f32> = (0..400)
+            .map(|s| match Genome::sample(Kind::Walking, s).limbs {
+                Limbs::Walking(w) => w.legs.digitigrade,
+                _ => unreachable!(),
+            })
+            .collect();
+        let share = hocks.iter().filter(|&&h| h > 0.0).count() as f32 / 400.0;
+        assert!((share - crate::limb_genes::DIGITIGRADE_ODDS).abs() < 0.08, "{share}");
+        assert!(hocks.iter().all(|&h| h == 0.0 || (0.12..=0.28).contains(&h)));
     }
 
     #[test]

@@ -38,6 +38,12 @@ pub struct LegGenes {
     pub foot: f32,
     /// Sideways offset of the foot from under the hip, per unit of hip height, in `[0, 0.5]`.
     pub splay: f32,
+    /// How high the hock stands, as a share of the hip's height, in `[0, 0.3]`: 0 is
+    /// plantigrade (the ankle right over its foot pad, as a bear's or a human's), above it
+    /// digitigrade (the ankle raised on a long metatarsus sloping down to the toes, as a dog's
+    /// or a cat's). Walkers' standing legs only. Genomes written before it read as 0.
+    #[serde(default)]
+    pub digitigrade: f32,
 }
 
 /// Limb plan of a walker.
@@ -270,7 +276,19 @@ fn sample_legs(rng: &mut impl Rng) -> LegGenes {
         thickness: range(rng, 0.7, 1.4),
         foot: range(rng, 0.8, 1.3),
         splay: range(rng, 0.05, 0.3),
+        // Drawn later, from a stream of its own ([`sample_digitigrade`]).
+        digitigrade: 0.0,
     }
+}
+
+/// Share of walkers that stand digitigrade.
+pub const DIGITIGRADE_ODDS: f32 = 0.4;
+
+/// A walker's [`LegGenes::digitigrade`]: 0 for most, in `[0.12, 0.28]` for
+/// [`DIGITIGRADE_ODDS`] of them.
+pub fn sample_digitigrade(rng: &mut impl Rng) -> f32 {
+    let (roll, height) = (rng.random::<f32>(), range(rng, 0.12, 0.28));
+    if roll < DIGITIGRADE_ODDS { height } else { 0.0 }
 }
 
 impl Limbs {

@@ -62,7 +62,7 @@ fn flyers_with_reach_0_6_and_upper_0_7_hang_unfolded_legs() {
 }
 
 /// The fix moves the upper share only where the knee has no room: sampled legs keep the
-/// genome's share (so sampled creatures are unchanged).
+/// genome's share (so sampled creatures are unchanged), a digitigrade leg's at most 0.5.
 #[test]
 fn sampled_legs_keep_the_genome_upper_share() {
     for kind in [Kind::Walking, Kind::Flying] {
@@ -75,6 +75,7 @@ fn sampled_legs_keep_the_genome_upper_share() {
             };
             let c = creature::build(&g);
             for l in c.limbs.iter().filter(|l| matches!(l.kind, LimbKind::Leg | LimbKind::HangingLeg)) {
+                let share = if l.hock > 0.0 { share.min(0.5) } else { share };
                 let got = l.lengths[0] / l.length();
                 assert!((got - share).abs() < 1e-5, "{kind} {seed} {}: {got} vs {share}", l.name);
             }

@@ -225,3 +225,45 @@ fn every_part_has_the_kind_its_stage_gave_it() {
         }
     });
 }
+
+/// A digitigrade walker's legs stand on their toes: each ankle is its hock's height over the
+/// top of its pad, the pad on the ground ahead of it, a metatarsus between them on the foot
+/// joint; a plantigrade walker's pads are under their ankles.
+#[test]
+fn digitigrade_walkers_stand_on_their_toes() {
+    let (mut digitigrade, mut kept) = (0, 0);
+    for seed in 0..300 {
+        let g = Genome::sample(Kind::Walking, seed);
+        let creature::Limbs::Walking(w) = &g.limbs else { unreachable!() };
+        let c = creature::build(&g);
+        let legs: Vec<&creature::Limb> = c.limbs.iter().filter(|l| l.kind == creature::LimbKind::Leg).collect();
+        if w.legs.digitigrade == 0.0 {
+            assert!(legs.iter().all(|l| l.hock == 0.0), "walker {seed}: a plantigrade leg with a hock");
+            continue;
+        }
+        digitigrade += 1;
+        if legs.iter().any(|l| l.hock > 0.0) {
+            kept += 1;
+        }
+        for l in legs.iter().filter(|l| l.hock > 0.0) {
+            let leg_length: f32 = l.lengths.iter().sum();
+            assert!(l.tip.y > l.hock, "walker {seed} {}: ankle at {} under its hock {}", l.name, l.tip.y, l.hock);
+            let part = &c.parts[l.part];
+            let at = |v: usize| c.mesh.positions[v];
+            // The sole: the leg's vertices near the ground lie ahead of the ankle.
+            let sole: Vec<usize> = part.vertices.clone().filter(|&v| at(v).y < 0.25 * l.hock).collect();
+            assert!(!sole.is_empty(), "walker {seed} {}: no pad", l.name);
+            let ahead = sole.iter().map(|&v| at(v).z - l.tip.z).sum::<f32>() / sole.len() as f32;
+            assert!(ahead > 0.2 * l.hock, "walker {seed} {}: pad {ahead} ahead of the ankle", l.name);
+            // The metatarsus: the foot joint carries the leg from its pad up to its ankle.
+            let foot = l.joints[2] as u16;
+            let ys: Vec<f32> =
+                part.vertices.clone().filter(|&v| c.mesh.joints[v][0] == foot).map(|v| at(v).y).collect();
+            let span = ys.iter().fold(f32::MIN, |a, &b| a.max(b)) - ys.iter().fold(f32::MAX, |a, &b| a.min(b));
+            assert!(span > 0.8 * l.hock, "walker {seed} {}: the foot spans {span} of a hock {}", l.name, l.hock);
+            assert!(l.hock < 0.5 * leg_length, "walker {seed} {}: hock {} of a {leg_length} leg", l.name, l.hock);
+        }
+    }
+    assert!(digitigrade > 80, "{digitigrade} digitigrade walkers of 300");
+    assert!(kept as f32 >= 0.95 * digitigrade as f32, "{kept} of {digitigrade} keep a hock");
+}

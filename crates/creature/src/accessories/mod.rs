@@ -633,7 +633,8 @@ fn tuft(g: &AccessoryGenes, body: &BodySurface, c: &AccessoryColours) -> PartMes
 pub struct FootSite {
     /// The foot joint.
     pub joint: usize,
-    /// The foot joint's position (the top of the pad).
+    /// The top of the pad, at its centre: the foot joint's position, or a digitigrade leg's
+    /// ([`crate::parts::leg::sole_top`]) ahead of and below it.
     pub tip: Vec3,
     /// Ground height under the foot.
     pub ground: f32,

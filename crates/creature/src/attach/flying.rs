@@ -152,7 +152,15 @@ mod tests {
             packed,
             packed_bone: 0.3,
             leg_scale: 0.5,
-            legs: LegGenes { knee: Knee::Forward, reach: 0.8, upper: 0.5, thickness: 1.0, foot: 1.0, splay: 0.2 },
+            legs: LegGenes {
+                knee: Knee::Forward,
+                reach: 0.8,
+                upper: 0.5,
+                thickness: 1.0,
+                foot: 1.0,
+                splay: 0.2,
+                digitigrade: 0.0,
+            },
         }
     }
 

@@ -11,10 +11,11 @@
 //!    body — half a step plus its foot, or its knee's reach if that is more — and no two legs'
 //!    footprints on one side may overlap.
 
-use glam::Vec2;
+use glam::{Vec2, Vec3};
 
 use super::Station;
 use crate::limb_genes::{Knee, LegGenes, WalkGenes};
+use crate::rig::autorig::Side;
 
 /// Step length per unit of leg length (multiplied by the speed factor above 1).
 pub const STEP_FACTOR: f32 = 0.45;
@@ -89,8 +90,12 @@ pub struct LegDims {
     pub foot_radius: f32,
     /// Footprint half-length (along the body).
     pub foot_length: f32,
-    /// Foot pad height: the foot joint stands this high above the ground.
+    /// Foot height: the foot joint (the ankle) stands this high above the ground, the pad's
+    /// height plus the hock's.
     pub pad: f32,
+    /// Height of a digitigrade leg's metatarsus, from the top of the pad to the ankle (0 for
+    /// a plantigrade leg).
+    pub hock: f32,
     /// `x` of the foot centre (left side; the right is mirrored).
     pub foot_x: f32,
     /// Step length.
@@ -115,6 +120,7 @@ impl LegDims {
             foot_radius: self.foot_radius * s,
             foot_length: self.foot_length * s,
             pad: self.pad * s,
+            hock: self.hock * s,
             foot_x: self.foot_x * s,
             step: self.step * s,
             half_extent: self.half_extent * s,
@@ -124,31 +130,44 @@ impl LegDims {
     }
 }
 
+/// The straightest a digitigrade leg's hip-to-ankle chain stands at rest, as a share of its
+/// length ([`LegGenes::reach`] above it counts as this).
+pub const DIGITIGRADE_REACH: f32 = 0.86;
+
 /// Leg sizes for a socket `height` above the ground.
 #[must_use]
 pub fn leg_dims(st: &Station, g: &LegGenes, speed_factor: f32, body_length: f32) -> LegDims {
     let h = st.height.max(1e-4);
     let splay = g.splay * h;
+    // A digitigrade leg's ankle stands on a metatarsus this high over its pad; its thigh is
+    // no longer than its shin (a thigh the longer folds its knee under the raised ankle as
+    // the foot swings under the hip), and it stands a little bent (nearly straight, the
+    // shorter chain leaves its stance no room).
+    let hock = g.digitigrade * h;
+    let (share, reach) =
+        if hock > 0.0 { (g.upper.min(0.5), g.reach.min(DIGITIGRADE_REACH)) } else { (g.upper, g.reach) };
     let mut pad = 0.0;
     let mut dims = None;
     // The pad height depends on the leg's thickness, which depends on its length: two passes.
     for _ in 0..2 {
         let drop = (h - pad).max(1e-4);
         let d = (splay * splay + drop * drop).sqrt();
-        let length = d / g.reach;
+        let length = d / reach;
         let radius = (g.thickness * 0.09 * length).min(0.3 * st.width).max(0.004 * body_length);
         let r_lower = 0.7 * radius;
-        pad = 0.8 * r_lower;
+        let sole = 0.8 * r_lower;
+        pad = sole + hock;
         // The knee stands `h - t·drop` above the ground when it projects `t` of the way down
         // the hip–foot line; keep it KNEE_CLEARANCE radii up (the knee's prisms reach about
         // 1.2 radii below it), and never past the foot (a leg folded back through itself).
         let highest_along = (h - KNEE_CLEARANCE * radius) / drop;
-        let upper = super::unfolded_share(g.upper, g.reach, super::MIN_KNEE_ALONG, highest_along) * length;
+        let upper = super::unfolded_share(share, reach, super::MIN_KNEE_ALONG, highest_along) * length;
         let lower = length - upper;
         let foot_x = st.hip_x + splay;
         let foot_radius = (g.foot * (r_lower + 0.035 * length)).min(0.8 * foot_x).max(0.5 * r_lower);
         let foot_length = 1.3 * foot_radius;
-        let step = STEP_FACTOR * length * speed_factor.max(1.0);
+        // A digitigrade leg steps as far as a plantigrade one as tall: its metatarsus is leg.
+        let step = STEP_FACTOR * (length + hock) * speed_factor.max(1.0);
         // How far the knee swings off the hip–foot line, and to which side along the body.
         let a = (upper * upper - lower * lower + d * d) / (2.0 * d);
         let knee_off = (upper * upper - a * a).max(0.0).sqrt();
@@ -159,12 +178,13 @@ pub fn leg_dims(st: &Station, g: &LegGenes, speed_factor: f32, body_length: f32)
         };
         let half_extent = (0.5 * step + foot_length).max(knee_reach);
         // Hexagonal prisms: the tapering thigh, the knee, the tapering shin; an elliptic pad.
-        use crate::parts::leg::{KNEE, SHIN, THIGH_TAPER, hex_frustum};
+        use crate::parts::leg::{KNEE, META, SHIN, THIGH_TAPER, hex_frustum};
         let v_upper = hex_frustum(radius, THIGH_TAPER, upper + 0.5 * radius);
         let v_lower = hex_frustum(SHIN.0 * r_lower, SHIN.1 / SHIN.0, lower)
             + hex_frustum(KNEE.0 * r_lower, KNEE.1 / KNEE.0, 0.9 * r_lower);
-        let v_pad = std::f32::consts::PI * foot_radius * foot_length * pad;
-        let volume = v_upper + v_lower + v_pad;
+        let v_pad = std::f32::consts::PI * foot_radius * foot_length * sole;
+        let v_hock = hex_frustum(META * r_lower, 1.0, hock);
+        let volume = v_upper + v_lower + v_pad + v_hock;
         let com_dz = knee_sign * 0.5 * knee_off * (v_upper + v_lower) / volume;
         dims = Some(LegDims {
             length,
@@ -174,6 +194,7 @@ pub fn leg_dims(st: &Station, g: &LegGenes, speed_factor: f32, body_length: f32)
             foot_radius,
             foot_length,
             pad,
+            hock,
             foot_x,
             step,
             half_extent,
@@ -182,6 +203,17 @@ pub fn leg_dims(st: &Station, g: &LegGenes, speed_factor: f32, body_length: f32)
         });
     }
     dims.expect("two passes ran")
+}
+
+/// The direction a knee of `knee` bends towards on `side`.
+#[must_use]
+pub fn knee_pole(knee: Knee, side: Side) -> Vec3 {
+    let sx = if side == Side::Right { -1.0 } else { 1.0 };
+    match knee {
+        Knee::Forward => Vec3::Z,
+        Knee::Backward => Vec3::NEG_Z,
+        Knee::Sideways => Vec3::new(sx, 0.3, 0.0).normalize(),
+    }
 }
 
 /// Which rule placed the legs.
@@ -477,6 +509,7 @@ pub fn arm_dims(st: &Station, g: &WalkGenes, speed_factor: f32, body_length: f32
         foot_radius: hand,
         foot_length: hand,
         pad: 0.0,
+        hock: 0.0,
         foot_x: st.hip_x + 0.15 * length,
         step,
         half_extent: 0.5 * step + hand,
@@ -492,7 +525,15 @@ mod tests {
 
     fn genes() -> WalkGenes {
         WalkGenes {
-            legs: LegGenes { knee: Knee::Backward, reach: 0.85, upper: 0.5, thickness: 1.0, foot: 1.0, splay: 0.15 },
+            legs: LegGenes {
+                knee: Knee::Backward,
+                reach: 0.85,
+                upper: 0.5,
+                thickness: 1.0,
+                foot: 1.0,
+                splay: 0.15,
+                digitigrade: 0.0,
+            },
             arms: 0.99,
             arm_length: 0.6,
         }

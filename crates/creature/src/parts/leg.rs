@@ -17,6 +17,13 @@ pub const THIGH_TAPER: f32 = 0.62;
 /// The shin's radius at the knee and at the ankle, as fractions of the lower bone's radius
 /// (0.7 of the leg's).
 pub const SHIN: (f32, f32) = (0.82, 0.55);
+/// A digitigrade leg's metatarsus radius, as a fraction of the lower bone's radius (the
+/// shin's at the ankle).
+pub const META: f32 = 0.55;
+/// How far ahead of its ankle a digitigrade leg's pad lies, as a share of the hock's height:
+/// the metatarsus slopes about 19° from the vertical.
+pub const HOCK_AHEAD: f32 = 0.35;
+
 /// The knee's radius above and below the joint, as fractions of the lower bone's radius; it
 /// reaches 0.45 of that radius either way.
 pub const KNEE: (f32, f32) = (0.95, 0.9);
@@ -37,6 +44,10 @@ pub enum Tip {
         ground: f32,
         /// Half-length of the pad along `z`.
         half_length: f32,
+        /// Height of a digitigrade leg's metatarsus, from the top of the pad to the ankle (the
+        /// chain's tip); the pad lies [`HOCK_AHEAD`] of it ahead. 0: the pad is under the
+        /// ankle.
+        hock: f32,
     },
     /// A hand (or a hanging foot) that touches nothing.
     Hand,
@@ -82,6 +93,14 @@ pub struct LegJoints {
     pub knee: Vec3,
 }
 
+/// The top of a foot's pad, for an ankle at `tip` on a metatarsus `hock` high: under the
+/// ankle for a plantigrade foot, [`HOCK_AHEAD`] of the hock ahead of it and `hock` lower for
+/// a digitigrade one.
+#[must_use]
+pub fn sole_top(tip: Vec3, hock: f32) -> Vec3 {
+    if hock > 0.0 { Vec3::new(tip.x, tip.y - hock, tip.z + HOCK_AHEAD * hock) } else { tip }
+}
+
 /// Adds the leg's joints to the skeleton and its geometry to `mesh`.
 pub fn build(spec: &LegSpec, skeleton: &mut Skeleton, model: &mut Vec<Affine3A>, mesh: &mut PartMesh) -> LegJoints {
     let (knee, tip) = ik::solve(spec.hip, spec.target, spec.upper, spec.lower, spec.pole);
@@ -125,9 +144,22 @@ pub fn build(spec: &LegSpec, skeleton: &mut Skeleton, model: &mut Vec<Affine3A>,
     );
     mesh.prism(knee, tip, SHIN.0 * r_lower, SHIN.1 * r_lower, SIDES, lower);
     match spec.tip {
-        Tip::Foot { ground, half_length } => {
-            let height = (tip.y - ground).max(1e-4);
-            let centre = Vec3::new(tip.x, ground + 0.5 * height, tip.z);
+        Tip::Foot { ground, half_length, hock } => {
+            let top = sole_top(tip, hock);
+            if hock > 0.0 {
+                // The metatarsus, from the ankle down to the pad's top, a little into it.
+                let dir = (top - tip).normalize_or(Vec3::NEG_Y);
+                mesh.prism(
+                    tip,
+                    top + dir * (0.5 * META * r_lower),
+                    META * r_lower,
+                    0.95 * META * r_lower,
+                    SIDES,
+                    tip_joint,
+                );
+            }
+            let height = (top.y - ground).max(1e-4);
+            let centre = Vec3::new(top.x, ground + 0.5 * height, top.z);
             let pad: Vec<Vec2> = (0..8)
                 .map(|i| {
                     let (s, c) = (std::f32::consts::TAU * i as f32 / 8.0).sin_cos();

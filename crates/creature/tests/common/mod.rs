@@ -44,14 +44,16 @@ fn legs() -> impl Strategy<Value = LegGenes> {
         gene(0.5, 1.6),
         gene(0.5, 1.6),
         gene(0.0, 0.5),
+        gene(0.0, 0.3),
     )
-        .prop_map(|(knee, reach, upper, thickness, foot, splay)| LegGenes {
+        .prop_map(|(knee, reach, upper, thickness, foot, splay, digitigrade)| LegGenes {
             knee,
             reach,
             upper,
             thickness,
             foot,
             splay,
+            digitigrade,
         })
 }
 
