@@ -222,7 +222,7 @@ impl Animator {
             body: Body { y: height(ground, 0.0, 0.0, 0.0), ..Body::default() },
             roll: 0.0,
             store: Store {
-                joints: rig.joints.iter().map(Joint::new).collect(),
+                joints: Joint::all(rig),
                 legs: rig.legs.iter().map(Leg::new).collect(),
                 feet: rig
                     .legs
@@ -631,7 +631,7 @@ impl Animator {
         if let Some((_, axis)) = hr.jaw {
             out[1].0 = Quat::from_axis_angle(axis, still * 0.07 * (0.5 - 0.5 * breath.cos()));
         }
-        let u = (BREATH_HZ * t).fract();
+        let u = super::gait::fract(BREATH_HZ * t);
         let blink = if (0.62..0.68).contains(&u) { (PI * (u - 0.62) / 0.06).sin() } else { 0.0 };
         for (slot, &(_, inward)) in out[2..].iter_mut().zip(&hr.eyes) {
             slot.1 = inward * (1.3 * still * blink);

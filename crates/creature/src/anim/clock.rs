@@ -24,6 +24,9 @@ pub struct Clock {
     beats: Vec<Beat>,
     /// The last cycle computed, for which gait, speed and turn.
     cache: Option<((usize, f32, f32), Cycle)>,
+    /// Whether `beats` are the blend's end, `want` itself as the blend gives it: so while the
+    /// cycle stays cached they stay as they are, and a steady tick skips the blend.
+    settled: bool,
 }
 
 impl Clock {
@@ -42,6 +45,7 @@ impl Clock {
             beats: want.clone(),
             want,
             cache: None,
+            settled: false,
         }
     }
 
@@ -56,6 +60,7 @@ impl Clock {
         self.froude = 0.0;
         self.frequency = 0.0;
         self.cache = None;
+        self.settled = false;
     }
 
     /// The beats (per leg foot) the feet follow now, blends included.
@@ -87,24 +92,29 @@ impl Clock {
         // The cycle is a few powers and logarithms: recomputed only when the gait, speed or
         // turn changed since the last tick.
         let key = (g, speed, turn);
-        let cycle = match self.cache {
-            Some((k, c)) if k == key => c,
+        let (cycle, cached) = match self.cache {
+            Some((k, c)) if k == key => (c, true),
             _ => {
                 let c = set.cycle_in(g, speed, turn);
                 self.cache = Some((key, c));
-                c
+                (c, false)
             }
         };
-        set.beats(g, cycle.duty, &mut self.want);
         self.blend = (self.blend + 0.5 * cycle.frequency * dt).min(1.0);
         let b = self.blend * self.blend * (3.0 - 2.0 * self.blend);
-        gait::blend(&self.from, &self.want, b, &mut self.beats);
+        // The same gait and cycle (so the same `want`, and `from` unchanged) blended all the
+        // way again would give the same beats.
+        if !(cached && self.settled && b == 1.0) {
+            set.beats(g, cycle.duty, &mut self.want);
+            gait::blend(&self.from, &self.want, b, &mut self.beats);
+            self.settled = b == 1.0;
+        }
         // The frequency eases to the gait's (a change of gait changes it by a step).
         if self.frequency == 0.0 {
             self.frequency = cycle.frequency;
         }
         self.frequency += (cycle.frequency - self.frequency) * follow;
-        self.phase = (self.phase + self.frequency * dt).fract();
+        self.phase = gait::fract(self.phase + self.frequency * dt);
         self.froude = fr;
     }
 }

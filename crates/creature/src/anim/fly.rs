@@ -355,7 +355,7 @@ fn follow(dt: f32, tau: f32) -> f32 {
 pub fn tick(rig: &FlyRig, state: &mut FlyState, speed: f32, turn: f32, y: f32, dt: f32) -> FlyOut {
     let (freq, amp) = rig.stroke(speed);
     state.advance_flight(dt);
-    state.phase = (state.phase + freq * dt).fract();
+    state.phase = super::gait::fract(state.phase + freq * dt);
     if state.factors.0 != dt {
         state.factors = (dt, [follow(dt, 0.2), follow(dt, 0.3)]);
     }
@@ -377,7 +377,7 @@ pub fn tick(rig: &FlyRig, state: &mut FlyState, speed: f32, turn: f32, y: f32, d
         // beats) and hold still when they move forward.
         let hover = 1.0 - speed.min(rig.cruise_speed) / rig.cruise_speed;
         let bob = if hover > 0.0 {
-            state.bob_phase = (state.bob_phase + rig.freq / 13.0 * dt).fract();
+            state.bob_phase = super::gait::fract(state.bob_phase + rig.freq / 13.0 * dt);
             0.04 * rig.length * (TAU * state.bob_phase).sin() * hover
         } else {
             0.0
@@ -391,7 +391,7 @@ pub fn tick(rig: &FlyRig, state: &mut FlyState, speed: f32, turn: f32, y: f32, d
             // Flap-gliding: a bout of beats, then a glide as long; the beat fades out and back
             // in over a twelfth of a bout at each end of the glide.
             let bout = 2.0 * GLIDE_BEATS / freq;
-            state.bout = (state.bout + dt / bout).fract();
+            state.bout = super::gait::fract(state.bout + dt / bout);
             let b = state.bout;
             let edge = |x: f32| {
                 let x = (x * 12.0).clamp(0.0, 1.0);

@@ -386,7 +386,7 @@ pub fn froude(v: f32, h: f32) -> f32 {
 /// Wraps a phase difference into `[-0.5, 0.5)`.
 #[must_use]
 pub fn wrap(d: f32) -> f32 {
-    d - (d + 0.5).floor()
+    d - floor(d + 0.5)
 }
 
 impl GaitSet {
@@ -705,8 +705,35 @@ pub fn foot_phase(beat: Beat, rate: f32, phi: f32) -> f32 {
 #[inline]
 #[must_use]
 pub fn frac(x: f32) -> f32 {
-    let f = x - x.floor();
+    let f = x - floor(x);
     if f >= 1.0 { 0.0 } else { f }
+}
+
+/// `x.floor()`, the same value for every `x` (signed zeros, infinities and NaN included),
+/// inline: a baseline x86-64 build has no rounding instruction and calls a software `floorf`,
+/// a few times per leg per tick.
+#[inline]
+#[must_use]
+pub fn floor(x: f32) -> f32 {
+    // Under 2²³ in size a float fits an `i32` and may have a fraction; from there on it is
+    // whole (or not a number).
+    if x.abs() < 8_388_608.0 {
+        let t = x as i32 as f32;
+        // The sign carries over for -0.0 (whose truncation is +0.0); other results already
+        // have `x`'s sign.
+        (if t > x { t - 1.0 } else { t }).copysign(x)
+    } else {
+        x
+    }
+}
+
+/// `x.fract()` (`x − x.trunc()`), the same value for every `x`, without the software
+/// `truncf` (see [`floor`]).
+#[inline]
+#[must_use]
+pub fn fract(x: f32) -> f32 {
+    let t = if x.abs() < 8_388_608.0 { (x as i32 as f32).copysign(x) } else { x };
+    x - t
 }
 
 /// Whether a foot with `beat`, making `rate` cycles per gait cycle, is planted at gait phase
@@ -729,6 +756,20 @@ mod tests {
             assert!(a == b || (b == 1.0 && a == 0.0), "{x}: {a} against {b}");
         }
         assert_eq!(frac(-1e-9), 0.0);
+    }
+
+    #[test]
+    fn floor_and_fract_match_the_standard_ones_bit_for_bit() {
+        let mut xs = vec![0.0f32, -0.0, 0.5, -0.5, 1.0, -1.0, 1e-45, -1e-45, 8_388_607.5, -8_388_607.5];
+        xs.extend([8_388_608.0, -8_388_608.0, 1e30, -1e30, f32::MAX, f32::MIN, f32::INFINITY]);
+        xs.extend([f32::NEG_INFINITY, f32::NAN, 2_147_483_648.0, -2_147_483_904.0, 0.999_999_94, -0.999_999_94]);
+        xs.extend((-20000..20000).map(|k| k as f32 * 0.013_37 + 1e-3 * (k as f32).sin()));
+        xs.extend((0..2000).map(|k| f32::from_bits(0x3f00_0000 + k * 0x0012_3457)));
+        xs.extend((0..2000).map(|k| -f32::from_bits(0x3f00_0000 + k * 0x0012_3457)));
+        for x in xs {
+            assert_eq!(floor(x).to_bits(), x.floor().to_bits(), "floor {x}");
+            assert_eq!(fract(x).to_bits(), x.fract().to_bits(), "fract {x}");
+        }
     }
 
     fn layout(steps: &[f32]) -> Vec<LegLayout> {

@@ -10,7 +10,12 @@ use glam::Vec3;
 #[must_use]
 pub fn solve(root: Vec3, target: Vec3, upper: f32, lower: f32, pole: Vec3) -> (Vec3, Vec3) {
     let to = target - root;
-    let dist = to.length();
+    solve_to(root, to, to.length(), upper, lower, pole)
+}
+
+/// [`solve`] with the target given as `to = target − root` and `dist = |to|`.
+#[inline]
+fn solve_to(root: Vec3, to: Vec3, dist: f32, upper: f32, lower: f32, pole: Vec3) -> (Vec3, Vec3) {
     let dir = if dist > 1e-9 { to / dist } else { Vec3::NEG_Y };
     // A bend direction perpendicular to the chain, on the pole's side.
     let mut bend = pole - dir * pole.dot(dir);
@@ -44,7 +49,8 @@ pub fn solve_soft(root: Vec3, target: Vec3, upper: f32, lower: f32, pole: Vec3, 
     let to = target - root;
     let d = to.length();
     if d <= ds || max - ds < 1e-9 {
-        return solve(root, target, upper, lower, pole);
+        // `solve`'s own `to` and length, found once.
+        return solve_to(root, to, d, upper, lower, pole);
     }
     let band = max - ds;
     let d2 = ds + band * (1.0 - (-(d - ds) / band).exp());

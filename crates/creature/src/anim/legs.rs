@@ -241,7 +241,9 @@ pub(crate) fn solve<G: Ground + ?Sized>(
             let floor = tip.y + 0.01 * (leg.l1 + leg.l2);
             let turns =
                 ((prefer - KNEE_TICK).clamp(-KNEE_TURN, KNEE_TURN), (prefer + KNEE_TICK).clamp(-KNEE_TURN, KNEE_TURN));
-            let (turned, turn) = ik::knee_above(hip, knee, tip, floor, turns, prefer);
+            // (A knee already above its floor, the usual case, without the call.)
+            let (turned, turn) =
+                if knee.y >= floor { (knee, 0.0) } else { ik::knee_above(hip, knee, tip, floor, turns, prefer) };
             *knee_turn = if turn == 0.0 && prefer != 0.0 {
                 // Clear in its plane: back towards it, as far as the knee stays clear.
                 let back = prefer - prefer.signum() * prefer.abs().min(KNEE_TICK);
@@ -335,6 +337,7 @@ fn arc(from: Vec3, to: Vec3) -> Quat {
 /// target by the rest for a tick (a landing near full stretch, where two-bone IK swings the
 /// knee fast). Returns the local rotations written.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub(crate) fn aim(
     pose: &mut PoseMut<'_>,
     joints: &[Joint],
@@ -407,7 +410,7 @@ mod tests {
 
     /// A creature's joints after the forward pass at rest, its limbs and planted feet.
     fn at_rest(c: &Creature) -> (Vec<Joint>, Pose, Vec<Leg>, Vec<Foot>) {
-        let mut joints: Vec<Joint> = c.motion.rig.joints.iter().map(Joint::new).collect();
+        let mut joints = Joint::all(&c.motion.rig);
         let mut pose = Pose::rest(c);
         let m = Motions::still(c.skeleton.rest[0]);
         pass::forward(&c.motion.rig.joints, &mut joints, &m, &mut pose.as_mut());

@@ -8,7 +8,7 @@ use glam::{Affine3A, Mat3A, Quat, Vec3, Vec3A};
 
 use super::animator::PoseMut;
 use super::damped;
-use super::rig::{FIN_HOLD, JointMode, JointMoves, JointRig, TAIL_COUNTER};
+use super::rig::{FIN_HOLD, JointMode, JointMoves, JointRig, MotionRig, TAIL_COUNTER};
 use crate::rig::Transform;
 
 /// One joint's state: what changes from tick to tick (its constants are the creature's
@@ -21,19 +21,26 @@ pub(crate) struct Joint {
     /// Damped joints: the lagging world rotation, and how it follows for the current step.
     pub damp: Quat,
     pub follow: damped::Follow,
-    /// Whether any of the tick's motions can move it ([`JointMoves::any`] of its rig, read
-    /// once here, in what would be padding).
+    /// Whether any of the tick's motions can move it ([`JointMoves::any`] of its rig, or the
+    /// first spine joint, which a walker breathes and rolls: read once here, in what would
+    /// be padding).
     moved: bool,
 }
 
 impl Joint {
-    pub fn new(r: &JointRig) -> Joint {
+    /// Joint `i` of `rig`.
+    pub fn new(rig: &MotionRig, i: usize) -> Joint {
         Joint {
             rot: Quat::IDENTITY,
             damp: Quat::IDENTITY,
             follow: damped::Follow::with_factor(0.0, 0.0),
-            moved: r.moves.any(),
+            moved: rig.joints[i].moves.any() || i == rig.spine0,
         }
+    }
+
+    /// Every joint of `rig`.
+    pub fn all(rig: &MotionRig) -> Vec<Joint> {
+        (0..rig.joints.len()).map(|i| Joint::new(rig, i)).collect()
     }
 }
 
@@ -104,48 +111,60 @@ pub(crate) fn forward(rigs: &[JointRig], joints: &mut [Joint], m: &Motions, pose
         };
         [side(1.0), side(-1.0)]
     });
-    let spine = m.spine.map_or(usize::MAX, |s| s.joint);
     // Slices of the joints' length, so that indexing by the joint needs no bounds checks.
     let n = joints.len();
     let (rigs, locals, worlds) = (&rigs[..n], &mut pose.local[..n], &mut pose.world[..n]);
-    for i in 0..n {
+    if n == 0 {
+        return;
+    }
+    // The root takes the root motion; the loop after it needs no test for it.
+    place(0, &rigs[0], m.root, joints, locals, worlds);
+    for i in 1..n {
         // Fields read one by one: copying the whole joint costs more than the pass's maths.
         let j = &rigs[i];
-        let (parent, mode) = (j.parent, j.mode);
-        let mut local = if i == 0 {
-            m.root
-        } else if joints[i].moved || i == spine {
-            moved_local(j.rest, i, &j.moves, m, wings.as_ref())
-        } else {
-            j.rest
-        };
-        let parent = parent.map(|p| p as usize);
-        // A damped joint's world rotation is its lagging one; its local follows from it (both
-        // unit, from unit quaternions made fresh each tick, so neither drifts).
-        let mut lagging = None;
-        if let (JointMode::Damped { .. }, Some(p)) = (mode, parent) {
-            let prot = joints[p].rot;
-            let target = prot * local.rotation;
-            let s = joints[i].follow.step(joints[i].damp, target);
-            joints[i].damp = s;
-            local.rotation = prot.inverse() * s;
-            lagging = Some(s);
-        }
-        locals[i] = local;
-        if matches!(mode, JointMode::Ik) {
-            continue;
-        }
-        // Rigid transforms compose as rotation and translation; one matrix per joint.
-        let (r, t) = match parent {
-            Some(p) => (
-                lagging.unwrap_or_else(|| joints[p].rot * local.rotation),
-                worlds[p].transform_point3(local.translation),
-            ),
-            None => (local.rotation, local.translation),
-        };
-        joints[i].rot = r;
-        worlds[i] = rigid(r, t);
+        let local = if joints[i].moved { moved_local(j.rest, i, &j.moves, m, wings.as_ref()) } else { j.rest };
+        place(i, j, local, joints, locals, worlds);
     }
+}
+
+/// Writes joint `i`'s local transform, `local` (made from its rest and this tick's motions),
+/// and, unless IK sets it later, its world transform and rotation, composed with its parent's
+/// (written before it).
+#[inline(always)]
+fn place(
+    i: usize,
+    j: &JointRig,
+    mut local: Transform,
+    joints: &mut [Joint],
+    locals: &mut [Transform],
+    worlds: &mut [Affine3A],
+) {
+    let (parent, mode) = (j.parent, j.mode);
+    let parent = parent.map(|p| p as usize);
+    // A damped joint's world rotation is its lagging one; its local follows from it (both
+    // unit, from unit quaternions made fresh each tick, so neither drifts).
+    let mut lagging = None;
+    if let (JointMode::Damped { .. }, Some(p)) = (mode, parent) {
+        let prot = joints[p].rot;
+        let target = prot * local.rotation;
+        let s = joints[i].follow.step(joints[i].damp, target);
+        joints[i].damp = s;
+        local.rotation = prot.inverse() * s;
+        lagging = Some(s);
+    }
+    locals[i] = local;
+    if matches!(mode, JointMode::Ik) {
+        return;
+    }
+    // Rigid transforms compose as rotation and translation; one matrix per joint.
+    let (r, t) = match parent {
+        Some(p) => {
+            (lagging.unwrap_or_else(|| joints[p].rot * local.rotation), worlds[p].transform_point3(local.translation))
+        }
+        None => (local.rotation, local.translation),
+    };
+    joints[i].rot = r;
+    worlds[i] = rigid(r, t);
 }
 
 /// The matrix of rotation `q` (a unit quaternion) then translation `t`, the same as
@@ -240,7 +259,7 @@ mod tests {
         for kind in [Kind::Walking, Kind::Flying, Kind::Swimming] {
             for seed in 0..10 {
                 let c = build(&Genome::sample(kind, seed));
-                let mut joints: Vec<Joint> = c.motion.rig.joints.iter().map(Joint::new).collect();
+                let mut joints = Joint::all(&c.motion.rig);
                 let mut pose = Pose::rest(&c);
                 let rest = c.skeleton.rest_model();
                 let m = Motions::still(c.skeleton.rest[0]);
@@ -271,7 +290,7 @@ mod tests {
     #[test]
     fn bend_moves_only_bending_joints() {
         let c = build(&Genome::sample(Kind::Walking, 3));
-        let mut joints: Vec<Joint> = c.motion.rig.joints.iter().map(Joint::new).collect();
+        let mut joints = Joint::all(&c.motion.rig);
         let (mut a, mut b) = (Pose::rest(&c), Pose::rest(&c));
         let mut m = Motions::still(c.skeleton.rest[0]);
         forward(&c.motion.rig.joints, &mut joints, &m, &mut a.as_mut());

@@ -138,13 +138,13 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
     }
     let var = szz - sz * sz / k.max(1.0);
     let slope = if k > 0.0 && var > 1e-4 * inp.body_length * inp.body_length { (szg - sz * sg / k) / var } else { 0.0 };
-    let want_pitch = -(SLOPE_PITCH_SHARE * slope.atan()).clamp(-MAX_SLOPE_PITCH, MAX_SLOPE_PITCH);
+    let want_pitch = -(SLOPE_PITCH_SHARE * atan(slope)).clamp(-MAX_SLOPE_PITCH, MAX_SLOPE_PITCH);
     body.slope_pitch += (want_pitch - body.slope_pitch) * inp.f_body;
     let var_x = sxx - sx * sx / k.max(1.0);
     let side =
         if k > 0.0 && var_x > 1e-4 * inp.body_length * inp.body_length { (sxg - sx * sg / k) / var_x } else { 0.0 };
     // Ground rising to the left (+x) tilts the body's up towards the right: a roll about +z.
-    let want_roll = (SLOPE_PITCH_SHARE * side.atan()).clamp(-MAX_SLOPE_PITCH, MAX_SLOPE_PITCH);
+    let want_roll = (SLOPE_PITCH_SHARE * atan(side)).clamp(-MAX_SLOPE_PITCH, MAX_SLOPE_PITCH);
     body.slope_roll += (want_roll - body.slope_roll) * inp.f_body;
     let mut bump = f32::MIN;
     let ground_y = if inp.walking && k > 0.0 {
@@ -172,6 +172,13 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
     body.y += (ground_y - body.y) * inp.f_body;
     body.y = body.y.max(bump);
     bump
+}
+
+/// `x.atan()`, skipping the call for level ground's zero slope (whose arc tangent is
+/// itself, its sign included).
+#[inline]
+fn atan(x: f32) -> f32 {
+    if x == 0.0 { x } else { x.atan() }
 }
 
 /// How far to lower the body so that no planted foot (nor a landing one, weighted by its

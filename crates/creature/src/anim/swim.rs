@@ -296,7 +296,7 @@ pub fn tick(
     state.burst += (lag - state.burst) * if lag > state.burst { f_rise } else { f_fall };
     let freq = f0 * (1.0 + 0.6 * state.burst);
     let amp = (a0 * (1.0 + 0.3 * state.burst)).min(1.15 * rig.cruise_amp);
-    state.phase = (state.phase + freq * dt).fract();
+    state.phase = super::gait::fract(state.phase + freq * dt);
     // The C bend: the path's curvature over the body (speed at least a third of cruise), eased.
     let u = speed.max(rig.cruise_speed / 3.0);
     let want_bend = (turn * rig.length / u).clamp(-1.0, 1.0);
