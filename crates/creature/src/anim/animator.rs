@@ -532,7 +532,7 @@ impl Animator {
                 rot * self.body.tilt()
             } else {
                 // Flyers and swimmers bank about their heading and pitch with climb.
-                rot * Quat::from_rotation_z(r.bank) * Quat::from_rotation_x(self.body.slope_pitch + r.body_pitch)
+                rot * pass::rotation_z(r.bank) * pass::rotation_x(self.body.slope_pitch + r.body_pitch)
             },
         };
 
@@ -554,7 +554,8 @@ impl Animator {
             flap: r.flap,
             sweep: r.sweep,
             bend: q_bend,
-            head,
+            // Borrowed: the motions' struct is built every tick, the head's turns rarely used.
+            head: head.as_ref(),
             root,
         };
         pass::forward(&rig.joints, arr.joints, &motions, pose);
@@ -658,7 +659,14 @@ impl Animator {
                 // Breathing: a slow bob of the body, larger for larger creatures, while it
                 // stands (it fades out as it starts to walk, so walking is periodic in its gait).
                 let still = (1.0 - 4.0 * pace).clamp(0.0, 1.0);
-                r.breath = still * 0.006 * rig.body_length * (std::f32::consts::TAU * BREATH_HZ * t).sin();
+                // Walking, the breath is a zero (of the sine's sign), which adds nothing to the
+                // spine's rest height unless that is -0.0: no sine then.
+                let spine_y = rig.joints.get(rig.spine0).map_or(0.0, |j| j.rest.translation.y);
+                r.breath = if still == 0.0 && rig.body_length.is_finite() && spine_y.to_bits() != (-0.0f32).to_bits() {
+                    0.0
+                } else {
+                    still * 0.006 * rig.body_length * (std::f32::consts::TAU * BREATH_HZ * t).sin()
+                };
                 r.period = if pace <= 0.0 || self.clock.frequency <= 0.0 {
                     1.0 / BREATH_HZ
                 } else {

@@ -103,10 +103,14 @@ impl Foot {
     /// descent (by up to a quarter of the swing each), so that it clears a step's edge going
     /// up or down.
     #[must_use]
+    #[inline]
     pub fn position(&self, lift: f32) -> Vec3 {
-        if !self.stepping {
-            return self.planted;
-        }
+        // A planted foot, most feet most ticks, without the call.
+        if self.stepping { self.swing_position(lift) } else { self.planted }
+    }
+
+    /// [`Foot::position`] of a stepping foot.
+    fn swing_position(&self, lift: f32) -> Vec3 {
         let s = self.progress;
         let smooth = |x: f32| {
             let x = x.clamp(0.0, 1.0);

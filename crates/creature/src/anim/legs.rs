@@ -185,9 +185,9 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                     footing: FOOTING * (leg.l1 + leg.l2),
                 };
                 let body_y = inp.body_y;
-                let mut f = feet[leg.foot];
+                // Updated in place (a copy in and out costs more than the borrow).
+                let f = &mut feet[leg.foot];
                 f.update(&input, &mut |x, z| height(ground, x, z, body_y));
-                feet[leg.foot] = f;
                 let mut p = f.position(leg.lift);
                 if f.stepping {
                     // A swinging foot rises no higher than `swing_under` under its hip (higher, a

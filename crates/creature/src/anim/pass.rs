@@ -74,7 +74,7 @@ pub(crate) struct Motions<'a> {
     pub bend: Option<Quat>,
     /// The head's motion: per slot (head, jaw, the eyes) a turn and a shift of its local
     /// transform.
-    pub head: Option<[(Quat, glam::Vec3); 4]>,
+    pub head: Option<&'a [(Quat, glam::Vec3); 4]>,
     /// The root joint's transform.
     pub root: Transform,
 }
@@ -167,6 +167,19 @@ fn place(
     worlds[i] = rigid(r, t);
 }
 
+/// `Quat::from_rotation_x(angle)`, the same quaternion, without the `sincosf` call for no turn
+/// (sin ±0 = ±0, cos 0 = 1): a walker's body pitch and hop pitch are 0 on level ground.
+#[inline]
+pub(crate) fn rotation_x(angle: f32) -> Quat {
+    if angle == 0.0 { Quat::from_xyzw(angle * 0.5, 0.0, 0.0, 1.0) } else { Quat::from_rotation_x(angle) }
+}
+
+/// `Quat::from_rotation_z(angle)`, the same quaternion, without the `sincosf` call for no turn.
+#[inline]
+pub(crate) fn rotation_z(angle: f32) -> Quat {
+    if angle == 0.0 { Quat::from_xyzw(0.0, 0.0, angle * 0.5, 1.0) } else { Quat::from_rotation_z(angle) }
+}
+
 /// The matrix of rotation `q` (a unit quaternion) then translation `t`, the same as
 /// `Affine3A::from_rotation_translation` but built with vector arithmetic, one column per
 /// step (Rodrigues: column `i` is `eᵢ + 2(aᵢ·a + w·(a × eᵢ) − |a|²·eᵢ)`, `a` the vector part):
@@ -199,7 +212,7 @@ fn moved_local(
 ) -> Transform {
     if let Some(s) = m.spine.filter(|s| s.joint == i) {
         local.translation.y += s.breath;
-        local.rotation *= Quat::from_rotation_z(s.roll) * Quat::from_rotation_x(s.pitch);
+        local.rotation *= rotation_z(s.roll) * rotation_x(s.pitch);
     }
     if let Some(w) = moves.wave {
         let yaw = match m.wave {
@@ -227,7 +240,7 @@ fn moved_local(
     {
         local.rotation *= Quat::from_rotation_x(-TAIL_COUNTER * s.pitch);
     }
-    if let (Some(h), Some(k)) = (&m.head, moves.head) {
+    if let (Some(h), Some(k)) = (m.head, moves.head) {
         let (q, t) = h[usize::from(k)];
         local.rotation *= q;
         local.translation += t;
@@ -240,6 +253,20 @@ mod tests {
     use super::*;
     use crate::anim::Pose;
     use crate::{Genome, Kind, build};
+
+    #[test]
+    fn rotations_match_glam_bit_for_bit() {
+        for angle in [0.0f32, -0.0, 1e-30, -1e-30, 0.3, -2.0, 7.0] {
+            assert_eq!(
+                rotation_x(angle).to_array().map(f32::to_bits),
+                Quat::from_rotation_x(angle).to_array().map(f32::to_bits)
+            );
+            assert_eq!(
+                rotation_z(angle).to_array().map(f32::to_bits),
+                Quat::from_rotation_z(angle).to_array().map(f32::to_bits)
+            );
+        }
+    }
 
     #[test]
     fn rigid_matches_glam() {

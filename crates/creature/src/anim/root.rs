@@ -13,6 +13,7 @@ use glam::{Quat, Vec3};
 use super::animator::Control;
 use super::feet::Foot;
 use super::legs::{Leg, height};
+use super::pass::{rotation_x, rotation_z};
 use super::rig::LegRig;
 use crate::creature::LimbKind;
 use crate::ground::Ground;
@@ -80,8 +81,8 @@ impl Body {
     /// The body's tilt over the ground's slope: pitch, then roll (none on level ground).
     #[must_use]
     pub fn tilt(&self) -> Quat {
-        let pitch = Quat::from_rotation_x(self.slope_pitch);
-        if self.slope_roll == 0.0 { pitch } else { pitch * Quat::from_rotation_z(self.slope_roll) }
+        let pitch = rotation_x(self.slope_pitch);
+        if self.slope_roll == 0.0 { pitch } else { pitch * rotation_z(self.slope_roll) }
     }
 }
 
@@ -158,7 +159,7 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
         feet.max(bump)
     } else if let Some((bank, extra, sides)) = inp.flight {
         let under = height(ground, base.x, base.z, body.y);
-        let pitch = Quat::from_rotation_z(bank) * Quat::from_rotation_x(body.slope_pitch + extra);
+        let pitch = rotation_z(bank) * rotation_x(body.slope_pitch + extra);
         for &p in inp.belly_probes.iter().chain(&sides) {
             let q = pitch * p;
             let b = base + rot * q.with_y(0.0);
