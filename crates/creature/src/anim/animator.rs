@@ -222,7 +222,7 @@ impl Animator {
             body: Body { y: height(ground, 0.0, 0.0, 0.0), ..Body::default() },
             roll: 0.0,
             store: Store {
-                joints: rig.joints.iter().map(Joint::new).collect(),
+                joints: Joint::all(rig),
                 legs: rig.legs.iter().map(Leg::new).collect(),
                 feet: rig
                     .legs
@@ -532,7 +532,7 @@ impl Animator {
                 rot * self.body.tilt()
             } else {
                 // Flyers and swimmers bank about their heading and pitch with climb.
-                rot * Quat::from_rotation_z(r.bank) * Quat::from_rotation_x(self.body.slope_pitch + r.body_pitch)
+                rot * pass::rotation_z(r.bank) * pass::rotation_x(self.body.slope_pitch + r.body_pitch)
             },
         };
 
@@ -554,7 +554,8 @@ impl Animator {
             flap: r.flap,
             sweep: r.sweep,
             bend: q_bend,
-            head,
+            // Borrowed: the motions' struct is built every tick, the head's turns rarely used.
+            head: head.as_ref(),
             root,
         };
         pass::forward(&rig.joints, arr.joints, &motions, pose);
@@ -631,7 +632,7 @@ impl Animator {
         if let Some((_, axis)) = hr.jaw {
             out[1].0 = Quat::from_axis_angle(axis, still * 0.07 * (0.5 - 0.5 * breath.cos()));
         }
-        let u = (BREATH_HZ * t).fract();
+        let u = super::gait::fract(BREATH_HZ * t);
         let blink = if (0.62..0.68).contains(&u) { (PI * (u - 0.62) / 0.06).sin() } else { 0.0 };
         for (slot, &(_, inward)) in out[2..].iter_mut().zip(&hr.eyes) {
             slot.1 = inward * (1.3 * still * blink);
@@ -658,7 +659,14 @@ impl Animator {
                 // Breathing: a slow bob of the body, larger for larger creatures, while it
                 // stands (it fades out as it starts to walk, so walking is periodic in its gait).
                 let still = (1.0 - 4.0 * pace).clamp(0.0, 1.0);
-                r.breath = still * 0.006 * rig.body_length * (std::f32::consts::TAU * BREATH_HZ * t).sin();
+                // Walking, the breath is a zero (of the sine's sign), which adds nothing to the
+                // spine's rest height unless that is -0.0: no sine then.
+                let spine_y = rig.joints.get(rig.spine0).map_or(0.0, |j| j.rest.translation.y);
+                r.breath = if still == 0.0 && rig.body_length.is_finite() && spine_y.to_bits() != (-0.0f32).to_bits() {
+                    0.0
+                } else {
+                    still * 0.006 * rig.body_length * (std::f32::consts::TAU * BREATH_HZ * t).sin()
+                };
                 r.period = if pace <= 0.0 || self.clock.frequency <= 0.0 {
                     1.0 / BREATH_HZ
                 } else {

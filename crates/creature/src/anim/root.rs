@@ -13,6 +13,7 @@ use glam::{Quat, Vec3};
 use super::animator::Control;
 use super::feet::Foot;
 use super::legs::{Leg, height};
+use super::pass::{rotation_x, rotation_z};
 use super::rig::LegRig;
 use crate::creature::LimbKind;
 use crate::ground::Ground;
@@ -80,8 +81,8 @@ impl Body {
     /// The body's tilt over the ground's slope: pitch, then roll (none on level ground).
     #[must_use]
     pub fn tilt(&self) -> Quat {
-        let pitch = Quat::from_rotation_x(self.slope_pitch);
-        if self.slope_roll == 0.0 { pitch } else { pitch * Quat::from_rotation_z(self.slope_roll) }
+        let pitch = rotation_x(self.slope_pitch);
+        if self.slope_roll == 0.0 { pitch } else { pitch * rotation_z(self.slope_roll) }
     }
 }
 
@@ -138,13 +139,13 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
     }
     let var = szz - sz * sz / k.max(1.0);
     let slope = if k > 0.0 && var > 1e-4 * inp.body_length * inp.body_length { (szg - sz * sg / k) / var } else { 0.0 };
-    let want_pitch = -(SLOPE_PITCH_SHARE * slope.atan()).clamp(-MAX_SLOPE_PITCH, MAX_SLOPE_PITCH);
+    let want_pitch = -(SLOPE_PITCH_SHARE * atan(slope)).clamp(-MAX_SLOPE_PITCH, MAX_SLOPE_PITCH);
     body.slope_pitch += (want_pitch - body.slope_pitch) * inp.f_body;
     let var_x = sxx - sx * sx / k.max(1.0);
     let side =
         if k > 0.0 && var_x > 1e-4 * inp.body_length * inp.body_length { (sxg - sx * sg / k) / var_x } else { 0.0 };
     // Ground rising to the left (+x) tilts the body's up towards the right: a roll about +z.
-    let want_roll = (SLOPE_PITCH_SHARE * side.atan()).clamp(-MAX_SLOPE_PITCH, MAX_SLOPE_PITCH);
+    let want_roll = (SLOPE_PITCH_SHARE * atan(side)).clamp(-MAX_SLOPE_PITCH, MAX_SLOPE_PITCH);
     body.slope_roll += (want_roll - body.slope_roll) * inp.f_body;
     let mut bump = f32::MIN;
     let ground_y = if inp.walking && k > 0.0 {
@@ -158,7 +159,7 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
         feet.max(bump)
     } else if let Some((bank, extra, sides)) = inp.flight {
         let under = height(ground, base.x, base.z, body.y);
-        let pitch = Quat::from_rotation_z(bank) * Quat::from_rotation_x(body.slope_pitch + extra);
+        let pitch = rotation_z(bank) * rotation_x(body.slope_pitch + extra);
         for &p in inp.belly_probes.iter().chain(&sides) {
             let q = pitch * p;
             let b = base + rot * q.with_y(0.0);
@@ -172,6 +173,13 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
     body.y += (ground_y - body.y) * inp.f_body;
     body.y = body.y.max(bump);
     bump
+}
+
+/// `x.atan()`, skipping the call for level ground's zero slope (whose arc tangent is
+/// itself, its sign included).
+#[inline]
+fn atan(x: f32) -> f32 {
+    if x == 0.0 { x } else { x.atan() }
 }
 
 /// How far to lower the body so that no planted foot (nor a landing one, weighted by its
