@@ -1089,6 +1089,7 @@ fn colour_faces(
     let pal = g.palette;
     let centroid = |p: &[Vec3], t: &[u32; 3]| (p[t[0] as usize] + p[t[1] as usize] + p[t[2] as usize]) / 3.0;
     let mut out = vec![[0.0; 3]; tris.len()];
+    let mut cells = crate::paint::NoiseCells::default();
     for part in parts {
         let (lo, hi) = if part.kind == PartKind::Body {
             ffd::bounds(&straight[part.vertices.clone()])
@@ -1105,7 +1106,7 @@ fn colour_faces(
                     PartKind::Body => {
                         let cs = centroid(straight, t);
                         let rel = ((cs - lo) / size).clamp(Vec3::ZERO, Vec3::ONE);
-                        crate::paint::body_colour(&g.paint, &pal, g.stripes, rel, cs, size.z)
+                        crate::paint::body_colour_in(&mut cells, &g.paint, &pal, g.stripes, rel, cs, size.z)
                     }
                     PartKind::Head => {
                         let up = ((centroid(bent, t).y - lo.y) / size.y).clamp(0.0, 1.0);

@@ -4,6 +4,7 @@
 
 use std::collections::HashMap;
 use std::hash::BuildHasherDefault;
+use std::sync::OnceLock;
 
 use glam::Vec3;
 use rand::Rng;
@@ -118,35 +119,78 @@ impl std::hash::Hasher for EdgeHasher {
     }
 }
 
+/// Where one step of midpoint subdivision of a list of triangles over `vertices` vertices puts
+/// its new vertices (one for each edge, in the order the triangles first meet the edges) and
+/// its four triangles for each.
+pub(crate) struct Subdivision {
+    source: Vec<[u32; 3]>,
+    vertices: usize,
+    /// Each edge's ends, as the first triangle on it meets them.
+    edges: Vec<(u32, u32)>,
+    triangles: Vec<[u32; 3]>,
+}
+
+impl Subdivision {
+    /// The plan for `triangles` over `vertices` vertices.
+    fn new(triangles: &[[u32; 3]], vertices: usize) -> Subdivision {
+        let mut edges = Vec::with_capacity(3 * triangles.len() / 2);
+        let mut fine = Vec::with_capacity(4 * triangles.len());
+        let mut mid: HashMap<(u32, u32), u32, BuildHasherDefault<EdgeHasher>> =
+            HashMap::with_capacity_and_hasher(3 * triangles.len() / 2, BuildHasherDefault::default());
+        let mut midpoint = |a: u32, b: u32| -> u32 {
+            let key = if a < b { (a, b) } else { (b, a) };
+            *mid.entry(key).or_insert_with(|| {
+                edges.push((a, b));
+                (vertices + edges.len() - 1) as u32
+            })
+        };
+        for &[a, b, c] in triangles {
+            let ab = midpoint(a, b);
+            let bc = midpoint(b, c);
+            let ca = midpoint(c, a);
+            fine.extend([[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
+        }
+        Subdivision { source: triangles.to_vec(), vertices, edges, triangles: fine }
+    }
+
+    /// The plan for the body's triangles ([`crate::body::base::triangles`]), which every
+    /// creature shares: made once.
+    fn body() -> &'static Subdivision {
+        static BODY: OnceLock<Subdivision> = OnceLock::new();
+        BODY.get_or_init(|| Subdivision::new(&crate::body::base::triangles(), crate::body::base::VERTEX_COUNT))
+    }
+}
+
 /// One step of midpoint subdivision: every triangle into four, each edge's midpoint shared by
 /// the triangles on both sides (the surface stays closed), its skin the mean of the edge's ends.
 pub(crate) fn subdivide(m: &Fine) -> Fine {
+    let body = Subdivision::body();
+    let own;
+    let plan = if body.vertices == m.positions.len() && body.source == m.triangles {
+        body
+    } else {
+        own = Subdivision::new(&m.triangles, m.positions.len());
+        &own
+    };
+    let n = m.positions.len() + plan.edges.len();
     let mut out = Fine {
-        positions: m.positions.clone(),
-        straight: m.straight.clone(),
-        triangles: Vec::with_capacity(4 * m.triangles.len()),
-        joints: m.joints.clone(),
-        weights: m.weights.clone(),
+        positions: Vec::with_capacity(n),
+        straight: Vec::with_capacity(n),
+        triangles: plan.triangles.clone(),
+        joints: Vec::with_capacity(n),
+        weights: Vec::with_capacity(n),
     };
-    let mut mid: HashMap<(u32, u32), u32, BuildHasherDefault<EdgeHasher>> =
-        HashMap::with_capacity_and_hasher(3 * m.triangles.len() / 2, BuildHasherDefault::default());
-    let mut midpoint = |a: u32, b: u32, out: &mut Fine| -> u32 {
-        let key = if a < b { (a, b) } else { (b, a) };
-        *mid.entry(key).or_insert_with(|| {
-            let (ia, ib) = (a as usize, b as usize);
-            out.positions.push(0.5 * (m.positions[ia] + m.positions[ib]));
-            out.straight.push(0.5 * (m.straight[ia] + m.straight[ib]));
-            let (j, w) = mix(m.joints[ia], m.weights[ia], m.joints[ib], m.weights[ib]);
-            out.joints.push(j);
-            out.weights.push(w);
-            (out.positions.len() - 1) as u32
-        })
-    };
-    for &[a, b, c] in &m.triangles {
-        let ab = midpoint(a, b, &mut out);
-        let bc = midpoint(b, c, &mut out);
-        let ca = midpoint(c, a, &mut out);
-        out.triangles.extend([[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
+    out.positions.extend_from_slice(&m.positions);
+    out.straight.extend_from_slice(&m.straight);
+    out.joints.extend_from_slice(&m.joints);
+    out.weights.extend_from_slice(&m.weights);
+    for &(a, b) in &plan.edges {
+        let (ia, ib) = (a as usize, b as usize);
+        out.positions.push(0.5 * (m.positions[ia] + m.positions[ib]));
+        out.straight.push(0.5 * (m.straight[ia] + m.straight[ib]));
+        let (j, w) = mix(m.joints[ia], m.weights[ia], m.joints[ib], m.weights[ib]);
+        out.joints.push(j);
+        out.weights.push(w);
     }
     out
 }
@@ -154,101 +198,133 @@ pub(crate) fn subdivide(m: &Fine) -> Fine {
 /// The hash's factor for each axis.
 const HASH_AXES: [u32; 3] = [0x8da6_b343, 0xd816_3841, 0xcb1a_b31f];
 
-fn hash3(x: i32, y: i32, z: i32, salt: u32) -> f32 {
-    finish_hash(
-        (x as u32).wrapping_mul(HASH_AXES[0])
-            ^ (y as u32).wrapping_mul(HASH_AXES[1])
-            ^ (z as u32).wrapping_mul(HASH_AXES[2])
-            ^ salt,
-    )
-}
-
-/// [`hash3`] from its three axes' products and the salt, xored together.
+/// A lattice point's hash in `[0, 1)` from its three axes' products and the salt, xored
+/// together (`x × HASH_AXES[0] ^ y × HASH_AXES[1] ^ z × HASH_AXES[2] ^ salt`).
 fn finish_hash(mut h: u32) -> f32 {
     h ^= h >> 13;
     h = h.wrapping_mul(0x5bd1_e995);
     h ^= h >> 15;
-    (h >> 8) as f32 / 16_777_216.0
+    // Below 2²⁴: as a signed integer, the same number.
+    ((h >> 8) as i32) as f32 / 16_777_216.0
 }
 
-/// `x` rounded down, as an integer: the same as `x.floor() as i32`, without the call to the
-/// software floor that a baseline x86-64 build makes.
-fn floor_i32(x: f32) -> i32 {
-    if x.abs() < 1e9 {
-        let i = x as i32;
-        if i as f32 > x { i - 1 } else { i }
+/// 1.5 × 2²³: a float below 2²² in size plus this lands in `[2²³, 2²⁴)`, where floats are
+/// the integers, so the sum is the float rounded to the nearest integer, and its bits less
+/// `ROUND`'s are that integer.
+const ROUND: f32 = 12_582_912.0;
+
+/// The cell of `p` (each coordinate rounded down) and its corner: the same as `p.floor()`
+/// and its coordinates `as i32`, without the software `floor` a baseline x86-64 build calls or
+/// the float-to-integer conversions.
+fn cell_of(p: Vec3) -> ((i32, i32, i32), Vec3) {
+    if p.abs().max_element() < 4_194_304.0 {
+        let y = p + Vec3::splat(ROUND);
+        let r = y - Vec3::splat(ROUND);
+        // Rounded up: one less.
+        let up = r.cmpgt(p);
+        let corner = Vec3::select(up, r - Vec3::ONE, r);
+        let int = |y: f32, up: bool| (y.to_bits() as i32).wrapping_sub(ROUND.to_bits() as i32) - i32::from(up);
+        ((int(y.x, up.x), int(y.y, up.y), int(y.z, up.z)), corner)
     } else {
-        x.floor() as i32
+        let f = p.floor();
+        ((f.x as i32, f.y as i32, f.z as i32), f)
     }
 }
 
-/// The cell of `p` (each coordinate rounded down) and its corner.
-fn cell_of(p: Vec3) -> ((i32, i32, i32), Vec3) {
-    let (x, y, z) = (floor_i32(p.x), floor_i32(p.y), floor_i32(p.z));
-    let corner = if p.abs().max_element() < 1e9 { Vec3::new(x as f32, y as f32, z as f32) } else { p.floor() };
-    ((x, y, z), corner)
+/// A lattice cell: its corner's coordinates.
+type Cell = (i32, i32, i32);
+
+/// The lattice values of the cells the noise looked at last, for the next point's: a body's
+/// faces come strip by strip, so most lie in the cells of the face before, and a cell's values
+/// are the same whichever point looks them up.
+#[derive(Default)]
+pub(crate) struct NoiseCells {
+    /// Each octave's of the mottling: the cell and its corners' hashes.
+    mottle: [Option<(Cell, [f32; 8])>; 2],
 }
 
-/// Smooth value noise in `[0, 1]`.
-fn value_noise(p: Vec3, salt: u32) -> f32 {
-    let ((x, y, z), f) = cell_of(p);
+/// Smooth value noise in `[0, 1]`; `memo` holds the corners' hashes of the last cell this
+/// `salt` looked at.
+fn value_noise(p: Vec3, salt: u32, memo: &mut Option<(Cell, [f32; 8])>) -> f32 {
+    let (cell, f) = cell_of(p);
     let t = p - f;
     let s = t * t * (Vec3::splat(3.0) - 2.0 * t);
-    // Each axis' two products made once ([`hash3`] of a corner xors one of each).
-    let axis = |v: i32, k: usize| [(v as u32).wrapping_mul(HASH_AXES[k]), ((v + 1) as u32).wrapping_mul(HASH_AXES[k])];
-    let (hx, hy, hz) = (axis(x, 0), axis(y, 1), axis(z, 2));
-    let (wx, wy, wz) = ([1.0 - s.x, s.x], [1.0 - s.y, s.y], [1.0 - s.z, s.z]);
-    let mut acc = 0.0;
-    for dz in 0..2 {
-        for dy in 0..2 {
-            for dx in 0..2 {
-                let w = wx[dx] * wy[dy] * wz[dz];
-                acc += w * finish_hash(hx[dx] ^ hy[dy] ^ hz[dz] ^ salt);
-            }
+    let h = match memo {
+        Some((c, h)) if *c == cell => *h,
+        _ => {
+            let (x, y, z) = cell;
+            // Each axis' two products made once (a corner's hash xors one of each).
+            let axis =
+                |v: i32, k: usize| [(v as u32).wrapping_mul(HASH_AXES[k]), ((v + 1) as u32).wrapping_mul(HASH_AXES[k])];
+            let (hx, hy, hz) = (axis(x, 0), axis(y, 1), axis(z, 2));
+            // The eight corners, x fastest, then y, then z.
+            let corner: [u32; 8] = std::array::from_fn(|k| hx[k & 1] ^ hy[(k >> 1) & 1] ^ hz[k >> 2] ^ salt);
+            let h = corner.map(finish_hash);
+            *memo = Some((cell, h));
+            h
         }
+    };
+    let (wx, wy, wz) = ([1.0 - s.x, s.x], [1.0 - s.y, s.y], [1.0 - s.z, s.z]);
+    let wxy = [wx[0] * wy[0], wx[1] * wy[0], wx[0] * wy[1], wx[1] * wy[1]];
+    let mut acc = 0.0;
+    for k in 0..8 {
+        acc += wxy[k & 3] * wz[k >> 2] * h[k];
     }
     acc
 }
 
-/// Distance from `p` to the nearest of one jittered point per unit cell (Worley noise).
-fn cell_distance(p: Vec3, salt: u32) -> f32 {
+/// A spot covers the points nearer than this to one of the jittered points, one per unit cell,
+/// of Worley noise.
+const SPOT_RADIUS: f32 = 0.3;
+
+/// Whether `p` lies in a spot: nearer than [`SPOT_RADIUS`] to the jittered point of a unit
+/// cell (its cell's, or a neighbour's). The same as the distance to the nearest point (Worley
+/// noise) being less than the radius, without looking at the neighbours that cannot be that
+/// near.
+fn in_spot(p: Vec3, salt: u32) -> bool {
     let ((x, y, z), f) = cell_of(p);
-    // How far `p` lies from each side of its cell: a neighbour's point is at least this far
-    // away on each axis where the neighbour lies off the cell.
+    let point = |cx: i32, cy: i32, cz: i32| {
+        let h = (cx as u32).wrapping_mul(HASH_AXES[0])
+            ^ (cy as u32).wrapping_mul(HASH_AXES[1])
+            ^ (cz as u32).wrapping_mul(HASH_AXES[2])
+            ^ salt;
+        Vec3::new(cx as f32 + finish_hash(h), cy as f32 + finish_hash(h ^ 0x9e37), cz as f32 + finish_hash(h ^ 0x7f4a))
+    };
+    let near = |q: Vec3| q.distance_squared(p).sqrt() < SPOT_RADIUS;
+    // The own cell first: its point is the likeliest to be near.
+    if near(point(x, y, z)) {
+        return true;
+    }
+    // A neighbour's point is at least as far from `p` as `p` lies from the side they share,
+    // on each axis where the neighbour lies off the cell: one is looked at only if these gaps
+    // (squared and summed) come within the radius, by a margin well above their rounding and
+    // the distances' (coordinates here stay below a few hundred).
+    let reach = SPOT_RADIUS * SPOT_RADIUS * 1.001 + 1e-3;
     let below = p - f;
     let above = Vec3::ONE - below;
-    let gap = |d: i32, lo: f32, hi: f32| match d {
-        -1 => lo,
-        1 => hi,
-        _ => 0.0,
+    // Each axis' cells within reach: the level one, and a side whose gap is.
+    let cells = |lo: f32, hi: f32| {
+        let mut c = [(0, 0.0); 3];
+        let mut n = 1;
+        for (d, g) in [(-1, lo * lo), (1, hi * hi)] {
+            if g <= reach {
+                c[n] = (d, g);
+                n += 1;
+            }
+        }
+        (c, n)
     };
-    let point = |cx: i32, cy: i32, cz: i32| {
-        Vec3::new(
-            cx as f32 + hash3(cx, cy, cz, salt),
-            cy as f32 + hash3(cx, cy, cz, salt ^ 0x9e37),
-            cz as f32 + hash3(cx, cy, cz, salt ^ 0x7f4a),
-        )
-    };
-    // The own cell first: its point is usually the nearest, and it leaves most neighbours too
-    // far to look at (the nearest is the same whatever the order they are looked at in).
-    let mut best = point(x, y, z).distance_squared(p);
-    for dz in -1..=1 {
-        for dy in -1..=1 {
-            for dx in -1..=1 {
-                if (dx, dy, dz) == (0, 0, 0) {
-                    continue;
+    let ((cx, nx), (cy, ny), (cz, nz)) = (cells(below.x, above.x), cells(below.y, above.y), cells(below.z, above.z));
+    for &(dz, gz) in &cz[..nz] {
+        for &(dy, gy) in &cy[..ny] {
+            for &(dx, gx) in &cx[..nx] {
+                if (dx, dy, dz) != (0, 0, 0) && gx + gy + gz <= reach && near(point(x + dx, y + dy, z + dz)) {
+                    return true;
                 }
-                let g = Vec3::new(gap(dx, below.x, above.x), gap(dy, below.y, above.y), gap(dz, below.z, above.z));
-                // Skipped only when farther by a margin well above the rounding of either
-                // distance (coordinates here stay below a few hundred).
-                if g.length_squared() > best * 1.001 + 1e-3 {
-                    continue;
-                }
-                best = best.min(point(x + dx, y + dy, z + dz).distance_squared(p));
             }
         }
     }
-    best.sqrt()
+    false
 }
 
 fn lerp3(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {
@@ -266,6 +342,20 @@ fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
 #[must_use]
 #[inline]
 pub fn body_colour(g: &PaintGenes, pal: &crate::Palette, stripes: u8, rel: Vec3, p: Vec3, length: f32) -> [f32; 3] {
+    body_colour_in(&mut NoiseCells::default(), g, pal, stripes, rel, p, length)
+}
+
+/// [`body_colour`] with the lattice values of the cells the point before looked at.
+#[inline]
+pub(crate) fn body_colour_in(
+    cells: &mut NoiseCells,
+    g: &PaintGenes,
+    pal: &crate::Palette,
+    stripes: u8,
+    rel: Vec3,
+    p: Vec3,
+    length: f32,
+) -> [f32; 3] {
     let up = rel.y;
     let u = rel.z;
     // Countershading: the belly colour underneath, shading into the back.
@@ -287,13 +377,13 @@ pub fn body_colour(g: &PaintGenes, pal: &crate::Palette, stripes: u8, rel: Vec3,
     }
     if g.spots > 0.55 && back > 0.0 {
         let density = 7.0 + 16.0 * (g.spots - 0.55) / 0.45;
-        let d = cell_distance(q * density, 0x5107);
-        if d < 0.3 {
+        if in_spot(q * density, 0x5107) {
             c = lerp3(c, lerp3(pal.accent, pal.back, 0.25), back);
         }
     }
     if g.mottle > 0.0 {
-        let n = value_noise(q * 9.0, 0x3011) * 0.65 + value_noise(q * 23.0, 0x3012) * 0.35;
+        let [m9, m23] = &mut cells.mottle;
+        let n = value_noise(q * 9.0, 0x3011, m9) * 0.65 + value_noise(q * 23.0, 0x3012, m23) * 0.35;
         let shade = 1.0 + 0.45 * g.mottle * (n - 0.5);
         c = c.map(|x| x * shade);
     }
@@ -321,6 +411,7 @@ pub fn cylinder_texture(
 ) -> Vec<[f32; 3]> {
     let size = (hi - lo).max(Vec3::splat(1e-6));
     let mut out = Vec::with_capacity(width * height);
+    let mut cells = NoiseCells::default();
     for j in 0..height {
         let a = std::f32::consts::TAU * (j as f32 + 0.5) / height as f32;
         let (s, c) = a.sin_cos();
@@ -328,7 +419,7 @@ pub fn cylinder_texture(
         let (x, y) = (0.5 + 0.5 * s, 0.5 - 0.5 * c);
         for i in 0..width {
             let rel = Vec3::new(x, y, (i as f32 + 0.5) / width as f32);
-            out.push(body_colour(g, pal, stripes, rel, lo + rel * size, size.z));
+            out.push(body_colour_in(&mut cells, g, pal, stripes, rel, lo + rel * size, size.z));
         }
     }
     out
@@ -337,6 +428,129 @@ pub fn cylinder_texture(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The noise as it was first written (a lattice point's hash, the floor, each corner's
+    /// weight and each neighbour's gap made one at a time), against which the faster one must
+    /// agree to the bit.
+    mod reference {
+        use glam::Vec3;
+
+        fn hash3(x: i32, y: i32, z: i32, salt: u32) -> f32 {
+            let mut h = (x as u32).wrapping_mul(super::HASH_AXES[0])
+                ^ (y as u32).wrapping_mul(super::HASH_AXES[1])
+                ^ (z as u32).wrapping_mul(super::HASH_AXES[2])
+                ^ salt;
+            h ^= h >> 13;
+            h = h.wrapping_mul(0x5bd1_e995);
+            h ^= h >> 15;
+            (h >> 8) as f32 / 16_777_216.0
+        }
+
+        pub fn value_noise(p: Vec3, salt: u32) -> f32 {
+            let f = p.floor();
+            let (x, y, z) = (f.x as i32, f.y as i32, f.z as i32);
+            let t = p - f;
+            let s = t * t * (Vec3::splat(3.0) - 2.0 * t);
+            let (wx, wy, wz) = ([1.0 - s.x, s.x], [1.0 - s.y, s.y], [1.0 - s.z, s.z]);
+            let mut acc = 0.0;
+            for dz in 0..2 {
+                for dy in 0..2 {
+                    for dx in 0..2 {
+                        let w = wx[dx] * wy[dy] * wz[dz];
+                        acc += w * hash3(x + dx as i32, y + dy as i32, z + dz as i32, salt);
+                    }
+                }
+            }
+            acc
+        }
+
+        pub fn jitter(cx: i32, cy: i32, cz: i32, salt: u32) -> Vec3 {
+            Vec3::new(
+                cx as f32 + hash3(cx, cy, cz, salt),
+                cy as f32 + hash3(cx, cy, cz, salt ^ 0x9e37),
+                cz as f32 + hash3(cx, cy, cz, salt ^ 0x7f4a),
+            )
+        }
+
+        pub fn cell_distance(p: Vec3, salt: u32) -> f32 {
+            let f = p.floor();
+            let (x, y, z) = (f.x as i32, f.y as i32, f.z as i32);
+            let below = p - f;
+            let above = Vec3::ONE - below;
+            let gap = |d: i32, lo: f32, hi: f32| match d {
+                -1 => lo,
+                1 => hi,
+                _ => 0.0,
+            };
+            let point = |cx: i32, cy: i32, cz: i32| {
+                Vec3::new(
+                    cx as f32 + hash3(cx, cy, cz, salt),
+                    cy as f32 + hash3(cx, cy, cz, salt ^ 0x9e37),
+                    cz as f32 + hash3(cx, cy, cz, salt ^ 0x7f4a),
+                )
+            };
+            let mut best = point(x, y, z).distance_squared(p);
+            for dz in -1..=1 {
+                for dy in -1..=1 {
+                    for dx in -1..=1 {
+                        if (dx, dy, dz) == (0, 0, 0) {
+                            continue;
+                        }
+                        let g =
+                            Vec3::new(gap(dx, below.x, above.x), gap(dy, below.y, above.y), gap(dz, below.z, above.z));
+                        if g.length_squared() > best * 1.001 + 1e-3 {
+                            continue;
+                        }
+                        best = best.min(point(x + dx, y + dy, z + dz).distance_squared(p));
+                    }
+                }
+            }
+            best.sqrt()
+        }
+    }
+
+    #[test]
+    fn the_noise_is_the_reference_noise_to_the_bit() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
+        let mut points: Vec<Vec3> = (0..20_000)
+            .map(|i| {
+                let scale = [1.0, 30.0, 400.0, 1e5][i % 4];
+                Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)) * scale
+            })
+            .collect();
+        // Lattice points, their neighbours a rounding away, zeros of both signs and the edges
+        // of the fast path.
+        for v in [0.0f32, -0.0, 1.0, -1.0, 3.0, -7.0, 0.5, -0.5, 4_194_303.5, -4_194_303.5, 4_194_304.0, 3e7, -3e7] {
+            for w in [v, v.next_up(), v.next_down()] {
+                points.push(Vec3::new(w, -w, 0.25));
+                points.push(Vec3::splat(w));
+            }
+        }
+        // Points on the edges of spots: a rounding or two from a spot radius of a cell's point.
+        for i in 0..20_000 {
+            let c = [rng.random_range(-40..40), rng.random_range(-40..40), rng.random_range(-40..40)];
+            let dir = Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
+                .normalize_or(Vec3::X);
+            let r = [SPOT_RADIUS, SPOT_RADIUS.next_up(), SPOT_RADIUS.next_down(), 0.2999, 0.3001][i % 5];
+            points.push(reference::jitter(c[0], c[1], c[2], [0x3011, 0x5107][i % 2]) + dir * r);
+        }
+        // Each point alone and after the one before (whose cell it often shares).
+        let mut mottle = None;
+        let mut edges = 0;
+        for p in points {
+            for salt in [0x3011, 0x5107] {
+                let want = (reference::value_noise(p, salt).to_bits(), reference::cell_distance(p, salt));
+                assert_eq!(value_noise(p, salt, &mut None).to_bits(), want.0, "{p}");
+                assert_eq!(in_spot(p, salt), want.1 < SPOT_RADIUS, "{p}");
+                edges += usize::from((want.1 - SPOT_RADIUS).abs() < 1e-6);
+                if salt == 0x3011 {
+                    assert_eq!(value_noise(p, salt, &mut mottle).to_bits(), want.0, "{p}");
+                }
+            }
+        }
+        assert!(edges > 1_000, "{edges} points on an edge");
+    }
 
     #[test]
     fn subdivision_keeps_the_surface_closed_and_the_skins_valid() {
