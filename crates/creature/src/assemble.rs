@@ -423,7 +423,7 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
                     });
                     if *free {
                         any = true;
-                        if crate::clash::crossing_length(&wing, leg, None, eps) <= tolerance {
+                        if !crate::clash::crosses_beyond(&wing, leg, &[], eps, tolerance) {
                             fits = true;
                             break;
                         }
@@ -546,8 +546,7 @@ fn body_soup(asm: &Assembly) -> Soup {
 fn in_body(body: &Soup, mesh: &PartMesh, root: Vec3, reach: f32, length: f32) -> bool {
     let b = body;
     let eps = crate::clash::EPS * length;
-    crate::clash::crossing_length(&soup(mesh), b, Some((root, reach)), eps)
-        > 0.25 * crate::quality::PARTS_TOLERANCE * length
+    crate::clash::crosses_beyond(&soup(mesh), b, &[(root, reach)], eps, 0.25 * crate::quality::PARTS_TOLERANCE * length)
 }
 
 /// Whether a limb's mesh crosses a wing by more than a quarter of
@@ -558,7 +557,7 @@ fn in_wing(asm: &Assembly, mesh: &PartMesh, length: f32) -> bool {
     asm.limbs.iter().filter(|w| w.kind == LimbKind::Wing).any(|w| {
         let part = &asm.parts[w.part];
         let t = Soup::of_mesh(&asm.positions, &asm.triangles[part.triangles.clone()]);
-        crate::clash::crossing_length(&l, &t, None, eps) > 0.25 * crate::quality::PARTS_TOLERANCE * length
+        crate::clash::crosses_beyond(&l, &t, &[], eps, 0.25 * crate::quality::PARTS_TOLERANCE * length)
     })
 }
 
@@ -610,7 +609,7 @@ pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
                 bones: fin::FIN_BONES,
             };
             let fin = soup(&fin_mesh(asm, &spec));
-            let clear = |other: &Soup| crate::clash::crossing_length(&fin, other, None, eps) <= tolerance;
+            let clear = |other: &Soup| !crate::clash::crosses_beyond(&fin, other, &[], eps, tolerance);
             if size < 0.25 || clear(&tail_fin) && dorsals.iter().all(clear) {
                 dorsals.push(Soup::new(fin));
                 break spec;
@@ -637,7 +636,7 @@ pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
         let mut size = 1.0f32;
         loop {
             let fin = soup(&fin_mesh(asm, &spec(Side::Left, size)));
-            let clear = |other: &Soup| crate::clash::crossing_length(&fin, other, None, eps) <= tolerance;
+            let clear = |other: &Soup| !crate::clash::crosses_beyond(&fin, other, &[], eps, tolerance);
             if size < 0.55 || pectorals.iter().all(clear) {
                 pectorals.push(Soup::new(fin));
                 break;

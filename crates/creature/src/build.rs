@@ -772,9 +772,9 @@ impl WingTest {
 
     /// Clear of the body (beyond the root zone) and of its side's hanging legs.
     fn clears_body(&self, wing: &[[Vec3; 3]]) -> bool {
-        crate::clash::crossing_length(wing, &self.body, Some(self.zone), self.eps) <= self.tolerance
+        !crate::clash::crosses_beyond(wing, &self.body, &[self.zone], self.eps, self.tolerance)
             && self.legs.iter().all(|(leg, zone)| {
-                crate::clash::crossing_length_within(wing, leg, &[self.zone, *zone], self.eps) <= self.tolerance
+                !crate::clash::crosses_beyond(wing, leg, &[self.zone, *zone], self.eps, self.tolerance)
             })
     }
 
@@ -786,14 +786,14 @@ impl WingTest {
             return true;
         }
         let mirror = Soup::new(wing.iter().map(|tri| tri.map(|p| Vec3::new(-p.x, p.y, p.z))).collect());
-        crate::clash::crossing_length(wing, &mirror, Some(self.zone), self.eps) <= self.tolerance
+        !crate::clash::crosses_beyond(wing, &mirror, &[self.zone], self.eps, self.tolerance)
     }
 
     /// Clear of its mirror and of the head.
     fn clears_above(&self, wing: &[[Vec3; 3]]) -> bool {
         self.clears_mirror(wing)
             && (!overlap(wing, self.head_box)
-                || crate::clash::crossing_length(wing, &self.head, None, self.eps) <= self.tolerance)
+                || !crate::clash::crosses_beyond(wing, &self.head, &[], self.eps, self.tolerance))
     }
 
     /// The first fold of the default and [`FOLDS`] that clears both; else the default.
@@ -997,7 +997,7 @@ fn locks_in_head(asm: &Assembly, k: usize, length: f32) -> Vec<bool> {
         pieces[ids[t[0] as usize - part.vertices.start]].push(t.map(|v| asm.positions[v as usize]));
     }
     let eps = crate::clash::EPS * length;
-    let struck: Vec<bool> = pieces.iter().map(|p| crate::clash::crossing_length(p, &soup, None, eps) > 0.0).collect();
+    let struck: Vec<bool> = pieces.iter().map(|p| crate::clash::crosses_beyond(p, &soup, &[], eps, 0.0)).collect();
     ids.iter().map(|&p| struck[p]).collect()
 }
 
@@ -1018,10 +1018,10 @@ fn head_clashes(asm: &Assembly, head: &[(String, PartKind, PartMesh)], anchor: V
             return false;
         }
         let other = Soup::of_mesh(&asm.positions, &asm.triangles[p.triangles.clone()]);
-        let zone = (k == 0).then_some((anchor, reach));
+        let zone: Vec<(Vec3, f32)> = (k == 0).then_some((anchor, reach)).into_iter().collect();
         heads.iter().any(|(b, h)| {
             !(b.0.cmpgt(ph).any() || b.1.cmplt(pl).any())
-                && crate::clash::crossing_length(h, &other, zone, eps) > tolerance
+                && crate::clash::crosses_beyond(h, &other, &zone, eps, tolerance)
         })
     })
 }

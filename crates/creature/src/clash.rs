@@ -73,8 +73,20 @@ pub enum Contact {
 /// are [`Contact::Disjoint`].
 #[must_use]
 pub fn triangle_contact(a: [Vec3; 3], b: [Vec3; 3], eps: f32) -> Contact {
-    let Some(na) = (a[1] - a[0]).cross(a[2] - a[0]).try_normalize() else { return Contact::Disjoint };
-    let Some(nb) = (b[1] - b[0]).cross(b[2] - b[0]).try_normalize() else { return Contact::Disjoint };
+    match (unit_normal(&a), unit_normal(&b)) {
+        (Some(na), Some(nb)) => contact_of(a, na, b, nb, eps),
+        _ => Contact::Disjoint,
+    }
+}
+
+/// A triangle's unit normal; `None` for one without area.
+fn unit_normal(t: &[Vec3; 3]) -> Option<Vec3> {
+    (t[1] - t[0]).cross(t[2] - t[0]).try_normalize()
+}
+
+/// [`triangle_contact`] of triangles with unit normals `na` and `nb` (made once per triangle
+/// where one is tested against many).
+fn contact_of(a: [Vec3; 3], na: Vec3, b: [Vec3; 3], nb: Vec3, eps: f32) -> Contact {
     let snap = |d: f32| if d.abs() <= eps { 0.0 } else { d };
     let da = a.map(|p| snap(nb.dot(p - b[0])));
     if da.iter().all(|d| *d > 0.0) || da.iter().all(|d| *d < 0.0) {
@@ -438,7 +450,7 @@ fn pair(a: &[[Vec3; 3]], b: &[[Vec3; 3]], within: (Vec3, Vec3), zones: &[(Vec3, 
     let tb: Vec<&[Vec3; 3]> = b.iter().filter(|t| touches(t) && !held(t, zones)).collect();
     let a_boxes: Vec<(Vec3, Vec3)> = ta.iter().map(|t| tri_box(t)).collect();
     let boxes: Vec<(Vec3, Vec3)> = tb.iter().map(|t| tri_box(t)).collect();
-    crossings((&ta, &a_boxes), (&tb, &boxes), within, zones, eps)
+    crossings((&ta, &a_boxes), (&tb, &boxes), within, zones, eps, f32::INFINITY)
 }
 
 /// A triangle inside every ball of `zones` crosses nothing outside them (balls are convex).
@@ -448,13 +460,15 @@ fn held(t: &[Vec3; 3], zones: &[(Vec3, f32)]) -> bool {
 
 /// The crossing of triangles `ta` and `tb`, each with its triangles' boxes, both already
 /// kept to the box `within` and to what the balls `zones` do not hold, outside where every
-/// ball holds it.
+/// ball holds it; once its length passes `limit`, what it has found so far (the rest could
+/// only add to it).
 fn crossings(
     (ta, a_boxes): (&[&[Vec3; 3]], &[(Vec3, Vec3)]),
     (tb, boxes): (&[&[Vec3; 3]], &[(Vec3, Vec3)]),
     within: (Vec3, Vec3),
     zones: &[(Vec3, f32)],
     eps: f32,
+    limit: f32,
 ) -> Option<Clash> {
     let (lo, hi) = within;
     if ta.is_empty() || tb.is_empty() {
@@ -503,12 +517,15 @@ fn crossings(
     // An `a` triangle beyond the box of all of `b`'s meets none of their boxes.
     let (ul, uh) = boxes.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h), b| (l.min(b.0), h.max(b.1)));
     let mut seen = vec![usize::MAX; tb.len()];
+    // Each triangle's normal, made when first needed (`None` until then).
+    let mut normals: Vec<Option<Option<Vec3>>> = vec![None; tb.len()];
     let mut length = 0.0f32;
     let mut best = (0.0f32, Vec3::ZERO);
-    for (ka, (t, &(l, h))) in ta.iter().zip(a_boxes).enumerate() {
+    'a: for (ka, (t, &(l, h))) in ta.iter().zip(a_boxes).enumerate() {
         if ul.cmpgt(h + eps).any() || uh.cmplt(l - eps).any() {
             continue;
         }
+        let mut na = None;
         let (c0, c1) = (cell(l), cell(h));
         for x in c0.x..=c1.x {
             for y in c0.y..=c1.y {
@@ -524,11 +541,17 @@ fn crossings(
                         if bl.cmpgt(h + eps).any() || bh.cmplt(l - eps).any() {
                             continue;
                         }
-                        if let Contact::Crossing(s, e) = triangle_contact(**t, *tb[kb], eps) {
+                        // A triangle without area meets nothing.
+                        let Some(na) = *na.get_or_insert_with(|| unit_normal(t)) else { continue 'a };
+                        let Some(nb) = *normals[kb].get_or_insert_with(|| unit_normal(tb[kb])) else { continue };
+                        if let Contact::Crossing(s, e) = contact_of(**t, na, *tb[kb], nb, eps) {
                             let out = outside_length(s, e, zones);
                             length += out;
                             if out > best.0 {
                                 best = (out, 0.5 * (s + e));
+                            }
+                            if length > limit {
+                                break 'a;
                             }
                         }
                     }
@@ -654,17 +677,18 @@ fn outside_length(s: Vec3, e: Vec3, zones: &[(Vec3, f32)]) -> f32 {
     len * (1.0 - (hi - lo).max(0.0))
 }
 
-/// The length of the crossing of triangles `a` and `b` outside the ball `zone` (all of it
-/// without one), intersections shorter than `eps` counted as touches, or the size of `a` if it
-/// lies inside `b` there without crossing it: for the build's own repairs.
-pub(crate) fn crossing_length(a: &[[Vec3; 3]], b: &Soup, zone: Option<(Vec3, f32)>, eps: f32) -> f32 {
-    let zones: Vec<(Vec3, f32)> = zone.into_iter().collect();
-    crossing_length_within(a, b, &zones, eps)
+/// Whether the crossing of triangles `a` and `b` outside where every ball of `zones` holds it
+/// (everywhere without a ball; two siblings: both their zones), intersections shorter than
+/// `eps` counted as touches, is longer than `limit`; or if there is none, whether `a` lies
+/// inside `b` there and is longer than `limit` itself: for the build's own repairs. It stops
+/// looking once the crossings found pass `limit` (the length only grows as more are added).
+pub(crate) fn crosses_beyond(a: &[[Vec3; 3]], b: &Soup, zones: &[(Vec3, f32)], eps: f32, limit: f32) -> bool {
+    crossing_length_upto(a, b, zones, eps, limit) > limit
 }
 
-/// [`crossing_length`] where crossing is allowed only inside every ball of `zones` (two
-/// siblings: both their zones).
-pub(crate) fn crossing_length_within(a: &[[Vec3; 3]], b: &Soup, zones: &[(Vec3, f32)], eps: f32) -> f32 {
+/// The length [`crosses_beyond`] measures, or once the crossings found pass `limit`, their
+/// length so far.
+fn crossing_length_upto(a: &[[Vec3; 3]], b: &Soup, zones: &[(Vec3, f32)], eps: f32, limit: f32) -> f32 {
     // The box of `a` (the smaller, a limb or a head part): only `b`'s triangles in it count.
     let (lo, hi) = a.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
     let within = (lo - eps, hi + eps);
@@ -687,7 +711,7 @@ pub(crate) fn crossing_length_within(a: &[[Vec3; 3]], b: &Soup, zones: &[(Vec3, 
             ta.push(t);
             a_boxes.push((l, h));
         }
-        if let Some(k) = crossings((&ta, &a_boxes), (&tb, &boxes), within, zones, eps) {
+        if let Some(k) = crossings((&ta, &a_boxes), (&tb, &boxes), within, zones, eps, limit) {
             return k.length;
         }
     }

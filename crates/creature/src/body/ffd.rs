@@ -70,12 +70,15 @@ impl Lattice {
     /// `s = (T×U)·(P−P0) / ((T×U)·S)` and cyclically.
     #[must_use]
     pub fn local(&self, p: Vec3) -> Vec3 {
+        self.frame().local(p)
+    }
+
+    /// The cross products and their denominators [`Lattice::local`] uses, made once for many
+    /// points.
+    fn frame(&self) -> Frame {
         let [s, t, u] = self.axes;
-        let d = p - self.origin;
-        let tu = t.cross(u);
-        let us = u.cross(s);
-        let st = s.cross(t);
-        Vec3::new(tu.dot(d) / tu.dot(s), us.dot(d) / us.dot(t), st.dot(d) / st.dot(u))
+        let (tu, us, st) = (t.cross(u), u.cross(s), s.cross(t));
+        Frame { origin: self.origin, normals: [tu, us, st], dots: Vec3::new(tu.dot(s), us.dot(t), st.dot(u)) }
     }
 
     /// The deformed position of `p`: `Σᵢ Σⱼ Σₖ Bᵢˡ(s) Bⱼᵐ(t) Bₖⁿ(u) Pᵢⱼₖ`.
@@ -107,6 +110,22 @@ impl Lattice {
     }
 }
 
+/// A lattice's `T×U`, `U×S` and `S×T`, and their dot products with `S`, `T` and `U`.
+struct Frame {
+    origin: Vec3,
+    normals: [Vec3; 3],
+    dots: Vec3,
+}
+
+impl Frame {
+    /// [`Lattice::local`].
+    fn local(&self, p: Vec3) -> Vec3 {
+        let d = p - self.origin;
+        let [tu, us, st] = self.normals;
+        Vec3::new(tu.dot(d) / self.dots.x, us.dot(d) / self.dots.y, st.dot(d) / self.dots.z)
+    }
+}
+
 impl Lattice {
     /// [`Lattice::deform`] of every point of `ps`, in place: the same sums in the same order,
     /// on the control points copied once into SIMD vectors (each lane's product and sum is
@@ -117,11 +136,13 @@ impl Lattice {
         let mut bs = [0.0; MAX_DEGREE + 1];
         let mut bt = [0.0; MAX_DEGREE + 1];
         let mut bu = [0.0; MAX_DEGREE + 1];
+        let frame = self.frame();
+        let (cs, ct, cu) = (binomials(l), binomials(m), binomials(n));
         for p in ps {
-            let stu = self.local(*p);
-            bernstein(l, stu.x, &mut bs);
-            bernstein(m, stu.y, &mut bt);
-            bernstein(n, stu.z, &mut bu);
+            let stu = frame.local(*p);
+            bernstein_with(&cs, l, stu.x, &mut bs);
+            bernstein_with(&ct, m, stu.y, &mut bt);
+            bernstein_with(&cu, n, stu.z, &mut bu);
             let mut out = glam::Vec3A::ZERO;
             if l == 2 && m == 2 {
                 // The creature lattice's rows of three, unrolled (the same sums in the same order).
@@ -163,19 +184,37 @@ pub const MAX_DEGREE: usize = 16;
 /// # Panics
 /// If `n` exceeds [`MAX_DEGREE`].
 pub fn bernstein(n: usize, x: f32, out: &mut [f32; MAX_DEGREE + 1]) {
+    bernstein_with(&binomials(n), n, x, out);
+}
+
+/// The binomial coefficients `C(n, i)` for `i = 0..=n`, row by row (each exact: they and the
+/// products on the way stay far below 2²⁴).
+///
+/// # Panics
+/// If `n` exceeds [`MAX_DEGREE`].
+fn binomials(n: usize) -> [f32; MAX_DEGREE + 1] {
     assert!(n <= MAX_DEGREE, "lattice degree {n} exceeds {MAX_DEGREE}");
+    let mut out = [0.0f32; MAX_DEGREE + 1];
+    let mut c = 1.0f32;
+    for i in 0..=n {
+        out[i] = c;
+        c = c * (n - i) as f32 / (i + 1) as f32;
+    }
+    out
+}
+
+/// [`bernstein`] with the coefficients `c` of [`binomials`] made once for many points.
+fn bernstein_with(c: &[f32; MAX_DEGREE + 1], n: usize, x: f32, out: &mut [f32; MAX_DEGREE + 1]) {
     let y = 1.0 - x;
-    // Powers of x and (1-x), then binomial coefficients row by row.
+    // Powers of x and (1-x).
     let mut px = [1.0f32; MAX_DEGREE + 1];
     let mut py = [1.0f32; MAX_DEGREE + 1];
     for i in 1..=n {
         px[i] = px[i - 1] * x;
         py[i] = py[i - 1] * y;
     }
-    let mut c = 1.0f32;
     for i in 0..=n {
-        out[i] = c * px[i] * py[n - i];
-        c = c * (n - i) as f32 / (i + 1) as f32;
+        out[i] = c[i] * px[i] * py[n - i];
     }
 }
 
