@@ -539,7 +539,10 @@ impl Genome {
         // And so does standing on the toes.
         if let Limbs::Walking(w) = &mut limbs {
             let mut leg_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(43) ^ 0x6c65_6773);
-            w.legs.digitigrade = crate::limb_genes::sample_digitigrade(&mut leg_rng);
+            let digitigrade = crate::limb_genes::sample_digitigrade(&mut leg_rng);
+            if w.legs.knee == crate::limb_genes::Knee::Forward {
+                w.legs.digitigrade = digitigrade;
+            }
         }
 
         Genome {
@@ -864,16 +867,20 @@ mod tests {
             b.legs.digitigrade = 0.5;
         }
         assert!(bad.validate().unwrap_err().to_string().contains("`limbs.walking.legs.digitigrade`"));
-        // About `DIGITIGRADE_ODDS` of walkers stand on their toes, each within the sampled range.
-        let hocks: Vec<f32> = (0..400)
+        // About `DIGITIGRADE_ODDS` of walkers with forward knees stand on their toes, each
+        // within the sampled range; none with other knees.
+        let legs: Vec<_> = (0..600)
             .map(|s| match Genome::sample(Kind::Walking, s).limbs {
-                Limbs::Walking(w) => w.legs.digitigrade,
+                Limbs::Walking(w) => w.legs,
                 _ => unreachable!(),
             })
             .collect();
-        let share = hocks.iter().filter(|&&h| h > 0.0).count() as f32 / 400.0;
+        let (sprawl, upright): (Vec<&crate::limb_genes::LegGenes>, Vec<_>) =
+            legs.iter().partition(|l| l.knee != crate::limb_genes::Knee::Forward);
+        assert!(sprawl.iter().all(|l| l.digitigrade == 0.0));
+        let share = upright.iter().filter(|l| l.digitigrade > 0.0).count() as f32 / upright.len() as f32;
         assert!((share - crate::limb_genes::DIGITIGRADE_ODDS).abs() < 0.08, "{share}");
-        assert!(hocks.iter().all(|&h| h == 0.0 || (0.12..=0.28).contains(&h)));
+        assert!(legs.iter().all(|l| l.digitigrade == 0.0 || (0.12..=0.24).contains(&l.digitigrade)));
     }
 
     #[test]

@@ -41,7 +41,9 @@ pub struct LegGenes {
     /// How high the hock stands, as a share of the hip's height, in `[0, 0.3]`: 0 is
     /// plantigrade (the ankle right over its foot pad, as a bear's or a human's), above it
     /// digitigrade (the ankle raised on a long metatarsus sloping down to the toes, as a dog's
-    /// or a cat's). Walkers' standing legs only. Genomes written before it read as 0.
+    /// or a horse's). Walkers' standing legs with forward knees only: a backward knee is
+    /// already the hock of a bird's or a dog's hind leg, and sideways knees sprawl. Genomes
+    /// written before it read as 0.
     #[serde(default)]
     pub digitigrade: f32,
 }
@@ -281,13 +283,14 @@ fn sample_legs(rng: &mut impl Rng) -> LegGenes {
     }
 }
 
-/// Share of walkers that stand digitigrade.
-pub const DIGITIGRADE_ODDS: f32 = 0.4;
+/// Share of walkers with forward knees that stand digitigrade (a third of walkers have such
+/// knees: a fifth of all walkers).
+pub const DIGITIGRADE_ODDS: f32 = 0.6;
 
-/// A walker's [`LegGenes::digitigrade`]: 0 for most, in `[0.12, 0.28]` for
-/// [`DIGITIGRADE_ODDS`] of them.
+/// A walker's [`LegGenes::digitigrade`]: 0 for most, in `[0.12, 0.24]` for
+/// [`DIGITIGRADE_ODDS`] of them (the caller keeps 0 for other knees than forward ones).
 pub fn sample_digitigrade(rng: &mut impl Rng) -> f32 {
-    let (roll, height) = (rng.random::<f32>(), range(rng, 0.12, 0.28));
+    let (roll, height) = (rng.random::<f32>(), range(rng, 0.12, 0.24));
     if roll < DIGITIGRADE_ODDS { height } else { 0.0 }
 }
 

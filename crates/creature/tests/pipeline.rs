@@ -228,7 +228,8 @@ fn every_part_has_the_kind_its_stage_gave_it() {
 
 /// A digitigrade walker's legs stand on their toes: each ankle is its hock's height over the
 /// top of its pad, the pad on the ground ahead of it, a metatarsus between them on the foot
-/// joint; a plantigrade walker's pads are under their ankles.
+/// joint; a plantigrade walker's pads are under their ankles, and so are those of legs with
+/// other than forward knees whatever the gene.
 #[test]
 fn digitigrade_walkers_stand_on_their_toes() {
     let (mut digitigrade, mut kept) = (0, 0);
@@ -237,7 +238,7 @@ fn digitigrade_walkers_stand_on_their_toes() {
         let creature::Limbs::Walking(w) = &g.limbs else { unreachable!() };
         let c = creature::build(&g);
         let legs: Vec<&creature::Limb> = c.limbs.iter().filter(|l| l.kind == creature::LimbKind::Leg).collect();
-        if w.legs.digitigrade == 0.0 {
+        if w.legs.digitigrade == 0.0 || w.legs.knee != creature::Knee::Forward {
             assert!(legs.iter().all(|l| l.hock == 0.0), "walker {seed}: a plantigrade leg with a hock");
             continue;
         }
@@ -264,6 +265,6 @@ fn digitigrade_walkers_stand_on_their_toes() {
             assert!(l.hock < 0.5 * leg_length, "walker {seed} {}: hock {} of a {leg_length} leg", l.name, l.hock);
         }
     }
-    assert!(digitigrade > 80, "{digitigrade} digitigrade walkers of 300");
+    assert!(digitigrade > 40, "{digitigrade} digitigrade walkers of 300");
     assert!(kept as f32 >= 0.95 * digitigrade as f32, "{kept} of {digitigrade} keep a hock");
 }

@@ -143,7 +143,10 @@ pub fn leg_dims(st: &Station, g: &LegGenes, speed_factor: f32, body_length: f32)
     // no longer than its shin (a thigh the longer folds its knee under the raised ankle as
     // the foot swings under the hip), and it stands a little bent (nearly straight, the
     // shorter chain leaves its stance no room).
-    let hock = g.digitigrade * h;
+    // Only legs with forward knees stand on their toes, as a dog's or a horse's hind legs: a
+    // backward knee already makes the hock (a bird's leg, a dog's hind leg), and sideways
+    // knees sprawl, as a lizard's or an insect's.
+    let hock = if g.knee == Knee::Forward { g.digitigrade * h } else { 0.0 };
     let (share, reach) =
         if hock > 0.0 { (g.upper.min(0.5), g.reach.min(DIGITIGRADE_REACH)) } else { (g.upper, g.reach) };
     let mut pad = 0.0;
