@@ -853,8 +853,8 @@ mod tests {
 
     #[test]
     fn digitigrade_defaults_to_plantigrade_for_older_files_and_is_checked() {
-        // Seed 0 is digitigrade.
-        let g = Genome::sample(Kind::Walking, 0);
+        // Seed 4 is digitigrade.
+        let g = Genome::sample(Kind::Walking, 4);
         let Limbs::Walking(w) = g.limbs else { panic!("a walker") };
         assert!(w.legs.digitigrade > 0.0);
         let mut v: serde_json::Value = serde_json::from_str(&g.to_json()).unwrap();

@@ -178,10 +178,12 @@ impl creature::Ground for Course {
 /// walker gets to the top, no foot goes more than 2% of the body length into the ground and
 /// no planted foot hovers more than 2% over it at any tick (seeds 0–29; 12 of them put a foot
 /// into a step before landing points kept clear of steps' edges and swings stopped being held
-/// low before one). Over 300 walkers ([`course_figures`]): a foot goes inside for 6 (99
+/// low before one). Over 300 walkers ([`course_figures`]): a foot goes inside for 7 (6
+/// before digitigrade legs, 99
 /// before), 4 of them among the 6 (eight-legged and long bodies) that do not reach the top in
 /// a minute; a planted foot hovers for 1 (26 before). Not yet asserted (issue 10, open): the
-/// knee of a leg goes below its foot at some tick for 57 of 300 (98 before the footing, 123
+/// knee of a leg goes below its foot at some tick for 55 of 300 (57 before digitigrade legs,
+/// 98 before the footing, 123
 /// with it until swinging feet were kept 0.4 of their leg under their hips,
 /// `SWING_UNDER_HIP`, 81 until a knee could turn out 40° a tick, `KNEE_TICK`), a folded
 /// leg's backward knee with its foot high on the ramp or a step; the deepest 0.106 of the

@@ -42,7 +42,8 @@ fn uniform(seed: u64) -> Genome {
 /// Over 100 such walkers on flat and rough ground: no NaN, no slide beyond 2% (straight,
 /// turning, gait change), no joint turning more than 30° a tick, feet on the ground and in
 /// reach, the body above the ground, every one. Printed, not asserted (open in issue 10):
-/// footfall (199 of 200 runs) and knee above foot (185 of 200; 184 before swinging feet kept
+/// footfall (199 of 200 runs) and knee above foot (190 of 200; 185 before digitigrade legs,
+/// 184 before swinging feet kept
 /// clear of a long upper bone's fold, 182 with the knee's sideways turn limited to 23° a tick,
 /// 188 at an earlier stop, 181 before knees turned out in the stance too), which folded legs
 /// with long upper bones (share 0.6–0.7) still fail for some.
