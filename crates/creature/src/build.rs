@@ -1021,10 +1021,11 @@ fn head_clashes(asm: &Assembly, head: &[(String, PartKind, PartMesh)], anchor: V
             return false;
         }
         let other = Soup::of_mesh(&asm.positions, &asm.triangles[p.triangles.clone()]);
-        let zone: Vec<(Vec3, f32)> = (k == 0).then_some((anchor, reach)).into_iter().collect();
+        let ball = [(anchor, reach)];
+        let zone: &[(Vec3, f32)] = if k == 0 { &ball } else { &[] };
         heads.iter().any(|(b, h)| {
             !(b.0.cmpgt(ph).any() || b.1.cmplt(pl).any())
-                && crate::clash::crosses_beyond(h, &other, &zone, eps, tolerance)
+                && crate::clash::crosses_beyond(h, &other, zone, eps, tolerance)
         })
     })
 }

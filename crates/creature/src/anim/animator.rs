@@ -659,10 +659,8 @@ impl Animator {
                 // Breathing: a slow bob of the body, larger for larger creatures, while it
                 // stands (it fades out as it starts to walk, so walking is periodic in its gait).
                 let still = (1.0 - 4.0 * pace).clamp(0.0, 1.0);
-                // Walking, the breath is a zero (of the sine's sign), which adds nothing to the
-                // spine's rest height unless that is -0.0: no sine then.
-                let spine_y = rig.joints.get(rig.spine0).map_or(0.0, |j| j.rest.translation.y);
-                r.breath = if still == 0.0 && rig.body_length.is_finite() && spine_y.to_bits() != (-0.0f32).to_bits() {
+                // Walking, there is no breath: no sine.
+                r.breath = if still == 0.0 {
                     0.0
                 } else {
                     still * 0.006 * rig.body_length * (std::f32::consts::TAU * BREATH_HZ * t).sin()

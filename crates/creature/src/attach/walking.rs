@@ -139,13 +139,12 @@ pub const DIGITIGRADE_REACH: f32 = 0.86;
 pub fn leg_dims(st: &Station, g: &LegGenes, speed_factor: f32, body_length: f32) -> LegDims {
     let h = st.height.max(1e-4);
     let splay = g.splay * h;
-    // A digitigrade leg's ankle stands on a metatarsus this high over its pad; its thigh is
-    // no longer than its shin (a thigh the longer folds its knee under the raised ankle as
-    // the foot swings under the hip), and it stands a little bent (nearly straight, the
-    // shorter chain leaves its stance no room).
-    // Only legs with forward knees stand on their toes, as a dog's or a horse's hind legs: a
-    // backward knee already makes the hock (a bird's leg, a dog's hind leg), and sideways
-    // knees sprawl, as a lizard's or an insect's.
+    // A digitigrade leg's ankle stands on a metatarsus this high over its pad. Only legs with
+    // forward knees stand on their toes, as a dog's or a horse's hind legs: a backward knee
+    // already makes the hock (a bird's leg), and sideways knees sprawl, as a lizard's or an
+    // insect's. Its thigh is no longer than its shin (a thigh the longer folds its knee under
+    // the raised ankle as the foot swings under the hip), and it stands a little bent (nearly
+    // straight, the shorter chain leaves its stance no room).
     let hock = if g.knee == Knee::Forward { g.digitigrade * h } else { 0.0 };
     let (share, reach) =
         if hock > 0.0 { (g.upper.min(0.5), g.reach.min(DIGITIGRADE_REACH)) } else { (g.upper, g.reach) };

@@ -482,13 +482,7 @@ mod tests {
                 1 => hi,
                 _ => 0.0,
             };
-            let point = |cx: i32, cy: i32, cz: i32| {
-                Vec3::new(
-                    cx as f32 + hash3(cx, cy, cz, salt),
-                    cy as f32 + hash3(cx, cy, cz, salt ^ 0x9e37),
-                    cz as f32 + hash3(cx, cy, cz, salt ^ 0x7f4a),
-                )
-            };
+            let point = |cx: i32, cy: i32, cz: i32| jitter(cx, cy, cz, salt);
             let mut best = point(x, y, z).distance_squared(p);
             for dz in -1..=1 {
                 for dy in -1..=1 {

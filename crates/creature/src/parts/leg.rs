@@ -17,9 +17,9 @@ pub const THIGH_TAPER: f32 = 0.62;
 /// The shin's radius at the knee and at the ankle, as fractions of the lower bone's radius
 /// (0.7 of the leg's).
 pub const SHIN: (f32, f32) = (0.82, 0.55);
-/// A digitigrade leg's metatarsus radius, as a fraction of the lower bone's radius (the
-/// shin's at the ankle).
-pub const META: f32 = 0.55;
+/// A digitigrade leg's metatarsus radius, as a fraction of the lower bone's radius: the
+/// shin's at the ankle.
+pub const META: f32 = SHIN.1;
 /// How far ahead of its ankle a digitigrade leg's pad lies, as a share of the hock's height:
 /// the metatarsus slopes about 19° from the vertical.
 pub const HOCK_AHEAD: f32 = 0.35;
