@@ -12,7 +12,8 @@ impl Rng {
         lo + (hi - lo) * ((self.0 >> 40) as f32 / (1u64 << 24) as f32)
     }
 }
-/// A sampled walker with every continuous gene redrawn uniformly over its accepted range.
+/// A sampled walker with every continuous gene of its body, legs and gait redrawn uniformly
+/// over its accepted range.
 fn uniform(seed: u64) -> Genome {
     let mut g = Genome::sample(Kind::Walking, seed);
     let mut r = Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
@@ -37,16 +38,22 @@ fn uniform(seed: u64) -> Genome {
     g.gait.hop = r.f(0.0, 1.0);
     g.gait.bound = r.f(0.0, 1.0);
     g.gait.lead = r.f(0.0, 1.0);
+    // Drawn last, so that the genes above are those of the walkers before it was.
+    if let Limbs::Walking(w) = &mut g.limbs {
+        w.legs.digitigrade = r.f(0.0, 0.3);
+    }
     g
 }
 /// Over 100 such walkers on flat and rough ground: no NaN, no slide beyond 2% (straight,
-/// turning, gait change), no joint turning more than 30° a tick, feet on the ground and in
-/// reach, the body above the ground, every one. Printed, not asserted (open in issue 10):
-/// footfall (199 of 200 runs) and knee above foot (190 of 200; 185 before digitigrade legs,
-/// 184 before swinging feet kept
-/// clear of a long upper bone's fold, 182 with the knee's sideways turn limited to 23° a tick,
-/// 188 at an earlier stop, 181 before knees turned out in the stance too), which folded legs
-/// with long upper bones (share 0.6–0.7) still fail for some.
+/// turning, gait change), each gait's footfall as defined, no joint turning more than 30° a
+/// tick, feet on the ground and in reach, the body above the ground, every one. Printed, not
+/// asserted (open in issue 10): knee above foot, 194 of 200 runs (190 before a standing knee
+/// was kept to 0.8 of the way down its hip–foot line and a knee capped short of its floor
+/// took the highest turn on its side; 185 before digitigrade legs, 184 before swinging feet
+/// kept clear of a long upper bone's fold, 182 with the knee's sideways turn limited to 23° a
+/// tick, 181 before knees turned out in the stance too): folded legs with long upper bones
+/// (share 0.6–0.7) over short reaches, and a hexapod's sideways knees over feet that pass
+/// inside their neighbours, still fail.
 #[test]
 fn motion_audit_over_uniformly_drawn_genomes() {
     let mut report = quality::AuditReport::new(&quality::MOTION_CHECKS);
@@ -57,7 +64,7 @@ fn motion_audit_over_uniformly_drawn_genomes() {
         report.add(seed, &quality::motion(&c, &Flat::default(), 20.0));
         report.add(seed, &quality::motion(&c, &quality::rough_ground(&c), 20.0));
     }
-    let open = ["footfall", "knee_above_foot"];
+    let open = ["knee_above_foot"];
     for s in &report.checks {
         println!("{:20} {}/{} worst {:?}", s.name, s.passed, s.total, &s.worst[..s.worst.len().min(3)]);
         if !open.contains(&s.name) {

@@ -61,7 +61,10 @@ pub fn solve_soft(root: Vec3, target: Vec3, upper: f32, lower: f32, pole: Vec3, 
 /// (lowest, highest; radians, signed), until it is no lower than `floor` (bone lengths and the
 /// tip stay as they are); a knee already there, or a chain too straight to turn, is returned as it is. Returns
 /// the knee and the signed turn. A non-zero `prefer` takes the way of its sign (pass the last
-/// tick's turn, so that a knee never flips from one side to the other; 0 for the least turn). For legs whose foot swings far behind a forward knee (or ahead
+/// tick's turn, so that a knee never flips from one side to the other; 0 for the least turn).
+/// Where `turns` caps that turn short of the floor, the knee takes the highest turn within
+/// `turns` on the preferred side (0 included) instead, where it is higher than the cap's end.
+/// For legs whose foot swings far behind a forward knee (or ahead
 /// of a backward one): the knee swings out to the side rather than dropping under its foot.
 #[must_use]
 pub fn knee_above(root: Vec3, knee: Vec3, tip: Vec3, floor: f32, turns: (f32, f32), prefer: f32) -> (Vec3, f32) {
@@ -86,9 +89,26 @@ pub fn knee_above(root: Vec3, knee: Vec3, tip: Vec3, floor: f32, turns: (f32, f3
     let (a, b) = (wrap(phi - half), wrap(phi + half));
     let least = if a.abs() <= b.abs() { a } else { b };
     let other = if a.abs() <= b.abs() { b } else { a };
-    let theta = if prefer != 0.0 && least.signum() != prefer.signum() { other } else { least };
-    let theta = theta.max(turns.0).min(turns.1);
-    let (s, c) = theta.sin_cos();
+    let want = if prefer != 0.0 && least.signum() != prefer.signum() { other } else { least };
+    let mut theta = want.max(turns.0).min(turns.1);
+    let (mut s, mut c) = theta.sin_cos();
+    if theta != want && c * e1.y + s * e2.y < need {
+        // Capped short of the floor the way asked: the highest turn within `turns` instead,
+        // where that is higher (the way asked can lie past the cap the far way round, and
+        // capping it there drops the knee for a tick), but never past 0 to the other side of
+        // a preferred turn (a knee flipping sides drops as its chain follows).
+        let (lo, hi) = match prefer {
+            p if p > 0.0 => (turns.0.max(0.0), turns.1),
+            p if p < 0.0 => (turns.0, turns.1.min(0.0)),
+            _ => turns,
+        };
+        let mid = 0.5 * (lo + hi);
+        let peak = (mid + wrap(phi - mid)).max(lo).min(hi);
+        let (ps, pc) = peak.sin_cos();
+        if pc * e1.y + ps * e2.y > c * e1.y + s * e2.y {
+            (theta, s, c) = (peak, ps, pc);
+        }
+    }
     (centre + (e1 * c + e2 * s) * r, theta)
 }
 
@@ -217,6 +237,49 @@ mod tests {
         let dir = (tip - root).normalize();
         let c = root + dir * (k - root).dot(dir);
         assert!(((k - c).angle_between(k3 - c) - 0.1).abs() < 1e-3);
+    }
+
+    #[test]
+    fn a_capped_turn_short_of_the_floor_is_the_highest_on_its_side() {
+        // Chains bent every way under feet all round, with windows of ±40° about a last turn
+        // of either sign: where the knee cannot reach its floor within its window, no turn
+        // within the window's part on the last turn's side stands it higher.
+        let mut s = 0x2545_f491_4f6c_dd1du64;
+        let mut u = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let root = Vec3::new(0.0, 1.0, 0.0);
+        let mut capped = 0;
+        for _ in 0..4000 {
+            let target = Vec3::new(u() - 0.5, 0.2 + 0.6 * u(), 2.0 * u() - 1.0);
+            let pole = Vec3::new(u() - 0.5, u() - 0.5, u() - 0.5).normalize_or(Vec3::Z);
+            let (k, tip) = solve(root, target, 0.6, 0.5, pole);
+            let prefer = 1.4 * (u() - 0.5);
+            let turns = ((prefer - 0.7).max(-0.8), (prefer + 0.7).min(0.8));
+            let floor = tip.y + 0.01;
+            let (k2, theta) = knee_above(root, k, tip, floor, turns, prefer);
+            assert!((theta >= turns.0 - 1e-6 && theta <= turns.1 + 1e-6) || theta == 0.0);
+            if k2.y >= floor - 1e-5 || k.y >= floor {
+                continue;
+            }
+            capped += 1;
+            let (lo, hi) = if prefer > 0.0 {
+                (turns.0.max(0.0), turns.1)
+            } else if prefer < 0.0 {
+                (turns.0, turns.1.min(0.0))
+            } else {
+                turns
+            };
+            for i in 0..=40 {
+                let a = lo + (hi - lo) * i as f32 / 40.0;
+                let other = turn_knee(root, k, tip, a);
+                assert!(other.y <= k2.y + 1e-4, "turn {a} stands the knee at {} over {theta}'s {}", other.y, k2.y);
+            }
+        }
+        assert!(capped > 100, "the cases need capped turns: {capped}");
     }
 
     #[test]

@@ -33,6 +33,13 @@ pub const GAP_SLACK: f32 = 1e-3;
 /// Least height of a leg's knee joint above the ground, in hip radii: the knee's prisms reach
 /// about 1.2 radii below the joint, and the mesh must stay above the ground.
 pub const KNEE_CLEARANCE: f32 = 1.3;
+
+/// Farthest down the hip–foot line that a standing leg's knee may project at rest. Nearer
+/// its foot, a long thigh over a short reach leaves the knee about level with the foot, and a
+/// swing's lift or the body lowering over a bump puts it below. Sampled legs (upper 0.4–0.6,
+/// reach 0.72–0.92) project at most 0.69 of the way, so only genomes drawn beyond them get a
+/// shorter thigh.
+pub const MAX_KNEE_ALONG: f32 = 0.8;
 /// Widths within this fraction of the widest count as "a second wide point" or "a tube".
 pub const WIDE_RATIO: f32 = 0.75;
 
@@ -162,7 +169,7 @@ pub fn leg_dims(st: &Station, g: &LegGenes, speed_factor: f32, body_length: f32)
         // The knee stands `h - t·drop` above the ground when it projects `t` of the way down
         // the hip–foot line; keep it KNEE_CLEARANCE radii up (the knee's prisms reach about
         // 1.2 radii below it), and never past the foot (a leg folded back through itself).
-        let highest_along = (h - KNEE_CLEARANCE * radius) / drop;
+        let highest_along = ((h - KNEE_CLEARANCE * radius) / drop).min(MAX_KNEE_ALONG);
         let upper = super::unfolded_share(share, reach, super::MIN_KNEE_ALONG, highest_along) * length;
         let lower = length - upper;
         let foot_x = st.hip_x + splay;
@@ -661,6 +668,25 @@ mod tests {
         for d in [lo, hi] {
             assert!((d.upper + d.lower - d.length).abs() < 1e-6);
             assert!(d.step > 0.0 && d.half_extent >= 0.5 * d.step);
+        }
+    }
+
+    /// A long thigh over a short reach (genes a designer may ask for, beyond the sampled
+    /// ones) stands its knee no nearer its foot than [`MAX_KNEE_ALONG`] of the way down; the
+    /// sampled extremes keep the thigh they ask for.
+    #[test]
+    fn long_thighs_keep_their_knees_clear_of_their_feet() {
+        let mut g = genes();
+        let st = stations(&[0.3; 9], 0.4);
+        for (upper, reach, kept) in [(0.7, 0.6, false), (0.69, 0.62, false), (0.6, 0.72, true), (0.4, 0.92, true)] {
+            g.legs.upper = upper;
+            g.legs.reach = reach;
+            let d = leg_dims(&st[0], &g.legs, 1.0, 1.0);
+            let (l1, l2, dist) = (d.upper, d.lower, reach * d.length);
+            // Where the knee projects on the hip–foot line, as a share of the way down.
+            let along = (l1 * l1 - l2 * l2 + dist * dist) / (2.0 * dist * dist);
+            assert!(along <= MAX_KNEE_ALONG + 1e-4, "upper {upper} reach {reach}: knee {along} of the way");
+            assert_eq!((d.upper / d.length - upper).abs() < 1e-5, kept, "upper {upper} reach {reach}: {d:?}");
         }
     }
 }
