@@ -14,7 +14,9 @@ use glam::{Vec2, Vec3};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::genome::{FFD_RANGE, FFD_SLICES, Kind};
+use crate::gene_spec::FFD_RANGE;
+use crate::genome::FFD_SLICES;
+use crate::kind::Kind;
 use crate::limb_genes::TailStyle;
 use crate::parts::{Outline, PartMesh, rigid};
 use crate::rig::skin::INFLUENCES;
@@ -101,19 +103,22 @@ impl FishGenes {
     /// fin's shape to suit the profile: eels mostly pointed tails, deep bodies rounded and
     /// square ones, spindles forked and crescent ones.
     pub fn sample(kind: Kind, rng: &mut impl Rng) -> (FishGenes, TailStyle) {
+        use crate::gene_spec as spec;
+        // Every kind draws every gene, in this order; only swimmers keep them.
+        let swimmer = Kind::Swimming;
         let mut u = || rng.random::<f32>();
         let profile = pick(u(), &[(0.4, Profile::Fusiform), (0.3, Profile::Deep), (0.3, Profile::Slender)]);
         let mut g = FishGenes {
             profile,
-            profile_amount: 0.3 + 0.7 * u(),
-            ridge: u(),
-            ridge_height: u(),
-            anal: u(),
-            anal_size: u(),
-            pelvic: u(),
-            pelvic_size: u(),
-            sword: u(),
-            sword_length: u(),
+            profile_amount: spec::FISH_PROFILE_AMOUNT.pick(swimmer, u()),
+            ridge: spec::FISH_RIDGE.pick(swimmer, u()),
+            ridge_height: spec::FISH_RIDGE_HEIGHT.pick(swimmer, u()),
+            anal: spec::FISH_ANAL.pick(swimmer, u()),
+            anal_size: spec::FISH_ANAL_SIZE.pick(swimmer, u()),
+            pelvic: spec::FISH_PELVIC.pick(swimmer, u()),
+            pelvic_size: spec::FISH_PELVIC_SIZE.pick(swimmer, u()),
+            sword: spec::FISH_SWORD.pick(swimmer, u()),
+            sword_length: spec::FISH_SWORD_LENGTH.pick(swimmer, u()),
         };
         use TailStyle::{Fan, Forked, Lunate, Pointed, Truncate};
         let tail = match profile {
@@ -125,11 +130,13 @@ impl FishGenes {
         };
         // Eels mostly carry a ridge; deep bodies never a sword.
         if profile == Profile::Slender {
-            g.ridge = 0.35 + 0.65 * g.ridge;
+            let (lo, hi) = spec::SLENDER_RIDGE;
+            g.ridge = lo + (hi - lo) * g.ridge;
         }
         if profile == Profile::Deep {
             g.sword *= SWORD_FROM;
         }
+        // The other kinds keep the defaults (the specs' fixed values for them).
         if kind != Kind::Swimming {
             return (FishGenes::default(), tail);
         }

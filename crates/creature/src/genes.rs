@@ -2,13 +2,14 @@
 //! reading and writing a gene by its path ([`Genome::gene`], [`Genome::set_gene`]), and
 //! breeding ([`Genome::cross`], [`Genome::mutate`]).
 //!
-//! One walk over the genome ([`walk`]) hands out every gene with its path and its accepted
-//! range. [`Genome::validate`] checks the values it hands out, the range table lists them,
-//! and crossing and mutation change them, so the table, the checks and the breeding cannot
-//! disagree about a range. Three rules are not per gene and are kept outside the walk, each
-//! from one constant: the blend weights sum to 1, the three base bodies differ, and a swimmer
-//! has at most [`MAX_DORSAL`] dorsal fins and [`MAX_PECTORAL`] pectoral pairs (the table's
-//! `count` rows).
+//! One walk over the genome ([`walk`]) hands out every gene with its path and its spec
+//! ([`crate::gene_spec`]: its accepted range, and the range each kind samples it in, which
+//! [`Genome::sample`] draws from). [`Genome::validate`] checks the values it hands out, the
+//! range table lists them with both ranges, and crossing and mutation change them, so the
+//! table, the checks, the breeding and the sampling cannot disagree about a range. Three
+//! rules are not per gene and are kept outside the walk, each from one constant: the blend
+//! weights sum to 1, the three base bodies differ, and a swimmer has at most [`MAX_DORSAL`]
+//! dorsal fins and [`MAX_PECTORAL`] pectoral pairs (the table's `count` rows).
 
 use std::collections::HashMap;
 
@@ -17,7 +18,9 @@ use rand_pcg::Pcg64Mcg;
 use serde::Serialize;
 
 use crate::body::BaseBody;
-use crate::genome::{FFD_RANGE, Genome, GenomeError, Kind};
+pub use crate::gene_spec::COLOUR_RANGE;
+use crate::gene_spec::{self as spec, GeneSpec, IntSpec};
+use crate::genome::{Genome, GenomeError, Kind};
 use crate::limb_genes::{
     DorsalStyle, Fin, Knee, LegGenes, Limbs, MAX_DORSAL, MAX_PECTORAL, PectoralStyle, TailStyle, WingStyle,
 };
@@ -40,8 +43,8 @@ pub enum GeneKind {
     Count,
 }
 
-/// One row of the range table: a gene's path, as the validation errors name it, its sort
-/// and the values it accepts.
+/// One row of the range table: a gene's path, as the validation errors name it, its sort,
+/// the values it accepts and the values the kind samples.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct GeneRange {
     /// The gene's path in the genome JSON: `scale`, `ffd_x[3]`, `limbs.walking.legs.reach`,
@@ -56,6 +59,14 @@ pub struct GeneRange {
     /// The names of a choice, in index order; empty for the other sorts.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub choices: Vec<&'static str>,
+    /// Smallest value [`Genome::sample`] gives this gene for the genome's kind (a number's,
+    /// an int's or a count's; absent for the other sorts). Equal to `sample_max` where the
+    /// kind keeps the gene at one value.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sample_min: Option<f32>,
+    /// Largest value [`Genome::sample`] gives (for a number, the upper end of a half-open draw).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sample_max: Option<f32>,
 }
 
 /// A gene's value, as [`Genome::gene`] reads it and [`Genome::set_gene`] writes it.
@@ -117,12 +128,12 @@ choice!(crate::accessories::FootStyle: Pad = "pad", Toes = "toes", Claws = "claw
 choice!(BaseBody: Hound = "hound", Boar = "boar", Lizard = "lizard", Beetle = "beetle", Serpent = "serpent",
     Toad = "toad", Hare = "hare", Bird = "bird", Shark = "shark");
 
-/// One gene as [`walk`] hands it out: a place to read and write, with its accepted range.
+/// One gene as [`walk`] hands it out: a place to read and write, with its spec.
 pub enum Gene<'a> {
-    /// A number in `[min, max]`.
-    Number(&'a mut f32, f32, f32),
-    /// A whole number in `min..=max`.
-    Int(&'a mut u8, u8, u8),
+    /// A number, accepted in its spec's `accept` range.
+    Number(&'a mut f32, &'static GeneSpec),
+    /// A whole number, accepted in its spec's `accept` range.
+    Int(&'a mut u8, &'static IntSpec<u8>),
     /// A bool.
     Bool(&'a mut bool),
     /// An enum.
@@ -130,9 +141,6 @@ pub enum Gene<'a> {
     /// A colour, each channel in `[0, 1]`.
     Colour(&'a mut [f32; 3]),
 }
-
-/// Range of every colour channel.
-pub const COLOUR_RANGE: (f32, f32) = (0.0, 1.0);
 
 impl Gene<'_> {
     fn value(&self) -> GeneValue {
@@ -158,25 +166,30 @@ impl Gene<'_> {
         true
     }
 
-    fn range(&self, path: &str) -> GeneRange {
-        let (kind, min, max, choices) = match self {
-            Gene::Number(_, lo, hi) => (GeneKind::Number, *lo, *hi, Vec::new()),
-            Gene::Int(_, lo, hi) => (GeneKind::Int, f32::from(*lo), f32::from(*hi), Vec::new()),
-            Gene::Bool(_) => (GeneKind::Bool, 0.0, 1.0, Vec::new()),
-            Gene::Choice(c) => (GeneKind::Choice, 0.0, (c.names().len() - 1) as f32, c.names().to_vec()),
-            Gene::Colour(_) => (GeneKind::Colour, COLOUR_RANGE.0, COLOUR_RANGE.1, Vec::new()),
+    /// The gene's row of the range table, with what a genome of `of` samples.
+    fn range(&self, path: &str, of: Kind) -> GeneRange {
+        let (kind, (min, max), choices, sample) = match self {
+            Gene::Number(_, s) => (GeneKind::Number, s.accept, Vec::new(), Some(s.sampled(of).hull())),
+            Gene::Int(_, s) => {
+                let wide = |(lo, hi): (u8, u8)| (f32::from(lo), f32::from(hi));
+                (GeneKind::Int, wide(s.accept), Vec::new(), Some(wide(s.sample)))
+            }
+            Gene::Bool(_) => (GeneKind::Bool, (0.0, 1.0), Vec::new(), None),
+            Gene::Choice(c) => (GeneKind::Choice, (0.0, (c.names().len() - 1) as f32), c.names().to_vec(), None),
+            Gene::Colour(_) => (GeneKind::Colour, COLOUR_RANGE, Vec::new(), None),
         };
-        GeneRange { path: path.to_owned(), kind, min, max, choices }
+        let (sample_min, sample_max) = sample.unzip();
+        GeneRange { path: path.to_owned(), kind, min, max, choices, sample_min, sample_max }
     }
 
     /// The first value out of range, as the validation error.
     fn check(&self, path: &str) -> Result<(), GenomeError> {
         match self {
-            Gene::Number(v, lo, hi) => crate::genome::check(path, **v, *lo, *hi),
-            Gene::Int(v, lo, hi) if !(*lo..=*hi).contains(*v) => Err(GenomeError::OutOfRange {
+            Gene::Number(v, s) => crate::genome::check(path, **v, s.accept.0, s.accept.1),
+            Gene::Int(v, s) if !(s.accept.0..=s.accept.1).contains(*v) => Err(GenomeError::OutOfRange {
                 field: path.to_owned(),
                 value: v.to_string(),
-                range: format!("{lo}..={hi}"),
+                range: format!("{}..={}", s.accept.0, s.accept.1),
             }),
             Gene::Colour(c) => {
                 for (i, v) in c.iter().enumerate() {
@@ -189,92 +202,95 @@ impl Gene<'_> {
     }
 }
 
-/// Calls `f` with every gene of `g`, its path and its range, in a fixed order: bodies,
+/// Calls `f` with every gene of `g`, its path and its spec, in a fixed order: bodies,
 /// weights, the lattice, the body genes, colours, stripes, gait, head, paint, accessories, fish, then the limb plan.
 pub fn walk(g: &mut Genome, f: &mut dyn FnMut(&str, Gene<'_>)) {
     for (i, b) in g.bodies.iter_mut().enumerate() {
         f(&format!("bodies[{i}]"), Gene::Choice(b));
     }
     for (i, w) in g.weights.iter_mut().enumerate() {
-        f(&format!("weights[{i}]"), Gene::Number(w, 0.0, 1.0));
+        f(&format!("weights[{i}]"), Gene::Number(w, &spec::WEIGHT));
     }
-    let (lo, hi) = FFD_RANGE;
-    for (name, genes) in [("ffd_x", &mut g.ffd_x[..]), ("ffd_y", &mut g.ffd_y[..]), ("ffd_z", &mut g.ffd_z[..])] {
+    for (name, genes, s) in [
+        ("ffd_x", &mut g.ffd_x[..], &spec::FFD_X),
+        ("ffd_y", &mut g.ffd_y[..], &spec::FFD_Y),
+        ("ffd_z", &mut g.ffd_z[..], &spec::FFD_Z),
+    ] {
         for (i, v) in genes.iter_mut().enumerate() {
-            f(&format!("{name}[{i}]"), Gene::Number(v, lo, hi));
+            f(&format!("{name}[{i}]"), Gene::Number(v, s));
         }
     }
-    f("ride_height", Gene::Number(&mut g.ride_height, 0.0, 1.0));
-    f("neck_bend", Gene::Number(&mut g.neck_bend, -1.0, 1.0));
-    f("tail_bend", Gene::Number(&mut g.tail_bend, -1.0, 1.0));
-    f("head_size", Gene::Number(&mut g.head_size, 0.6, 1.6));
-    f("scale", Gene::Number(&mut g.scale, 0.5, 2.0));
-    f("speed_factor", Gene::Number(&mut g.speed_factor, 0.5, 2.0));
+    f("ride_height", Gene::Number(&mut g.ride_height, &spec::RIDE_HEIGHT));
+    f("neck_bend", Gene::Number(&mut g.neck_bend, &spec::NECK_BEND));
+    f("tail_bend", Gene::Number(&mut g.tail_bend, &spec::TAIL_BEND));
+    f("head_size", Gene::Number(&mut g.head_size, &spec::HEAD_SIZE));
+    f("scale", Gene::Number(&mut g.scale, &spec::SCALE));
+    f("speed_factor", Gene::Number(&mut g.speed_factor, &spec::SPEED_FACTOR));
     f("palette.back", Gene::Colour(&mut g.palette.back));
     f("palette.belly", Gene::Colour(&mut g.palette.belly));
     f("palette.accent", Gene::Colour(&mut g.palette.accent));
-    f("stripes", Gene::Int(&mut g.stripes, 0, 8));
-    f("gait.hop", Gene::Number(&mut g.gait.hop, 0.0, 1.0));
-    f("gait.bound", Gene::Number(&mut g.gait.bound, 0.0, 1.0));
-    f("gait.lead", Gene::Number(&mut g.gait.lead, 0.0, 1.0));
+    f("stripes", Gene::Int(&mut g.stripes, &spec::STRIPES));
+    f("gait.hop", Gene::Number(&mut g.gait.hop, &spec::GAIT_HOP));
+    f("gait.bound", Gene::Number(&mut g.gait.bound, &spec::GAIT_BOUND));
+    f("gait.lead", Gene::Number(&mut g.gait.lead, &spec::GAIT_LEAD));
     let h = &mut g.head;
-    for (name, v) in [
-        ("head.snout", &mut h.snout),
-        ("head.taper", &mut h.taper),
-        ("head.jaw", &mut h.jaw),
-        ("head.dome", &mut h.dome),
-        ("head.eye_size", &mut h.eye_size),
-        ("head.eye_front", &mut h.eye_front),
-        ("head.ears", &mut h.ears),
-        ("head.ear_size", &mut h.ear_size),
-        ("head.horns", &mut h.horns),
-        ("head.horn_length", &mut h.horn_length),
-        ("head.horn_curve", &mut h.horn_curve),
-        ("head.horn_twist", &mut h.horn_twist),
-        ("head.antennae", &mut h.antennae),
-        ("head.crest", &mut h.crest),
+    for (name, v, s) in [
+        ("head.snout", &mut h.snout, &spec::HEAD_SNOUT),
+        ("head.taper", &mut h.taper, &spec::HEAD_TAPER),
+        ("head.jaw", &mut h.jaw, &spec::HEAD_JAW),
+        ("head.dome", &mut h.dome, &spec::HEAD_DOME),
+        ("head.eye_size", &mut h.eye_size, &spec::HEAD_EYE_SIZE),
+        ("head.eye_front", &mut h.eye_front, &spec::HEAD_EYE_FRONT),
+        ("head.ears", &mut h.ears, &spec::HEAD_EARS),
+        ("head.ear_size", &mut h.ear_size, &spec::HEAD_EAR_SIZE),
+        ("head.horns", &mut h.horns, &spec::HEAD_HORNS),
+        ("head.horn_length", &mut h.horn_length, &spec::HEAD_HORN_LENGTH),
+        ("head.horn_curve", &mut h.horn_curve, &spec::HEAD_HORN_CURVE),
+        ("head.horn_twist", &mut h.horn_twist, &spec::HEAD_HORN_TWIST),
+        ("head.antennae", &mut h.antennae, &spec::HEAD_ANTENNAE),
+        ("head.crest", &mut h.crest, &spec::HEAD_CREST),
     ] {
-        f(name, Gene::Number(v, 0.0, 1.0));
+        f(name, Gene::Number(v, s));
     }
     f("head.eye", Gene::Colour(&mut h.eye));
     f("head.pupil", Gene::Colour(&mut h.pupil));
     f("head.keratin", Gene::Colour(&mut h.keratin));
     let p = &mut g.paint;
-    for (name, v) in [
-        ("paint.countershade", &mut p.countershade),
-        ("paint.spots", &mut p.spots),
-        ("paint.bands", &mut p.bands),
-        ("paint.mottle", &mut p.mottle),
-        ("paint.offset", &mut p.offset),
+    for (name, v, s) in [
+        ("paint.countershade", &mut p.countershade, &spec::PAINT_COUNTERSHADE),
+        ("paint.spots", &mut p.spots, &spec::PAINT_SPOTS),
+        ("paint.bands", &mut p.bands, &spec::PAINT_BANDS),
+        ("paint.mottle", &mut p.mottle, &spec::PAINT_MOTTLE),
+        ("paint.offset", &mut p.offset, &spec::PAINT_OFFSET),
     ] {
-        f(name, Gene::Number(v, 0.0, 1.0));
+        f(name, Gene::Number(v, s));
     }
     let a = &mut g.accessories;
     f("accessories.back", Gene::Choice(&mut a.back));
-    f("accessories.back_size", Gene::Number(&mut a.back_size, 0.0, 1.0));
-    f("accessories.back_count", Gene::Number(&mut a.back_count, 0.0, 1.0));
-    f("accessories.back_extent", Gene::Number(&mut a.back_extent, 0.0, 1.0));
+    f("accessories.back_size", Gene::Number(&mut a.back_size, &spec::BACK_SIZE));
+    f("accessories.back_count", Gene::Number(&mut a.back_count, &spec::BACK_COUNT));
+    f("accessories.back_extent", Gene::Number(&mut a.back_extent, &spec::BACK_EXTENT));
     f("accessories.tail", Gene::Choice(&mut a.tail));
-    f("accessories.tail_size", Gene::Number(&mut a.tail_size, 0.0, 1.0));
-    f("accessories.tint", Gene::Number(&mut a.tint, 0.0, 1.0));
+    f("accessories.tail_size", Gene::Number(&mut a.tail_size, &spec::TAIL_SIZE));
+    f("accessories.tint", Gene::Number(&mut a.tint, &spec::TINT));
     f("accessories.feet", Gene::Choice(&mut a.feet));
-    f("accessories.toe_length", Gene::Number(&mut a.toe_length, 0.0, 1.0));
+    f("accessories.toe_length", Gene::Number(&mut a.toe_length, &spec::TOE_LENGTH));
     f("accessories.mane", Gene::Choice(&mut a.mane));
-    f("accessories.mane_size", Gene::Number(&mut a.mane_size, 0.0, 1.0));
+    f("accessories.mane_size", Gene::Number(&mut a.mane_size, &spec::MANE_SIZE));
     let fish = &mut g.fish;
     f("fish.profile", Gene::Choice(&mut fish.profile));
-    for (name, v) in [
-        ("fish.profile_amount", &mut fish.profile_amount),
-        ("fish.ridge", &mut fish.ridge),
-        ("fish.ridge_height", &mut fish.ridge_height),
-        ("fish.anal", &mut fish.anal),
-        ("fish.anal_size", &mut fish.anal_size),
-        ("fish.pelvic", &mut fish.pelvic),
-        ("fish.pelvic_size", &mut fish.pelvic_size),
-        ("fish.sword", &mut fish.sword),
-        ("fish.sword_length", &mut fish.sword_length),
+    for (name, v, s) in [
+        ("fish.profile_amount", &mut fish.profile_amount, &spec::FISH_PROFILE_AMOUNT),
+        ("fish.ridge", &mut fish.ridge, &spec::FISH_RIDGE),
+        ("fish.ridge_height", &mut fish.ridge_height, &spec::FISH_RIDGE_HEIGHT),
+        ("fish.anal", &mut fish.anal, &spec::FISH_ANAL),
+        ("fish.anal_size", &mut fish.anal_size, &spec::FISH_ANAL_SIZE),
+        ("fish.pelvic", &mut fish.pelvic, &spec::FISH_PELVIC),
+        ("fish.pelvic_size", &mut fish.pelvic_size, &spec::FISH_PELVIC_SIZE),
+        ("fish.sword", &mut fish.sword, &spec::FISH_SWORD),
+        ("fish.sword_length", &mut fish.sword_length, &spec::FISH_SWORD_LENGTH),
     ] {
-        f(name, Gene::Number(v, 0.0, 1.0));
+        f(name, Gene::Number(v, s));
     }
     walk_limbs(&mut g.limbs, f);
 }
@@ -284,53 +300,67 @@ pub fn walk_limbs(limbs: &mut Limbs, f: &mut dyn FnMut(&str, Gene<'_>)) {
     match limbs {
         Limbs::Walking(w) => {
             walk_legs("limbs.walking.legs", &mut w.legs, f);
-            f("limbs.walking.arms", Gene::Number(&mut w.arms, 0.0, 1.0));
-            f("limbs.walking.arm_length", Gene::Number(&mut w.arm_length, 0.3, 1.0));
+            f("limbs.walking.arms", Gene::Number(&mut w.arms, &spec::ARMS));
+            f("limbs.walking.arm_length", Gene::Number(&mut w.arm_length, &spec::ARM_LENGTH));
         }
         Limbs::Flying(w) => {
             f("limbs.flying.wing", Gene::Choice(&mut w.wing));
             for (i, s) in w.wing_scale.iter_mut().enumerate() {
-                f(&format!("limbs.flying.wing_scale[{i}]"), Gene::Number(s, 0.5, 2.0));
+                f(&format!("limbs.flying.wing_scale[{i}]"), Gene::Number(s, &spec::WING_SCALE));
             }
-            f("limbs.flying.wing_bone", Gene::Number(&mut w.wing_bone, 0.0, 1.0));
-            f("limbs.flying.leg_pairs", Gene::Int(&mut w.leg_pairs, 1, 8));
+            f("limbs.flying.wing_bone", Gene::Number(&mut w.wing_bone, &spec::WING_BONE));
+            f("limbs.flying.leg_pairs", Gene::Int(&mut w.leg_pairs, &spec::LEG_PAIRS));
             f("limbs.flying.packed", Gene::Bool(&mut w.packed));
-            f("limbs.flying.packed_bone", Gene::Number(&mut w.packed_bone, 0.0, 1.0));
-            f("limbs.flying.leg_scale", Gene::Number(&mut w.leg_scale, 0.0, 1.0));
+            f("limbs.flying.packed_bone", Gene::Number(&mut w.packed_bone, &spec::PACKED_BONE));
+            f("limbs.flying.leg_scale", Gene::Number(&mut w.leg_scale, &spec::LEG_SCALE));
             walk_legs("limbs.flying.legs", &mut w.legs, f);
         }
         Limbs::Swimming(s) => {
             for (i, fin) in s.dorsal.iter_mut().enumerate() {
-                walk_fin(&format!("limbs.swimming.dorsal[{i}]"), fin, f);
+                walk_fin(&format!("limbs.swimming.dorsal[{i}]"), fin, &spec::FIN_BONE, f);
             }
             for (i, fin) in s.pectoral.iter_mut().enumerate() {
-                walk_fin(&format!("limbs.swimming.pectoral[{i}]"), fin, f);
+                walk_fin(&format!("limbs.swimming.pectoral[{i}]"), fin, &spec::FIN_BONE, f);
             }
-            walk_fin("limbs.swimming.tail", &mut s.tail, f);
+            walk_fin("limbs.swimming.tail", &mut s.tail, &spec::TAIL_FIN_BONE, f);
         }
     }
 }
 
 fn walk_legs(at: &str, l: &mut LegGenes, f: &mut dyn FnMut(&str, Gene<'_>)) {
     f(&format!("{at}.knee"), Gene::Choice(&mut l.knee));
-    f(&format!("{at}.reach"), Gene::Number(&mut l.reach, 0.6, 0.95));
-    f(&format!("{at}.upper"), Gene::Number(&mut l.upper, 0.3, 0.7));
-    f(&format!("{at}.thickness"), Gene::Number(&mut l.thickness, 0.5, 1.6));
-    f(&format!("{at}.foot"), Gene::Number(&mut l.foot, 0.5, 1.6));
-    f(&format!("{at}.splay"), Gene::Number(&mut l.splay, 0.0, 0.5));
-    f(&format!("{at}.digitigrade"), Gene::Number(&mut l.digitigrade, 0.0, 0.3));
+    f(&format!("{at}.reach"), Gene::Number(&mut l.reach, &spec::LEG_REACH));
+    f(&format!("{at}.upper"), Gene::Number(&mut l.upper, &spec::LEG_UPPER));
+    f(&format!("{at}.thickness"), Gene::Number(&mut l.thickness, &spec::LEG_THICKNESS));
+    f(&format!("{at}.foot"), Gene::Number(&mut l.foot, &spec::LEG_FOOT));
+    f(&format!("{at}.splay"), Gene::Number(&mut l.splay, &spec::LEG_SPLAY));
+    f(&format!("{at}.digitigrade"), Gene::Number(&mut l.digitigrade, &spec::LEG_DIGITIGRADE));
 }
 
-fn walk_fin<S: Choice>(at: &str, fin: &mut Fin<S>, f: &mut dyn FnMut(&str, Gene<'_>)) {
+fn walk_fin<S: Choice>(at: &str, fin: &mut Fin<S>, bone: &'static GeneSpec, f: &mut dyn FnMut(&str, Gene<'_>)) {
     f(&format!("{at}.style"), Gene::Choice(&mut fin.style));
-    f(&format!("{at}.bone"), Gene::Number(&mut fin.bone, 0.0, 1.0));
+    f(&format!("{at}.bone"), Gene::Number(&mut fin.bone, bone));
     for (i, s) in fin.scale.iter_mut().enumerate() {
-        f(&format!("{at}.scale[{i}]"), Gene::Number(s, 0.5, 2.0));
+        f(&format!("{at}.scale[{i}]"), Gene::Number(s, &spec::FIN_SCALE));
+    }
+}
+
+impl Limbs {
+    /// Checks every limb gene's range, naming the field.
+    pub fn validate(&self, kind: Kind) -> Result<(), GenomeError> {
+        if self.kind() != kind {
+            return Err(GenomeError::OutOfRange {
+                field: "limbs".into(),
+                value: format!("a {} plan", self.kind()),
+                range: format!("a {kind} plan, matching `kind`"),
+            });
+        }
+        check_limbs(self)
     }
 }
 
 /// The first gene of `limbs` out of its range (the walk's checks), for [`Limbs::validate`].
-pub(crate) fn check_limbs(limbs: &Limbs) -> Result<(), GenomeError> {
+fn check_limbs(limbs: &Limbs) -> Result<(), GenomeError> {
     if let Limbs::Swimming(s) = limbs {
         for (name, count, max) in [("dorsal", s.dorsal.len(), MAX_DORSAL), ("pectoral", s.pectoral.len(), MAX_PECTORAL)]
         {
@@ -385,14 +415,16 @@ fn count_rows(g: &Genome) -> Vec<GeneRange> {
     if !matches!(g.limbs, Limbs::Swimming(_)) {
         return Vec::new();
     }
-    [("limbs.swimming.dorsal", MAX_DORSAL), ("limbs.swimming.pectoral", MAX_PECTORAL)]
+    [("limbs.swimming.dorsal", spec::DORSAL_FINS), ("limbs.swimming.pectoral", spec::PECTORAL_FINS)]
         .into_iter()
-        .map(|(path, max)| GeneRange {
+        .map(|(path, s)| GeneRange {
             path: path.to_owned(),
             kind: GeneKind::Count,
-            min: 0.0,
-            max: max as f32,
+            min: s.accept.0 as f32,
+            max: s.accept.1 as f32,
             choices: Vec::new(),
+            sample_min: Some(s.sample.0 as f32),
+            sample_max: Some(s.sample.1 as f32),
         })
         .collect()
 }
@@ -432,7 +464,8 @@ impl Genome {
     pub fn ranges(&self) -> Vec<GeneRange> {
         let mut rows = count_rows(self);
         let mut copy = self.clone();
-        walk(&mut copy, &mut |path, gene| rows.push(gene.range(path)));
+        let kind = self.kind;
+        walk(&mut copy, &mut |path, gene| rows.push(gene.range(path, kind)));
         rows
     }
 
@@ -553,8 +586,12 @@ impl Genome {
                 return;
             }
             match gene {
-                Gene::Number(v, lo, hi) => *v = (*v + 0.2 * (hi - lo) * step(&mut rng)).clamp(lo, hi),
-                Gene::Int(v, lo, hi) => {
+                Gene::Number(v, s) => {
+                    let (lo, hi) = s.accept;
+                    *v = (*v + 0.2 * (hi - lo) * step(&mut rng)).clamp(lo, hi);
+                }
+                Gene::Int(v, s) => {
+                    let (lo, hi) = s.accept;
                     let up = *v == lo || (*v < hi && rng.random::<bool>());
                     *v = if up { v.saturating_add(1).min(hi) } else { v.saturating_sub(1).max(lo) };
                 }
@@ -579,6 +616,75 @@ impl Genome {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every row's sampling range lies inside its accepted range, for every kind; numbers,
+    /// ints and counts have one, the other sorts none.
+    #[test]
+    fn sampling_ranges_lie_inside_the_accepted_ranges() {
+        for kind in Kind::ALL {
+            for r in range_table(kind) {
+                let sampled = matches!(r.kind, GeneKind::Number | GeneKind::Int | GeneKind::Count);
+                assert_eq!(r.sample_min.is_some(), sampled, "{kind} {}", r.path);
+                assert_eq!(r.sample_max.is_some(), sampled, "{kind} {}", r.path);
+                if let (Some(lo), Some(hi)) = (r.sample_min, r.sample_max) {
+                    assert!(
+                        r.min <= lo && lo <= hi && hi <= r.max,
+                        "{kind} {}: [{lo}, {hi}] in [{}, {}]",
+                        r.path,
+                        r.min,
+                        r.max
+                    );
+                }
+            }
+        }
+    }
+
+    /// Over thousands of sampled genomes of each kind, every number and int gene read through
+    /// the walk lies inside its row's sampling range, and the values reach both ends of it (to
+    /// 2% of its width): a spec that does not say what `Genome::sample` draws fails here.
+    /// Blend weights are exempt from reaching the ends (three raw weights must all be at
+    /// their extremes for one to be).
+    #[test]
+    fn sampled_genes_lie_in_their_sampling_ranges_and_fill_them() {
+        for kind in Kind::ALL {
+            // Path -> (sampling range, smallest and largest value seen).
+            let mut seen: HashMap<String, ((f32, f32), f32, f32)> = HashMap::new();
+            for seed in 0..3000 {
+                let mut g = Genome::sample(kind, seed);
+                let rows: HashMap<String, GeneRange> = g.ranges().into_iter().map(|r| (r.path.clone(), r)).collect();
+                let mut counts = Vec::new();
+                if let Limbs::Swimming(s) = &g.limbs {
+                    counts =
+                        vec![("limbs.swimming.dorsal", s.dorsal.len()), ("limbs.swimming.pectoral", s.pectoral.len())];
+                }
+                let mut values: Vec<(String, f32)> =
+                    counts.into_iter().map(|(p, n)| (p.to_owned(), n as f32)).collect();
+                walk(&mut g, &mut |path, gene| match gene {
+                    Gene::Number(v, _) => values.push((path.to_owned(), *v)),
+                    Gene::Int(v, _) => values.push((path.to_owned(), f32::from(*v))),
+                    _ => {}
+                });
+                for (path, v) in values {
+                    let r = &rows[&path];
+                    let (lo, hi) = (r.sample_min.unwrap(), r.sample_max.unwrap());
+                    assert!((lo..=hi).contains(&v), "{kind} seed {seed}: {path} = {v}, sampled in [{lo}, {hi}]");
+                    let e = seen.entry(path).or_insert(((lo, hi), v, v));
+                    assert_eq!(e.0, (lo, hi), "one sampling range per row and kind");
+                    (e.1, e.2) = (e.1.min(v), e.2.max(v));
+                }
+            }
+            for (path, ((lo, hi), min, max)) in seen {
+                if path.starts_with("weights") {
+                    continue;
+                }
+                let slack = 0.02 * (hi - lo);
+                assert!(
+                    min - lo <= slack && hi - max <= slack,
+                    "{kind} {path}: seen [{min}, {max}], sampled in [{lo}, {hi}]"
+                );
+            }
+        }
+    }
 
     #[test]
     fn cross_refuses_parents_of_different_kinds() {

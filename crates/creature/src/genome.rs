@@ -9,6 +9,7 @@ use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
 
 use crate::body::BaseBody;
+pub use crate::kind::Kind;
 use crate::limb_genes::Limbs;
 
 /// The version of the genome format written by this crate. A genome with another version
@@ -17,54 +18,6 @@ pub const GENOME_VERSION: u32 = 1;
 
 /// Number of slices of the free-form-deformation lattice along the body (its `z` axis).
 pub const FFD_SLICES: usize = 11;
-
-/// How a creature moves; decides its limbs, rig root and animation.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Kind {
-    /// Walks on legs (thesis 4.2.3): rig rooted at the body centre, bent neck and tail.
-    Walking,
-    /// Flies with wings (thesis 4.2.1): rig rooted at the body centre, bent neck and tail.
-    Flying,
-    /// Swims with fins (thesis 4.2.2): rig rooted at the head, one chain to the tail, flatter sides.
-    Swimming,
-}
-
-impl Kind {
-    /// All kinds, in a fixed order.
-    pub const ALL: [Kind; 3] = [Kind::Walking, Kind::Flying, Kind::Swimming];
-
-    /// The lowercase name used in JSON and on the command line.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Kind::Walking => "walking",
-            Kind::Flying => "flying",
-            Kind::Swimming => "swimming",
-        }
-    }
-
-    /// Whether the rig is rooted at the centre with chains to head and tail and gets a spine
-    /// bend and a spherical head (walkers and flyers), rather than rooted at the head (swimmers).
-    #[must_use]
-    pub fn centre_rooted(self) -> bool {
-        !matches!(self, Kind::Swimming)
-    }
-
-    fn salt(self) -> u64 {
-        match self {
-            Kind::Walking => 0x5741_4c4b,
-            Kind::Flying => 0x464c_5949,
-            Kind::Swimming => 0x5357_494d,
-        }
-    }
-}
-
-impl std::fmt::Display for Kind {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
 
 impl std::str::FromStr for Kind {
     type Err = GenomeError;
@@ -114,7 +67,8 @@ impl Default for GaitGenes {
 /// breed it; [`crate::build()`] turns it into a [`crate::Creature`].
 ///
 /// Ranges are checked by [`Genome::validate`]; [`Genome::sample`] draws from narrower,
-/// per-kind ranges inside them.
+/// per-kind ranges inside them. Both ranges of every gene are stated once, in
+/// [`crate::gene_spec`].
 ///
 /// Reading JSON ([`Genome::from_json`]) refuses unknown fields at every level, so a misspelt
 /// gene is an error rather than silently left at nothing.
@@ -447,24 +401,7 @@ pub(crate) fn check(field: &str, value: f32, lo: f32, hi: f32) -> Result<(), Gen
     }
 }
 
-/// Range within which the FFD slice genes are accepted.
-pub const FFD_RANGE: (f32, f32) = (0.3, 2.0);
-
-/// Per-kind ranges that [`Genome::sample`] draws from.
-struct SampleRanges {
-    ffd_x: (f32, f32),
-    ffd_y: (f32, f32),
-    ffd_z: (f32, f32),
-}
-
-fn sample_ranges(kind: Kind) -> SampleRanges {
-    match kind {
-        Kind::Walking | Kind::Flying => SampleRanges { ffd_x: (0.65, 1.45), ffd_y: (0.65, 1.45), ffd_z: (0.7, 1.45) },
-        // Fish are flatter and taller than land animals (thesis 4.1.2): narrower x, taller y,
-        // shorter z ranges.
-        Kind::Swimming => SampleRanges { ffd_x: (0.45, 0.9), ffd_y: (0.95, 1.75), ffd_z: (0.65, 1.2) },
-    }
-}
+pub use crate::gene_spec::FFD_RANGE;
 
 fn hsv(h: f32, s: f32, v: f32) -> [f32; 3] {
     let h6 = (h.rem_euclid(1.0)) * 6.0;
@@ -488,8 +425,8 @@ impl Genome {
     /// give unrelated genomes.
     #[must_use]
     pub fn sample(kind: Kind, seed: u64) -> Genome {
+        use crate::gene_spec as spec;
         let mut rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(32));
-        let r = sample_ranges(kind);
 
         // Three distinct base bodies (partial Fisher–Yates), random weights normalised to 1.
         let mut pool = BaseBody::ALL;
@@ -498,35 +435,44 @@ impl Genome {
             pool.swap(i, j);
         }
         let bodies = [pool[0], pool[1], pool[2]];
-        let raw: [f32; 3] = std::array::from_fn(|_| 0.05 + rng.random::<f32>());
+        let raw: [f32; 3] = std::array::from_fn(|_| spec::WEIGHT_FLOOR + rng.random::<f32>());
         let weights = normalise3(raw);
 
-        let mut range = |(lo, hi): (f32, f32)| lo + (hi - lo) * rng.random::<f32>();
-        let ffd_x = std::array::from_fn(|_| range(r.ffd_x));
-        let ffd_y = std::array::from_fn(|_| range(r.ffd_y));
-        let ffd_z = std::array::from_fn(|_| range(r.ffd_z));
-        let ride_height = range((0.0, 1.0));
-        let (neck_bend, tail_bend) =
-            if kind.centre_rooted() { (range((-0.35, 1.0)), range((-1.0, 1.0))) } else { (0.0, 0.0) };
-        let head_size = range((0.75, 1.2));
-        let scale = range((0.5, 2.0));
-        let speed_factor = range((0.7, 1.5));
+        let ffd_x = std::array::from_fn(|_| spec::FFD_X.draw(kind, &mut rng));
+        let ffd_y = std::array::from_fn(|_| spec::FFD_Y.draw(kind, &mut rng));
+        let ffd_z = std::array::from_fn(|_| spec::FFD_Z.draw(kind, &mut rng));
+        let ride_height = spec::RIDE_HEIGHT.draw(kind, &mut rng);
+        // Swimmers draw neither bend.
+        let neck_bend = spec::NECK_BEND.draw(kind, &mut rng);
+        let tail_bend = spec::TAIL_BEND.draw(kind, &mut rng);
+        let head_size = spec::HEAD_SIZE.draw(kind, &mut rng);
+        let scale = spec::SCALE.draw(kind, &mut rng);
+        let speed_factor = spec::SPEED_FACTOR.draw(kind, &mut rng);
 
-        let hue = range((0.0, 1.0));
-        let back = hsv(hue, range((0.35, 0.8)), range((0.35, 0.8)));
-        let belly = hsv(hue + range((-0.08, 0.08)), range((0.1, 0.35)), range((0.75, 0.95)));
-        let accent_hue = if range((0.0, 1.0)) < 0.5 { hue + 0.5 } else { hue + range((-0.15, 0.15)) };
-        let accent = hsv(accent_hue, range((0.5, 0.9)), range((0.2, 0.9)));
-        let stripes = rng.random_range(0..=8u8);
+        let mut range = |r: (f32, f32)| spec::uniform(r, &mut rng);
+        let hue = range(spec::HUE);
+        let back = hsv(hue, range(spec::BACK_SATURATION), range(spec::BACK_VALUE));
+        let belly = hsv(hue + range(spec::BELLY_HUE_SHIFT), range(spec::BELLY_SATURATION), range(spec::BELLY_VALUE));
+        let accent_hue = if range(spec::UNIT) < spec::ACCENT_COMPLEMENT_ODDS {
+            hue + spec::ACCENT_COMPLEMENT
+        } else {
+            hue + range(spec::ACCENT_HUE_SHIFT)
+        };
+        let accent = hsv(accent_hue, range(spec::ACCENT_SATURATION), range(spec::ACCENT_VALUE));
+        let stripes = spec::STRIPES.draw(&mut rng);
         let mut limbs = Limbs::sample(kind, &mut rng);
         // Gait genes come from a stream of their own, so adding them changed no other gene.
         let mut gait_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(17) ^ 0x6761_6974);
-        let gait = GaitGenes { hop: gait_rng.random(), bound: gait_rng.random(), lead: gait_rng.random() };
+        let gait = GaitGenes {
+            hop: spec::GAIT_HOP.draw(kind, &mut gait_rng),
+            bound: spec::GAIT_BOUND.draw(kind, &mut gait_rng),
+            lead: spec::GAIT_LEAD.draw(kind, &mut gait_rng),
+        };
         // So do the head genes.
         let mut head_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(23) ^ 0x6865_6164);
         let head = crate::head::HeadGenes::sample(kind, &mut head_rng);
         let mut paint_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(29) ^ 0x7061_696e);
-        let paint = crate::paint::PaintGenes::sample(&mut paint_rng);
+        let paint = crate::paint::PaintGenes::sample(kind, &mut paint_rng);
         let mut accessory_rng = Pcg64Mcg::seed_from_u64(seed ^ kind.salt().rotate_left(37) ^ 0x6163_6365);
         let accessories = crate::accessories::AccessoryGenes::sample(kind, &mut accessory_rng);
         // The fish genes, and the tail fin's shape to suit them: the limb plan's own draw of
@@ -880,7 +826,8 @@ mod tests {
         assert!(sprawl.iter().all(|l| l.digitigrade == 0.0));
         let share = upright.iter().filter(|l| l.digitigrade > 0.0).count() as f32 / upright.len() as f32;
         assert!((share - crate::limb_genes::DIGITIGRADE_ODDS).abs() < 0.08, "{share}");
-        assert!(legs.iter().all(|l| l.digitigrade == 0.0 || (0.12..=0.24).contains(&l.digitigrade)));
+        let (lo, hi) = crate::gene_spec::DIGITIGRADE_HEIGHT;
+        assert!(legs.iter().all(|l| l.digitigrade == 0.0 || (lo..=hi).contains(&l.digitigrade)));
     }
 
     #[test]

@@ -5,7 +5,9 @@
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::genome::{GenomeError, Kind};
+pub use crate::gene_spec::DIGITIGRADE_ODDS;
+use crate::gene_spec::{self as spec, GeneSpec, PLANTIGRADE};
+use crate::kind::Kind;
 
 /// Which way a knee bends.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -249,23 +251,15 @@ impl<'de> Deserialize<'de> for PlanKey {
 }
 
 /// Most dorsal fins.
-pub const MAX_DORSAL: usize = 3;
+pub const MAX_DORSAL: usize = spec::DORSAL_FINS.accept.1;
 /// Most pectoral fin pairs.
-pub const MAX_PECTORAL: usize = 3;
+pub const MAX_PECTORAL: usize = spec::PECTORAL_FINS.accept.1;
 
-fn unit(rng: &mut impl Rng) -> f32 {
-    rng.random::<f32>()
+fn scale3(rng: &mut impl Rng, kind: Kind, gene: &GeneSpec) -> [f32; 3] {
+    [gene.draw(kind, rng), gene.draw(kind, rng), gene.draw(kind, rng)]
 }
 
-fn range(rng: &mut impl Rng, lo: f32, hi: f32) -> f32 {
-    lo + (hi - lo) * rng.random::<f32>()
-}
-
-fn scale3(rng: &mut impl Rng, lo: f32, hi: f32) -> [f32; 3] {
-    [range(rng, lo, hi), range(rng, lo, hi), range(rng, lo, hi)]
-}
-
-fn sample_legs(rng: &mut impl Rng) -> LegGenes {
+fn sample_legs(kind: Kind, rng: &mut impl Rng) -> LegGenes {
     let knee = match rng.random_range(0..3) {
         0 => Knee::Forward,
         1 => Knee::Backward,
@@ -273,34 +267,33 @@ fn sample_legs(rng: &mut impl Rng) -> LegGenes {
     };
     LegGenes {
         knee,
-        reach: range(rng, 0.72, 0.92),
-        upper: range(rng, 0.4, 0.6),
-        thickness: range(rng, 0.7, 1.4),
-        foot: range(rng, 0.8, 1.3),
-        splay: range(rng, 0.05, 0.3),
+        reach: spec::LEG_REACH.draw(kind, rng),
+        upper: spec::LEG_UPPER.draw(kind, rng),
+        thickness: spec::LEG_THICKNESS.draw(kind, rng),
+        foot: spec::LEG_FOOT.draw(kind, rng),
+        splay: spec::LEG_SPLAY.draw(kind, rng),
         // Drawn later, from a stream of its own ([`sample_digitigrade`]).
-        digitigrade: 0.0,
+        digitigrade: PLANTIGRADE,
     }
 }
 
-/// Share of walkers with forward knees that stand digitigrade (a third of walkers have such
-/// knees: a fifth of all walkers).
-pub const DIGITIGRADE_ODDS: f32 = 0.6;
-
-/// A walker's [`LegGenes::digitigrade`]: 0 for most, in `[0.12, 0.24]` for
-/// [`DIGITIGRADE_ODDS`] of them (the caller keeps 0 for other knees than forward ones).
+/// A walker's [`LegGenes::digitigrade`]: [`PLANTIGRADE`] for most, in
+/// [`spec::DIGITIGRADE_HEIGHT`] for [`DIGITIGRADE_ODDS`] of them (the caller keeps
+/// [`PLANTIGRADE`] for other knees than forward ones).
 pub fn sample_digitigrade(rng: &mut impl Rng) -> f32 {
-    let (roll, height) = (rng.random::<f32>(), range(rng, 0.12, 0.24));
-    if roll < DIGITIGRADE_ODDS { height } else { 0.0 }
+    let (roll, height) = (rng.random::<f32>(), spec::uniform(spec::DIGITIGRADE_HEIGHT, rng));
+    if roll < DIGITIGRADE_ODDS { height } else { PLANTIGRADE }
 }
 
 impl Limbs {
     /// Draws a limb plan for `kind`.
     pub fn sample(kind: Kind, rng: &mut impl Rng) -> Limbs {
         match kind {
-            Kind::Walking => {
-                Limbs::Walking(WalkGenes { legs: sample_legs(rng), arms: unit(rng), arm_length: range(rng, 0.45, 0.8) })
-            }
+            Kind::Walking => Limbs::Walking(WalkGenes {
+                legs: sample_legs(kind, rng),
+                arms: spec::ARMS.draw(kind, rng),
+                arm_length: spec::ARM_LENGTH.draw(kind, rng),
+            }),
             Kind::Flying => {
                 let wing = match rng.random_range(0..3) {
                     0 => WingStyle::Butterfly,
@@ -309,34 +302,34 @@ impl Limbs {
                 };
                 Limbs::Flying(FlyGenes {
                     wing,
-                    wing_scale: scale3(rng, 0.75, 1.4),
-                    wing_bone: unit(rng),
-                    leg_pairs: rng.random_range(1..=8),
+                    wing_scale: scale3(rng, kind, &spec::WING_SCALE),
+                    wing_bone: spec::WING_BONE.draw(kind, rng),
+                    leg_pairs: spec::LEG_PAIRS.draw(rng),
                     packed: rng.random::<bool>(),
-                    packed_bone: unit(rng),
-                    leg_scale: unit(rng),
-                    legs: sample_legs(rng),
+                    packed_bone: spec::PACKED_BONE.draw(kind, rng),
+                    leg_scale: spec::LEG_SCALE.draw(kind, rng),
+                    legs: sample_legs(kind, rng),
                 })
             }
             Kind::Swimming => {
-                let dorsal = (0..rng.random_range(0..=MAX_DORSAL))
+                let dorsal = (0..spec::DORSAL_FINS.draw(rng))
                     .map(|_| Fin {
                         style: if rng.random::<bool>() { DorsalStyle::Shark } else { DorsalStyle::Sail },
-                        bone: unit(rng),
-                        scale: scale3(rng, 0.7, 1.4),
+                        bone: spec::FIN_BONE.draw(kind, rng),
+                        scale: scale3(rng, kind, &spec::FIN_SCALE),
                     })
                     .collect();
-                let pectoral = (0..rng.random_range(0..=MAX_PECTORAL))
+                let pectoral = (0..spec::PECTORAL_FINS.draw(rng))
                     .map(|_| Fin {
                         style: if rng.random::<bool>() { PectoralStyle::Blade } else { PectoralStyle::Paddle },
-                        bone: unit(rng),
-                        scale: scale3(rng, 0.7, 1.4),
+                        bone: spec::FIN_BONE.draw(kind, rng),
+                        scale: scale3(rng, kind, &spec::FIN_SCALE),
                     })
                     .collect();
                 let tail = Fin {
                     style: if rng.random::<bool>() { TailStyle::Forked } else { TailStyle::Fan },
-                    bone: 0.0,
-                    scale: scale3(rng, 0.7, 1.4),
+                    bone: spec::TAIL_FIN_BONE.draw(kind, rng),
+                    scale: scale3(rng, kind, &spec::FIN_SCALE),
                 };
                 Limbs::Swimming(SwimGenes { dorsal, pectoral, tail })
             }
@@ -351,17 +344,5 @@ impl Limbs {
             Limbs::Flying(_) => Kind::Flying,
             Limbs::Swimming(_) => Kind::Swimming,
         }
-    }
-
-    /// Checks every limb gene's range, naming the field.
-    pub fn validate(&self, kind: Kind) -> Result<(), GenomeError> {
-        if self.kind() != kind {
-            return Err(GenomeError::OutOfRange {
-                field: "limbs".into(),
-                value: format!("a {} plan", self.kind()),
-                range: format!("a {kind} plan, matching `kind`"),
-            });
-        }
-        crate::genes::check_limbs(self)
     }
 }

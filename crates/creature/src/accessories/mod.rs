@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::body::base::{RINGS, SEGMENTS, ring_t};
 use crate::creature::PartKind;
-use crate::genome::Kind;
+use crate::kind::Kind;
 use crate::parts::{Outline, PartMesh, rigid};
 use crate::rig::skin::INFLUENCES;
 
@@ -139,6 +139,7 @@ impl AccessoryGenes {
     /// Draws accessory genes for `kind` from `rng`: walkers get each back style, tail tip and
     /// foot style with fixed odds; flyers at most a tail tuft; swimmers none.
     pub fn sample(kind: Kind, rng: &mut impl Rng) -> AccessoryGenes {
+        use crate::gene_spec as spec;
         let mut u = || rng.random::<f32>();
         let (back, tail, feet) = (u(), u(), u());
         let mut g = AccessoryGenes {
@@ -147,25 +148,25 @@ impl AccessoryGenes {
                 &[0.35, 0.15, 0.15, 0.15, 0.2],
                 &[BackStyle::None, BackStyle::Plates, BackStyle::Spines, BackStyle::Sail, BackStyle::Shell],
             ),
-            back_size: u(),
-            back_count: u(),
-            back_extent: u(),
+            back_size: spec::BACK_SIZE.pick(kind, u()),
+            back_count: spec::BACK_COUNT.pick(kind, u()),
+            back_extent: spec::BACK_EXTENT.pick(kind, u()),
             tail: pick(tail, &[0.5, 0.2, 0.3], &[TailTip::None, TailTip::Club, TailTip::Tuft]),
-            tail_size: u(),
-            tint: u(),
+            tail_size: spec::TAIL_SIZE.pick(kind, u()),
+            tint: spec::TINT.pick(kind, u()),
             feet: pick(
                 feet,
                 &[0.3, 0.25, 0.25, 0.2],
                 &[FootStyle::Pad, FootStyle::Toes, FootStyle::Claws, FootStyle::Hooves],
             ),
-            toe_length: u(),
+            toe_length: spec::TOE_LENGTH.pick(kind, u()),
             mane: ManeStyle::None,
             mane_size: 0.5,
         };
         // Drawn after every earlier gene, so adding them moved none of those.
         let (mane, mane_size, paws) = (u(), u(), u());
         g.mane = pick(mane, &[0.6, 0.18, 0.22], &[ManeStyle::None, ManeStyle::Crest, ManeStyle::Flowing]);
-        g.mane_size = mane_size;
+        g.mane_size = spec::MANE_SIZE.pick(kind, mane_size);
         // Half the plain pads become paws.
         if g.feet == FootStyle::Pad && paws < 0.5 {
             g.feet = FootStyle::Paws;

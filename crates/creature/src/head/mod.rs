@@ -12,7 +12,7 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::creature::PartKind;
-use crate::genome::Kind;
+use crate::kind::Kind;
 use crate::parts::{Outline, PartMesh, rigid};
 use crate::rig::Skeleton;
 use crate::rig::skin::INFLUENCES;
@@ -95,31 +95,34 @@ impl Default for HeadGenes {
 impl HeadGenes {
     /// Draws head genes for `kind` from `rng`.
     pub fn sample(kind: Kind, rng: &mut impl Rng) -> HeadGenes {
+        use crate::gene_spec as spec;
+        // Every kind draws every gene, in this order; a kind that has no ears or horns sets
+        // its draw aside ([`spec::GeneSpec::pick`]).
         let mut u = || rng.random::<f32>();
-        let snout = u();
-        let taper = u();
-        let jaw = u();
-        let dome = u();
-        let eye_size = u();
-        let eye_front = u();
-        let (ears, ear_size) = (u(), u());
-        let (horns, horn_length, horn_curve, horn_twist) = (u(), u(), u(), u());
-        let antennae = u();
-        let crest = u();
+        let snout = spec::HEAD_SNOUT.pick(kind, u());
+        let taper = spec::HEAD_TAPER.pick(kind, u());
+        let jaw = spec::HEAD_JAW.pick(kind, u());
+        let dome = spec::HEAD_DOME.pick(kind, u());
+        let eye_size = spec::HEAD_EYE_SIZE.pick(kind, u());
+        let eye_front = spec::HEAD_EYE_FRONT.pick(kind, u());
+        let (ears, ear_size) = (spec::HEAD_EARS.pick(kind, u()), spec::HEAD_EAR_SIZE.pick(kind, u()));
+        let (horns, horn_length, horn_curve, horn_twist) = (
+            spec::HEAD_HORNS.pick(kind, u()),
+            spec::HEAD_HORN_LENGTH.pick(kind, u()),
+            spec::HEAD_HORN_CURVE.pick(kind, u()),
+            spec::HEAD_HORN_TWIST.pick(kind, u()),
+        );
+        let antennae = spec::HEAD_ANTENNAE.pick(kind, u());
+        let crest = spec::HEAD_CREST.pick(kind, u());
         let eye_hue = u();
-        let eye = [
-            [0.85, 0.75, 0.3],
-            [0.75, 0.35, 0.08],
-            [0.35, 0.6, 0.2],
-            [0.85, 0.85, 0.8],
-            [0.3, 0.5, 0.8],
-            [0.8, 0.15, 0.1],
-        ][((eye_hue * 6.0) as usize).min(5)];
-        let pupil_dark = 0.01 + 0.04 * u();
+        let eye =
+            spec::EYE_COLOURS[((eye_hue * spec::EYE_COLOURS.len() as f32) as usize).min(spec::EYE_COLOURS.len() - 1)];
+        let (lo, hi) = spec::PUPIL_DARK;
+        let pupil_dark = lo + (hi - lo) * u();
         let keratin_pick = u();
-        let keratin = [[0.85, 0.6, 0.12], [0.55, 0.45, 0.3], [0.2, 0.18, 0.16], [0.8, 0.75, 0.6], [0.75, 0.3, 0.08]]
-            [((keratin_pick * 5.0) as usize).min(4)];
-        let mut g = HeadGenes {
+        let keratin = spec::KERATIN_COLOURS
+            [((keratin_pick * spec::KERATIN_COLOURS.len() as f32) as usize).min(spec::KERATIN_COLOURS.len() - 1)];
+        HeadGenes {
             snout,
             taper,
             jaw,
@@ -137,12 +140,7 @@ impl HeadGenes {
             eye,
             pupil: [pupil_dark; 3],
             keratin,
-        };
-        if kind != Kind::Walking {
-            g.ears = 0.0;
-            g.horns = 0.0;
         }
-        g
     }
 }
 

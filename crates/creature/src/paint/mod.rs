@@ -10,6 +10,7 @@ use glam::Vec3;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::kind::Kind;
 use crate::rig::skin::INFLUENCES;
 
 /// Pattern genes, each in `[0, 1]`. Genomes written before patterns had genes read as
@@ -37,14 +38,15 @@ impl Default for PaintGenes {
 }
 
 impl PaintGenes {
-    /// Draws pattern genes from `rng`.
-    pub fn sample(rng: &mut impl Rng) -> PaintGenes {
+    /// Draws pattern genes for `kind` from `rng` (the ranges of [`crate::gene_spec`]).
+    pub fn sample(kind: Kind, rng: &mut impl Rng) -> PaintGenes {
+        use crate::gene_spec as spec;
         PaintGenes {
-            countershade: rng.random(),
-            spots: rng.random(),
-            bands: rng.random(),
-            mottle: rng.random(),
-            offset: rng.random(),
+            countershade: spec::PAINT_COUNTERSHADE.draw(kind, rng),
+            spots: spec::PAINT_SPOTS.draw(kind, rng),
+            bands: spec::PAINT_BANDS.draw(kind, rng),
+            mottle: spec::PAINT_MOTTLE.draw(kind, rng),
+            offset: spec::PAINT_OFFSET.draw(kind, rng),
         }
     }
 }

@@ -4,6 +4,7 @@
 
 use creature::accessories::{AccessoryGenes, BackStyle, FootStyle, ManeStyle, TailTip};
 use creature::fish::{FishGenes, Profile};
+use creature::gene_spec::{self as spec, GeneSpec};
 use creature::genome::GaitGenes;
 use creature::limb_genes::{
     DorsalStyle, Fin, FlyGenes, Knee, LegGenes, PectoralStyle, SwimGenes, TailStyle, WalkGenes, WingStyle,
@@ -24,6 +25,16 @@ pub fn gene3(lo: f32, hi: f32) -> impl Strategy<Value = [f32; 3]> {
     [gene(lo, hi), gene(lo, hi), gene(lo, hi)]
 }
 
+/// [`gene`] over the range `spec` accepts.
+pub fn accepted(spec: &GeneSpec) -> impl Strategy<Value = f32> {
+    gene(spec.accept.0, spec.accept.1)
+}
+
+/// [`gene3`] over the range `spec` accepts.
+pub fn accepted3(spec: &GeneSpec) -> impl Strategy<Value = [f32; 3]> {
+    gene3(spec.accept.0, spec.accept.1)
+}
+
 /// Blend weights: a uniform point of the simplex (two cuts of `[0, 1]`), corners included.
 fn weights() -> impl Strategy<Value = [f32; 3]> {
     (gene(0.0, 1.0), gene(0.0, 1.0)).prop_map(|(x, y)| {
@@ -39,12 +50,12 @@ fn bodies() -> impl Strategy<Value = [BaseBody; 3]> {
 fn legs() -> impl Strategy<Value = LegGenes> {
     (
         select(vec![Knee::Forward, Knee::Backward, Knee::Sideways]),
-        gene(0.6, 0.95),
-        gene(0.3, 0.7),
-        gene(0.5, 1.6),
-        gene(0.5, 1.6),
-        gene(0.0, 0.5),
-        gene(0.0, 0.3),
+        accepted(&spec::LEG_REACH),
+        accepted(&spec::LEG_UPPER),
+        accepted(&spec::LEG_THICKNESS),
+        accepted(&spec::LEG_FOOT),
+        accepted(&spec::LEG_SPLAY),
+        accepted(&spec::LEG_DIGITIGRADE),
     )
         .prop_map(|(knee, reach, upper, thickness, foot, splay, digitigrade)| LegGenes {
             knee,
@@ -57,24 +68,28 @@ fn legs() -> impl Strategy<Value = LegGenes> {
         })
 }
 
-fn fin<S: Clone + std::fmt::Debug + 'static>(styles: Vec<S>) -> impl Strategy<Value = Fin<S>> {
-    (select(styles), gene(0.0, 1.0), gene3(0.5, 2.0)).prop_map(|(style, bone, scale)| Fin { style, bone, scale })
+fn fin<S: Clone + std::fmt::Debug + 'static>(styles: Vec<S>, bone: &GeneSpec) -> impl Strategy<Value = Fin<S>> {
+    (select(styles), accepted(bone), accepted3(&spec::FIN_SCALE)).prop_map(|(style, bone, scale)| Fin {
+        style,
+        bone,
+        scale,
+    })
 }
 
 /// A limb plan of `kind`, every gene over its accepted range.
 pub fn limbs(kind: Kind) -> BoxedStrategy<Limbs> {
     match kind {
-        Kind::Walking => (legs(), gene(0.0, 1.0), gene(0.3, 1.0))
+        Kind::Walking => (legs(), accepted(&spec::ARMS), accepted(&spec::ARM_LENGTH))
             .prop_map(|(legs, arms, arm_length)| Limbs::Walking(WalkGenes { legs, arms, arm_length }))
             .boxed(),
         Kind::Flying => (
             select(vec![WingStyle::Butterfly, WingStyle::Fly, WingStyle::Bird]),
-            gene3(0.5, 2.0),
-            gene(0.0, 1.0),
-            1..=8u8,
+            accepted3(&spec::WING_SCALE),
+            accepted(&spec::WING_BONE),
+            spec::LEG_PAIRS.accept.0..=spec::LEG_PAIRS.accept.1,
             any::<bool>(),
-            gene(0.0, 1.0),
-            gene(0.0, 1.0),
+            accepted(&spec::PACKED_BONE),
+            accepted(&spec::LEG_SCALE),
             legs(),
         )
             .prop_map(|(wing, wing_scale, wing_bone, leg_pairs, packed, packed_bone, leg_scale, legs)| {
@@ -82,9 +97,18 @@ pub fn limbs(kind: Kind) -> BoxedStrategy<Limbs> {
             })
             .boxed(),
         Kind::Swimming => (
-            proptest::collection::vec(fin(vec![DorsalStyle::Shark, DorsalStyle::Sail]), 0..=3),
-            proptest::collection::vec(fin(vec![PectoralStyle::Blade, PectoralStyle::Paddle]), 0..=3),
-            fin(vec![TailStyle::Forked, TailStyle::Fan, TailStyle::Lunate, TailStyle::Truncate, TailStyle::Pointed]),
+            proptest::collection::vec(
+                fin(vec![DorsalStyle::Shark, DorsalStyle::Sail], &spec::FIN_BONE),
+                spec::DORSAL_FINS.accept.0..=spec::DORSAL_FINS.accept.1,
+            ),
+            proptest::collection::vec(
+                fin(vec![PectoralStyle::Blade, PectoralStyle::Paddle], &spec::FIN_BONE),
+                spec::PECTORAL_FINS.accept.0..=spec::PECTORAL_FINS.accept.1,
+            ),
+            fin(
+                vec![TailStyle::Forked, TailStyle::Fan, TailStyle::Lunate, TailStyle::Truncate, TailStyle::Pointed],
+                &spec::TAIL_FIN_BONE,
+            ),
         )
             .prop_map(|(dorsal, pectoral, tail)| Limbs::Swimming(SwimGenes { dorsal, pectoral, tail }))
             .boxed(),
@@ -179,16 +203,23 @@ pub fn genome_of(kind: Kind) -> BoxedStrategy<Genome> {
         any::<Option<u64>>(),
         bodies(),
         weights(),
-        proptest::array::uniform11(gene(0.3, 2.0)),
-        proptest::array::uniform11(gene(0.3, 2.0)),
-        proptest::array::uniform10(gene(0.3, 2.0)),
+        proptest::array::uniform11(accepted(&spec::FFD_X)),
+        proptest::array::uniform11(accepted(&spec::FFD_Y)),
+        proptest::array::uniform10(accepted(&spec::FFD_Z)),
     );
     // Boxed in parts: one unboxed tuple of every gene's strategy overflows the test thread's
     // stack.
     let body = body.boxed();
     let rest = (
-        (gene(0.0, 1.0), gene(-1.0, 1.0), gene(-1.0, 1.0), gene(0.6, 1.6), gene(0.5, 2.0), gene(0.5, 2.0)),
-        (gene3(0.0, 1.0), gene3(0.0, 1.0), gene3(0.0, 1.0), 0..=8u8),
+        (
+            accepted(&spec::RIDE_HEIGHT),
+            accepted(&spec::NECK_BEND),
+            accepted(&spec::TAIL_BEND),
+            accepted(&spec::HEAD_SIZE),
+            accepted(&spec::SCALE),
+            accepted(&spec::SPEED_FACTOR),
+        ),
+        (gene3(0.0, 1.0), gene3(0.0, 1.0), gene3(0.0, 1.0), spec::STRIPES.accept.0..=spec::STRIPES.accept.1),
         limbs(kind),
         (gene(0.0, 1.0), gene(0.0, 1.0), gene(0.0, 1.0)),
         head(),
