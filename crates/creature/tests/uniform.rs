@@ -1,7 +1,7 @@
 //! The motion audit over walkers whose genes are drawn uniformly from the ranges
 //! `Genome::validate` accepts (not only the narrower ranges `Genome::sample` draws from).
 
-use creature::{Flat, Genome, Kind, Limbs, quality};
+use creature::{Flat, Genome, Kind, Limbs, gene_spec, quality};
 /// xorshift64: a test's own deterministic stream.
 struct Rng(u64);
 impl Rng {
@@ -11,36 +11,40 @@ impl Rng {
         self.0 ^= self.0 << 17;
         lo + (hi - lo) * ((self.0 >> 40) as f32 / (1u64 << 24) as f32)
     }
+    /// A draw over the range `Genome::validate` accepts for `spec`'s gene.
+    fn gene(&mut self, spec: &gene_spec::GeneSpec) -> f32 {
+        self.f(spec.accept.0, spec.accept.1)
+    }
 }
 /// A sampled walker with every continuous gene of its body, legs and gait redrawn uniformly
 /// over its accepted range.
 fn uniform(seed: u64) -> Genome {
     let mut g = Genome::sample(Kind::Walking, seed);
     let mut r = Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
-    g.scale = r.f(0.5, 2.0);
-    g.speed_factor = r.f(0.5, 2.0);
-    g.ride_height = r.f(0.0, 1.0);
+    g.scale = r.gene(&gene_spec::SCALE);
+    g.speed_factor = r.gene(&gene_spec::SPEED_FACTOR);
+    g.ride_height = r.gene(&gene_spec::RIDE_HEIGHT);
     for x in g.ffd_x.iter_mut().chain(g.ffd_y.iter_mut()).chain(g.ffd_z.iter_mut()) {
-        *x = r.f(0.3, 2.0);
+        *x = r.gene(&gene_spec::FFD_X);
     }
-    g.neck_bend = r.f(-1.0, 1.0);
-    g.tail_bend = r.f(-1.0, 1.0);
-    g.head_size = r.f(0.6, 1.6);
+    g.neck_bend = r.gene(&gene_spec::NECK_BEND);
+    g.tail_bend = r.gene(&gene_spec::TAIL_BEND);
+    g.head_size = r.gene(&gene_spec::HEAD_SIZE);
     if let Limbs::Walking(w) = &mut g.limbs {
-        w.legs.reach = r.f(0.6, 0.95);
-        w.legs.upper = r.f(0.3, 0.7);
-        w.legs.thickness = r.f(0.5, 1.6);
-        w.legs.foot = r.f(0.5, 1.6);
-        w.legs.splay = r.f(0.0, 0.5);
-        w.arms = r.f(0.0, 1.0);
-        w.arm_length = r.f(0.3, 1.0);
+        w.legs.reach = r.gene(&gene_spec::LEG_REACH);
+        w.legs.upper = r.gene(&gene_spec::LEG_UPPER);
+        w.legs.thickness = r.gene(&gene_spec::LEG_THICKNESS);
+        w.legs.foot = r.gene(&gene_spec::LEG_FOOT);
+        w.legs.splay = r.gene(&gene_spec::LEG_SPLAY);
+        w.arms = r.gene(&gene_spec::ARMS);
+        w.arm_length = r.gene(&gene_spec::ARM_LENGTH);
     }
-    g.gait.hop = r.f(0.0, 1.0);
-    g.gait.bound = r.f(0.0, 1.0);
-    g.gait.lead = r.f(0.0, 1.0);
+    g.gait.hop = r.gene(&gene_spec::GAIT_HOP);
+    g.gait.bound = r.gene(&gene_spec::GAIT_BOUND);
+    g.gait.lead = r.gene(&gene_spec::GAIT_LEAD);
     // Drawn last, so that the genes above are those of the walkers before it was.
     if let Limbs::Walking(w) = &mut g.limbs {
-        w.legs.digitigrade = r.f(0.0, 0.3);
+        w.legs.digitigrade = r.gene(&gene_spec::LEG_DIGITIGRADE);
     }
     g
 }
