@@ -3,21 +3,23 @@
 
 use glam::{Affine3A, Quat, Vec3};
 
-use crate::accessories;
-use crate::anim::gait::{GaitChoice, GaitSet, LegLayout};
 use crate::assemble::{self, Assembly, BodyInfo};
 use crate::attach::Station;
 use crate::attach::walking::Fixes;
 use crate::body::base;
 use crate::body::ffd::{self, CREATURE_DEGREE, Lattice};
-use crate::clash::Soup;
-use crate::creature::{Creature, LimbKind, Mesh, Motion, Part, PartKind};
+use crate::creature::{Creature, LimbKind, Mesh, Motion, PartKind};
 use crate::genome::{Genome, GenomeError, Kind};
-use crate::head;
 use crate::limb_genes::Limbs;
 use crate::parts::PartMesh;
 use crate::rig::autorig::{self, SPINE_INSET};
 use crate::rig::skin::{self, INFLUENCES};
+
+mod accessories;
+mod bend;
+mod head;
+mod motion;
+mod paint;
 
 /// Forward speed of a creature of scale 1 and speed factor 1, metres per second.
 /// A creature's speed is `BASE_SPEED × scale × speed_factor`, for walkers at most their
@@ -131,7 +133,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     let body_width = hip_widths.iter().copied().fold(0.0, f32::max);
     let beak = matches!(&g.limbs, Limbs::Flying(f) if !f.wing.buzzing());
     let insect = matches!(&g.limbs, Limbs::Flying(f) if f.wing.buzzing());
-    let head_size = head::HeadSize::new(&g.head, g.head_size, beak, insect, length, neck_width, body_width);
+    let head_size = crate::head::HeadSize::new(&g.head, g.head_size, beak, insect, length, neck_width, body_width);
 
     // 4.1.4: bend neck and tail through the rig, then bake the bent pose as the rest pose. A
     // standing walker's neck bends up as far as it must to carry the head's centre no lower
@@ -145,8 +147,10 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         let bent = skeleton.rest_model();
         let tip = *rig.neck.last().expect("centre-rooted rigs have a neck");
         let m = bent[tip] * straight[tip].inverse();
-        let frame =
-            head::HeadFrame::facing(m.transform_point3(rig.points[0]), m.transform_vector3((front - back).normalize()));
+        let frame = crate::head::HeadFrame::facing(
+            m.transform_point3(rig.points[0]),
+            m.transform_vector3((front - back).normalize()),
+        );
         let shoulder = straight_sockets
             .iter()
             .filter(|s| s.side != crate::Side::Top && s.spine_index <= c)
@@ -178,7 +182,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     let bent = skeleton.rest_model();
     let skin_mats: Vec<Affine3A> = bent.iter().zip(&straight).map(|(b, s)| *b * s.inverse()).collect();
     for (v, (j, w)) in p.iter_mut().zip(joints.iter().zip(&weights)) {
-        *v = blend_point(&skin_mats, j, w, *v);
+        *v = bend::blend_point(&skin_mats, j, w, *v);
     }
     // Sockets stay on the skin they sit on, and hang from their bone at that offset.
     for (s, on) in sockets.iter_mut().zip(&socket_surface) {
@@ -209,11 +213,11 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
 
     // The head: a procedural head at the neck tip, or a fish head on the body's front.
     let pal = g.palette;
-    let colours = head::HeadColours {
-        skin: lerp3(pal.back, pal.accent, 0.12),
+    let colours = crate::head::HeadColours {
+        skin: paint::lerp3(pal.back, pal.accent, 0.12),
         jaw: pal.belly,
-        dark: lerp3(pal.back, [0.02; 3], 0.8),
-        accent: lerp3(pal.accent, pal.back, 0.3),
+        dark: paint::lerp3(pal.back, [0.02; 3], 0.8),
+        accent: paint::lerp3(pal.accent, pal.back, 0.3),
     };
     // A walker's head goes on before its legs (its weight moves the centre of mass they are
     // placed under); a flyer's after its wings and legs, so that it can move clear of them.
@@ -230,12 +234,12 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         // A head sunk in a bulging chest moves forward out of it.
         let (body_p, body_t) = (&asm.positions[..], &asm.triangles[..]);
         let body_rays = crate::geometry::RayMesh::new(body_p, body_t);
-        let inside = |frame: &head::HeadFrame| {
+        let inside = |frame: &crate::head::HeadFrame| {
             let cc = head_size.cranium_centre();
             crate::geometry::contains(frame.at(cc), body_p, body_t)
-                || head::eye_places(&g.head, kind, beak, &head_size, frame)
+                || crate::head::eye_places(&g.head, kind, beak, &head_size, frame)
                     .iter()
-                    .any(|(c, r, d)| !head::seen_by(*c + *d * (1.1 * r), d.x.signum(), &body_rays, 4.0 * length))
+                    .any(|(c, r, d)| !crate::head::seen_by(*c + *d * (1.1 * r), d.x.signum(), &body_rays, 4.0 * length))
         };
         for _ in 0..60 {
             if !inside(&frame) {
@@ -253,7 +257,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         let mut steps = 0;
         let built = loop {
             let mark = asm.mark();
-            let built = head::grow(
+            let built = crate::head::grow(
                 &g.head,
                 kind,
                 beak,
@@ -265,7 +269,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
                 &colours,
                 &mut head_parts,
             );
-            if steps < 30 && head_clashes(asm, &head_parts, frame.origin, head_size.width, length) {
+            if steps < 30 && head::head_clashes(asm, &head_parts, frame.origin, head_size.width, length) {
                 asm.truncate(&mark);
                 head_parts.clear();
                 frame.origin += frame.forward * (0.01 * length);
@@ -297,28 +301,28 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     // Accessories on the back and the tail: a walker's after its head and before its legs
     // (they add to the centre of mass the legs are placed under), a flyer's after its head.
     let tint = g.accessories.tint;
-    let main = lerp3(lerp3(pal.back, pal.accent, tint), [0.0; 3], 0.1);
-    let acc_colours = accessories::AccessoryColours {
+    let main = paint::lerp3(paint::lerp3(pal.back, pal.accent, tint), [0.0; 3], 0.1);
+    let acc_colours = crate::accessories::AccessoryColours {
         main,
-        dark: lerp3(main, [0.02; 3], 0.55),
+        dark: paint::lerp3(main, [0.02; 3], 0.55),
         keratin: g.head.keratin,
         leg: pal.back.map(|x| x * 0.6),
     };
     let grow_accessories = |asm: &mut Assembly, head: Option<&crate::HeadInfo>| {
         let nv = asm.parts[0].vertices.end;
         let mut out = Vec::new();
-        let surface = accessories::BodySurface {
+        let surface = crate::accessories::BodySurface {
             positions: &asm.positions[..nv],
             joints: &asm.joints[..nv],
             weights: &asm.weights[..nv],
             length,
             head: head.map(|h| (h.centre, MANE_HEAD_ROOM * h.width.max(0.5 * h.length))),
         };
-        accessories::grow(&g.accessories, kind, &surface, &acc_colours, &mut out);
+        crate::accessories::grow(&g.accessories, kind, &surface, &acc_colours, &mut out);
         for (name, kind, mesh) in out {
             let k = asm.add_part(name, kind, mesh, None);
             if kind == PartKind::Mane {
-                let gone = locks_in_head(asm, k, length);
+                let gone = accessories::locks_in_head(asm, k, length);
                 if gone.iter().any(|g| *g) {
                     asm.remove_vertices(k, &gone);
                 }
@@ -370,7 +374,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             let mut mark = asm.mark();
             let mut plan = assemble::walking(&mut asm, &info, w, g.speed_factor, fixes);
             for round in 0..3 {
-                let mut struck = struck_accessories(&asm, length);
+                let mut struck = accessories::struck_accessories(&asm, length);
                 if struck.is_empty() {
                     break;
                 }
@@ -406,20 +410,20 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     }
     // Pieces of accessories that a wing's sweep or a hanging leg's swing would strike come off.
     if kind == Kind::Flying {
-        for (k, gone) in struck_accessories(&asm, length).iter().rev() {
+        for (k, gone) in accessories::struck_accessories(&asm, length).iter().rev() {
             asm.remove_vertices(*k, gone);
         }
     }
     // Toes, claws or hooves on the standing legs' feet.
-    if kind == Kind::Walking && g.accessories.feet != accessories::FootStyle::Pad {
+    if kind == Kind::Walking && g.accessories.feet != crate::accessories::FootStyle::Pad {
         let ground = -ride + 1e-4 * length;
-        let sites: Vec<(usize, String, accessories::FootSite)> = asm
+        let sites: Vec<(usize, String, crate::accessories::FootSite)> = asm
             .limbs
             .iter()
             .enumerate()
             .filter(|(_, l)| l.kind == LimbKind::Leg)
             .map(|(i, l)| {
-                let site = accessories::FootSite {
+                let site = crate::accessories::FootSite {
                     joint: l.joints[2],
                     tip: crate::parts::leg::sole_top(l.tip, l.hock),
                     ground,
@@ -430,7 +434,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             })
             .collect();
         for (limb, name, site) in sites {
-            if let Some((prefix, mesh)) = accessories::foot(&g.accessories, &site, &acc_colours) {
+            if let Some((prefix, mesh)) = crate::accessories::foot(&g.accessories, &site, &acc_colours) {
                 asm.add_part(format!("{prefix}{name}"), PartKind::Foot { limb }, mesh, None);
             }
         }
@@ -470,7 +474,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         }
         let (bp, bt) = (asm.positions.clone(), asm.triangles.clone());
         let body = &asm.parts[0];
-        let fish = head::FishBody {
+        let fish = crate::head::FishBody {
             positions: &bp[body.vertices.clone()],
             triangles: &bt[body.triangles.clone()],
             nose: bp[head_vertex],
@@ -478,7 +482,7 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
             occluders: (&bp, &bt),
         };
         let mut fish_parts = Vec::new();
-        let built = head::grow_fish(
+        let built = crate::head::grow_fish(
             &g.head,
             &fish,
             rig.spine[0],
@@ -512,8 +516,8 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     }
 
     // 4× the body's triangles, so that patterns show.
-    let straight_body = refine_body(&mut asm, &straight_body);
-    let face_colors = colour_faces(g, &straight_body, &asm.positions, &asm.triangles, &asm.parts, &asm.paint);
+    let straight_body = paint::refine_body(&mut asm, &straight_body);
+    let face_colors = paint::colour_faces(g, &straight_body, &asm.positions, &asm.triangles, &asm.parts, &asm.paint);
 
     // Scale and place on the ground: model = scale × (body + ride height).
     let s = g.scale;
@@ -558,9 +562,9 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
 
     // A walker cruises in its slowest gait and within what its legs can do.
     let mut speed = BASE_SPEED * s * g.speed_factor;
-    let reach = foot_reach(&limbs, &parts, &asm.positions, &place);
-    let inward = inward_room(&limbs, &parts, &asm.positions, &place, &reach);
-    let gaits = gait_set(g, &limbs, &skeleton, &reach, &inward);
+    let reach = motion::foot_reach(&limbs, &parts, &asm.positions, &place);
+    let inward = motion::inward_room(&limbs, &parts, &asm.positions, &place, &reach);
+    let gaits = motion::gait_set(g, &limbs, &skeleton, &reach, &inward);
     let (run_speed, top_speed) = if gaits.is_empty() {
         (speed, speed)
     } else {
@@ -619,9 +623,9 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
         eyes: eyes.into_iter().map(|(c, r, d)| crate::Eye { centre: place(c), radius: r * s, direction: d }).collect(),
     };
     match kind {
-        Kind::Swimming => c.motion.swim = Some(swim_rig(&c)),
+        Kind::Swimming => c.motion.swim = Some(motion::swim_rig(&c)),
         Kind::Flying => {
-            let rig = fly_rig(&c);
+            let rig = motion::fly_rig(&c);
             // A flapping flyer cruises at the speed its wing loading gives.
             c.speed = rig.cruise_speed;
             c.motion.run_speed = rig.cruise_speed;
@@ -632,508 +636,4 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     }
     c.motion.rig = crate::anim::rig::MotionRig::of(&c);
     c
-}
-
-/// A swimmer's body wave: its mode from the body's fineness (length over depth) and tail,
-/// each spine joint's distance from the head, cruise at [`Creature::speed`].
-fn swim_rig(c: &Creature) -> crate::anim::swim::SwimRig {
-    let rest = c.skeleton.rest_model();
-    let head_z = c.mesh.positions[c.head_vertex].z;
-    let mut stations: Vec<f32> = c.spine.iter().map(|&j| head_z - rest[j].translation.z).collect();
-    // The last bone ends at the tail's end of the spine: as far behind the last joint as the
-    // bones are long.
-    let n = stations.len();
-    let last = if n >= 2 { 2.0 * stations[n - 1] - stations[n - 2] } else { c.body_length };
-    stations.push(last.min(c.body_length));
-    let depth = c.part("body").map_or(c.body_length, |b| {
-        let v = &c.mesh.positions[b.vertices.clone()];
-        let (lo, hi) = v.iter().fold((f32::MAX, f32::MIN), |(l, h), p| (l.min(p.y), h.max(p.y)));
-        hi - lo
-    });
-    let forked = matches!(&c.genome.limbs, Limbs::Swimming(s) if s.tail.style.forked());
-    let mode = crate::anim::swim::SwimRig::mode_for(c.body_length, depth, forked);
-    crate::anim::swim::SwimRig::new(mode, c.body_length, c.speed, &stations)
-}
-
-/// A flyer's wings and wingbeat: span between the wing tips, wing area from the wings' top
-/// view, the tip's reach from the shoulder, mass from the wing area
-/// ([`crate::anim::fly::isometric_mass`]). Buzzers keep the speed they were built with.
-fn fly_rig(c: &Creature) -> crate::anim::fly::FlyRig {
-    let wings: Vec<&crate::Limb> = c.limbs.iter().filter(|l| l.kind == LimbKind::Wing).collect();
-    let (lo, hi) = wings.iter().fold((0.0f32, 0.0f32), |(l, h), w| (l.min(w.tip.x), h.max(w.tip.x)));
-    let span = hi - lo;
-    let mut area = 0.0;
-    for w in &wings {
-        for t in &c.mesh.triangles[c.parts[w.part].triangles.clone()] {
-            let [a, b, p] = t.map(|i| c.mesh.positions[i as usize]);
-            // Both faces of a thin wing: half of the top view's area.
-            area += 0.25 * (b - a).cross(p - a).y.abs();
-        }
-    }
-    let reach = wings.iter().map(|w| (w.tip.x - w.root.x).abs()).fold(0.0, f32::max);
-    let mass = crate::anim::fly::isometric_mass(area);
-    let mut rig = if c.motion.buzzing {
-        crate::anim::fly::FlyRig::buzzing(mass, span, area, reach, c.speed, c.body_length)
-    } else {
-        crate::anim::fly::FlyRig::flapping(mass, span, area, reach, c.body_length)
-    };
-    // Folded where the left wing keeps clear of the body and of the right wing (its mirror),
-    // and beating within the room it has.
-    if let Some(w) = wings.iter().find(|w| w.side == Some(crate::Side::Left)) {
-        let test = WingTest::new(c, w);
-        rig.fold = test.fold();
-        rig.fit(test.room(rig.stroke(0.0).1));
-    }
-    rig
-}
-
-/// The box of triangles `t` (empty: inverted).
-fn bounds(t: &[[Vec3; 3]]) -> (Vec3, Vec3) {
-    t.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
-}
-
-/// Whether triangles `t`'s box meets the box `b`.
-fn overlap(t: &[[Vec3; 3]], b: (Vec3, Vec3)) -> bool {
-    let (lo, hi) = bounds(t);
-    lo.cmple(b.1).all() && b.0.cmple(hi).all()
-}
-
-/// Folds tried after ([`crate::anim::fly::FOLD_SWEEP`], [`crate::anim::fly::FOLD_FLAP`]):
-/// swept back less, or raised more over the back, in this order.
-const FOLDS: [(f32, f32); 7] =
-    [(-1.35, 0.35), (-1.0, 0.1), (-1.0, 0.35), (-0.6, 0.2), (-0.3, 0.2), (-0.3, 0.0), (0.0, 0.0)];
-
-/// A ball: centre and radius.
-type Ball = (Vec3, f32);
-
-/// A flyer's left wing turned about its root joint, tested against the body and against its
-/// own mirror (the right wing) with the clash test's root zone and the build's tolerance.
-struct WingTest {
-    /// The root joint's rest rotation and position.
-    r: glam::Quat,
-    t: Vec3,
-    wing: Vec<[Vec3; 3]>,
-    body: Soup,
-    /// Its side's hanging legs (they hang at rest in flight), each with its zone (the wing
-    /// and a thigh may meet within both parts' zones).
-    legs: Vec<(Soup, Ball)>,
-    /// The head and what it carries (eyes, ears, horns, antennae, jaw, beak), and their box.
-    head: Soup,
-    head_box: (Vec3, Vec3),
-    /// The root and its zone's radius.
-    zone: Ball,
-    eps: f32,
-    tolerance: f32,
-}
-
-impl WingTest {
-    fn new(c: &Creature, w: &crate::Limb) -> WingTest {
-        let (_, r, t) = c.skeleton.rest_model()[w.joints[0]].to_scale_rotation_translation();
-        let part = &c.parts[w.part];
-        let corners = |tris: std::ops::Range<usize>| -> Vec<[Vec3; 3]> {
-            c.mesh.triangles[tris].iter().map(|t| t.map(|i| c.mesh.positions[i as usize])).collect()
-        };
-        let verts = &c.mesh.positions[part.vertices.clone()];
-        let zone = crate::clash::ATTACH_REACH * crate::clash::root_section(verts, w.root, w.tip - w.root);
-        let head: Vec<[Vec3; 3]> =
-            c.parts.iter().filter(|p| p.kind.on_head()).flat_map(|p| corners(p.triangles.clone())).collect();
-        WingTest {
-            r,
-            t,
-            wing: corners(part.triangles.clone()),
-            body: Soup::new(
-                c.parts
-                    .iter()
-                    .find(|p| p.kind == PartKind::Body)
-                    .map(|p| corners(p.triangles.clone()))
-                    .unwrap_or_default(),
-            ),
-            legs: c
-                .limbs
-                .iter()
-                .filter(|l| l.kind == LimbKind::HangingLeg && l.side == w.side)
-                .map(|l| {
-                    let reach = l.lengths.first().copied().unwrap_or(0.0) + l.radius;
-                    (Soup::new(corners(c.parts[l.part].triangles.clone())), (l.root, reach))
-                })
-                .collect(),
-            head_box: bounds(&head),
-            head: Soup::new(head),
-            zone: (w.root, zone),
-            eps: crate::clash::EPS * c.body_length,
-            tolerance: 0.5 * crate::quality::PARTS_TOLERANCE * c.body_length,
-        }
-    }
-
-    /// The wing swept by `sweep` and flapped by `flap` (the runtime's turns of a left wing).
-    fn turned(&self, sweep: f32, flap: f32) -> Vec<[Vec3; 3]> {
-        let q = self.r * glam::Quat::from_rotation_y(-sweep) * glam::Quat::from_rotation_z(flap) * self.r.inverse();
-        self.wing.iter().map(|tri| tri.map(|p| self.t + q * (p - self.t))).collect()
-    }
-
-    /// Clear of the body (beyond the root zone) and of its side's hanging legs.
-    fn clears_body(&self, wing: &[[Vec3; 3]]) -> bool {
-        !crate::clash::crosses_beyond(wing, &self.body, &[self.zone], self.eps, self.tolerance)
-            && self.legs.iter().all(|(leg, zone)| {
-                !crate::clash::crosses_beyond(wing, leg, &[self.zone, *zone], self.eps, self.tolerance)
-            })
-    }
-
-    /// Clear of its mirror: the two meet on the midline, where a point is as far from either
-    /// root, so one zone holds for both.
-    fn clears_mirror(&self, wing: &[[Vec3; 3]]) -> bool {
-        // Wholly on its own side, it cannot meet its mirror.
-        if wing.iter().flatten().all(|p| p.x > 0.0) {
-            return true;
-        }
-        let mirror = Soup::new(wing.iter().map(|tri| tri.map(|p| Vec3::new(-p.x, p.y, p.z))).collect());
-        !crate::clash::crosses_beyond(wing, &mirror, &[self.zone], self.eps, self.tolerance)
-    }
-
-    /// Clear of its mirror and of the head.
-    fn clears_above(&self, wing: &[[Vec3; 3]]) -> bool {
-        self.clears_mirror(wing)
-            && (!overlap(wing, self.head_box)
-                || !crate::clash::crosses_beyond(wing, &self.head, &[], self.eps, self.tolerance))
-    }
-
-    /// The first fold of the default and [`FOLDS`] that clears both; else the default.
-    fn fold(&self) -> (f32, f32) {
-        let first = (crate::anim::fly::FOLD_SWEEP, crate::anim::fly::FOLD_FLAP);
-        std::iter::once(first)
-            .chain(FOLDS)
-            .find(|&(sweep, flap)| {
-                let w = self.turned(sweep, flap);
-                self.clears_body(&w) && self.clears_mirror(&w)
-            })
-            .unwrap_or(first)
-    }
-
-    /// How far the wing may turn down from its rest pose about its flap axis before it
-    /// crosses the body or its legs, and up before it crosses its mirror or the head: for a
-    /// stroke as wide as `amp`. Down, the whole stroke where it clears (one test), else the
-    /// deepest of eighths found by halving (a wing goes only deeper into the body); up, in
-    /// eighths of as high as the stroke would go raised over that room, the steps until the
-    /// first that does not clear (a wing rooted by the midline crosses its mirror on the way
-    /// up and may clear it again once past it).
-    fn room(&self, amp: f32) -> (f32, f32) {
-        let step = |k: usize, widest: f32| widest * k as f32 / 4.0;
-        // Down: the whole stroke where it fits, else halving the interval three times.
-        let below = |a: f32| self.clears_body(&self.turned(0.0, -a));
-        let down = if below(amp) {
-            amp
-        } else {
-            let (mut lo, mut hi) = (0.0, amp);
-            for _ in 0..3 {
-                let mid = 0.5 * (lo + hi);
-                if below(mid) { lo = mid } else { hi = mid }
-            }
-            lo
-        };
-        let top = amp.max(2.0 * amp - down);
-        let up = (1..=8).find(|&k| !self.clears_above(&self.turned(0.0, step(k, 0.5 * top)))).map_or(8, |k| k - 1);
-        (down, step(up, 0.5 * top))
-    }
-}
-
-/// How far each leg's foot reaches ahead of its foot joint along the body, behind it and out
-/// to either side (model space, metres): the vertices of the leg's part and its toes, claws or hoof that lie
-/// less than the leg's radius above the foot joint (the pad, the shin's end, the foot's
-/// accessory), `positions` in the assembly's space and `place` taking them to the model's.
-/// Zeros for other limbs.
-fn foot_reach(
-    limbs: &[crate::Limb],
-    parts: &[crate::Part],
-    positions: &[Vec3],
-    place: &impl Fn(Vec3) -> Vec3,
-) -> Vec<(f32, f32, f32)> {
-    limbs
-        .iter()
-        .enumerate()
-        .map(|(i, l)| {
-            if l.kind != LimbKind::Leg {
-                return (0.0, 0.0, 0.0);
-            }
-            // Up to a radius over the pad (a digitigrade leg's pad lies a hock under its
-            // ankle: over it, the shin and a low knee would count as the foot).
-            let top = l.tip.y - l.hock + l.radius;
-            let own = parts.get(l.part).into_iter();
-            let foot = parts.iter().filter(|p| matches!(p.kind, PartKind::Foot { limb } if limb == i));
-            own.chain(foot)
-                .flat_map(|p| positions[p.vertices.clone()].iter().map(|v| place(*v)))
-                .filter(|v| v.y <= top)
-                .fold((0.0f32, 0.0f32, 0.0f32), |(ahead, behind, side), v| {
-                    (ahead.max(v.z - l.tip.z), behind.max(l.tip.z - v.z), side.max((v.x - l.tip.x).abs()))
-                })
-        })
-        .collect()
-}
-
-/// How far each leg's foot may move towards the middle before it meets another part than a
-/// leg or a foot (the belly, a tail club or tuft hanging low; model space, metres): over the
-/// ground its stance may sweep (half a leg's length either way, and its `reach`), the
-/// nearest such vertex inside it lower than half the hip's height, less the foot's width and
-/// a quarter of it again. Infinite where nothing is there; 0 for other limbs.
-fn inward_room(
-    limbs: &[crate::Limb],
-    parts: &[crate::Part],
-    positions: &[Vec3],
-    place: &impl Fn(Vec3) -> Vec3,
-    reach: &[(f32, f32, f32)],
-) -> Vec<f32> {
-    let legs: Vec<usize> = limbs.iter().filter(|l| l.kind == LimbKind::Leg).map(|l| l.part).collect();
-    let others: Vec<Vec3> = parts
-        .iter()
-        .enumerate()
-        .filter(|(k, p)| !legs.contains(k) && !p.kind.is_foot())
-        .flat_map(|(_, p)| positions[p.vertices.clone()].iter().map(|v| place(*v)))
-        .collect();
-    limbs
-        .iter()
-        .zip(reach)
-        .map(|(l, &(ahead, behind, width))| {
-            if l.kind != LimbKind::Leg {
-                return 0.0;
-            }
-            let sign = if l.side == Some(crate::Side::Left) { 1.0 } else { -1.0 };
-            let half = 0.5 * l.length();
-            let (lo, hi) = (l.tip.z - half - behind, l.tip.z + half + ahead);
-            let nearest = others
-                .iter()
-                .filter(|v| v.y <= 0.5 * l.root.y && (lo..=hi).contains(&v.z) && sign * v.x <= sign * l.tip.x)
-                .map(|v| sign * v.x)
-                .fold(f32::NEG_INFINITY, f32::max);
-            (sign * l.tip.x - nearest - 1.25 * width).max(0.0)
-        })
-        .collect()
-}
-
-/// The gaits of a walker's legs (none for other kinds); `reach` is each limb's foot reach
-/// ([`foot_reach`]) and `inward` how far its foot may move in ([`inward_room`]).
-fn gait_set(
-    g: &Genome,
-    limbs: &[crate::Limb],
-    skeleton: &crate::Skeleton,
-    reach: &[(f32, f32, f32)],
-    inward: &[f32],
-) -> GaitSet {
-    let legs: Vec<LegLayout> = if g.kind == Kind::Walking {
-        let model = skeleton.rest_model();
-        limbs
-            .iter()
-            .enumerate()
-            .filter(|(_, l)| l.kind == LimbKind::Leg)
-            .map(|(k, l)| LegLayout {
-                pair: l.pair,
-                left: l.side == Some(crate::Side::Left),
-                step: l.step,
-                length: l.length(),
-                hip_to_foot: l.tip - Vec3::from(model[l.joints[0]].translation),
-                // Stances are planned without lowering the body (it lowers only to absorb
-                // what the ground and blends add).
-                drop: 0.0,
-                foot: glam::Vec2::new(l.tip.x, l.tip.z),
-                hip_height: model[l.joints[0]].translation.y,
-                reach: (reach[k].0, reach[k].1),
-                width: reach[k].2,
-                inward: inward[k],
-            })
-            .collect()
-    } else {
-        Vec::new()
-    };
-    GaitSet::for_legs(&legs, GaitChoice { hop: g.gait.hop, bound: g.gait.bound, lead: g.gait.lead })
-}
-
-/// The pieces of back and tail accessories that the limbs' sweeps
-/// ([`crate::quality::Sweeps`]) would strike, a vertex less than 0.3% of the body length
-/// outside them: plates and spikes one by one, a club with its knobs, a tuft, a sail or a shell
-/// whole. Each entry is a part and its vertices to remove, in ascending part order.
-fn struck_accessories(asm: &Assembly, length: f32) -> Vec<(usize, Vec<bool>)> {
-    let sweeps = crate::quality::Sweeps::new(&asm.limbs, &asm.model, &asm.positions, &asm.parts);
-    let margin = 0.003 * length;
-    let mut out = Vec::new();
-    for (k, part) in asm.parts.iter().enumerate() {
-        if !part.kind.is_accessory() {
-            continue;
-        }
-        let (ids, count) =
-            crate::quality::piece_ids(&asm.triangles[part.triangles.clone()], part.vertices.start, part.vertices.len());
-        let mut struck = vec![false; count];
-        for (i, v) in part.vertices.clone().enumerate() {
-            let (swing, wing) = sweeps.clearance(asm.positions[v], margin);
-            if swing.min(wing) < margin {
-                struck[ids[i]] = true;
-            }
-        }
-        if struck.iter().any(|s| *s) {
-            // Plates, spikes and locks come off one by one; a sail, a shell, a club or a tuft whole.
-            let whole = !matches!(
-                part.kind,
-                PartKind::Back(accessories::BackStyle::Plates | accessories::BackStyle::Spines) | PartKind::Mane
-            );
-            out.push((k, ids.iter().map(|&p| whole || struck[p]).collect()));
-        }
-    }
-    out
-}
-
-/// The vertices of the mane (part `k`) whose locks cross or lie in a part of the head (its
-/// cranium with any crest, jaw, eyes, ears and horns), for [`Assembly::remove_vertices`].
-fn locks_in_head(asm: &Assembly, k: usize, length: f32) -> Vec<bool> {
-    let head: Vec<[Vec3; 3]> = asm
-        .parts
-        .iter()
-        .filter(|p| p.kind.on_head())
-        .flat_map(|p| asm.triangles[p.triangles.clone()].iter().map(|t| t.map(|v| asm.positions[v as usize])))
-        .collect();
-    let part = &asm.parts[k];
-    let n = part.vertices.len();
-    if head.is_empty() {
-        return vec![false; n];
-    }
-    let soup = Soup::new(head);
-    let tris = &asm.triangles[part.triangles.clone()];
-    let (ids, count) = crate::quality::piece_ids(tris, part.vertices.start, n);
-    let mut pieces = vec![Vec::new(); count];
-    for t in tris {
-        pieces[ids[t[0] as usize - part.vertices.start]].push(t.map(|v| asm.positions[v as usize]));
-    }
-    let eps = crate::clash::EPS * length;
-    let struck: Vec<bool> = pieces.iter().map(|p| crate::clash::crosses_beyond(p, &soup, &[], eps, 0.0)).collect();
-    ids.iter().map(|&p| struck[p]).collect()
-}
-
-/// Whether a head's parts cross the body (part 0) farther than `reach` from the neck's tip
-/// `anchor` (the zone [`crate::clash`] allows the head), or any other part already on, by more
-/// than a quarter of [`crate::quality::PARTS_TOLERANCE`].
-fn head_clashes(asm: &Assembly, head: &[(String, PartKind, PartMesh)], anchor: Vec3, reach: f32, length: f32) -> bool {
-    let soup = |p: &[Vec3], t: &[[u32; 3]]| -> Vec<[Vec3; 3]> { t.iter().map(|t| t.map(|i| p[i as usize])).collect() };
-    let (eps, tolerance) = (crate::clash::EPS * length, 0.25 * crate::quality::PARTS_TOLERANCE * length);
-    let bounds = |p: &[Vec3]| p.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h), q| (l.min(*q), h.max(*q)));
-    type Bounded = ((Vec3, Vec3), Vec<[Vec3; 3]>);
-    let heads: Vec<Bounded> =
-        head.iter().map(|(_, _, m)| (bounds(&m.positions), soup(&m.positions, &m.triangles))).collect();
-    let (lo, hi) = heads.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h), (b, _)| (l.min(b.0), h.max(b.1)));
-    asm.parts.iter().enumerate().any(|(k, p)| {
-        let (pl, ph) = bounds(&asm.positions[p.vertices.clone()]);
-        if pl.cmpgt(hi).any() || ph.cmplt(lo).any() {
-            return false;
-        }
-        let other = Soup::of_mesh(&asm.positions, &asm.triangles[p.triangles.clone()]);
-        let ball = [(anchor, reach)];
-        let zone: &[(Vec3, f32)] = if k == 0 { &ball } else { &[] };
-        heads.iter().any(|(b, h)| {
-            !(b.0.cmpgt(ph).any() || b.1.cmplt(pl).any())
-                && crate::clash::crosses_beyond(h, &other, zone, eps, tolerance)
-        })
-    })
-}
-
-/// Replaces the body (part 0) with its midpoint subdivision, moving the other parts' indices
-/// along; returns the subdivided straight body.
-fn refine_body(asm: &mut Assembly, straight: &[Vec3]) -> Vec<Vec3> {
-    let body = asm.parts[0].clone();
-    let (nv, nt) = (body.vertices.end, body.triangles.end);
-    let fine = crate::paint::subdivide(&crate::paint::Fine {
-        positions: asm.positions[..nv].to_vec(),
-        straight: straight.to_vec(),
-        triangles: asm.triangles[..nt].to_vec(),
-        joints: asm.joints[..nv].to_vec(),
-        weights: asm.weights[..nv].to_vec(),
-    });
-    let dv = fine.positions.len() - nv;
-    let dt = fine.triangles.len() - nt;
-    let shift = dv as u32;
-    asm.positions.splice(..nv, fine.positions);
-    asm.joints.splice(..nv, fine.joints);
-    asm.weights.splice(..nv, fine.weights);
-    let rest: Vec<[u32; 3]> = asm.triangles[nt..].iter().map(|t| t.map(|i| i + shift)).collect();
-    asm.triangles = fine.triangles;
-    asm.triangles.extend(rest);
-    asm.paint.splice(..nt, std::iter::repeat_n(None, nt + dt));
-    for (k, part) in asm.parts.iter_mut().enumerate() {
-        if k == 0 {
-            part.vertices = 0..nv + dv;
-            part.triangles = 0..nt + dt;
-        } else {
-            part.vertices = part.vertices.start + dv..part.vertices.end + dv;
-            part.triangles = part.triangles.start + dt..part.triangles.end + dt;
-        }
-    }
-    fine.straight
-}
-
-fn blend_point(mats: &[Affine3A], j: &[u16; INFLUENCES], w: &[f32; INFLUENCES], v: Vec3) -> Vec3 {
-    let mut out = Vec3::ZERO;
-    for k in 0..INFLUENCES {
-        if w[k] > 0.0 {
-            out += w[k] * mats[j[k] as usize].transform_point3(v);
-        }
-    }
-    out
-}
-
-fn lerp3(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {
-    std::array::from_fn(|i| a[i] + (b[i] - a[i]) * t)
-}
-
-/// Flat colours: belly colour underneath shading into the back colour, accent stripes across
-/// the back, a little per-face variation for the faceted look. The head shades the same way,
-/// tinted towards the accent; legs and arms are a darker back colour, wings a pale accent,
-/// fins the accent.
-fn colour_faces(
-    g: &Genome,
-    straight: &[Vec3],
-    bent: &[Vec3],
-    tris: &[[u32; 3]],
-    parts: &[Part],
-    paint: &[Option<[f32; 3]>],
-) -> Vec<[f32; 3]> {
-    let pal = g.palette;
-    let centroid = |p: &[Vec3], t: &[u32; 3]| (p[t[0] as usize] + p[t[1] as usize] + p[t[2] as usize]) / 3.0;
-    let mut out = vec![[0.0; 3]; tris.len()];
-    let mut cells = crate::paint::NoiseCells::default();
-    for part in parts {
-        let (lo, hi) = if part.kind == PartKind::Body {
-            ffd::bounds(&straight[part.vertices.clone()])
-        } else {
-            ffd::bounds(&bent[part.vertices.clone()])
-        };
-        let size = (hi - lo).max(Vec3::splat(1e-6));
-        for i in part.triangles.clone() {
-            let t = &tris[i];
-            let c = if let Some(c) = paint[i] {
-                c
-            } else {
-                match part.kind {
-                    PartKind::Body => {
-                        let cs = centroid(straight, t);
-                        let rel = ((cs - lo) / size).clamp(Vec3::ZERO, Vec3::ONE);
-                        crate::paint::body_colour_in(&mut cells, &g.paint, &pal, g.stripes, rel, cs, size.z)
-                    }
-                    PartKind::Head => {
-                        let up = ((centroid(bent, t).y - lo.y) / size.y).clamp(0.0, 1.0);
-                        lerp3(lerp3(pal.belly, pal.back, smoothstep(0.15, 0.55, up)), pal.accent, 0.15)
-                    }
-                    PartKind::Limb(LimbKind::Leg | LimbKind::Arm | LimbKind::HangingLeg) => {
-                        let up = ((centroid(bent, t).y - lo.y) / size.y).clamp(0.0, 1.0);
-                        pal.back.map(|x| x * (0.55 + 0.25 * up))
-                    }
-                    PartKind::Limb(LimbKind::Wing) => lerp3(pal.accent, pal.belly, 0.45),
-                    _ => lerp3(pal.accent, pal.back, 0.25),
-                }
-            };
-            // A deterministic hash of the face index gives ±4% shade.
-            let h = ((i as u32).wrapping_mul(2_654_435_761) >> 16) as f32 / 65_536.0;
-            let shade = 0.96 + 0.08 * h;
-            out[i] = c.map(|x| (x * shade).clamp(0.0, 1.0));
-        }
-    }
-    out
-}
-
-fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
-    let t = ((x - a) / (b - a)).clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
 }

@@ -1,0 +1,321 @@
+//! Motion data (the last stage): a walker's gaits from its placed legs and feet, a swimmer's
+//! body wave and a flyer's wings and wingbeat from the placed creature.
+
+use glam::Vec3;
+
+use crate::anim::gait::{GaitChoice, GaitSet, LegLayout};
+use crate::clash::Soup;
+use crate::creature::{Creature, LimbKind, PartKind};
+use crate::genome::{Genome, Kind};
+use crate::limb_genes::Limbs;
+
+/// A swimmer's body wave: its mode from the body's fineness (length over depth) and tail,
+/// each spine joint's distance from the head, cruise at [`Creature::speed`].
+pub(super) fn swim_rig(c: &Creature) -> crate::anim::swim::SwimRig {
+    let rest = c.skeleton.rest_model();
+    let head_z = c.mesh.positions[c.head_vertex].z;
+    let mut stations: Vec<f32> = c.spine.iter().map(|&j| head_z - rest[j].translation.z).collect();
+    // The last bone ends at the tail's end of the spine: as far behind the last joint as the
+    // bones are long.
+    let n = stations.len();
+    let last = if n >= 2 { 2.0 * stations[n - 1] - stations[n - 2] } else { c.body_length };
+    stations.push(last.min(c.body_length));
+    let depth = c.part("body").map_or(c.body_length, |b| {
+        let v = &c.mesh.positions[b.vertices.clone()];
+        let (lo, hi) = v.iter().fold((f32::MAX, f32::MIN), |(l, h), p| (l.min(p.y), h.max(p.y)));
+        hi - lo
+    });
+    let forked = matches!(&c.genome.limbs, Limbs::Swimming(s) if s.tail.style.forked());
+    let mode = crate::anim::swim::SwimRig::mode_for(c.body_length, depth, forked);
+    crate::anim::swim::SwimRig::new(mode, c.body_length, c.speed, &stations)
+}
+
+/// A flyer's wings and wingbeat: span between the wing tips, wing area from the wings' top
+/// view, the tip's reach from the shoulder, mass from the wing area
+/// ([`crate::anim::fly::isometric_mass`]). Buzzers keep the speed they were built with.
+pub(super) fn fly_rig(c: &Creature) -> crate::anim::fly::FlyRig {
+    let wings: Vec<&crate::Limb> = c.limbs.iter().filter(|l| l.kind == LimbKind::Wing).collect();
+    let (lo, hi) = wings.iter().fold((0.0f32, 0.0f32), |(l, h), w| (l.min(w.tip.x), h.max(w.tip.x)));
+    let span = hi - lo;
+    let mut area = 0.0;
+    for w in &wings {
+        for t in &c.mesh.triangles[c.parts[w.part].triangles.clone()] {
+            let [a, b, p] = t.map(|i| c.mesh.positions[i as usize]);
+            // Both faces of a thin wing: half of the top view's area.
+            area += 0.25 * (b - a).cross(p - a).y.abs();
+        }
+    }
+    let reach = wings.iter().map(|w| (w.tip.x - w.root.x).abs()).fold(0.0, f32::max);
+    let mass = crate::anim::fly::isometric_mass(area);
+    let mut rig = if c.motion.buzzing {
+        crate::anim::fly::FlyRig::buzzing(mass, span, area, reach, c.speed, c.body_length)
+    } else {
+        crate::anim::fly::FlyRig::flapping(mass, span, area, reach, c.body_length)
+    };
+    // Folded where the left wing keeps clear of the body and of the right wing (its mirror),
+    // and beating within the room it has.
+    if let Some(w) = wings.iter().find(|w| w.side == Some(crate::Side::Left)) {
+        let test = WingTest::new(c, w);
+        rig.fold = test.fold();
+        rig.fit(test.room(rig.stroke(0.0).1));
+    }
+    rig
+}
+
+/// The box of triangles `t` (empty: inverted).
+fn bounds(t: &[[Vec3; 3]]) -> (Vec3, Vec3) {
+    t.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
+}
+
+/// Whether triangles `t`'s box meets the box `b`.
+fn overlap(t: &[[Vec3; 3]], b: (Vec3, Vec3)) -> bool {
+    let (lo, hi) = bounds(t);
+    lo.cmple(b.1).all() && b.0.cmple(hi).all()
+}
+
+/// Folds tried after ([`crate::anim::fly::FOLD_SWEEP`], [`crate::anim::fly::FOLD_FLAP`]):
+/// swept back less, or raised more over the back, in this order.
+const FOLDS: [(f32, f32); 7] =
+    [(-1.35, 0.35), (-1.0, 0.1), (-1.0, 0.35), (-0.6, 0.2), (-0.3, 0.2), (-0.3, 0.0), (0.0, 0.0)];
+
+/// A ball: centre and radius.
+type Ball = (Vec3, f32);
+
+/// A flyer's left wing turned about its root joint, tested against the body and against its
+/// own mirror (the right wing) with the clash test's root zone and the build's tolerance.
+struct WingTest {
+    /// The root joint's rest rotation and position.
+    r: glam::Quat,
+    t: Vec3,
+    wing: Vec<[Vec3; 3]>,
+    body: Soup,
+    /// Its side's hanging legs (they hang at rest in flight), each with its zone (the wing
+    /// and a thigh may meet within both parts' zones).
+    legs: Vec<(Soup, Ball)>,
+    /// The head and what it carries (eyes, ears, horns, antennae, jaw, beak), and their box.
+    head: Soup,
+    head_box: (Vec3, Vec3),
+    /// The root and its zone's radius.
+    zone: Ball,
+    eps: f32,
+    tolerance: f32,
+}
+
+impl WingTest {
+    fn new(c: &Creature, w: &crate::Limb) -> WingTest {
+        let (_, r, t) = c.skeleton.rest_model()[w.joints[0]].to_scale_rotation_translation();
+        let part = &c.parts[w.part];
+        let corners = |tris: std::ops::Range<usize>| -> Vec<[Vec3; 3]> {
+            c.mesh.triangles[tris].iter().map(|t| t.map(|i| c.mesh.positions[i as usize])).collect()
+        };
+        let verts = &c.mesh.positions[part.vertices.clone()];
+        let zone = crate::clash::ATTACH_REACH * crate::clash::root_section(verts, w.root, w.tip - w.root);
+        let head: Vec<[Vec3; 3]> =
+            c.parts.iter().filter(|p| p.kind.on_head()).flat_map(|p| corners(p.triangles.clone())).collect();
+        WingTest {
+            r,
+            t,
+            wing: corners(part.triangles.clone()),
+            body: Soup::new(
+                c.parts
+                    .iter()
+                    .find(|p| p.kind == PartKind::Body)
+                    .map(|p| corners(p.triangles.clone()))
+                    .unwrap_or_default(),
+            ),
+            legs: c
+                .limbs
+                .iter()
+                .filter(|l| l.kind == LimbKind::HangingLeg && l.side == w.side)
+                .map(|l| {
+                    let reach = l.lengths.first().copied().unwrap_or(0.0) + l.radius;
+                    (Soup::new(corners(c.parts[l.part].triangles.clone())), (l.root, reach))
+                })
+                .collect(),
+            head_box: bounds(&head),
+            head: Soup::new(head),
+            zone: (w.root, zone),
+            eps: crate::clash::EPS * c.body_length,
+            tolerance: 0.5 * crate::quality::PARTS_TOLERANCE * c.body_length,
+        }
+    }
+
+    /// The wing swept by `sweep` and flapped by `flap` (the runtime's turns of a left wing).
+    fn turned(&self, sweep: f32, flap: f32) -> Vec<[Vec3; 3]> {
+        let q = self.r * glam::Quat::from_rotation_y(-sweep) * glam::Quat::from_rotation_z(flap) * self.r.inverse();
+        self.wing.iter().map(|tri| tri.map(|p| self.t + q * (p - self.t))).collect()
+    }
+
+    /// Clear of the body (beyond the root zone) and of its side's hanging legs.
+    fn clears_body(&self, wing: &[[Vec3; 3]]) -> bool {
+        !crate::clash::crosses_beyond(wing, &self.body, &[self.zone], self.eps, self.tolerance)
+            && self.legs.iter().all(|(leg, zone)| {
+                !crate::clash::crosses_beyond(wing, leg, &[self.zone, *zone], self.eps, self.tolerance)
+            })
+    }
+
+    /// Clear of its mirror: the two meet on the midline, where a point is as far from either
+    /// root, so one zone holds for both.
+    fn clears_mirror(&self, wing: &[[Vec3; 3]]) -> bool {
+        // Wholly on its own side, it cannot meet its mirror.
+        if wing.iter().flatten().all(|p| p.x > 0.0) {
+            return true;
+        }
+        let mirror = Soup::new(wing.iter().map(|tri| tri.map(|p| Vec3::new(-p.x, p.y, p.z))).collect());
+        !crate::clash::crosses_beyond(wing, &mirror, &[self.zone], self.eps, self.tolerance)
+    }
+
+    /// Clear of its mirror and of the head.
+    fn clears_above(&self, wing: &[[Vec3; 3]]) -> bool {
+        self.clears_mirror(wing)
+            && (!overlap(wing, self.head_box)
+                || !crate::clash::crosses_beyond(wing, &self.head, &[], self.eps, self.tolerance))
+    }
+
+    /// The first fold of the default and [`FOLDS`] that clears both; else the default.
+    fn fold(&self) -> (f32, f32) {
+        let first = (crate::anim::fly::FOLD_SWEEP, crate::anim::fly::FOLD_FLAP);
+        std::iter::once(first)
+            .chain(FOLDS)
+            .find(|&(sweep, flap)| {
+                let w = self.turned(sweep, flap);
+                self.clears_body(&w) && self.clears_mirror(&w)
+            })
+            .unwrap_or(first)
+    }
+
+    /// How far the wing may turn down from its rest pose about its flap axis before it
+    /// crosses the body or its legs, and up before it crosses its mirror or the head: for a
+    /// stroke as wide as `amp`. Down, the whole stroke where it clears (one test), else the
+    /// deepest of eighths found by halving (a wing goes only deeper into the body); up, in
+    /// eighths of as high as the stroke would go raised over that room, the steps until the
+    /// first that does not clear (a wing rooted by the midline crosses its mirror on the way
+    /// up and may clear it again once past it).
+    fn room(&self, amp: f32) -> (f32, f32) {
+        let step = |k: usize, widest: f32| widest * k as f32 / 4.0;
+        // Down: the whole stroke where it fits, else halving the interval three times.
+        let below = |a: f32| self.clears_body(&self.turned(0.0, -a));
+        let down = if below(amp) {
+            amp
+        } else {
+            let (mut lo, mut hi) = (0.0, amp);
+            for _ in 0..3 {
+                let mid = 0.5 * (lo + hi);
+                if below(mid) { lo = mid } else { hi = mid }
+            }
+            lo
+        };
+        let top = amp.max(2.0 * amp - down);
+        let up = (1..=8).find(|&k| !self.clears_above(&self.turned(0.0, step(k, 0.5 * top)))).map_or(8, |k| k - 1);
+        (down, step(up, 0.5 * top))
+    }
+}
+
+/// How far each leg's foot reaches ahead of its foot joint along the body, behind it and out
+/// to either side (model space, metres): the vertices of the leg's part and its toes, claws or hoof that lie
+/// less than the leg's radius above the foot joint (the pad, the shin's end, the foot's
+/// accessory), `positions` in the assembly's space and `place` taking them to the model's.
+/// Zeros for other limbs.
+pub(super) fn foot_reach(
+    limbs: &[crate::Limb],
+    parts: &[crate::Part],
+    positions: &[Vec3],
+    place: &impl Fn(Vec3) -> Vec3,
+) -> Vec<(f32, f32, f32)> {
+    limbs
+        .iter()
+        .enumerate()
+        .map(|(i, l)| {
+            if l.kind != LimbKind::Leg {
+                return (0.0, 0.0, 0.0);
+            }
+            // Up to a radius over the pad (a digitigrade leg's pad lies a hock under its
+            // ankle: over it, the shin and a low knee would count as the foot).
+            let top = l.tip.y - l.hock + l.radius;
+            let own = parts.get(l.part).into_iter();
+            let foot = parts.iter().filter(|p| matches!(p.kind, PartKind::Foot { limb } if limb == i));
+            own.chain(foot)
+                .flat_map(|p| positions[p.vertices.clone()].iter().map(|v| place(*v)))
+                .filter(|v| v.y <= top)
+                .fold((0.0f32, 0.0f32, 0.0f32), |(ahead, behind, side), v| {
+                    (ahead.max(v.z - l.tip.z), behind.max(l.tip.z - v.z), side.max((v.x - l.tip.x).abs()))
+                })
+        })
+        .collect()
+}
+
+/// How far each leg's foot may move towards the middle before it meets another part than a
+/// leg or a foot (the belly, a tail club or tuft hanging low; model space, metres): over the
+/// ground its stance may sweep (half a leg's length either way, and its `reach`), the
+/// nearest such vertex inside it lower than half the hip's height, less the foot's width and
+/// a quarter of it again. Infinite where nothing is there; 0 for other limbs.
+pub(super) fn inward_room(
+    limbs: &[crate::Limb],
+    parts: &[crate::Part],
+    positions: &[Vec3],
+    place: &impl Fn(Vec3) -> Vec3,
+    reach: &[(f32, f32, f32)],
+) -> Vec<f32> {
+    let legs: Vec<usize> = limbs.iter().filter(|l| l.kind == LimbKind::Leg).map(|l| l.part).collect();
+    let others: Vec<Vec3> = parts
+        .iter()
+        .enumerate()
+        .filter(|(k, p)| !legs.contains(k) && !p.kind.is_foot())
+        .flat_map(|(_, p)| positions[p.vertices.clone()].iter().map(|v| place(*v)))
+        .collect();
+    limbs
+        .iter()
+        .zip(reach)
+        .map(|(l, &(ahead, behind, width))| {
+            if l.kind != LimbKind::Leg {
+                return 0.0;
+            }
+            let sign = if l.side == Some(crate::Side::Left) { 1.0 } else { -1.0 };
+            let half = 0.5 * l.length();
+            let (lo, hi) = (l.tip.z - half - behind, l.tip.z + half + ahead);
+            let nearest = others
+                .iter()
+                .filter(|v| v.y <= 0.5 * l.root.y && (lo..=hi).contains(&v.z) && sign * v.x <= sign * l.tip.x)
+                .map(|v| sign * v.x)
+                .fold(f32::NEG_INFINITY, f32::max);
+            (sign * l.tip.x - nearest - 1.25 * width).max(0.0)
+        })
+        .collect()
+}
+
+/// The gaits of a walker's legs (none for other kinds); `reach` is each limb's foot reach
+/// ([`foot_reach`]) and `inward` how far its foot may move in ([`inward_room`]).
+pub(super) fn gait_set(
+    g: &Genome,
+    limbs: &[crate::Limb],
+    skeleton: &crate::Skeleton,
+    reach: &[(f32, f32, f32)],
+    inward: &[f32],
+) -> GaitSet {
+    let legs: Vec<LegLayout> = if g.kind == Kind::Walking {
+        let model = skeleton.rest_model();
+        limbs
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.kind == LimbKind::Leg)
+            .map(|(k, l)| LegLayout {
+                pair: l.pair,
+                left: l.side == Some(crate::Side::Left),
+                step: l.step,
+                length: l.length(),
+                hip_to_foot: l.tip - Vec3::from(model[l.joints[0]].translation),
+                // Stances are planned without lowering the body (it lowers only to absorb
+                // what the ground and blends add).
+                drop: 0.0,
+                foot: glam::Vec2::new(l.tip.x, l.tip.z),
+                hip_height: model[l.joints[0]].translation.y,
+                reach: (reach[k].0, reach[k].1),
+                width: reach[k].2,
+                inward: inward[k],
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    GaitSet::for_legs(&legs, GaitChoice { hop: g.gait.hop, bound: g.gait.bound, lead: g.gait.lead })
+}
