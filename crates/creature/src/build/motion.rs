@@ -1,17 +1,78 @@
-//! Motion data (the last stage): a walker's gaits from its placed legs and feet, a swimmer's
-//! body wave and a flyer's wings and wingbeat from the placed creature.
+//! Stage 7, motion data, last: [`gaits`] takes the placed creature ([`super::place`]) and
+//! gives a walker's gaits from its legs and feet and the speed it cruises at; [`rigs`] takes
+//! the finished [`Creature`] and adds a swimmer's body wave, a flyer's wings and wingbeat
+//! (its cruise speed with them) and the joints' motions the animator reads
+//! ([`crate::anim::rig::MotionRig`]).
 
 use glam::Vec3;
 
+use super::place::Placed;
+use super::{BASE_SPEED, RUN_OVER_CRUISE};
 use crate::anim::gait::{GaitChoice, GaitSet, LegLayout};
 use crate::clash::Soup;
-use crate::creature::{Creature, LimbKind, PartKind};
+use crate::creature::{Creature, LimbKind, Motion, PartKind};
 use crate::genome::{Genome, Kind};
 use crate::limb_genes::Limbs;
 
+/// A walker's gaits and the speed it cruises at (in its slowest gait and within what its
+/// legs can do); the speed of genome `g` and no gaits for other kinds.
+pub(super) fn gaits(g: &Genome, placed: &Placed) -> (f32, Motion) {
+    let (kind, s) = (g.kind, g.scale);
+    let (limbs, parts, skeleton) = (&placed.limbs, &placed.parts, &placed.skeleton);
+    let place = |v: Vec3| placed.place.point(v);
+    // A walker cruises in its slowest gait and within what its legs can do.
+    let mut speed = BASE_SPEED * s * g.speed_factor;
+    let reach = foot_reach(limbs, parts, &placed.positions, &place);
+    let inward = inward_room(limbs, parts, &placed.positions, &place, &reach);
+    let gaits = gait_set(g, limbs, skeleton, &reach, &inward);
+    let (run_speed, top_speed) = if gaits.is_empty() {
+        (speed, speed)
+    } else {
+        let top = gaits.top_speed();
+        speed = speed.min(gaits.speed_at(crate::anim::gait::CRUISE_FR)).min(0.8 * top);
+        // Its fastest comfortable gait at least 1.3 times its cruise, so every walker has a
+        // `run` of its own.
+        let run = gaits.run_speed();
+        if run > 0.0 {
+            speed = speed.min(run / RUN_OVER_CRUISE);
+        }
+        (run.max(speed), top)
+    };
+    let motion = Motion {
+        gaits,
+        run_speed,
+        top_speed,
+        lift: 0.22 * g.speed_factor.max(1.0),
+        buzzing: matches!(&g.limbs, Limbs::Flying(f) if f.wing.buzzing()),
+        swim: None,
+        fly: None,
+        rig: crate::anim::rig::MotionRig::empty(kind),
+    };
+    (speed, motion)
+}
+
+/// The creature with a swimmer's body wave or a flyer's wings and wingbeat (a flapping
+/// flyer cruises at the speed its wing loading gives), and the joints' motions.
+pub(super) fn rigs(mut c: Creature) -> Creature {
+    match c.kind() {
+        Kind::Swimming => c.motion.swim = Some(swim_rig(&c)),
+        Kind::Flying => {
+            let rig = fly_rig(&c);
+            // A flapping flyer cruises at the speed its wing loading gives.
+            c.speed = rig.cruise_speed;
+            c.motion.run_speed = rig.cruise_speed;
+            c.motion.top_speed = rig.cruise_speed;
+            c.motion.fly = Some(rig);
+        }
+        Kind::Walking => {}
+    }
+    c.motion.rig = crate::anim::rig::MotionRig::of(&c);
+    c
+}
+
 /// A swimmer's body wave: its mode from the body's fineness (length over depth) and tail,
 /// each spine joint's distance from the head, cruise at [`Creature::speed`].
-pub(super) fn swim_rig(c: &Creature) -> crate::anim::swim::SwimRig {
+fn swim_rig(c: &Creature) -> crate::anim::swim::SwimRig {
     let rest = c.skeleton.rest_model();
     let head_z = c.mesh.positions[c.head_vertex].z;
     let mut stations: Vec<f32> = c.spine.iter().map(|&j| head_z - rest[j].translation.z).collect();
@@ -33,7 +94,7 @@ pub(super) fn swim_rig(c: &Creature) -> crate::anim::swim::SwimRig {
 /// A flyer's wings and wingbeat: span between the wing tips, wing area from the wings' top
 /// view, the tip's reach from the shoulder, mass from the wing area
 /// ([`crate::anim::fly::isometric_mass`]). Buzzers keep the speed they were built with.
-pub(super) fn fly_rig(c: &Creature) -> crate::anim::fly::FlyRig {
+fn fly_rig(c: &Creature) -> crate::anim::fly::FlyRig {
     let wings: Vec<&crate::Limb> = c.limbs.iter().filter(|l| l.kind == LimbKind::Wing).collect();
     let (lo, hi) = wings.iter().fold((0.0f32, 0.0f32), |(l, h), w| (l.min(w.tip.x), h.max(w.tip.x)));
     let span = hi - lo;
@@ -216,7 +277,7 @@ impl WingTest {
 /// less than the leg's radius above the foot joint (the pad, the shin's end, the foot's
 /// accessory), `positions` in the assembly's space and `place` taking them to the model's.
 /// Zeros for other limbs.
-pub(super) fn foot_reach(
+fn foot_reach(
     limbs: &[crate::Limb],
     parts: &[crate::Part],
     positions: &[Vec3],
@@ -249,7 +310,7 @@ pub(super) fn foot_reach(
 /// ground its stance may sweep (half a leg's length either way, and its `reach`), the
 /// nearest such vertex inside it lower than half the hip's height, less the foot's width and
 /// a quarter of it again. Infinite where nothing is there; 0 for other limbs.
-pub(super) fn inward_room(
+fn inward_room(
     limbs: &[crate::Limb],
     parts: &[crate::Part],
     positions: &[Vec3],
@@ -285,7 +346,7 @@ pub(super) fn inward_room(
 
 /// The gaits of a walker's legs (none for other kinds); `reach` is each limb's foot reach
 /// ([`foot_reach`]) and `inward` how far its foot may move in ([`inward_room`]).
-pub(super) fn gait_set(
+fn gait_set(
     g: &Genome,
     limbs: &[crate::Limb],
     skeleton: &crate::Skeleton,

@@ -1,4 +1,8 @@
-//! Paint: the body subdivided so that patterns show, and the faces' colours.
+//! Stage 5, paint: takes the finished assembly (body, head, limbs, accessories) and the
+//! straight body; subdivides the body (part 0) so that patterns show and gives every face's
+//! colour, from the straight body's pattern (it moves with the skin) and each part's kind.
+//! [`crate::paint`] holds the patterns; the assembly's own paint (eyes, horns, claws ...)
+//! wins over them.
 
 use glam::Vec3;
 
@@ -7,9 +11,16 @@ use crate::body::ffd;
 use crate::creature::{LimbKind, Part, PartKind};
 use crate::genome::Genome;
 
+/// 4× the body's triangles, so that patterns show, then the colour of every face of `asm`;
+/// `straight` is the body's vertices before bending.
+pub(super) fn faces(asm: &mut Assembly, g: &Genome, straight: &[Vec3]) -> Vec<[f32; 3]> {
+    let straight_body = refine_body(asm, straight);
+    colour_faces(g, &straight_body, &asm.positions, &asm.triangles, &asm.parts, &asm.paint)
+}
+
 /// Replaces the body (part 0) with its midpoint subdivision, moving the other parts' indices
 /// along; returns the subdivided straight body.
-pub(super) fn refine_body(asm: &mut Assembly, straight: &[Vec3]) -> Vec<Vec3> {
+fn refine_body(asm: &mut Assembly, straight: &[Vec3]) -> Vec<Vec3> {
     let body = asm.parts[0].clone();
     let (nv, nt) = (body.vertices.end, body.triangles.end);
     let fine = crate::paint::subdivide(&crate::paint::Fine {
@@ -49,7 +60,7 @@ pub(super) fn lerp3(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {
 /// the back, a little per-face variation for the faceted look. The head shades the same way,
 /// tinted towards the accent; legs and arms are a darker back colour, wings a pale accent,
 /// fins the accent.
-pub(super) fn colour_faces(
+fn colour_faces(
     g: &Genome,
     straight: &[Vec3],
     bent: &[Vec3],
