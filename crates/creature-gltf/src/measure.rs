@@ -120,7 +120,7 @@ pub fn clip_figures(c: &Creature, glb: &[u8]) -> Result<Vec<ClipFigures>, String
     };
     // Fins and wings: each joint past the root, with its parent spine joint and the body's
     // half-width and half-height (and centre height) around that bone, in its rest frame.
-    let body = c.part("body");
+    let body = c.body_part();
     let mut probes: Vec<(usize, usize, [f32; 4])> = Vec::new();
     for l in c.limbs.iter().filter(|l| matches!(l.kind, LimbKind::Wing | LimbKind::DorsalFin | LimbKind::PectoralFin)) {
         let Some(spine) = c.spine.get(l.spine_index).copied() else { continue };

@@ -543,7 +543,7 @@ fn hanging_leg(
         pole: mirror(h.pole, side),
         radius: h.radius,
         foot_radius: 1.1 * h.radius,
-        tip: Tip::Hand,
+        tip: Tip::HangingFoot,
     };
     let mark = asm.mark();
     let mut mesh = PartMesh::default();

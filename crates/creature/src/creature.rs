@@ -414,6 +414,12 @@ impl Creature {
         self.parts.iter().find(|p| p.name == name)
     }
 
+    /// The body's part ([`PartKind::Body`]: part 0 of a built creature).
+    #[must_use]
+    pub fn body_part(&self) -> Option<&Part> {
+        self.parts.iter().find(|p| p.kind == PartKind::Body)
+    }
+
     /// The socket named `name`.
     #[must_use]
     pub fn socket(&self, name: &str) -> Option<&Socket> {

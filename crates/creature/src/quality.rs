@@ -34,7 +34,7 @@ fn part_geometry<'a>(c: &'a Creature, part: &Part) -> (&'a [Vec3], Vec<[u32; 3]>
 /// `(spine index, point)`. Empty when every bone lies inside.
 #[must_use]
 pub fn bones_outside_body(c: &Creature) -> Vec<(usize, Vec3)> {
-    let Some(body) = c.part("body") else {
+    let Some(body) = c.body_part() else {
         return Vec::new();
     };
     let (pos, tris) = part_geometry(c, body);
@@ -57,7 +57,7 @@ pub fn bones_outside_body(c: &Creature) -> Vec<(usize, Vec3)> {
 
 /// The farthest any of `points` lies from the body surface, as a fraction of body length.
 fn worst_surface_offset(c: &Creature, points: impl Iterator<Item = Vec3>) -> f32 {
-    let Some(body) = c.part("body") else {
+    let Some(body) = c.body_part() else {
         return 0.0;
     };
     let (pos, tris) = part_geometry(c, body);
@@ -320,7 +320,7 @@ pub fn accessory_margins(c: &Creature) -> AccessoryMargins {
     let m = &c.mesh;
     let model = c.skeleton.rest_model();
     let sweeps = Sweeps::new(&c.limbs, &model, &m.positions, &c.parts);
-    let body = c.part("body");
+    let body = c.body_part();
     for part in parts {
         for p in &m.positions[part.vertices.clone()] {
             let (swing, wing) = sweeps.clearance(*p, f32::INFINITY);
@@ -759,7 +759,7 @@ pub fn motion<G: crate::Ground + ?Sized>(c: &Creature, ground: &G, seconds: f32)
     let mut on_ground = 0.0f32;
     let mut below = f32::MAX;
     let mut reach = f32::MAX;
-    let body = c.part("body").cloned();
+    let body = c.body_part().cloned();
     // Limb joints whose per-tick turn is measured (buzzing wings are exempt).
     let turning: Vec<usize> = c
         .limbs

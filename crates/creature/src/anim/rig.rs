@@ -258,8 +258,7 @@ impl MotionRig {
     pub fn of(c: &Creature) -> MotionRig {
         let sk = &c.skeleton;
         let n = sk.len();
-        let spine0 = sk.find("spine_00").unwrap_or(0);
-        let names_with = |p: &str| -> Vec<usize> { (0..n).filter(|&i| sk.names[i].starts_with(p)).collect() };
+        let (spine0, necks, tails) = spine_chains(c);
         // Turns bend the neck and tail, only beyond the legs and wings: a walker's hips stay
         // put over planted feet, and a flyer's body keeps its shape about its hanging legs and
         // its wings' roots (a bend there turns the belly about the thighs, the flank into a
@@ -272,14 +271,10 @@ impl MotionRig {
             .collect();
         let (front_leg, back_leg) = (legs_on.iter().copied().min(), legs_on.iter().copied().max());
         let spine_index = |j: usize| c.spine.iter().position(|&s| s == j);
-        let neck: Vec<usize> = names_with("neck_")
-            .into_iter()
-            .filter(|&j| front_leg.is_none_or(|f| spine_index(j).is_some_and(|k| k < f)))
-            .collect();
-        let tail: Vec<usize> = names_with("tail_")
-            .into_iter()
-            .filter(|&j| back_leg.is_none_or(|b| spine_index(j).is_some_and(|k| k > b)))
-            .collect();
+        let neck: Vec<usize> =
+            necks.into_iter().filter(|&j| front_leg.is_none_or(|f| spine_index(j).is_some_and(|k| k < f))).collect();
+        let tail: Vec<usize> =
+            tails.into_iter().filter(|&j| back_leg.is_none_or(|b| spine_index(j).is_some_and(|k| k > b))).collect();
         let rest = sk.rest_model();
         let pos = |j: usize| Vec3::from(rest[j].translation);
 
@@ -453,6 +448,21 @@ fn rest_bend(hip: Vec3, knee: Vec3, tip: Vec3) -> Option<Vec3> {
     (off - dir * off.dot(dir)).try_normalize()
 }
 
+/// The spine's root bone (`spine_00`, the one joint of [`Creature::spine`] the root carries;
+/// joint 0 without one) and, for centre-rooted kinds, the neck's and the tail's joints from
+/// the body out: [`Creature::spine`] runs from the head's end to the tail's, the neck, the
+/// root bone and the tail in turn.
+fn spine_chains(c: &Creature) -> (usize, Vec<usize>, Vec<usize>) {
+    let sk = &c.skeleton;
+    match c.spine.iter().position(|&j| sk.parents.get(j) == Some(&Some(0))) {
+        Some(k) if c.kind().centre_rooted() => {
+            (c.spine[k], c.spine[..k].iter().rev().copied().collect(), c.spine[k + 1..].to_vec())
+        }
+        Some(k) => (c.spine[k], Vec::new(), Vec::new()),
+        None => (0, Vec::new(), Vec::new()),
+    }
+}
+
 /// The head's joints by their names (`head`, `jaw`, `eye_L`, `eye_R`), with the axes of their
 /// motions brought into their own frames.
 fn head_rig(c: &Creature, rest: &[glam::Affine3A]) -> Option<HeadRig> {
@@ -475,7 +485,7 @@ fn head_rig(c: &Creature, rest: &[glam::Affine3A]) -> Option<HeadRig> {
 
 /// The body's leftmost and rightmost vertices (the origin without a body).
 fn side_probes(c: &Creature) -> [Vec3; 2] {
-    c.part("body").map_or([Vec3::ZERO; 2], |b| {
+    c.body_part().map_or([Vec3::ZERO; 2], |b| {
         c.mesh.positions[b.vertices.clone()]
             .iter()
             .fold([Vec3::new(f32::MIN, 0.0, 0.0), Vec3::new(f32::MAX, 0.0, 0.0)], |[l, r], p| {
@@ -488,7 +498,7 @@ fn side_probes(c: &Creature) -> [Vec3; 2] {
 /// (which a pitch or a bend lowers most); height 0 for an empty slice.
 fn belly_probes(c: &Creature) -> [Vec3; 8] {
     let mut probes = [Vec3::new(0.0, f32::MAX, 0.0); 8];
-    if let Some(b) = c.part("body") {
+    if let Some(b) = c.body_part() {
         let verts = &c.mesh.positions[b.vertices.clone()];
         let (lo, hi) = verts.iter().fold((f32::MAX, f32::MIN), |(l, h), p| (l.min(p.z), h.max(p.z)));
         let (mut back, mut front) = (Vec3::new(0.0, 0.0, f32::MAX), Vec3::new(0.0, 0.0, f32::MIN));

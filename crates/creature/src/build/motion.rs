@@ -81,7 +81,7 @@ fn swim_rig(c: &Creature) -> crate::anim::swim::SwimRig {
     let n = stations.len();
     let last = if n >= 2 { 2.0 * stations[n - 1] - stations[n - 2] } else { c.body_length };
     stations.push(last.min(c.body_length));
-    let depth = c.part("body").map_or(c.body_length, |b| {
+    let depth = c.body_part().map_or(c.body_length, |b| {
         let v = &c.mesh.positions[b.vertices.clone()];
         let (lo, hi) = v.iter().fold((f32::MAX, f32::MIN), |(l, h), p| (l.min(p.y), h.max(p.y)));
         hi - lo

@@ -49,8 +49,11 @@ pub enum Tip {
         /// ankle.
         hock: f32,
     },
-    /// A hand (or a hanging foot) that touches nothing.
+    /// An arm's hand, touching nothing (its joint is `{prefix}_hand_{side}`).
     Hand,
+    /// A flyer's hanging foot: shaped as a hand, touching nothing, its joint a foot
+    /// (`{prefix}_foot_{side}`).
+    HangingFoot,
 }
 
 /// Everything that decides one leg or arm at rest.
@@ -106,14 +109,8 @@ pub fn build(spec: &LegSpec, skeleton: &mut Skeleton, model: &mut Vec<Affine3A>,
     let (knee, tip) = ik::solve(spec.hip, spec.target, spec.upper, spec.lower, spec.pole);
     let suffix = spec.side.suffix();
     let (upper_name, lower_name, tip_name) = match spec.tip {
-        Tip::Foot { .. } => ("upper", "lower", "foot"),
-        Tip::Hand => {
-            if spec.prefix.starts_with("arm") {
-                ("upper", "lower", "hand")
-            } else {
-                ("upper", "lower", "foot")
-            }
-        }
+        Tip::Foot { .. } | Tip::HangingFoot => ("upper", "lower", "foot"),
+        Tip::Hand => ("upper", "lower", "hand"),
     };
     let upper = skeleton.push_at(model, format!("{}_{upper_name}_{suffix}", spec.prefix), spec.parent, spec.hip);
     let lower = skeleton.push_at(model, format!("{}_{lower_name}_{suffix}", spec.prefix), upper, knee);
@@ -171,7 +168,7 @@ pub fn build(spec: &LegSpec, skeleton: &mut Skeleton, model: &mut Vec<Affine3A>,
                 super::rigid(tip_joint)
             });
         }
-        Tip::Hand => {
+        Tip::Hand | Tip::HangingFoot => {
             let reach = low_dir * (1.2 * spec.foot_radius);
             mesh.prism(tip, tip + reach, spec.foot_radius * 0.8, spec.foot_radius * 0.4, 4, tip_joint);
         }
