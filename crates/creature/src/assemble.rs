@@ -1,5 +1,10 @@
 //! Turns limb plans into parts: joints in the skeleton, geometry and skin in the one mesh,
 //! and a [`Limb`] record each. Works in body space (before scaling, ground at `y = -ride`).
+//!
+//! The build's limbs stage (`build::limbs`) calls [`walking()`], [`flying()`] or [`swimming()`]
+//! with the body's stations; each asks [`crate::attach`] where its limbs go and builds them
+//! with [`crate::parts`]. The [`Assembly`] is the creature under construction that every
+//! stage of the build from the bend to the placing adds to.
 
 use glam::{Affine3A, Quat, Vec2, Vec3};
 
