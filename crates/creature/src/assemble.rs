@@ -318,7 +318,7 @@ fn add_leg(
     half_extent: f32,
     foot_length: f32,
 ) {
-    let mut mesh = PartMesh::default();
+    let mut mesh = leg_mesh();
     let j = leg::build(spec, &mut asm.skeleton, &mut asm.model, &mut mesh);
     let name = format!("{}_{}", spec.prefix, spec.side.suffix());
     let part = asm.add_part(name.clone(), PartKind::Limb(kind), mesh, Some(spec.hip));
@@ -551,10 +551,23 @@ fn hanging_leg(
         tip: Tip::HangingFoot,
     };
     let mark = asm.mark();
-    let mut mesh = PartMesh::default();
+    let mut mesh = leg_mesh();
     leg::build(&spec, &mut asm.skeleton, &mut asm.model, &mut mesh);
     asm.truncate(&mark);
     (spec, mesh)
+}
+
+/// An empty mesh with room for a leg's (four prisms: 52 vertices and 88 triangles with a
+/// hand or a hanging foot, a few more with a foot), so that building one grows no list prism
+/// by prism.
+fn leg_mesh() -> PartMesh {
+    PartMesh {
+        positions: Vec::with_capacity(64),
+        triangles: Vec::with_capacity(112),
+        joints: Vec::with_capacity(64),
+        weights: Vec::with_capacity(64),
+        colours: Vec::new(),
+    }
 }
 
 /// A fin's mesh (built and taken back, so the assembly is unchanged).

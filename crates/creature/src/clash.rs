@@ -562,6 +562,105 @@ fn crossings(
     (length > 0.0).then_some(Clash { parts: (0, 0), length, at: best.1 })
 }
 
+/// The length of [`crossings`] (0 for none), found without its grid's lists: the `b`
+/// triangles that grid would test against each `a` triangle are tested in the order it
+/// would test them, so the crossings add up in the same order to the same length. The grid
+/// (the same cells, made the same way) holds a `b` triangle in each cell that its box's
+/// corners' cells span, and an `a` triangle visits the cells its own box's spans, in order
+/// of `x`, then `y`, then `z`, each cell's triangles in order: it meets a `b` triangle in the
+/// cells where their spans overlap on every axis, first in the lowest corner of that
+/// overlap, and meets the triangles first met in one cell in their order. Here each axis'
+/// cells hold the set of the `b` triangles whose spans reach them (bits, 64 to a word): an
+/// `a` triangle's candidates are the triangles in the union of its cells on each axis, on
+/// all three.
+fn crossing_sum(
+    (ta, a_boxes): (&[&[Vec3; 3]], &[(Vec3, Vec3)]),
+    (tb, boxes): (&[&[Vec3; 3]], &[(Vec3, Vec3)]),
+    within: (Vec3, Vec3),
+    zones: &[(Vec3, f32)],
+    eps: f32,
+    limit: f32,
+) -> f32 {
+    if ta.is_empty() || tb.is_empty() {
+        return 0.0;
+    }
+    // `crossings`' grid, cell for cell.
+    let (lo, hi) = within;
+    let n = ((tb.len() as f32).cbrt().ceil() as usize).clamp(1, 16);
+    let size = (hi - lo).max(Vec3::splat(1e-9));
+    let top = (n - 1) as u32;
+    let cell = |p: Vec3| {
+        let r = (p - lo) / size * n as f32;
+        glam::UVec3::new((r.x as u32).min(top), (r.y as u32).min(top), (r.z as u32).min(top))
+    };
+    let at = |c: glam::UVec3| (c.x as usize * n + c.y as usize) * n + c.z as usize;
+    // Per axis and cell, the `b` triangles whose span reaches it: `words` words from
+    // `sets[(axis * n + cell) * words]`.
+    let words = tb.len().div_ceil(64);
+    let mut sets = vec![0u64; 3 * n * words];
+    let spans: Vec<(glam::UVec3, glam::UVec3)> = boxes.iter().map(|(l, h)| (cell(*l), cell(*h))).collect();
+    for (kb, (s0, s1)) in spans.iter().enumerate() {
+        let (w, bit) = (kb / 64, 1u64 << (kb % 64));
+        for axis in 0..3 {
+            for c in s0[axis]..=s1[axis] {
+                sets[(axis * n + c as usize) * words + w] |= bit;
+            }
+        }
+    }
+    let (ul, uh) = boxes.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h), b| (l.min(b.0), h.max(b.1)));
+    let mut normals: Vec<Option<Option<Vec3>>> = vec![None; tb.len()];
+    let mut union = vec![0u64; 3 * words];
+    // The `b` triangles one `a` triangle tests: (the cell where it meets each first, its index).
+    let mut met: Vec<(usize, usize)> = Vec::new();
+    let mut length = 0.0f32;
+    for (t, &(l, h)) in ta.iter().zip(a_boxes) {
+        let (wl, wh) = (l - eps, h + eps);
+        if ul.cmpgt(wh).any() || uh.cmplt(wl).any() {
+            continue;
+        }
+        let (c0, c1) = (cell(l), cell(h));
+        union.fill(0);
+        for axis in 0..3 {
+            let u = &mut union[axis * words..(axis + 1) * words];
+            for c in c0[axis]..=c1[axis] {
+                let from = (axis * n + c as usize) * words;
+                for (x, y) in u.iter_mut().zip(&sets[from..from + words]) {
+                    *x |= y;
+                }
+            }
+        }
+        met.clear();
+        for w in 0..words {
+            let mut bits = union[w] & union[words + w] & union[2 * words + w];
+            while bits != 0 {
+                let kb = w * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let (bl, bh) = boxes[kb];
+                if bl.cmpgt(wh).any() || bh.cmplt(wl).any() {
+                    continue;
+                }
+                met.push((at(c0.max(spans[kb].0)), kb));
+            }
+        }
+        if met.is_empty() {
+            continue;
+        }
+        // A triangle without area meets nothing.
+        let Some(na) = unit_normal(t) else { continue };
+        met.sort_unstable();
+        for &(_, kb) in &met {
+            let Some(nb) = *normals[kb].get_or_insert_with(|| unit_normal(tb[kb])) else { continue };
+            if let Contact::Crossing(s, e) = contact_of(**t, na, *tb[kb], nb, eps) {
+                length += outside_length(s, e, zones);
+                if length > limit {
+                    return length;
+                }
+            }
+        }
+    }
+    length
+}
+
 /// How many consecutive triangles of a [`Soup`] share one box.
 const CHUNK: usize = 16;
 
@@ -711,8 +810,9 @@ fn crossing_length_upto(a: &[[Vec3; 3]], b: &Soup, zones: &[(Vec3, f32)], eps: f
             ta.push(t);
             a_boxes.push((l, h));
         }
-        if let Some(k) = crossings((&ta, &a_boxes), (&tb, &boxes), within, zones, eps, limit) {
-            return k.length;
+        let length = crossing_sum((&ta, &a_boxes), (&tb, &boxes), within, zones, eps, limit);
+        if length > 0.0 {
+            return length;
         }
     }
     // Inside `b` without crossing it (a leg buried in the belly): as long as `a` is.
@@ -824,6 +924,49 @@ mod tests {
         // Degenerate triangles have no interior.
         let line = tri([0.0, -1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]);
         assert_eq!(triangle_contact(a, line, E), Contact::Disjoint);
+    }
+
+    #[test]
+    fn pairwise_sum_matches_the_grid() {
+        // Clusters of small random triangles, some crossing, against each other with and
+        // without a ball: `crossing_sum` adds up what `crossings` finds, bit for bit, and stops
+        // where it stops.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let mut crossed = 0;
+        for case in 0..60 {
+            let mut soup = |n: usize, spread: f32| -> Vec<[Vec3; 3]> {
+                (0..n)
+                    .map(|_| {
+                        let c = Vec3::new(rnd(), rnd(), rnd()) * spread;
+                        [(); 3].map(|_| c + 0.3 * Vec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5))
+                    })
+                    .collect()
+            };
+            let (a, b) = (soup(5 + case % 40, 1.0 + (case % 3) as f32), soup(3 + 7 * case % 150, 1.5));
+            let zones: Vec<(Vec3, f32)> = if case % 2 == 0 { vec![(Vec3::splat(0.5), 0.4)] } else { Vec::new() };
+            let ta: Vec<&[Vec3; 3]> = a.iter().filter(|t| !held(t, &zones)).collect();
+            let tb: Vec<&[Vec3; 3]> = b.iter().filter(|t| !held(t, &zones)).collect();
+            let a_boxes: Vec<(Vec3, Vec3)> = ta.iter().map(|t| tri_box(t)).collect();
+            let boxes: Vec<(Vec3, Vec3)> = tb.iter().map(|t| tri_box(t)).collect();
+            let (lo, hi) = a.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
+            let eps = 1e-5;
+            let within = (lo - eps, hi + eps);
+            for limit in [f32::INFINITY, 0.5, 0.05] {
+                let grid =
+                    crossings((&ta, &a_boxes), (&tb, &boxes), within, &zones, eps, limit).map_or(0.0, |k| k.length);
+                let sum = crossing_sum((&ta, &a_boxes), (&tb, &boxes), within, &zones, eps, limit);
+                assert_eq!(grid.to_bits(), sum.to_bits(), "case {case}, limit {limit}");
+                crossed += usize::from(sum > 0.0);
+            }
+        }
+        // Not a vacuous match: most cases cross.
+        assert!(crossed > 60, "{crossed} of 180 cross");
     }
 
     #[test]

@@ -171,8 +171,10 @@ impl WingTest {
         };
         let verts = &c.mesh.positions[part.vertices.clone()];
         let zone = crate::clash::ATTACH_REACH * crate::clash::root_section(verts, w.root, w.tip - w.root);
-        let head: Vec<[Vec3; 3]> =
-            c.parts.iter().filter(|p| p.kind.on_head()).flat_map(|p| corners(p.triangles.clone())).collect();
+        let mut head: Vec<[Vec3; 3]> = Vec::new();
+        for p in c.parts.iter().filter(|p| p.kind.on_head()) {
+            head.extend(c.mesh.triangles[p.triangles.clone()].iter().map(|t| t.map(|i| c.mesh.positions[i as usize])));
+        }
         WingTest {
             r,
             t,

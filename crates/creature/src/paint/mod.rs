@@ -236,21 +236,33 @@ fn cell_of(p: Vec3) -> ((i32, i32, i32), Vec3) {
 /// A lattice cell: its corner's coordinates.
 type Cell = (i32, i32, i32);
 
-/// The lattice values of the cells the noise looked at last, for the next point's: a body's
-/// faces come strip by strip, so most lie in the cells of the face before, and a cell's values
-/// are the same whichever point looks them up.
+/// How many cells [`NoiseCells`] keeps for each octave.
+const NOISE_SLOTS: usize = 16;
+
+/// The lattice values of the cells the noise looked at lately, for the next points': a body's
+/// faces come strip by strip, ring after ring, so most lie in the cells of the faces before
+/// (beside them on the ring, or on the ring before), and a cell's values are the same whichever
+/// point looks them up. A cell keeps its slot (from its coordinates, neighbours in other
+/// slots) until another cell with that slot replaces it.
 #[derive(Default)]
 pub(crate) struct NoiseCells {
-    /// Each octave's of the mottling: the cell and its corners' hashes.
-    mottle: [Option<(Cell, [f32; 8])>; 2],
+    /// Each octave's of the mottling: cells and their corners' hashes.
+    mottle: [Memo; 2],
 }
 
-/// Smooth value noise in `[0, 1]`; `memo` holds the corners' hashes of the last cell this
-/// `salt` looked at.
-fn value_noise(p: Vec3, salt: u32, memo: &mut Option<(Cell, [f32; 8])>) -> f32 {
+/// One octave's cells in [`NoiseCells`]: each slot's cell and its corners' hashes.
+type Memo = [Option<(Cell, [f32; 8])>; NOISE_SLOTS];
+
+/// Smooth value noise in `[0, 1]`; `memo` holds the corners' hashes of cells this `salt`
+/// looked at, each in its slot.
+#[inline]
+fn value_noise(p: Vec3, salt: u32, memo: &mut Memo) -> f32 {
     let (cell, f) = cell_of(p);
     let t = p - f;
     let s = t * t * (Vec3::splat(3.0) - 2.0 * t);
+    let (x, y, z) = cell;
+    let slot = (x.wrapping_add(y.wrapping_mul(3)).wrapping_add(z.wrapping_mul(5)) as u32 as usize) % NOISE_SLOTS;
+    let memo = &mut memo[slot];
     let h = match memo {
         Some((c, h)) if *c == cell => *h,
         _ => {
@@ -531,13 +543,13 @@ mod tests {
             let r = [SPOT_RADIUS, SPOT_RADIUS.next_up(), SPOT_RADIUS.next_down(), 0.2999, 0.3001][i % 5];
             points.push(reference::jitter(c[0], c[1], c[2], [0x3011, 0x5107][i % 2]) + dir * r);
         }
-        // Each point alone and after the one before (whose cell it often shares).
-        let mut mottle = None;
+        // Each point alone and after the ones before (whose cells it often shares).
+        let mut mottle = Default::default();
         let mut edges = 0;
         for p in points {
             for salt in [0x3011, 0x5107] {
                 let want = (reference::value_noise(p, salt).to_bits(), reference::cell_distance(p, salt));
-                assert_eq!(value_noise(p, salt, &mut None).to_bits(), want.0, "{p}");
+                assert_eq!(value_noise(p, salt, &mut Default::default()).to_bits(), want.0, "{p}");
                 assert_eq!(in_spot(p, salt), want.1 < SPOT_RADIUS, "{p}");
                 edges += usize::from((want.1 - SPOT_RADIUS).abs() < 1e-6);
                 if salt == 0x3011 {
