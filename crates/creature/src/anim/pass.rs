@@ -21,20 +21,95 @@ pub(crate) struct Joint {
     /// Damped joints: the lagging world rotation, and how it follows for the current step.
     pub damp: Quat,
     pub follow: damped::Follow,
-    /// Whether any of the tick's motions can move it ([`JointMoves::any`] of its rig, or the
-    /// first spine joint, which a walker breathes and rolls: read once here, in what would
-    /// be padding).
-    moved: bool,
+    /// Which of the tick's motions can move it ([`Moves`] bits of its rig's [`JointMoves`],
+    /// and [`Moves::SPINE`] for the first spine joint, which a walker breathes and rolls):
+    /// read once here, in what would be padding, with `class` and `parent`.
+    moves: u8,
+    /// How the pass places it when no motion moves it ([`Class`]).
+    class: Class,
+    /// Its parent's index, for [`Class::Child`].
+    parent: u16,
+}
+
+/// Bits of the motions that can move a joint: a joint that none of this tick's motions move
+/// (most joints most ticks; the head's while a walker walks) keeps its rest local transform.
+struct Moves;
+
+impl Moves {
+    const SPINE: u8 = 1;
+    const WAVE: u8 = 2;
+    const FLAP: u8 = 4;
+    const STEADY: u8 = 8;
+    const BEND: u8 = 16;
+    const COUNTER: u8 = 32;
+    const HEAD: u8 = 64;
+
+    /// The bits of `moves` (and [`Moves::SPINE`] where `spine`).
+    fn of(moves: &JointMoves, spine: bool) -> u8 {
+        let bit = |on: bool, b: u8| if on { b } else { 0 };
+        bit(spine, Moves::SPINE)
+            | bit(moves.wave.is_some(), Moves::WAVE)
+            | bit(moves.flap.is_some(), Moves::FLAP)
+            | bit(moves.steady.is_some(), Moves::STEADY)
+            | bit(moves.bend, Moves::BEND)
+            | bit(moves.counter, Moves::COUNTER)
+            | bit(moves.head.is_some(), Moves::HEAD)
+    }
+
+    /// The bits of the motions that are on this tick. A joint that only motions that are off
+    /// could move is placed at rest: [`moved_local`] skips each of those, so it would leave
+    /// the rest as it is. (The spine's motion is on for walkers, and its joint is always the
+    /// rig's first spine joint, the one with [`Moves::SPINE`].)
+    fn active(m: &Motions, wings: bool) -> u8 {
+        let mut on = Moves::WAVE | Moves::STEADY;
+        if m.spine.is_some() {
+            on |= Moves::SPINE;
+        }
+        if m.spine.is_some_and(|s| s.pitch != 0.0) {
+            on |= Moves::COUNTER;
+        }
+        if wings {
+            on |= Moves::FLAP;
+        }
+        if m.bend.is_some() {
+            on |= Moves::BEND;
+        }
+        if m.head.is_some() {
+            on |= Moves::HEAD;
+        }
+        on
+    }
+}
+
+/// How the pass places a joint that no motion moves this tick.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Class {
+    /// A rigid joint with a parent: its rest composed with its parent's.
+    Child,
+    /// An IK chain's joint: only its local, at rest (IK sets its rotation and its world
+    /// transform later).
+    Ik,
+    /// Any other (damped, the root): the general path.
+    Other,
 }
 
 impl Joint {
     /// Joint `i` of `rig`.
     pub fn new(rig: &MotionRig, i: usize) -> Joint {
+        let r = &rig.joints[i];
+        let parent = r.parent.and_then(|p| u16::try_from(p).ok());
+        let class = match (r.mode, parent) {
+            (JointMode::Ik, _) => Class::Ik,
+            (JointMode::Rigid, Some(_)) => Class::Child,
+            _ => Class::Other,
+        };
         Joint {
             rot: Quat::IDENTITY,
             damp: Quat::IDENTITY,
             follow: damped::Follow::with_factor(0.0, 0.0),
-            moved: rig.joints[i].moves.any() || i == rig.spine0,
+            moves: Moves::of(&r.moves, i == rig.spine0),
+            class,
+            parent: parent.unwrap_or(0),
         }
     }
 
@@ -119,11 +194,28 @@ pub(crate) fn forward(rigs: &[JointRig], joints: &mut [Joint], m: &Motions, pose
     }
     // The root takes the root motion; the loop after it needs no test for it.
     place(0, &rigs[0], m.root, joints, locals, worlds);
+    let active = Moves::active(m, wings.is_some());
     for i in 1..n {
         // Fields read one by one: copying the whole joint costs more than the pass's maths.
         let j = &rigs[i];
-        let local = if joints[i].moved { moved_local(j.rest, i, &j.moves, m, wings.as_ref()) } else { j.rest };
-        place(i, j, local, joints, locals, worlds);
+        if joints[i].moves & active != 0 {
+            let local = moved_local(j.rest, i, &j.moves, m, wings.as_ref());
+            place(i, j, local, joints, locals, worlds);
+            continue;
+        }
+        match joints[i].class {
+            Class::Child => {
+                // `place` of a rigid joint at rest, without its tests.
+                let p = usize::from(joints[i].parent);
+                let rest = j.rest;
+                locals[i] = rest;
+                let r = joints[p].rot * rest.rotation;
+                joints[i].rot = r;
+                worlds[i] = rigid(r, worlds[p].transform_point3(rest.translation));
+            }
+            Class::Ik => locals[i] = j.rest,
+            Class::Other => place(i, j, j.rest, joints, locals, worlds),
+        }
     }
 }
 
