@@ -89,7 +89,9 @@ enum Class {
     /// An IK chain's joint: only its local, at rest (IK sets its rotation and its world
     /// transform later).
     Ik,
-    /// Any other (damped, the root): the general path.
+    /// A damped joint with a parent: it lags behind its rest composed with its parent's.
+    Damped,
+    /// Any other (a root, a parent index past `u16`): the general path.
     Other,
 }
 
@@ -101,6 +103,7 @@ impl Joint {
         let class = match (r.mode, parent) {
             (JointMode::Ik, _) => Class::Ik,
             (JointMode::Rigid, Some(_)) => Class::Child,
+            (JointMode::Damped { .. }, Some(_)) => Class::Damped,
             _ => Class::Other,
         };
         Joint {
@@ -198,24 +201,41 @@ pub(crate) fn forward(rigs: &[JointRig], joints: &mut [Joint], m: &Motions, pose
     for i in 1..n {
         // Fields read one by one: copying the whole joint costs more than the pass's maths.
         let j = &rigs[i];
-        if joints[i].moves & active != 0 {
-            let local = moved_local(j.rest, i, &j.moves, m, wings.as_ref());
-            place(i, j, local, joints, locals, worlds);
-            continue;
-        }
-        match joints[i].class {
-            Class::Child => {
-                // `place` of a rigid joint at rest, without its tests.
-                let p = usize::from(joints[i].parent);
-                let rest = j.rest;
-                locals[i] = rest;
-                let r = joints[p].rot * rest.rotation;
-                joints[i].rot = r;
-                worlds[i] = rigid(r, worlds[p].transform_point3(rest.translation));
+        let local = if joints[i].moves & active != 0 {
+            moved_local(j.rest, i, &j.moves, m, wings.as_ref())
+        } else {
+            match joints[i].class {
+                Class::Child => {
+                    // `place` of a rigid joint at rest, without its tests.
+                    let p = usize::from(joints[i].parent);
+                    let rest = j.rest;
+                    locals[i] = rest;
+                    let r = joints[p].rot * rest.rotation;
+                    joints[i].rot = r;
+                    worlds[i] = rigid(r, worlds[p].transform_point3(rest.translation));
+                    continue;
+                }
+                Class::Ik => {
+                    locals[i] = j.rest;
+                    continue;
+                }
+                Class::Damped => {
+                    // `place` of a damped joint at rest, without its tests.
+                    let p = usize::from(joints[i].parent);
+                    let mut local = j.rest;
+                    let prot = joints[p].rot;
+                    let s = joints[i].follow.step(joints[i].damp, prot * local.rotation);
+                    joints[i].damp = s;
+                    local.rotation = prot.inverse() * s;
+                    locals[i] = local;
+                    joints[i].rot = s;
+                    worlds[i] = rigid(s, worlds[p].transform_point3(local.translation));
+                    continue;
+                }
+                Class::Other => j.rest,
             }
-            Class::Ik => locals[i] = j.rest,
-            Class::Other => place(i, j, j.rest, joints, locals, worlds),
-        }
+        };
+        place(i, j, local, joints, locals, worlds);
     }
 }
 
