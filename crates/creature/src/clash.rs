@@ -931,13 +931,7 @@ mod tests {
         // Clusters of small random triangles, some crossing, against each other with and
         // without a ball: `crossing_sum` adds up what `crossings` finds, bit for bit, and stops
         // where it stops.
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 40) as f32 / (1u64 << 24) as f32
-        };
+        let mut rnd = crate::test_stream(0x2545_f491_4f6c_dd1d);
         let mut crossed = 0;
         for case in 0..60 {
             let mut soup = |n: usize, spread: f32| -> Vec<[Vec3; 3]> {

@@ -67,6 +67,18 @@ pub mod rig;
 pub mod text;
 pub mod variety;
 
+/// A small deterministic stream of numbers in `[0, 1)` for unit tests (xorshift64 from
+/// `seed`, 24 bits a number).
+#[cfg(test)]
+pub(crate) fn test_stream(mut seed: u64) -> impl FnMut() -> f32 {
+    move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
+
 pub use anim::{Animator, AnimatorBatch, Control, Pose};
 pub use body::BaseBody;
 pub use build::{build, try_build};

@@ -244,13 +244,7 @@ mod tests {
         // Chains bent every way under feet all round, with windows of ±40° about a last turn
         // of either sign: where the knee cannot reach its floor within its window, no turn
         // within the window's part on the last turn's side stands it higher.
-        let mut s = 0x2545_f491_4f6c_dd1du64;
-        let mut u = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 40) as f32 / (1u64 << 24) as f32
-        };
+        let mut u = crate::test_stream(0x2545_f491_4f6c_dd1d);
         let root = Vec3::new(0.0, 1.0, 0.0);
         let mut capped = 0;
         for _ in 0..4000 {
