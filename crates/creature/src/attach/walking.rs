@@ -36,9 +36,9 @@ pub const KNEE_CLEARANCE: f32 = 1.3;
 
 /// Farthest down the hip–foot line that a standing leg's knee may project at rest. Nearer
 /// its foot, a long thigh over a short reach leaves the knee about level with the foot, and a
-/// swing's lift or the body lowering over a bump puts it below. Sampled legs (upper 0.4–0.6,
-/// reach 0.72–0.92) project at most 0.69 of the way, so only genomes drawn beyond them get a
-/// shorter thigh.
+/// swing's lift or the body lowering over a bump puts it below. Sampled legs (the sampling
+/// ranges of [`crate::gene_spec::LEG_UPPER`] and [`crate::gene_spec::LEG_REACH`]) project at
+/// most 0.69 of the way, so only genomes drawn beyond them get a shorter thigh.
 pub const MAX_KNEE_ALONG: f32 = 0.8;
 /// Widths within this fraction of the widest count as "a second wide point" or "a tube".
 pub const WIDE_RATIO: f32 = 0.75;

@@ -7,7 +7,7 @@
 
 use glam::{Affine3A, Quat, Vec3};
 
-use super::body::Body;
+use super::body::{Body, Skin};
 use super::head::{self, HEAD_ABOVE};
 use super::{MAX_CHAIN_BEND_DEG, NECK_DOWN};
 use crate::assemble::Assembly;
@@ -23,8 +23,8 @@ const VERTICES: usize = 4096;
 
 /// Bends the neck and the tail of `body` (the neck of a standing walker up until its head,
 /// of size `plan`, clears the shoulders), skins the body to the bent pose and starts the
-/// assembly with it; gives the assembly and the sockets on the bent skin.
-pub(super) fn neck_and_tail(g: &Genome, body: &Body, plan: &head::Plan) -> (Assembly, Vec<Socket>) {
+/// assembly with it and its `skin`; gives the assembly and the sockets on the bent skin.
+pub(super) fn neck_and_tail(g: &Genome, body: &Body, skin: Skin, plan: &head::Plan) -> (Assembly, Vec<Socket>) {
     let (kind, rig, n, length) = (g.kind, &body.rig, body.bones, body.length);
     let head_size = &plan.size;
     let mut p = body.positions.clone();
@@ -55,12 +55,12 @@ pub(super) fn neck_and_tail(g: &Genome, body: &Body, plan: &head::Plan) -> (Asse
     }
     let bent = skeleton.rest_model();
     let skin_mats: Vec<Affine3A> = bent.iter().zip(straight).map(|(b, s)| *b * s.inverse()).collect();
-    for (v, (j, w)) in p.iter_mut().zip(body.joints.iter().zip(&body.weights)) {
+    for (v, (j, w)) in p.iter_mut().zip(skin.joints.iter().zip(&skin.weights)) {
         *v = blend_point(&skin_mats, j, w, *v);
     }
     // Sockets stay on the skin they sit on, and hang from their bone at that offset.
     for (s, on) in sockets.iter_mut().zip(&body.socket_surface) {
-        s.position = on.resolve(&p, &body.triangles);
+        s.position = on.resolve(&p, &skin.triangles);
         s.offset = bent[s.joint].inverse().transform_point3(s.position);
     }
 
@@ -77,9 +77,9 @@ pub(super) fn neck_and_tail(g: &Genome, body: &Body, plan: &head::Plan) -> (Asse
     };
     let mesh = PartMesh {
         positions: p,
-        triangles: body.triangles.clone(),
-        joints: body.joints.clone(),
-        weights: body.weights.clone(),
+        triangles: skin.triangles,
+        joints: skin.joints,
+        weights: skin.weights,
         colours: Vec::new(),
     };
     asm.add_part("body".into(), PartKind::Body, mesh, None);

@@ -19,8 +19,6 @@ const SKIN_FALLOFF: f32 = 0.03;
 pub(super) struct Body {
     /// The body's vertices, centred and straight.
     pub positions: Vec<Vec3>,
-    /// The body's triangles.
-    pub triangles: Vec<[u32; 3]>,
     /// The head and tail vertices, the spine's ends (4.1.3).
     pub head_vertex: usize,
     pub tail_vertex: usize,
@@ -39,14 +37,21 @@ pub(super) struct Body {
     pub sockets: Vec<Socket>,
     pub hip_widths: Vec<f32>,
     pub socket_surface: Vec<SurfacePoint>,
-    /// The skin falloff, metres, and each vertex's joints and weights.
+    /// The skin falloff, metres.
     pub falloff: f32,
+}
+
+/// The body's triangles and each vertex's joints and weights, as [`shape`] makes them: what
+/// the assembly takes over once the body is bent ([`super::bend::neck_and_tail`]).
+pub(super) struct Skin {
+    pub triangles: Vec<[u32; 3]>,
     pub joints: Vec<[u16; INFLUENCES]>,
     pub weights: Vec<[f32; INFLUENCES]>,
 }
 
-/// Blends, deforms, centres, rigs and skins the body the genome describes.
-pub(super) fn shape(g: &Genome) -> Body {
+/// Blends, deforms, centres, rigs and skins the body the genome describes: the straight body
+/// and its skin.
+pub(super) fn shape(g: &Genome) -> (Body, Skin) {
     let kind = g.kind;
 
     // 4.1.1: blend three base bodies.
@@ -83,9 +88,8 @@ pub(super) fn shape(g: &Genome) -> Body {
     let (joints, weights): (Vec<[u16; INFLUENCES]>, Vec<[f32; INFLUENCES]>) =
         p.iter().map(|v| skin::weigh(*v, &rig.bones, falloff)).unzip();
     let straight = rig.skeleton.rest_model();
-    Body {
+    let body = Body {
         positions: p,
-        triangles: tris,
         head_vertex,
         tail_vertex,
         length,
@@ -98,7 +102,6 @@ pub(super) fn shape(g: &Genome) -> Body {
         hip_widths,
         socket_surface,
         falloff,
-        joints,
-        weights,
-    }
+    };
+    (body, Skin { triangles: tris, joints, weights })
 }

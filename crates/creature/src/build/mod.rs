@@ -92,9 +92,9 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     let kind = g.kind;
     // 4.1.1–4.1.3: the straight body, rigged and skinned; the head's size from it; 4.1.4: the
     // neck and tail bent, and the assembly started with the bent body.
-    let body = body::shape(g);
+    let (body, skin) = body::shape(g);
     let plan = head::plan(g, &body);
-    let (mut asm, sockets) = bend::neck_and_tail(g, &body, &plan);
+    let (mut asm, sockets) = bend::neck_and_tail(g, &body, skin, &plan);
 
     // A walker's head and accessories go on before its legs (their weight moves the centre
     // of mass the legs are placed under); a flyer's after its wings and legs, so that they
