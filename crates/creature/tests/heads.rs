@@ -67,3 +67,19 @@ fn head_genes_vary_the_heads() {
     let (lo, hi) = lengths.iter().fold((f32::MAX, f32::MIN), |(a, b), &x| (a.min(x), b.max(x)));
     assert!(hi - lo > 0.05, "head lengths {lo}..{hi}");
 }
+
+/// A fish whose front is a thread and whose pectoral fins' roots stand taller than it: a
+/// genome at the edge of the accepted space, found by the property test, whose eyes were
+/// hidden from the side and the front wherever the first search looked. They go where the
+/// fins leave them in sight.
+#[test]
+fn a_thin_front_behind_tall_fins_still_shows_its_eyes() {
+    let g = Genome::from_json(THIN_FRONT).expect("the genome parses");
+    g.validate().expect("the genome is accepted");
+    let c = creature::build(&g);
+    assert_eq!(c.eyes.len(), 2);
+    assert_eq!(quality::hidden_eyes(&c), 0, "eyes {:?}", c.eyes);
+    assert!(quality::audit(&c).iter().all(|check| check.passed()), "{:?}", quality::audit(&c));
+}
+
+const THIN_FRONT: &str = r#"{"version":1,"kind":"swimming","seed":null,"bodies":["lizard","serpent","bird"],"weights":[1.0,0.0,0.0],"ffd_x":[0.3,0.3,0.3,0.3,0.3,0.3,0.3,0.3,0.3,0.52686673,0.3358955],"ffd_y":[0.3,0.3,0.3,0.3,0.3,0.3,0.3,0.3,0.3,0.3,0.3],"ffd_z":[0.3,0.3,0.3,2.0,2.0,2.0,0.3,0.3,2.0,2.0],"ride_height":0.0,"neck_bend":-1.0,"tail_bend":-1.0,"head_size":0.6,"scale":0.5,"speed_factor":0.5,"palette":{"back":[0.0,0.0,0.0],"belly":[0.0,0.0,0.0],"accent":[0.0,0.0,0.0]},"stripes":0,"limbs":{"swimming":{"dorsal":[],"pectoral":[{"style":"paddle","bone":0.0,"scale":[2.0,2.0,2.0]}],"tail":{"style":"forked","bone":0.0,"scale":[0.5,0.5,0.5]}}},"gait":{"hop":0.0,"bound":0.0,"lead":0.0},"head":{"snout":0.0,"taper":0.0,"jaw":0.0,"dome":0.0,"eye_size":0.0,"eye_front":0.0,"ears":0.0,"ear_size":0.0,"horns":0.0,"horn_length":0.0,"horn_curve":0.0,"horn_twist":0.0,"antennae":0.0,"crest":0.0,"eye":[0.0,0.0,0.0],"pupil":[0.0,0.0,0.0],"keratin":[0.0,0.0,0.0]},"paint":{"countershade":0.0,"spots":0.0,"bands":0.0,"mottle":0.0,"offset":0.0},"accessories":{"back":"none","back_size":0.0,"back_count":0.0,"back_extent":0.0,"tail":"none","tail_size":0.0,"tint":0.0,"feet":"pad","toe_length":0.0,"mane":"none","mane_size":0.0},"fish":{"profile":"fusiform","profile_amount":0.0,"ridge":0.0,"ridge_height":0.0,"anal":0.0,"anal_size":0.0,"pelvic":0.0,"pelvic_size":0.0,"sword":0.0,"sword_length":0.0}}"#;

@@ -681,27 +681,49 @@ pub fn grow_fish(
     let half_h = 0.5 * (top - bottom).max(1e-4);
     let mid = 0.5 * (top + bottom);
     let r_eye = (0.16 + 0.1 * g.eye_size) * half_h;
-    let eye_at = |z: f32, up: f32, sx: f32| {
+    // An eye at station `z`, `up` of the half-height `half_h` above the middle `mid`.
+    let eye_at = |z: f32, up: f32, sx: f32, (mid, half_h): (f32, f32)| {
         let on = surface(Vec3::new(0.0, mid + up * half_h, z), Vec3::new(-sx, 0.0, 0.0))?;
         let d = Vec3::new(sx, 0.15 + 0.5 * (up - 0.3), 0.2).normalize();
         Some((on - d * (0.4 * r_eye), d))
     };
     // The first place, going forward and then up, where nothing hides the eye.
-    let mut eye_up = 0.3;
+    let (mut eye_up, mut eye_section, mut found) = (0.3, (mid, half_h), false);
     'search: for up in [0.3, 0.45, 0.6, 0.75] {
         for k in 0..12 {
             let z = nose.z - (0.08 + 0.04 * g.snout) * l + 0.01 * l * k as f32;
-            if let Some((c, d)) = eye_at(z, up, 1.0)
+            if let Some((c, d)) = eye_at(z, up, 1.0, eye_section)
                 && seen(c + d * (1.1 * r_eye), 1.0)
             {
-                (z_eye, eye_up) = (z, up);
+                (z_eye, eye_up, found) = (z, up, true);
                 break 'search;
+            }
+        }
+    }
+    // Where a fin hides all of those (a fin root taller than a thin front), the first place
+    // back from the nose over the front third, each station with its own height.
+    if !found {
+        'wide: for k in 1..=30 {
+            let z = nose.z - 0.01 * l * k as f32;
+            let (Some(t), Some(b)) =
+                (surface(Vec3::new(0.0, nose.y, z), Vec3::NEG_Y), surface(Vec3::new(0.0, nose.y, z), Vec3::Y))
+            else {
+                continue;
+            };
+            let section = (0.5 * (t.y + b.y), 0.5 * (t.y - b.y).max(1e-4));
+            for up in [0.3, 0.6, 0.9, 0.0, -0.3, -0.6] {
+                if let Some((c, d)) = eye_at(z, up, 1.0, section)
+                    && seen(c + d * (1.1 * r_eye), 1.0)
+                {
+                    (z_eye, eye_up, eye_section) = (z, up, section);
+                    break 'wide;
+                }
             }
         }
     }
     let mut eyes = Vec::new();
     for (side, sx) in [("L", 1.0f32), ("R", -1.0)] {
-        let Some((c, d)) = eye_at(z_eye, eye_up, sx) else {
+        let Some((c, d)) = eye_at(z_eye, eye_up, sx, eye_section) else {
             continue;
         };
         let joint = skeleton.push_at(model, format!("eye_{side}"), parent, c);
