@@ -130,6 +130,17 @@ fn motion_audit_over_seeds() {
     }
 }
 
+/// A tail bent into a turn on the spot, over rough ground: walker 1197's tail tip swung out
+/// over a bump that its unbent place did not have, and dipped 0.03% of its body length into
+/// it. The body now clears the ground where the bend carries each belly probe.
+#[test]
+fn a_tail_bent_into_a_turn_clears_rough_ground() {
+    let c = creature::build(&Genome::sample(Kind::Walking, 1197));
+    let checks = quality::motion(&c, &quality::rough_ground(&c), 20.0);
+    let body = checks.iter().find(|k| k.name == "body_above_ground").expect("the check");
+    assert!(body.passed(), "{body:?}");
+}
+
 /// A course for one walker: flat, a 30° ramp up, a landing, then stairs up with risers of 40%
 /// of its shortest leg's length, straight along `+z`.
 struct Course {

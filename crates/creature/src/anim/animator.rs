@@ -35,6 +35,14 @@ pub const DEFAULT_STEP: f32 = 1.0 / 60.0;
 /// Breaths per second of a standing walker (also its arms' idle sway).
 pub const BREATH_HZ: f32 = 0.35;
 
+/// The body's turn rate (radians a second) beyond which the neck and tail bend no further.
+pub const MAX_BEND_TURN: f32 = 1.5;
+
+/// How far each neck and tail joint turns about its own `y` axis per radian a second of the
+/// body's turn rate, radians: they bend into the turn, at most
+/// `MAX_BEND_TURN * BEND_PER_TURN` (6°) a joint.
+pub const BEND_PER_TURN: f32 = 0.07;
+
 /// The most a leg or arm joint turns in one tick, radians (28°): a chain that would turn
 /// faster lags its target for a tick.
 pub const MAX_TICK_TURN: f32 = 28.0 * std::f32::consts::PI / 180.0;
@@ -497,6 +505,8 @@ impl Animator {
             flight: (rig.kind == crate::Kind::Flying).then_some((self.fly.bank, self.fly.pitch, rig.side_probes)),
             body_length: rig.body_length,
             belly_probes: &rig.belly_probes,
+            belly_bends: &rig.belly_bends,
+            bend: self.root.turn.clamp(-MAX_BEND_TURN, MAX_BEND_TURN) / MAX_BEND_TURN,
             f_body,
         };
         let bump = root::follow_ground(&mut self.body, &rig.legs, arr.legs, ground, &inp);
@@ -514,7 +524,7 @@ impl Animator {
         self.period = r.period;
         // Turning bends neck and tail towards the turn, more for longer spines (a swimmer's
         // whole spine bends into a C with its body wave).
-        let bend = self.root.turn.clamp(-1.5, 1.5) * 0.07;
+        let bend = self.root.turn.clamp(-MAX_BEND_TURN, MAX_BEND_TURN) * BEND_PER_TURN;
         let q_bend = (bend != 0.0).then(|| Quat::from_rotation_y(bend));
         let drop = root::lowering(&rig.legs, arr.feet, (self.position, self.body.y, rot), rig.belly_clearance, bump);
         let f_drop = if drop > self.body.drop { f_drop_down } else { f_hang };

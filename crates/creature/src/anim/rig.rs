@@ -205,6 +205,11 @@ pub struct MotionRig {
     /// The lowest body vertex in each of six slices along the body and its two ends, at rest
     /// (model space): the ground is checked under them so bumps do not pierce the belly.
     pub belly_probes: [Vec3; 8],
+    /// How far a turn's bend of the neck and tail carries each belly probe along the ground
+    /// (model space, `y` 0), at the largest bend of a positive turn (`[0]`) and of a negative
+    /// one (`[1]`); zero where no bending joint carries it. The runtime scales it by the bend's share, so
+    /// that the ground is checked where the bent body is.
+    pub belly_bends: [[Vec3; 2]; 8],
     /// The lowest of `belly_probes`' heights (at least 0): the body never drops by more than
     /// 30% of it.
     pub belly_clearance: f32,
@@ -240,6 +245,7 @@ impl MotionRig {
             feet: 0,
             spine0: 0,
             belly_probes: [Vec3::ZERO; 8],
+            belly_bends: [[Vec3::ZERO; 2]; 8],
             belly_clearance: 0.0,
             side_probes: [Vec3::ZERO; 2],
             slither: false,
@@ -408,7 +414,8 @@ impl MotionRig {
                 joints[j].moves.head = Some(2 + k as u8);
             }
         }
-        let belly_probes = belly_probes(c);
+        let (belly_probes, probe_vertices) = belly_probes(c);
+        let belly_bends = belly_bends(c, &rest, &joints, &belly_probes, &probe_vertices);
         let belly_clearance = belly_probes.iter().map(|p| p.y).fold(f32::MAX, f32::min).max(0.0);
         let land_drop = if c.kind() == Kind::Flying {
             let stand = legs
@@ -426,6 +433,7 @@ impl MotionRig {
             feet,
             spine0,
             belly_probes,
+            belly_bends,
             belly_clearance,
             side_probes: side_probes(c),
             slither,
@@ -495,24 +503,26 @@ fn side_probes(c: &Creature) -> [Vec3; 2] {
 }
 
 /// The lowest body vertex in each of six slices along the body, then the body's two ends
-/// (which a pitch or a bend lowers most); height 0 for an empty slice.
-fn belly_probes(c: &Creature) -> [Vec3; 8] {
+/// (which a pitch or a bend lowers most); height 0 for an empty slice. With each, the index
+/// of its vertex in the mesh (`None` for an empty slice).
+fn belly_probes(c: &Creature) -> ([Vec3; 8], [Option<usize>; 8]) {
     let mut probes = [Vec3::new(0.0, f32::MAX, 0.0); 8];
+    let mut vertices = [None; 8];
     if let Some(b) = c.body_part() {
         let verts = &c.mesh.positions[b.vertices.clone()];
         let (lo, hi) = verts.iter().fold((f32::MAX, f32::MIN), |(l, h), p| (l.min(p.z), h.max(p.z)));
         let (mut back, mut front) = (Vec3::new(0.0, 0.0, f32::MAX), Vec3::new(0.0, 0.0, f32::MIN));
-        for p in verts {
+        for (i, p) in verts.iter().enumerate() {
+            let v = b.vertices.start + i;
             let k = (((p.z - lo) / (hi - lo).max(1e-6)) * 6.0) as usize;
-            let slot = &mut probes[k.min(5)];
-            if p.y < slot.y {
-                *slot = *p;
+            if p.y < probes[k.min(5)].y {
+                (probes[k.min(5)], vertices[k.min(5)]) = (*p, Some(v));
             }
             if p.z < back.z {
-                back = *p;
+                (back, vertices[6]) = (*p, Some(v));
             }
             if p.z > front.z {
-                front = *p;
+                (front, vertices[7]) = (*p, Some(v));
             }
         }
         (probes[6], probes[7]) = (back, front);
@@ -522,7 +532,42 @@ fn belly_probes(c: &Creature) -> [Vec3; 8] {
             p.y = 0.0;
         }
     }
-    probes
+    (probes, vertices)
+}
+
+/// Where the largest bend of a turn either way ([`crate::anim::animator::MAX_BEND_TURN`]
+/// times [`crate::anim::animator::BEND_PER_TURN`] at each neck and tail joint) carries each belly probe, as an offset along the ground: its vertex
+/// turned with its strongest joint, each bending joint from it up to the root turning it
+/// about that joint's own `y` axis at rest, the deepest first (as the chain's locals do).
+fn belly_bends(
+    c: &Creature,
+    rest: &[glam::Affine3A],
+    joints: &[JointRig],
+    probes: &[Vec3; 8],
+    vertices: &[Option<usize>; 8],
+) -> [[Vec3; 2]; 8] {
+    let sk = &c.skeleton;
+    let mut bends = [[Vec3::ZERO; 2]; 8];
+    for ((bend, &p), v) in bends.iter_mut().zip(probes).zip(vertices) {
+        let Some(v) = *v else { continue };
+        let (js, ws) = (c.mesh.joints[v], c.mesh.weights[v]);
+        let strongest = (0..js.len()).fold(0, |best, i| if ws[i] > ws[best] { i } else { best });
+        let most = crate::anim::animator::MAX_BEND_TURN * crate::anim::animator::BEND_PER_TURN;
+        for (side, angle) in [(0, most), (1, -most)] {
+            let mut q = p;
+            let mut j = Some(usize::from(js[strongest]));
+            while let Some(k) = j {
+                if joints[k].moves.bend {
+                    let axis = rest[k].transform_vector3(Vec3::Y).normalize_or(Vec3::Y);
+                    let at = Vec3::from(rest[k].translation);
+                    q = at + glam::Quat::from_axis_angle(axis, angle) * (q - at);
+                }
+                j = sk.parents[k];
+            }
+            bend[side] = (q - p).with_y(0.0);
+        }
+    }
+    bends
 }
 
 #[cfg(test)]
@@ -555,6 +600,45 @@ mod tests {
 
     fn creature(kind: Kind, seed: u64) -> Creature {
         build(&Genome::sample(kind, seed))
+    }
+
+    /// The bend offsets match the skeleton posed with its neck and tail bent (each bending
+    /// joint's local rotation turned about its `y`, as the runtime's pass does): the probe's
+    /// vertex, carried by its strongest joint, lands where probe plus offset says.
+    #[test]
+    fn belly_bends_follow_the_bent_skeleton() {
+        let most = crate::anim::animator::MAX_BEND_TURN * crate::anim::animator::BEND_PER_TURN;
+        let mut carried = 0;
+        for seed in 0..40 {
+            let c = creature(Kind::Walking, seed);
+            let rig = &c.motion.rig;
+            let sk = &c.skeleton;
+            let rest = sk.rest_model();
+            let (probes, vertices) = belly_probes(&c);
+            assert_eq!(probes, rig.belly_probes);
+            for (side, angle) in [(0, most), (1, -most)] {
+                let mut local = sk.rest.clone();
+                for (l, j) in local.iter_mut().zip(&rig.joints) {
+                    if j.moves.bend {
+                        l.rotation *= glam::Quat::from_rotation_y(angle);
+                    }
+                }
+                let mut bent = vec![glam::Affine3A::IDENTITY; sk.len()];
+                sk.model_from_local(&local, &mut bent);
+                for k in 0..8 {
+                    let Some(v) = vertices[k] else { continue };
+                    let (js, ws) = (c.mesh.joints[v], c.mesh.weights[v]);
+                    let j = usize::from(js[(0..4).fold(0, |b, i| if ws[i] > ws[b] { i } else { b })]);
+                    let at = (bent[j] * rest[j].inverse()).transform_point3(probes[k]);
+                    let want = (at - probes[k]).with_y(0.0);
+                    let off = rig.belly_bends[k][side];
+                    assert!(off.distance(want) < 1e-4 * c.body_length, "{seed} probe {k}: {off} against {want}");
+                    carried += usize::from(off.length() > 1e-3 * c.body_length);
+                }
+            }
+        }
+        // Tails and necks carry some probes: the test compares real offsets.
+        assert!(carried > 40, "{carried}");
     }
 
     #[test]

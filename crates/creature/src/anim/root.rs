@@ -99,6 +99,12 @@ pub(crate) struct GroundInput<'a> {
     pub flight: Option<(f32, f32, [Vec3; 2])>,
     pub body_length: f32,
     pub belly_probes: &'a [Vec3; 8],
+    /// Where the largest bend either way carries each probe along the ground
+    /// ([`crate::anim::rig::MotionRig::belly_bends`]).
+    pub belly_bends: &'a [[Vec3; 2]; 8],
+    /// The neck and tail's bend this tick, as a share of the largest (positive: to the left,
+    /// as a left turn bends them).
+    pub bend: f32,
     /// Follow factor of the body's height and pitch for this step.
     pub f_body: f32,
 }
@@ -151,9 +157,12 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
     let ground_y = if inp.walking && k > 0.0 {
         let feet = sum / k;
         let pitch = body.tilt();
-        for &p in inp.belly_probes {
+        // Each probe's ground is where the bend carries it; its height, as at rest (the bend
+        // turns about near-vertical axes).
+        let (share, side) = (inp.bend.abs(), usize::from(inp.bend < 0.0));
+        for (&p, bends) in inp.belly_probes.iter().zip(inp.belly_bends) {
             let q = pitch * p;
-            let b = base + rot * q.with_y(0.0);
+            let b = base + rot * (q + bends[side] * share).with_y(0.0);
             bump = bump.max(height(ground, b.x, b.z, feet) - q.y + BUMP_BELLY_SHARE * p.y);
         }
         feet.max(bump)
@@ -252,6 +261,8 @@ mod tests {
             flight: None,
             body_length: rig.body_length,
             belly_probes: &rig.belly_probes,
+            belly_bends: &rig.belly_bends,
+            bend: 0.0,
             f_body: 0.2,
         }
     }
