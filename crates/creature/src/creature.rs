@@ -374,6 +374,8 @@ pub struct Eye {
     pub radius: f32,
     /// Unit direction it looks in (through the pupil).
     pub direction: Vec3,
+    /// Its joint (`eye_L`, `eye_R`): the eyeball and pupil are skinned to it alone.
+    pub joint: usize,
 }
 
 /// Motion data of a creature, computed by [`crate::build()`].

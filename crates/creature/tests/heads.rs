@@ -10,10 +10,14 @@ fn every_head_has_a_jaw_and_two_seen_eyes() {
             let c = creature::build(&Genome::sample(kind, seed));
             let sk = &c.skeleton;
             let jaw = sk.find("jaw").unwrap_or_else(|| panic!("{kind} {seed}: no jaw"));
-            for eye in ["eye_L", "eye_R"] {
-                assert!(sk.find(eye).is_some(), "{kind} {seed}: no {eye}");
-            }
             assert_eq!(c.eyes.len(), 2, "{kind} {seed}");
+            // The joints the build records are the ones engines find by name.
+            for (eye, name) in c.eyes.iter().zip(["eye_L", "eye_R"]) {
+                assert_eq!(sk.find(name), Some(eye.joint), "{kind} {seed}: {name}");
+            }
+            if let Some(h) = &c.head {
+                assert_eq!((sk.find("head"), Some(h.jaw)), (Some(h.joint), Some(jaw)), "{kind} {seed}");
+            }
             assert_eq!(quality::hidden_eyes(&c), 0, "{kind} {seed}: an eye is hidden");
             // The eyes are mirror images: same height and depth, opposite sides.
             let (l, r) = (c.eyes[0], c.eyes[1]);

@@ -471,21 +471,22 @@ fn spine_chains(c: &Creature) -> (usize, Vec<usize>, Vec<usize>) {
     }
 }
 
-/// The head's joints by their names (`head`, `jaw`, `eye_L`, `eye_R`), with the axes of their
+/// The head's joints (`head`, `jaw`, `eye_L`, `eye_R`, as the build records them in
+/// [`Creature::head`] and [`Creature::eyes`]), with the axes of their
 /// motions brought into their own frames.
 fn head_rig(c: &Creature, rest: &[glam::Affine3A]) -> Option<HeadRig> {
     let sk = &c.skeleton;
-    let head = sk.find("head")?;
+    let info = c.head.as_ref()?;
+    let head = info.joint;
     let rot = |j: usize| rest[j].to_scale_rotation_translation().1;
     let local = |j: usize, v: Vec3| (rot(j).inverse() * v).normalize_or(v);
-    let jaw = sk.find("jaw").filter(|&j| j != 0).map(|j| (j, local(j, Vec3::X)));
-    let eyes = ["eye_L", "eye_R"]
+    let jaw = Some(info.jaw).filter(|&j| j != 0).map(|j| (j, local(j, Vec3::X)));
+    let eyes = c
+        .eyes
         .iter()
-        .zip(&c.eyes)
-        .filter_map(|(name, eye)| {
-            let j = sk.find(name)?;
-            let parent = sk.parents[j]?;
-            Some((j, rot(parent).inverse() * (-eye.direction * eye.radius)))
+        .filter_map(|eye| {
+            let parent = sk.parents[eye.joint]?;
+            Some((eye.joint, rot(parent).inverse() * (-eye.direction * eye.radius)))
         })
         .collect();
     Some(HeadRig { head, up: local(head, Vec3::Y), side: local(head, Vec3::X), jaw, eyes })

@@ -13,7 +13,7 @@ use super::body::Body;
 use super::paint::lerp3;
 use crate::assemble::Assembly;
 use crate::clash::Soup;
-use crate::creature::{HeadInfo, LimbKind, PartKind};
+use crate::creature::{Eye, HeadInfo, LimbKind, PartKind};
 use crate::genome::{Genome, Kind};
 use crate::head::{HeadColours, HeadFrame, HeadSize};
 use crate::limb_genes::Limbs;
@@ -79,11 +79,11 @@ pub(super) fn neck_tip(body: &Body, skeleton: &Skeleton) -> (HeadFrame, f32) {
     (frame, shoulder)
 }
 
-/// A grown head: its measures (body space) and its eyes (centre, radius, direction).
+/// A grown head: its measures and its eyes (body space).
 #[derive(Default)]
 pub(super) struct Grown {
     pub info: Option<HeadInfo>,
-    pub eyes: Vec<(Vec3, f32, Vec3)>,
+    pub eyes: Vec<Eye>,
 }
 
 /// Grows a walker's or a flyer's head at the neck's tip of the bent skeleton in `asm`, with
@@ -166,7 +166,7 @@ pub(super) fn grow(asm: &mut Assembly, g: &Genome, body: &Body, sockets: &[Socke
 /// Grows a swimmer's head on the body's front, once the fins that could hide its eyes are
 /// on: first the fish's ridge, anal and pelvic fins (they could hide the eyes too), then the
 /// head, then a billfish's sword where it would not stand before an eye. Gives the eyes.
-pub(super) fn grow_fish(asm: &mut Assembly, g: &Genome, body: &Body, colours: &HeadColours) -> Vec<(Vec3, f32, Vec3)> {
+pub(super) fn grow_fish(asm: &mut Assembly, g: &Genome, body: &Body, colours: &HeadColours) -> Vec<Eye> {
     let (rig, falloff, length) = (&body.rig, body.falloff, body.length);
     let (head_vertex, tail_vertex) = (body.head_vertex, body.tail_vertex);
     let skin_at = |v: Vec3| skin::weigh(v, &rig.bones, falloff);
@@ -225,8 +225,8 @@ pub(super) fn grow_fish(asm: &mut Assembly, g: &Genome, body: &Body, colours: &H
     // none where it would stand before an eye seen from the front (a small, flat head).
     let sword = sword.filter(|m| {
         let far = 4.0 * length;
-        built.eyes.iter().all(|&(centre, radius, direction)| {
-            let q = centre + direction * (1.1 * radius);
+        built.eyes.iter().all(|e| {
+            let q = e.centre + e.direction * (1.1 * e.radius);
             crate::geometry::ray_mesh(q + Vec3::Z * far, Vec3::NEG_Z, &m.positions, &m.triangles).is_none()
         })
     });

@@ -177,7 +177,7 @@ impl Placed {
             eyes: head
                 .eyes
                 .into_iter()
-                .map(|(c, r, d)| Eye { centre: place.point(c), radius: r * s, direction: d })
+                .map(|e| Eye { centre: place.point(e.centre), radius: e.radius * s, ..e })
                 .collect(),
         }
     }

@@ -11,7 +11,7 @@ use glam::{Affine3A, Vec2, Vec3};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::creature::PartKind;
+use crate::creature::{Eye, PartKind};
 use crate::kind::Kind;
 use crate::parts::{Outline, PartMesh, rigid};
 use crate::rig::Skeleton;
@@ -244,8 +244,8 @@ pub struct HeadParts {
     pub head: Option<usize>,
     /// The `jaw` joint.
     pub jaw: usize,
-    /// Each eye's centre, radius and outward direction (left first).
-    pub eyes: Vec<(Vec3, f32, Vec3)>,
+    /// The eyes (left first), in body space, each with its joint.
+    pub eyes: Vec<Eye>,
 }
 
 /// Each eye's centre, radius and outward direction (left, then right), in body space.
@@ -478,7 +478,7 @@ pub fn grow(
     for ((c_body, r_eye, d_body), side) in eye_places(g, kind, beak, size, frame).into_iter().zip(["L", "R"]) {
         let joint = skeleton.push_at(model, format!("eye_{side}"), head, c_body);
         out.push((format!("eye_{side}"), PartKind::Eye(eyes.len()), eye_mesh(c_body, d_body, r_eye, joint, g)));
-        eyes.push((c_body, r_eye, d_body));
+        eyes.push(Eye { centre: c_body, radius: r_eye, direction: d_body, joint });
     }
 
     // Ears: slabs on the top of the cranium, leaning out.
@@ -728,7 +728,7 @@ pub fn grow_fish(
         };
         let joint = skeleton.push_at(model, format!("eye_{side}"), parent, c);
         out.push((format!("eye_{side}"), PartKind::Eye(eyes.len()), eye_mesh(c, d, r_eye, joint, g)));
-        eyes.push((c, r_eye, d));
+        eyes.push(Eye { centre: c, radius: r_eye, direction: d, joint });
     }
     // A terminal mouth: a lower lip under the nose.
     let hinge = Vec3::new(0.0, nose.y - 0.25 * half_h, nose.z - 0.07 * l);
