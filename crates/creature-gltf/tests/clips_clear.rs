@@ -47,3 +47,19 @@ fn walkers_whose_feet_could_not_pass_whole_clear_every_clip() {
         }
     }
 }
+
+#[test]
+fn tail_tips_that_would_swing_into_a_turning_leg_keep_clear() {
+    // These walkers' tufts hang between their hind legs: bent into a turn with the rest of
+    // the tail, each swung into the hind leg coming in under it (by up to 19% of the body
+    // length). Their tails now bend only as far as keeps the tip clear of the legs' turning
+    // sweeps (`creature::anim::rig::TURN_STANCE_YAW`), and no part crosses another in any clip.
+    for seed in [255, 526, 761] {
+        let c = creature::build(&Genome::sample(Kind::Walking, seed));
+        assert!(c.parts.iter().any(|p| p.kind == creature::PartKind::TailTip), "walker {seed} has no tail tip");
+        let glb = creature_gltf::to_glb(&c);
+        for k in creature_gltf::clear::clips_clear(&c, &glb, creature_gltf::clear::FRAMES_PER_CLIP).unwrap() {
+            assert!(k.margin >= 0.0, "walker {seed} {}: {:?} cross by {} at {} s", k.name, k.parts, k.margin, k.time);
+        }
+    }
+}

@@ -195,7 +195,7 @@ pub fn hidden_eyes(c: &Creature) -> usize {
 
 /// How far the swing of a leg (or arm, or hanging leg) is from its rest pose, radians: its
 /// rest chain turned about the hip's `x` axis by this much either way covers its stride.
-fn swing_angle(l: &crate::Limb) -> f32 {
+pub(crate) fn swing_angle(l: &crate::Limb) -> f32 {
     let drop = (l.root.y - l.tip.y).abs().max(1e-4);
     if l.half_extent > 0.0 { (l.half_extent / drop).atan().clamp(0.2, 1.0) } else { 0.6 }
 }

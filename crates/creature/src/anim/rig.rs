@@ -394,7 +394,8 @@ impl MotionRig {
                 joints[j].moves.wave = Some(u16::try_from(i).expect("spines are short"));
             }
         }
-        for &j in neck.iter().chain(&tail) {
+        let tail_bending = tail_bend_joints(c, &rest, &tail);
+        for &j in neck.iter().chain(&tail[..tail_bending]) {
             joints[j].moves.bend = true;
         }
         // A hopper's tail is its counterweight: it swings from its root against the body's
@@ -501,6 +502,88 @@ fn side_probes(c: &Creature) -> [Vec3; 2] {
                 [if p.x > l.x { *p } else { l }, if p.x < r.x { *p } else { r }]
             })
     })
+}
+
+/// How far a turning walker's body yaws over a planted foot in half a stance, radians, as
+/// the turn clips and the audit turn (about 0.9 rad/s over half of a stance of about half a
+/// second): in the body's frame each planted foot swings this far either way about the root.
+pub const TURN_STANCE_YAW: f32 = 0.25;
+
+/// The clearance from the legs' turning sweeps ([`TURN_STANCE_YAW`]), as a share of the
+/// body length, beyond which a bent tail's tip may come nearer them than it stands at rest.
+pub const TAIL_TIP_ROOM: f32 = 0.05;
+
+/// How many of the tail's joints (from the body out) bend into a turn: all of them, or as
+/// many as keep the tail's end (a club or a tuft, as a sphere about its vertices) as clear of
+/// the hindmost legs as it is at rest (or [`TAIL_TIP_ROOM`] clear), with the largest bend
+/// either way carrying it and each of those legs swung through its stride and yawed
+/// [`TURN_STANCE_YAW`] either way about the root (a planted hind foot comes in under a tail
+/// turning the other way); the joints nearest the tip are held straight first. A tail hanging between the hind legs would otherwise swing
+/// its tuft into a leg on every turn.
+fn tail_bend_joints(c: &Creature, rest: &[glam::Affine3A], tail: &[usize]) -> usize {
+    let m = &c.mesh;
+    let tips: Vec<usize> =
+        c.parts.iter().filter(|p| p.kind == crate::PartKind::TailTip).flat_map(|p| p.vertices.clone()).collect();
+    if tips.is_empty() || tail.is_empty() {
+        return tail.len();
+    }
+    let centre = tips.iter().map(|&v| m.positions[v]).sum::<Vec3>() / tips.len() as f32;
+    let radius = tips.iter().map(|&v| m.positions[v].distance(centre)).fold(0.0, f32::max);
+    // The sphere's centre moves with the joint that carries most of the tip's weight.
+    let carrier = {
+        let mut weight = vec![0.0f32; c.skeleton.len()];
+        for &v in &tips {
+            for (j, w) in m.joints[v].iter().zip(m.weights[v]) {
+                weight[usize::from(*j)] += w;
+            }
+        }
+        (0..weight.len()).fold(0, |best, j| if weight[j] > weight[best] { j } else { best })
+    };
+    let at = |j: usize| Vec3::from(rest[j].translation);
+    // The hindmost pair of legs: the ones a tail's end can reach.
+    let legs = || c.limbs.iter().filter(|l| l.kind == LimbKind::Leg && l.joints.len() == 3);
+    let hind = legs().map(|l| l.spine_index).max();
+    let mut capsules = Vec::new();
+    for l in legs().filter(|l| Some(l.spine_index) == hind) {
+        let (hip, knee, foot) = (at(l.joints[0]), at(l.joints[1]), at(l.joints[2]));
+        let swing = crate::quality::swing_angle(l);
+        for yaw in [-1.0, 0.0, 1.0] {
+            let turn = glam::Quat::from_rotation_y(yaw * TURN_STANCE_YAW);
+            for k in -4..=4 {
+                let q = glam::Quat::from_rotation_x(swing * k as f32 / 4.0);
+                let (h, k2, f2) = (turn * hip, turn * (hip + q * (knee - hip)), turn * (hip + q * (foot - hip)));
+                capsules.push((h, k2, l.radius));
+                capsules.push((k2, f2, 0.7 * l.radius));
+            }
+        }
+    }
+    if capsules.is_empty() {
+        return tail.len();
+    }
+    let most = crate::anim::animator::MAX_BEND_TURN * crate::anim::animator::BEND_PER_TURN;
+    // The least clearance of the tip's sphere bent by the first `k` tail joints, either way.
+    let clearance = |k: usize| {
+        let mut least = f32::INFINITY;
+        for angle in [most, -most] {
+            let mut q = centre;
+            let mut j = Some(carrier);
+            while let Some(b) = j {
+                if tail[..k].contains(&b) {
+                    let axis = rest[b].transform_vector3(Vec3::Y).normalize_or(Vec3::Y);
+                    q = at(b) + glam::Quat::from_axis_angle(axis, angle) * (q - at(b));
+                }
+                j = c.skeleton.parents[b];
+            }
+            for (a, b, r) in &capsules {
+                least = least.min(crate::geometry::point_segment_distance(q, *a, *b) - r - radius);
+            }
+        }
+        least
+    };
+    // A bend may bring the tip no nearer than it is at rest, unless it stays
+    // [`TAIL_TIP_ROOM`] away: the model is rough, so a tip it finds near is kept straight.
+    let want = clearance(0).min(TAIL_TIP_ROOM * c.body_length);
+    (0..=tail.len()).rev().find(|&k| clearance(k) >= want).unwrap_or(0)
 }
 
 /// The lowest body vertex in each of six slices along the body, then the body's two ends
