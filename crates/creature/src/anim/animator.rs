@@ -524,7 +524,7 @@ impl Animator {
         // carries the sway (periodic, so root motion stays on its path on average).
         let mut translation = Vec3::new(self.position.x, self.body.y + r.bob - self.body.drop, self.position.z);
         if rig.kind == crate::Kind::Swimming {
-            translation += rot * Vec3::new(r.head_offset, 0.0, 0.0);
+            translation += pass::Yaw::of(rot).rotate(Vec3::new(r.head_offset, 0.0, 0.0));
         }
         let root = Transform {
             translation,

@@ -120,6 +120,7 @@ pub(crate) fn solve<G: Ground + ?Sized>(
 ) -> LegsOutput {
     let mut out = LegsOutput::default();
     let h = inp.h;
+    let yaw = pass::Yaw::of(inp.rot);
     for (k, (state, leg)) in legs.iter_mut().zip(rigs).enumerate() {
         // Borrowed field by field.
         let Leg { rest_now, rest_prev: prev_slot, hang, last, knee_turn } = state;
@@ -160,7 +161,7 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                 // the body carries its planted feet sideways, the front and hind ones opposite
                 // ways, and a foot stepped aside meets the other side's or the belly: the
                 // sideways part of its rest point's speed counts against its stance there.
-                let sideways = (inp.rot.inverse() * velocity).x.abs();
+                let sideways = yaw.unrotate_x(velocity).abs();
                 let speed = velocity.length();
                 let stance = (speed - sideways).max(0.0) * b.duty / rate.max(1e-3);
                 let wide = inp.passing.get(leg.beat).map_or(0.0, |p| p.offset(stance));
@@ -168,7 +169,7 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                     phase,
                     duty: b.duty,
                     rate,
-                    rest: rest + inp.rot * Vec3::X * wide,
+                    rest: rest + yaw.rotate(Vec3::X) * wide,
                     velocity,
                     // A walking body steps every foot on its clock, also one that its turn
                     // hardly moves (near the turn's centre): one that stood would drift round
@@ -208,8 +209,8 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                 let side = if leg.beat == 0 { 0.0 } else { 0.5 };
                 let (s, co) = (std::f32::consts::TAU * (inp.phase + side)).sin_cos();
                 let amount = inp.pace.min(1.0);
-                let mut p =
-                    rest + inp.rot * Vec3::new(0.0, 0.25 * leg.lift * amount * (1.0 - co), 0.3 * leg.step * amount * s);
+                let mut p = rest
+                    + yaw.rotate(Vec3::new(0.0, 0.25 * leg.lift * amount * (1.0 - co), 0.3 * leg.step * amount * s));
                 // The sway is on the breath, not the gait clock: it fades out as the creature
                 // starts to walk (as the breath does), so a walk or a turn stays periodic in
                 // its gait.
@@ -224,7 +225,7 @@ pub(crate) fn solve<G: Ground + ?Sized>(
         let pole = if leg.kind == LimbKind::HangingLeg {
             pose.world[leg.parent].transform_vector3(leg.carried.1)
         } else {
-            inp.rot * leg.pole
+            yaw.rotate(leg.pole)
         };
         let (mut knee, tip) = ik::solve_soft(hip, target, leg.l1, leg.l2, pole, 0.97);
         let mut tip = tip;

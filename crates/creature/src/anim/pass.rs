@@ -292,6 +292,77 @@ pub(crate) fn rotation_z(angle: f32) -> Quat {
     if angle == 0.0 { Quat::from_xyzw(0.0, 0.0, angle * 0.5, 1.0) } else { Quat::from_rotation_z(angle) }
 }
 
+/// A turn about `+y` (a heading: `Quat::from_rotation_y`'s `(0, s, 0, w)`), which turns
+/// vectors with a third of a general quaternion's arithmetic. glam's `q * v` is
+/// `v·(w² − |a|²) + a·2(v·a) + (a × v)·2w` (`a` the vector part); with `a = (0, s, 0)` each
+/// component has two terms that are not exactly zero, and [`Yaw::rotate`] works out those
+/// two, with the same operations in the same order. So it gives the same vector as `q * v`,
+/// but for the sign of a component that comes out exactly zero (and for vectors that are not
+/// finite).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Yaw {
+    /// `w² − s²` in each lane.
+    k: Vec3A,
+    /// `(s, s, −s)`, with `v.zyx()` the cross product's and the dot product's factors.
+    s: Vec3A,
+    /// `(2w, 2s, 2w)`.
+    c: Vec3A,
+}
+
+impl Yaw {
+    /// The turn of `q`, which must be a rotation about `+y` (zero `x` and `z`).
+    #[inline]
+    pub(crate) fn of(q: Quat) -> Yaw {
+        debug_assert!(q.x == 0.0 && q.z == 0.0, "not a heading: {q}");
+        let (s, w) = (q.y, q.w);
+        Yaw { k: Vec3A::splat(w * w - s * s), s: Vec3A::new(s, s, -s), c: Vec3A::new(w * 2.0, s * 2.0, w * 2.0) }
+    }
+
+    /// `q * v`: `x = v.x·k + (v.z·s)·2w`, `y = v.y·k + (v.y·s)·2s`, `z = v.z·k + (v.x·−s)·2w`.
+    #[inline]
+    pub(crate) fn rotate(&self, v: Vec3) -> Vec3 {
+        use glam::Vec3Swizzles;
+        let v = Vec3A::from(v);
+        (v * self.k + v.zyx() * self.s * self.c).into()
+    }
+
+    /// `(q.inverse() * v).x`, the same way (the inverse's vector part is `(−0, −s, −0)`).
+    #[inline]
+    pub(crate) fn unrotate_x(&self, v: Vec3) -> f32 {
+        v.x * self.k.x + (v.z * -self.s.x) * self.c.x
+    }
+}
+
+/// A turn about `+x` (`rotation_x`'s `(s, 0, 0, w)`), the same way as [`Yaw`]:
+/// `x = v.x·k + (v.x·s)·2s`, `y = v.y·k + (v.z·−s)·2w`, `z = v.z·k + (v.y·s)·2w`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Pitch {
+    /// `w² − s²` in each lane.
+    k: Vec3A,
+    /// `(s, −s, s)`, the factors of `v.xzy()`.
+    s: Vec3A,
+    /// `(2s, 2w, 2w)`.
+    c: Vec3A,
+}
+
+impl Pitch {
+    /// The turn of `q`, which must be a rotation about `+x` (zero `y` and `z`).
+    #[inline]
+    pub(crate) fn of(q: Quat) -> Pitch {
+        debug_assert!(q.y == 0.0 && q.z == 0.0, "not a pitch: {q}");
+        let (s, w) = (q.x, q.w);
+        Pitch { k: Vec3A::splat(w * w - s * s), s: Vec3A::new(s, -s, s), c: Vec3A::new(s * 2.0, w * 2.0, w * 2.0) }
+    }
+
+    /// `q * v`.
+    #[inline]
+    pub(crate) fn rotate(&self, v: Vec3) -> Vec3 {
+        use glam::Vec3Swizzles;
+        let v = Vec3A::from(v);
+        (v * self.k + v.xzy() * self.s * self.c).into()
+    }
+}
+
 /// The matrix of rotation `q` (a unit quaternion) then translation `t`, the same as
 /// `Affine3A::from_rotation_translation` but built with vector arithmetic, one column per
 /// step (Rodrigues: column `i` is `eᵢ + 2(aᵢ·a + w·(a × eᵢ) − |a|²·eᵢ)`, `a` the vector part):
@@ -377,6 +448,35 @@ mod tests {
                 rotation_z(angle).to_array().map(f32::to_bits),
                 Quat::from_rotation_z(angle).to_array().map(f32::to_bits)
             );
+        }
+    }
+
+    /// Turns about `y` and `x` give glam's vectors bit for bit (but for the sign of an exact
+    /// zero), and the inverse heading's `x` likewise.
+    #[test]
+    fn yaw_and_pitch_turn_as_glam_does() {
+        let same = |a: f32, b: f32| a == b && (a == 0.0 || a.to_bits() == b.to_bits());
+        for k in 0..4000 {
+            let x = k as f32;
+            let angle = match k % 5 {
+                0 => 0.0,
+                1 => -0.0,
+                _ => 7.0 * (0.37 * x).sin(),
+            };
+            let mut v = Vec3::new((1.3 * x).sin(), (0.71 * x).cos() * 2.0, (0.29 * x).sin() - 0.3) * (1.0 + x);
+            if k % 7 == 0 {
+                v.y = 0.0;
+            }
+            if k % 11 == 0 {
+                v.x = -0.0;
+            }
+            let q = Quat::from_rotation_y(angle);
+            let (a, b) = (Yaw::of(q).rotate(v), q * v);
+            assert!(same(a.x, b.x) && same(a.y, b.y) && same(a.z, b.z), "yaw {angle} {v}: {a} {b}");
+            assert!(same(Yaw::of(q).unrotate_x(v), (q.inverse() * v).x), "inverse yaw {angle} {v}");
+            let p = rotation_x(angle);
+            let (a, b) = (Pitch::of(p).rotate(v), p * v);
+            assert!(same(a.x, b.x) && same(a.y, b.y) && same(a.z, b.z), "pitch {angle} {v}: {a} {b}");
         }
     }
 

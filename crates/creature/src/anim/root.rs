@@ -13,7 +13,7 @@ use glam::{Quat, Vec3};
 use super::animator::Control;
 use super::feet::Foot;
 use super::legs::{Leg, height};
-use super::pass::{rotation_x, rotation_z};
+use super::pass::{Pitch, Yaw, rotation_x, rotation_z};
 use super::rig::LegRig;
 use crate::creature::LimbKind;
 use crate::ground::Ground;
@@ -113,7 +113,7 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
     ground: &G,
     inp: &GroundInput,
 ) -> f32 {
-    let (base, rot) = (inp.base, inp.rot);
+    let (base, rot) = (inp.base, Yaw::of(inp.rot));
     let mut sum = 0.0;
     let mut k = 0.0f32;
     // A plane fitted through the ground under the feet (height over the body's z and x; the
@@ -123,7 +123,7 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
     let (mut sx, mut sxx, mut sxg) = (0.0f32, 0.0f32, 0.0f32);
     // Hanging legs' rest points ride with the body part their hip is on (`legs::solve`).
     for (leg, rig) in legs.iter_mut().zip(rigs).filter(|(_, r)| r.kind != LimbKind::HangingLeg) {
-        let b = base + rot * rig.rest_tip.with_y(0.0);
+        let b = base + rot.rotate(rig.rest_tip.with_y(0.0));
         leg.rest_now = if rig.kind == LimbKind::Leg {
             let g = height(ground, b.x, b.z, body.y);
             sum += g;
@@ -150,10 +150,12 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
     let mut bump = f32::MIN;
     let ground_y = if inp.walking && k > 0.0 {
         let feet = sum / k;
-        let pitch = body.tilt();
+        // Level ground has no roll: a turn about `x` alone.
+        let tilt = body.tilt();
+        let pitch = (body.slope_roll == 0.0).then(|| Pitch::of(tilt));
         for &p in inp.belly_probes {
-            let q = pitch * p;
-            let b = base + rot * q.with_y(0.0);
+            let q = pitch.map_or_else(|| tilt * p, |t| t.rotate(p));
+            let b = base + rot.rotate(q.with_y(0.0));
             bump = bump.max(height(ground, b.x, b.z, feet) - q.y + BUMP_BELLY_SHARE * p.y);
         }
         feet.max(bump)
@@ -162,7 +164,7 @@ pub(crate) fn follow_ground<G: Ground + ?Sized>(
         let pitch = rotation_z(bank) * rotation_x(body.slope_pitch + extra);
         for &p in inp.belly_probes.iter().chain(&sides) {
             let q = pitch * p;
-            let b = base + rot * q.with_y(0.0);
+            let b = base + rot.rotate(q.with_y(0.0));
             bump = bump.max(height(ground, b.x, b.z, under) - q.y + BUMP_BELLY_SHARE * p.y);
         }
         under.max(bump)
@@ -194,13 +196,14 @@ pub(crate) fn lowering(
     bump: f32,
 ) -> f32 {
     let mut drop = 0.0f32;
+    let rot = Yaw::of(rot);
     for leg in rigs {
         if leg.kind != LimbKind::Leg {
             continue;
         }
         let f = feet[leg.foot];
         let foot = if f.stepping { f.target } else { f.planted };
-        let hip = Vec3::new(position.x, body_y, position.z) + rot * leg.rest_hip;
+        let hip = Vec3::new(position.x, body_y, position.z) + rot.rotate(leg.rest_hip);
         let reach = REACH_SHARE * (leg.l1 + leg.l2);
         let flat2 = (hip - foot).with_y(0.0).length_squared();
         let up = (reach * reach - flat2).max(0.0).sqrt();
