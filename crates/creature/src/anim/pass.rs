@@ -23,11 +23,12 @@ pub(crate) struct Joint {
     pub follow: damped::Follow,
     /// Which of the tick's motions can move it ([`Moves`] bits of its rig's [`JointMoves`],
     /// and [`Moves::SPINE`] for the first spine joint, which a walker breathes and rolls):
-    /// read once here, in what would be padding, with `class` and `parent`.
+    /// read once here, in what would be padding, with `class` and `parent`. None for a
+    /// [`Class::Bent`] joint, which its class turns.
     moves: u8,
     /// How the pass places it when no motion moves it ([`Class`]).
     class: Class,
-    /// Its parent's index, for [`Class::Child`].
+    /// Its parent's index, for [`Class::Child`], [`Class::Bent`] and [`Class::Damped`].
     parent: u16,
 }
 
@@ -86,6 +87,9 @@ impl Moves {
 enum Class {
     /// A rigid joint with a parent: its rest composed with its parent's.
     Child,
+    /// A rigid joint with a parent that only the bend into a turn moves (a neck or tail
+    /// joint): its rest, turned by the bend where it is on, composed with its parent's.
+    Bent,
     /// An IK chain's joint: only its local, at rest (IK sets its rotation and its world
     /// transform later).
     Ik,
@@ -100,8 +104,10 @@ impl Joint {
     pub fn new(rig: &MotionRig, i: usize) -> Joint {
         let r = &rig.joints[i];
         let parent = r.parent.and_then(|p| u16::try_from(p).ok());
+        let moves = Moves::of(&r.moves, i == rig.spine0);
         let class = match (r.mode, parent) {
             (JointMode::Ik, _) => Class::Ik,
+            (JointMode::Rigid, Some(_)) if moves == Moves::BEND => Class::Bent,
             (JointMode::Rigid, Some(_)) => Class::Child,
             (JointMode::Damped { .. }, Some(_)) => Class::Damped,
             _ => Class::Other,
@@ -110,7 +116,8 @@ impl Joint {
             rot: Quat::IDENTITY,
             damp: Quat::IDENTITY,
             follow: damped::Follow::with_factor(0.0, 0.0),
-            moves: Moves::of(&r.moves, i == rig.spine0),
+            // A bent joint's one motion is its class's.
+            moves: if class == Class::Bent { 0 } else { moves },
             class,
             parent: parent.unwrap_or(0),
         }
@@ -198,6 +205,8 @@ pub(crate) fn forward(rigs: &[JointRig], joints: &mut [Joint], m: &Motions, pose
     // The root takes the root motion; the loop after it needs no test for it.
     place(0, &rigs[0], m.root, joints, locals, worlds);
     let active = Moves::active(m, wings.is_some());
+    // The bend's turn, where it is on (read once, not at each joint).
+    let bend = m.bend;
     for i in 1..n {
         // Fields read one by one: copying the whole joint costs more than the pass's maths.
         let j = &rigs[i];
@@ -205,6 +214,20 @@ pub(crate) fn forward(rigs: &[JointRig], joints: &mut [Joint], m: &Motions, pose
             moved_local(j.rest, i, &j.moves, m, wings.as_ref())
         } else {
             match joints[i].class {
+                Class::Bent => {
+                    // A rigid neck or tail joint that only the bend turns (`moved_local` with the
+                    // bend alone, then `place` of a rigid joint, without their tests).
+                    let p = usize::from(joints[i].parent);
+                    let mut local = j.rest;
+                    if let Some(q) = bend {
+                        local.rotation *= q;
+                    }
+                    locals[i] = local;
+                    let r = joints[p].rot * local.rotation;
+                    joints[i].rot = r;
+                    worlds[i] = rigid(r, worlds[p].transform_point3(local.translation));
+                    continue;
+                }
                 Class::Child => {
                     // `place` of a rigid joint at rest, without its tests.
                     let p = usize::from(joints[i].parent);
