@@ -10,7 +10,7 @@ use glam::{Affine3A, Quat, Vec2, Vec3};
 
 use crate::attach::walking::{Fixes, WalkInput, WalkPlan, knee_pole};
 use crate::attach::{MIN_KNEE_ALONG, Station, flying, swimming, unfolded_share};
-use crate::clash::Soup;
+use crate::clash::{Probe, Soup};
 use crate::creature::{Limb, LimbKind, Part, PartKind};
 use crate::limb_genes::{DorsalStyle, FlyGenes, PectoralStyle, SwimGenes, WalkGenes};
 use crate::parts::leg::{self, LegSpec, Tip};
@@ -18,6 +18,7 @@ use crate::parts::wing::{self, WingSpec};
 use crate::parts::{PartMesh, fin};
 use crate::rig::Skeleton;
 use crate::rig::autorig::{Side, Socket};
+use crate::rig::skeleton::{Digits, joined};
 use crate::rig::skin::INFLUENCES;
 
 /// The creature under construction.
@@ -224,7 +225,7 @@ pub(crate) fn walking(asm: &mut Assembly, info: &BodyInfo, g: &WalkGenes, speed_
         let hip = info.socket(p.station, side).position;
         let sx = if side == Side::Right { -1.0 } else { 1.0 };
         LegSpec {
-            prefix: format!("leg{pair}"),
+            prefix: joined(&["leg", Digits::new(pair, 0).as_str()]),
             side,
             parent: info.joint(p.station),
             hip,
@@ -251,7 +252,7 @@ pub(crate) fn walking(asm: &mut Assembly, info: &BodyInfo, g: &WalkGenes, speed_
                 let mut mesh = PartMesh::default();
                 leg::build(&s, &mut asm.skeleton, &mut asm.model, &mut mesh);
                 asm.truncate(&mark);
-                !in_body(&body, &mesh, s.hip, s.upper + s.radius, info.length)
+                !in_body(&body, &Probe::new(&soup(&mesh)), s.hip, s.upper + s.radius, info.length)
             });
             if clear {
                 break;
@@ -440,8 +441,9 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
             let eps = crate::clash::EPS * l;
             let tolerance = 0.25 * crate::quality::PARTS_TOLERANCE * l;
             asm.truncate(&mark);
-            let mut clear = !in_body(&body, &mesh, spec.root, zone, l);
             let wing = soup(&mesh);
+            let wing = Probe::new(&wing);
+            let mut clear = !in_body(&body, &wing, spec.root, zone, l);
             for (pair, turns) in legs.iter_mut().enumerate() {
                 if !clear {
                     break;
@@ -453,13 +455,13 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
                     let (leg, free) = slot.get_or_insert_with(|| {
                         let (_, m) =
                             hanging_leg(asm, info, (pair, h), turned(k, 1.0) * pair_foot(h, Side::Left), Side::Left);
-                        let free =
-                            !in_body(&body, &m, info.socket(h.station, Side::Left).position, h.upper + h.radius, l);
+                        let (at, reach) = (info.socket(h.station, Side::Left).position, h.upper + h.radius);
+                        let free = !in_body(&body, &Probe::new(&soup(&m)), at, reach, l);
                         (Soup::new(soup(&m)), free)
                     });
                     if *free {
                         any = true;
-                        if !crate::clash::crosses_beyond(&wing, leg, &[], eps, tolerance) {
+                        if !wing.crosses_beyond(leg, &[], eps, tolerance) {
                             fits = true;
                             break;
                         }
@@ -493,6 +495,16 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
         };
         chain_limb(asm, limb, mesh);
     }
+    // An insect's wings, which its hanging legs keep clear of.
+    let wings: Vec<Soup> = if g.wing.buzzing() {
+        asm.limbs
+            .iter()
+            .filter(|w| w.kind == LimbKind::Wing)
+            .map(|w| Soup::of_mesh(&asm.positions, &asm.triangles[asm.parts[w.part].triangles.clone()]))
+            .collect()
+    } else {
+        Vec::new()
+    };
     for (pair, h) in plan.legs.iter().enumerate() {
         for side in SIDES {
             let hip = info.socket(h.station, side).position;
@@ -504,9 +516,11 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
             let mut body_only = None;
             for k in 0..=LEG_TURNS {
                 let (spec, mesh) = hanging_leg(asm, info, (pair, h), turned(k, sx) * pair_foot(h, side), side);
-                if !in_body(&body, &mesh, hip, h.upper + h.radius, l) {
+                let leg = soup(&mesh);
+                let leg = Probe::new(&leg);
+                if !in_body(&body, &leg, hip, h.upper + h.radius, l) {
                     body_only = body_only.or(Some(spec.clone()));
-                    if !(g.wing.buzzing() && in_wing(asm, &mesh, l)) {
+                    if !(g.wing.buzzing() && in_wing(&wings, &leg, l)) {
                         best = Some(spec);
                         break;
                     }
@@ -538,7 +552,7 @@ fn hanging_leg(
 ) -> (LegSpec, PartMesh) {
     let hip = info.socket(h.station, side).position;
     let spec = LegSpec {
-        prefix: format!("leg{pair}"),
+        prefix: joined(&["leg", Digits::new(pair, 0).as_str()]),
         side,
         parent: info.joint(h.station),
         hip,
@@ -592,22 +606,16 @@ fn body_soup(asm: &Assembly) -> Soup {
 /// Whether a limb's mesh crosses the body's triangles `body` beyond `reach` of its root (the zone
 /// [`crate::clash`] allows it) by more than a quarter of
 /// [`crate::quality::PARTS_TOLERANCE`].
-fn in_body(body: &Soup, mesh: &PartMesh, root: Vec3, reach: f32, length: f32) -> bool {
-    let b = body;
+fn in_body(body: &Soup, limb: &Probe<'_>, root: Vec3, reach: f32, length: f32) -> bool {
     let eps = crate::clash::EPS * length;
-    crate::clash::crosses_beyond(&soup(mesh), b, &[(root, reach)], eps, 0.25 * crate::quality::PARTS_TOLERANCE * length)
+    limb.crosses_beyond(body, &[(root, reach)], eps, 0.25 * crate::quality::PARTS_TOLERANCE * length)
 }
 
-/// Whether a limb's mesh crosses a wing by more than a quarter of
+/// Whether a limb's triangles cross one of the wings `wings` by more than a quarter of
 /// [`crate::quality::PARTS_TOLERANCE`].
-fn in_wing(asm: &Assembly, mesh: &PartMesh, length: f32) -> bool {
-    let l: Vec<[Vec3; 3]> = mesh.triangles.iter().map(|t| t.map(|i| mesh.positions[i as usize])).collect();
+fn in_wing(wings: &[Soup], limb: &Probe<'_>, length: f32) -> bool {
     let eps = crate::clash::EPS * length;
-    asm.limbs.iter().filter(|w| w.kind == LimbKind::Wing).any(|w| {
-        let part = &asm.parts[w.part];
-        let t = Soup::of_mesh(&asm.positions, &asm.triangles[part.triangles.clone()]);
-        crate::clash::crosses_beyond(&l, &t, &[], eps, 0.25 * crate::quality::PARTS_TOLERANCE * length)
-    })
+    wings.iter().any(|w| limb.crosses_beyond(w, &[], eps, 0.25 * crate::quality::PARTS_TOLERANCE * length))
 }
 
 /// A wing's attachment zone: [`crate::clash::ATTACH_REACH`] times its root section.

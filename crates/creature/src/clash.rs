@@ -421,11 +421,18 @@ fn inside(a: &[[Vec3; 3]], b: &[[Vec3; 3]], b_box: (Vec3, Vec3), zones: &[(Vec3,
 fn farthest_free(a: &[[Vec3; 3]], zones: &[(Vec3, f32)]) -> Option<Vec3> {
     let free = |p: &Vec3| zones.iter().all(|(c, r)| p.distance_squared(*c) > r * r);
     let from = zones.first().map_or(Vec3::ZERO, |z| z.0);
-    a.iter()
-        .flatten()
-        .filter(|p| free(p))
-        .max_by(|x, y| x.distance_squared(from).total_cmp(&y.distance_squared(from)))
-        .copied()
+    // The last of the farthest, as `Iterator::max_by` keeps, each distance made once.
+    let mut best: Option<(f32, Vec3)> = None;
+    for p in a.iter().flatten() {
+        if !free(p) {
+            continue;
+        }
+        let d = p.distance_squared(from);
+        if best.is_none_or(|(b, _)| d.total_cmp(&b).is_ge()) {
+            best = Some((d, *p));
+        }
+    }
+    best.map(|(_, p)| p)
 }
 
 /// The inside test's ray: a fixed direction, slightly skewed so that it does not graze the
@@ -782,14 +789,40 @@ fn outside_length(s: Vec3, e: Vec3, zones: &[(Vec3, f32)]) -> f32 {
 /// inside `b` there and is longer than `limit` itself: for the build's own repairs. It stops
 /// looking once the crossings found pass `limit` (the length only grows as more are added).
 pub(crate) fn crosses_beyond(a: &[[Vec3; 3]], b: &Soup, zones: &[(Vec3, f32)], eps: f32, limit: f32) -> bool {
-    crossing_length_upto(a, b, zones, eps, limit) > limit
+    Probe::new(a).crosses_beyond(b, zones, eps, limit)
+}
+
+/// Triangles tested against several [`Soup`]s (a limb at one try against the body, the
+/// legs, its mirror), with their box made once.
+#[derive(Clone, Copy)]
+pub(crate) struct Probe<'a> {
+    tris: &'a [[Vec3; 3]],
+    bound: (Vec3, Vec3),
+}
+
+impl<'a> Probe<'a> {
+    /// Triangles `tris` and the box of their corners (inverted when there are none).
+    pub(crate) fn new(tris: &'a [[Vec3; 3]]) -> Probe<'a> {
+        let bound = tris.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
+        Probe { tris, bound }
+    }
+
+    /// The box of the triangles' corners.
+    pub(crate) fn bound(&self) -> (Vec3, Vec3) {
+        self.bound
+    }
+
+    /// [`crosses_beyond`] of these triangles.
+    pub(crate) fn crosses_beyond(&self, b: &Soup, zones: &[(Vec3, f32)], eps: f32, limit: f32) -> bool {
+        crossing_length_upto(*self, b, zones, eps, limit) > limit
+    }
 }
 
 /// The length [`crosses_beyond`] measures, or once the crossings found pass `limit`, their
 /// length so far.
-fn crossing_length_upto(a: &[[Vec3; 3]], b: &Soup, zones: &[(Vec3, f32)], eps: f32, limit: f32) -> f32 {
+fn crossing_length_upto(probe: Probe<'_>, b: &Soup, zones: &[(Vec3, f32)], eps: f32, limit: f32) -> f32 {
     // The box of `a` (the smaller, a limb or a head part): only `b`'s triangles in it count.
-    let (lo, hi) = a.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
+    let (a, (lo, hi)) = (probe.tris, probe.bound);
     let within = (lo - eps, hi + eps);
     // Boxes apart: nothing crosses, and no corner of `a` lies in `b`'s box.
     let (bl, bh) = b.bound();

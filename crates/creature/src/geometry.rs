@@ -78,13 +78,15 @@ pub struct RayMesh<'a> {
     positions: &'a [Vec3],
     triangles: &'a [[u32; 3]],
     chunks: Vec<(Vec3, Vec3)>,
+    /// The box of all the runs.
+    bound: (Vec3, Vec3),
 }
 
 impl<'a> RayMesh<'a> {
     /// The runs' boxes of mesh `positions`, `triangles`.
     #[must_use]
     pub fn new(positions: &'a [Vec3], triangles: &'a [[u32; 3]]) -> RayMesh<'a> {
-        let chunks = triangles
+        let chunks: Vec<(Vec3, Vec3)> = triangles
             .chunks(RAY_CHUNK)
             .map(|run| {
                 run.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(lo, hi), &i| {
@@ -93,7 +95,34 @@ impl<'a> RayMesh<'a> {
                 })
             })
             .collect();
-        RayMesh { positions, triangles, chunks }
+        let bound = chunks.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h): (Vec3, Vec3), b| (l.min(b.0), h.max(b.1)));
+        RayMesh { positions, triangles, chunks, bound }
+    }
+
+    /// Whether `p` is inside the closed mesh: what [`contains`] gives, passing over the runs
+    /// wholly behind `p` on some axis by more than a thousandth of the mesh's size (the ray's
+    /// direction is positive on every axis, so it only climbs: it cannot reach them, and no
+    /// rounding of the ray test comes near that margin).
+    #[must_use]
+    pub fn contains(&self, p: Vec3) -> bool {
+        let margin = 1e-3 * self.bound.0.distance(self.bound.1);
+        let behind = p - Vec3::splat(margin);
+        let dir = inside_dir();
+        let mut crossings = 0;
+        for (k, (_, hi)) in self.chunks.iter().enumerate() {
+            if hi.cmplt(behind).any() {
+                continue;
+            }
+            let range = k * RAY_CHUNK..((k + 1) * RAY_CHUNK).min(self.triangles.len());
+            for t in &self.triangles[range] {
+                let (a, b, c) =
+                    (self.positions[t[0] as usize], self.positions[t[1] as usize], self.positions[t[2] as usize]);
+                if ray_triangle(p, dir, a, b, c).is_some() {
+                    crossings += 1;
+                }
+            }
+        }
+        crossings % 2 == 1
     }
 
     /// The nearest hit of a ray: `(distance, triangle index)`, as [`ray_mesh`].
@@ -120,7 +149,7 @@ impl<'a> RayMesh<'a> {
 /// slightly skewed direction (so it does not graze the mesh's edges).
 #[must_use]
 pub fn contains(p: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> bool {
-    let dir = Vec3::new(0.8732, 0.3123, 0.3746).normalize();
+    let dir = inside_dir();
     let mut crossings = 0;
     for t in triangles {
         let (a, b, c) = (positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]);
@@ -129,6 +158,11 @@ pub fn contains(p: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> bool {
         }
     }
     crossings % 2 == 1
+}
+
+/// [`contains`]' ray: a fixed direction, slightly skewed, every component positive.
+fn inside_dir() -> Vec3 {
+    Vec3::new(0.8732, 0.3123, 0.3746).normalize()
 }
 
 /// Distance from `p` to the segment `[a, b]`.

@@ -105,7 +105,7 @@ pub(super) fn grow(asm: &mut Assembly, g: &Genome, body: &Body, sockets: &[Socke
     let body_rays = crate::geometry::RayMesh::new(body_p, body_t);
     let inside = |frame: &HeadFrame| {
         let cc = head_size.cranium_centre();
-        crate::geometry::contains(frame.at(cc), body_p, body_t)
+        body_rays.contains(frame.at(cc))
             || crate::head::eye_places(&g.head, kind, beak, head_size, frame)
                 .iter()
                 .any(|(c, r, d)| !crate::head::seen_by(*c + *d * (1.1 * r), d.x.signum(), &body_rays, 4.0 * length))

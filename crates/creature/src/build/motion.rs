@@ -9,7 +9,7 @@ use glam::Vec3;
 use super::place::Placed;
 use super::{BASE_SPEED, RUN_OVER_CRUISE};
 use crate::anim::gait::{GaitChoice, GaitSet, LegLayout};
-use crate::clash::Soup;
+use crate::clash::{Probe, Soup};
 use crate::creature::{Creature, LimbKind, Motion, PartKind};
 use crate::genome::{Genome, Kind};
 use crate::limb_genes::Limbs;
@@ -128,12 +128,6 @@ fn bounds(t: &[[Vec3; 3]]) -> (Vec3, Vec3) {
     t.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
 }
 
-/// Whether triangles `t`'s box meets the box `b`.
-fn overlap(t: &[[Vec3; 3]], b: (Vec3, Vec3)) -> bool {
-    let (lo, hi) = bounds(t);
-    lo.cmple(b.1).all() && b.0.cmple(hi).all()
-}
-
 /// Folds tried after ([`crate::anim::fly::FOLD_SWEEP`], [`crate::anim::fly::FOLD_FLAP`]):
 /// swept back less, or raised more over the back, in this order.
 const FOLDS: [(f32, f32); 7] =
@@ -210,29 +204,32 @@ impl WingTest {
     }
 
     /// Clear of the body (beyond the root zone) and of its side's hanging legs.
-    fn clears_body(&self, wing: &[[Vec3; 3]]) -> bool {
-        !crate::clash::crosses_beyond(wing, &self.body, &[self.zone], self.eps, self.tolerance)
-            && self.legs.iter().all(|(leg, zone)| {
-                !crate::clash::crosses_beyond(wing, leg, &[self.zone, *zone], self.eps, self.tolerance)
-            })
+    fn clears_body(&self, wing: &Probe<'_>) -> bool {
+        !wing.crosses_beyond(&self.body, &[self.zone], self.eps, self.tolerance)
+            && self
+                .legs
+                .iter()
+                .all(|(leg, zone)| !wing.crosses_beyond(leg, &[self.zone, *zone], self.eps, self.tolerance))
     }
 
     /// Clear of its mirror: the two meet on the midline, where a point is as far from either
     /// root, so one zone holds for both.
-    fn clears_mirror(&self, wing: &[[Vec3; 3]]) -> bool {
-        // Wholly on its own side, it cannot meet its mirror.
-        if wing.iter().flatten().all(|p| p.x > 0.0) {
+    fn clears_mirror(&self, wing: &Probe<'_>, tris: &[[Vec3; 3]]) -> bool {
+        // Wholly on its own side (its lowest corner's `x` above 0), it cannot meet its mirror.
+        if wing.bound().0.x > 0.0 {
             return true;
         }
-        let mirror = Soup::new(wing.iter().map(|tri| tri.map(|p| Vec3::new(-p.x, p.y, p.z))).collect());
-        !crate::clash::crosses_beyond(wing, &mirror, &[self.zone], self.eps, self.tolerance)
+        let mirror = Soup::new(tris.iter().map(|tri| tri.map(|p| Vec3::new(-p.x, p.y, p.z))).collect());
+        !wing.crosses_beyond(&mirror, &[self.zone], self.eps, self.tolerance)
     }
 
     /// Clear of its mirror and of the head.
-    fn clears_above(&self, wing: &[[Vec3; 3]]) -> bool {
-        self.clears_mirror(wing)
-            && (!overlap(wing, self.head_box)
-                || !crate::clash::crosses_beyond(wing, &self.head, &[], self.eps, self.tolerance))
+    fn clears_above(&self, tris: &[[Vec3; 3]]) -> bool {
+        let wing = Probe::new(tris);
+        let (lo, hi) = wing.bound();
+        self.clears_mirror(&wing, tris)
+            && (!(lo.cmple(self.head_box.1).all() && self.head_box.0.cmple(hi).all())
+                || !wing.crosses_beyond(&self.head, &[], self.eps, self.tolerance))
     }
 
     /// The first fold of the default and [`FOLDS`] that clears both; else the default.
@@ -242,7 +239,8 @@ impl WingTest {
             .chain(FOLDS)
             .find(|&(sweep, flap)| {
                 let w = self.turned(sweep, flap);
-                self.clears_body(&w) && self.clears_mirror(&w)
+                let probe = Probe::new(&w);
+                self.clears_body(&probe) && self.clears_mirror(&probe, &w)
             })
             .unwrap_or(first)
     }
@@ -257,7 +255,7 @@ impl WingTest {
     fn room(&self, amp: f32) -> (f32, f32) {
         let step = |k: usize, widest: f32| widest * k as f32 / 4.0;
         // Down: the whole stroke where it fits, else halving the interval three times.
-        let below = |a: f32| self.clears_body(&self.turned(0.0, -a));
+        let below = |a: f32| self.clears_body(&Probe::new(&self.turned(0.0, -a)));
         let down = if below(amp) {
             amp
         } else {

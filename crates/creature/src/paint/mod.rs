@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use std::hash::BuildHasherDefault;
 use std::sync::OnceLock;
 
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -68,31 +68,47 @@ fn mix(
     jb: [u16; INFLUENCES],
     wb: [f32; INFLUENCES],
 ) -> ([u16; 4], [f32; 4]) {
-    // At most eight merged influences, kept on the stack.
-    let mut acc = [(0u16, 0f32); 2 * INFLUENCES];
+    // At most eight merged influences, kept on the stack, each with its place in the order
+    // below as one integer: heaviest first (the weight's bits in `f32::total_cmp`'s order),
+    // ties by joint (the joints differ, so the order is total and any sort gives the same).
+    let mut acc = [(0i64, 0u16, 0f32); 2 * INFLUENCES];
     let mut len = 0;
-    for (j, w) in ja.iter().zip(wa).chain(jb.iter().zip(wb)) {
-        if w <= 0.0 {
-            continue;
-        }
-        match acc[..len].iter_mut().find(|(k, _)| k == j) {
-            Some(e) => e.1 += 0.5 * w,
-            None => {
-                acc[len] = (*j, 0.5 * w);
-                len += 1;
+    for (js, ws) in [(ja, wa), (jb, wb)] {
+        for k in 0..INFLUENCES {
+            let (j, w) = (js[k], ws[k]);
+            if w <= 0.0 {
+                continue;
+            }
+            match acc[..len].iter().position(|e| e.1 == j) {
+                Some(e) => acc[e].2 += 0.5 * w,
+                None => {
+                    acc[len] = (0, j, 0.5 * w);
+                    len += 1;
+                }
             }
         }
     }
-    // Heaviest first, ties by joint (the joints differ, so the order is total).
     let acc = &mut acc[..len];
-    acc.sort_unstable_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    for e in acc.iter_mut() {
+        let bits = e.2.to_bits() as i32;
+        let ordered = bits ^ ((((bits >> 31) as u32) >> 1) as i32);
+        e.0 = (i64::from(ordered) << 16) | i64::from(u16::MAX - e.1);
+    }
+    // Insertion sort, largest key first.
+    for i in 1..len {
+        let mut k = i;
+        while k > 0 && acc[k - 1].0 < acc[k].0 {
+            acc.swap(k - 1, k);
+            k -= 1;
+        }
+    }
     let acc = &acc[..len.min(INFLUENCES)];
-    let sum: f32 = acc.iter().map(|e| e.1).sum();
+    let sum: f32 = acc.iter().map(|e| e.2).sum();
     let mut j = [0u16; INFLUENCES];
     let mut w = [0f32; INFLUENCES];
-    for (k, (jj, ww)) in acc.iter().enumerate() {
-        j[k] = *jj;
-        w[k] = ww / sum;
+    for (k, e) in acc.iter().enumerate() {
+        j[k] = e.1;
+        w[k] = e.2 / sum;
     }
     // The weights sum to 1 exactly: the rounding goes to the largest.
     let s: f32 = w.iter().sum();
@@ -244,14 +260,41 @@ const NOISE_SLOTS: usize = 16;
 /// (beside them on the ring, or on the ring before), and a cell's values are the same whichever
 /// point looks them up. A cell keeps its slot (from its coordinates, neighbours in other
 /// slots) until another cell with that slot replaces it.
-#[derive(Default)]
 pub(crate) struct NoiseCells {
     /// Each octave's of the mottling: cells and their corners' hashes.
     mottle: [Memo; 2],
 }
 
+impl Default for NoiseCells {
+    fn default() -> NoiseCells {
+        NoiseCells { mottle: [[None; NOISE_SLOTS]; 2] }
+    }
+}
+
 /// One octave's cells in [`NoiseCells`]: each slot's cell and its corners' hashes.
 type Memo = [Option<(Cell, [f32; 8])>; NOISE_SLOTS];
+
+/// The hashes of the eight corners of `cell` (x fastest, then y, then z) for `salt`, from
+/// `memo` if its slot holds that cell, else made and kept there.
+#[inline]
+fn corner_hashes(cell: Cell, salt: u32, memo: &mut Memo) -> [f32; 8] {
+    let (x, y, z) = cell;
+    let slot = (x.wrapping_add(y.wrapping_mul(3)).wrapping_add(z.wrapping_mul(5)) as u32 as usize) % NOISE_SLOTS;
+    let memo = &mut memo[slot];
+    match memo {
+        Some((c, h)) if *c == cell => *h,
+        _ => {
+            // Each axis' two products made once (a corner's hash xors one of each).
+            let axis =
+                |v: i32, k: usize| [(v as u32).wrapping_mul(HASH_AXES[k]), ((v + 1) as u32).wrapping_mul(HASH_AXES[k])];
+            let (hx, hy, hz) = (axis(x, 0), axis(y, 1), axis(z, 2));
+            let corner: [u32; 8] = std::array::from_fn(|k| hx[k & 1] ^ hy[(k >> 1) & 1] ^ hz[k >> 2] ^ salt);
+            let h = corner.map(finish_hash);
+            *memo = Some((cell, h));
+            h
+        }
+    }
+}
 
 /// Smooth value noise in `[0, 1]`; `memo` holds the corners' hashes of cells this `salt`
 /// looked at, each in its slot.
@@ -260,29 +303,36 @@ fn value_noise(p: Vec3, salt: u32, memo: &mut Memo) -> f32 {
     let (cell, f) = cell_of(p);
     let t = p - f;
     let s = t * t * (Vec3::splat(3.0) - 2.0 * t);
-    let (x, y, z) = cell;
-    let slot = (x.wrapping_add(y.wrapping_mul(3)).wrapping_add(z.wrapping_mul(5)) as u32 as usize) % NOISE_SLOTS;
-    let memo = &mut memo[slot];
-    let h = match memo {
-        Some((c, h)) if *c == cell => *h,
-        _ => {
-            let (x, y, z) = cell;
-            // Each axis' two products made once (a corner's hash xors one of each).
-            let axis =
-                |v: i32, k: usize| [(v as u32).wrapping_mul(HASH_AXES[k]), ((v + 1) as u32).wrapping_mul(HASH_AXES[k])];
-            let (hx, hy, hz) = (axis(x, 0), axis(y, 1), axis(z, 2));
-            // The eight corners, x fastest, then y, then z.
-            let corner: [u32; 8] = std::array::from_fn(|k| hx[k & 1] ^ hy[(k >> 1) & 1] ^ hz[k >> 2] ^ salt);
-            let h = corner.map(finish_hash);
-            *memo = Some((cell, h));
-            h
-        }
-    };
+    let h = corner_hashes(cell, salt, memo);
     let (wx, wy, wz) = ([1.0 - s.x, s.x], [1.0 - s.y, s.y], [1.0 - s.z, s.z]);
     let wxy = [wx[0] * wy[0], wx[1] * wy[0], wx[0] * wy[1], wx[1] * wy[1]];
     let mut acc = 0.0;
     for k in 0..8 {
         acc += wxy[k & 3] * wz[k >> 2] * h[k];
+    }
+    acc
+}
+
+/// [`value_noise`] at four points, one to a lane: each lane's arithmetic is the one point's,
+/// operation for operation (the same IEEE products, sums and differences in the same order),
+/// so each lane is that point's noise to the bit.
+#[inline]
+fn value_noise4(p: [Vec3; 4], salt: u32, memo: &mut Memo) -> Vec4 {
+    let mut t = [Vec3::ZERO; 4];
+    let mut h = [[0.0f32; 8]; 4];
+    for l in 0..4 {
+        let (cell, f) = cell_of(p[l]);
+        t[l] = p[l] - f;
+        h[l] = corner_hashes(cell, salt, memo);
+    }
+    let lanes = |a: fn(&Vec3) -> f32| Vec4::new(a(&t[0]), a(&t[1]), a(&t[2]), a(&t[3]));
+    let smooth = |t: Vec4| t * t * (Vec4::splat(3.0) - 2.0 * t);
+    let (sx, sy, sz) = (smooth(lanes(|v| v.x)), smooth(lanes(|v| v.y)), smooth(lanes(|v| v.z)));
+    let (wx, wy, wz) = ([Vec4::ONE - sx, sx], [Vec4::ONE - sy, sy], [Vec4::ONE - sz, sz]);
+    let wxy = [wx[0] * wy[0], wx[1] * wy[0], wx[0] * wy[1], wx[1] * wy[1]];
+    let mut acc = Vec4::ZERO;
+    for k in 0..8 {
+        acc += wxy[k & 3] * wz[k >> 2] * Vec4::new(h[0][k], h[1][k], h[2][k], h[3][k]);
     }
     acc
 }
@@ -370,6 +420,51 @@ pub(crate) fn body_colour_in(
     p: Vec3,
     length: f32,
 ) -> [f32; 3] {
+    let mottle = (g.mottle > 0.0).then(|| {
+        let q = noise_point(g, p, length);
+        let [m9, m23] = &mut cells.mottle;
+        value_noise(q * 9.0, 0x3011, m9) * 0.65 + value_noise(q * 23.0, 0x3012, m23) * 0.35
+    });
+    body_colour_with(g, pal, stripes, rel, p, length, mottle)
+}
+
+/// Where in the noise the pattern at point `p` of a body `length` long is taken from.
+#[inline]
+fn noise_point(g: &PaintGenes, p: Vec3, length: f32) -> Vec3 {
+    p / length + Vec3::splat(13.0 * g.offset)
+}
+
+/// The mottling's noise ([`body_colour`]'s two octaves) at the points `ps` of a body `length`
+/// long, four at a time ([`value_noise4`]): for each, the value [`body_colour_in`] makes.
+pub(crate) fn mottles(cells: &mut NoiseCells, g: &PaintGenes, ps: &[Vec3], length: f32) -> Vec<f32> {
+    let mut out = Vec::with_capacity(ps.len());
+    let [m9, m23] = &mut cells.mottle;
+    let mut quads = ps.chunks_exact(4);
+    for quad in &mut quads {
+        let q: [Vec3; 4] = std::array::from_fn(|l| noise_point(g, quad[l], length));
+        let n =
+            value_noise4(q.map(|q| q * 9.0), 0x3011, m9) * 0.65 + value_noise4(q.map(|q| q * 23.0), 0x3012, m23) * 0.35;
+        out.extend(n.to_array());
+    }
+    for &p in quads.remainder() {
+        let q = noise_point(g, p, length);
+        out.push(value_noise(q * 9.0, 0x3011, m9) * 0.65 + value_noise(q * 23.0, 0x3012, m23) * 0.35);
+    }
+    out
+}
+
+/// [`body_colour`] with the mottling's noise at the point given (`None` where the genes
+/// mottle nothing).
+#[inline]
+pub(crate) fn body_colour_with(
+    g: &PaintGenes,
+    pal: &crate::Palette,
+    stripes: u8,
+    rel: Vec3,
+    p: Vec3,
+    length: f32,
+    mottle: Option<f32>,
+) -> [f32; 3] {
     let up = rel.y;
     let u = rel.z;
     // Countershading: the belly colour underneath, shading into the back.
@@ -379,7 +474,7 @@ pub(crate) fn body_colour_in(
     if stripes > 0 && up > 0.55 && (u * f32::from(stripes) + 0.25).fract() < 0.3 {
         c = pal.accent;
     }
-    let q = p / length + Vec3::splat(13.0 * g.offset);
+    let q = noise_point(g, p, length);
     if g.bands > 0.7 {
         // A band along each flank, fading out at the ends.
         let centre = 0.58 + 0.1 * (g.bands - 0.7) / 0.3;
@@ -395,9 +490,7 @@ pub(crate) fn body_colour_in(
             c = lerp3(c, lerp3(pal.accent, pal.back, 0.25), back);
         }
     }
-    if g.mottle > 0.0 {
-        let [m9, m23] = &mut cells.mottle;
-        let n = value_noise(q * 9.0, 0x3011, m9) * 0.65 + value_noise(q * 23.0, 0x3012, m23) * 0.35;
+    if let Some(n) = mottle {
         let shade = 1.0 + 0.45 * g.mottle * (n - 0.5);
         c = c.map(|x| x * shade);
     }
@@ -543,13 +636,24 @@ mod tests {
             let r = [SPOT_RADIUS, SPOT_RADIUS.next_up(), SPOT_RADIUS.next_down(), 0.2999, 0.3001][i % 5];
             points.push(reference::jitter(c[0], c[1], c[2], [0x3011, 0x5107][i % 2]) + dir * r);
         }
+        // Four at a time, one to a lane, with and without the cells before.
+        let mut four = [None; NOISE_SLOTS];
+        for quad in points.chunks_exact(4) {
+            let q: [Vec3; 4] = std::array::from_fn(|l| quad[l]);
+            let lanes = value_noise4(q, 0x3012, &mut four).to_array();
+            let alone = value_noise4(q, 0x3012, &mut [None; NOISE_SLOTS]).to_array();
+            for l in 0..4 {
+                let want = reference::value_noise(q[l], 0x3012).to_bits();
+                assert_eq!((lanes[l].to_bits(), alone[l].to_bits()), (want, want), "{}", q[l]);
+            }
+        }
         // Each point alone and after the ones before (whose cells it often shares).
-        let mut mottle = Default::default();
+        let mut mottle = [None; NOISE_SLOTS];
         let mut edges = 0;
         for p in points {
             for salt in [0x3011, 0x5107] {
                 let want = (reference::value_noise(p, salt).to_bits(), reference::cell_distance(p, salt));
-                assert_eq!(value_noise(p, salt, &mut Default::default()).to_bits(), want.0, "{p}");
+                assert_eq!(value_noise(p, salt, &mut [None; NOISE_SLOTS]).to_bits(), want.0, "{p}");
                 assert_eq!(in_spot(p, salt), want.1 < SPOT_RADIUS, "{p}");
                 edges += usize::from((want.1 - SPOT_RADIUS).abs() < 1e-6);
                 if salt == 0x3011 {
@@ -558,6 +662,78 @@ mod tests {
             }
         }
         assert!(edges > 1_000, "{edges} points on an edge");
+    }
+
+    /// The skin mix as it was first written (a general sort), against which the faster one
+    /// must agree to the bit.
+    fn mix_reference(
+        ja: [u16; INFLUENCES],
+        wa: [f32; INFLUENCES],
+        jb: [u16; INFLUENCES],
+        wb: [f32; INFLUENCES],
+    ) -> ([u16; 4], [f32; 4]) {
+        let mut acc: Vec<(u16, f32)> = Vec::new();
+        for (j, w) in ja.iter().zip(wa).chain(jb.iter().zip(wb)) {
+            if w <= 0.0 {
+                continue;
+            }
+            match acc.iter_mut().find(|(k, _)| k == j) {
+                Some(e) => e.1 += 0.5 * w,
+                None => acc.push((*j, 0.5 * w)),
+            }
+        }
+        acc.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        acc.truncate(INFLUENCES);
+        let sum: f32 = acc.iter().map(|e| e.1).sum();
+        let mut j = [0u16; INFLUENCES];
+        let mut w = [0f32; INFLUENCES];
+        for (k, (jj, ww)) in acc.iter().enumerate() {
+            j[k] = *jj;
+            w[k] = ww / sum;
+        }
+        let s: f32 = w.iter().sum();
+        w[0] += 1.0 - s;
+        (j, w)
+    }
+
+    #[test]
+    fn the_skin_mix_is_the_reference_mix_to_the_bit() {
+        let mut rnd = crate::test_stream(0x9e37_79b9_7f4a_7c15);
+        for case in 0..50_000 {
+            // Few joints, so that the two skins share some; weights zero now and then, equal
+            // now and then (ties go by joint).
+            let mut skin = || {
+                let j: [u16; 4] = std::array::from_fn(|_| (rnd() * 6.0) as u16);
+                let w: [f32; 4] = std::array::from_fn(|_| match (rnd() * 5.0) as u32 {
+                    0 => 0.0,
+                    1 => 0.25,
+                    _ => rnd(),
+                });
+                (j, w)
+            };
+            let ((ja, wa), (jb, wb)) = (skin(), skin());
+            let (got, want) = (mix(ja, wa, jb, wb), mix_reference(ja, wa, jb, wb));
+            assert_eq!(got.0, want.0, "case {case}");
+            assert_eq!(got.1.map(f32::to_bits), want.1.map(f32::to_bits), "case {case}");
+        }
+    }
+
+    #[test]
+    fn the_mottling_four_at_a_time_is_each_face_s_own() {
+        let pal = crate::Palette { back: [0.5, 0.3, 0.2], belly: [0.9, 0.85, 0.8], accent: [0.1, 0.1, 0.1] };
+        let g = PaintGenes { mottle: 0.8, spots: 0.8, offset: 0.37, ..PaintGenes::default() };
+        let mut rnd = crate::test_stream(0x1234_5678_9abc_def1);
+        // Points along a body, strip by strip as faces come, and a few not a multiple of four.
+        let ps: Vec<Vec3> =
+            (0..1003).map(|i| Vec3::new(rnd() - 0.5, rnd() - 0.5, i as f32 / 1003.0 - 0.5) * 1.7).collect();
+        let n = mottles(&mut NoiseCells::default(), &g, &ps, 1.7);
+        assert_eq!(n.len(), ps.len());
+        let mut cells = NoiseCells::default();
+        for (p, n) in ps.iter().zip(&n) {
+            let rel = (*p / 1.7 + Vec3::splat(0.5)).clamp(Vec3::ZERO, Vec3::ONE);
+            let want = body_colour_in(&mut cells, &g, &pal, 3, rel, *p, 1.7);
+            assert_eq!(body_colour_with(&g, &pal, 3, rel, *p, 1.7, Some(*n)), want, "{p}");
+        }
     }
 
     #[test]

@@ -8,6 +8,7 @@ use super::PartMesh;
 use crate::anim::ik;
 use crate::rig::Skeleton;
 use crate::rig::autorig::Side;
+use crate::rig::skeleton::joined;
 
 /// Sides of each bone's prism.
 const SIDES: usize = 6;
@@ -112,9 +113,9 @@ pub fn build(spec: &LegSpec, skeleton: &mut Skeleton, model: &mut Vec<Affine3A>,
         Tip::Foot { .. } | Tip::HangingFoot => ("upper", "lower", "foot"),
         Tip::Hand => ("upper", "lower", "hand"),
     };
-    let upper = skeleton.push_at(model, format!("{}_{upper_name}_{suffix}", spec.prefix), spec.parent, spec.hip);
-    let lower = skeleton.push_at(model, format!("{}_{lower_name}_{suffix}", spec.prefix), upper, knee);
-    let tip_joint = skeleton.push_at(model, format!("{}_{tip_name}_{suffix}", spec.prefix), lower, tip);
+    let upper = skeleton.push_at(model, joined(&[&spec.prefix, "_", upper_name, "_", suffix]), spec.parent, spec.hip);
+    let lower = skeleton.push_at(model, joined(&[&spec.prefix, "_", lower_name, "_", suffix]), upper, knee);
+    let tip_joint = skeleton.push_at(model, joined(&[&spec.prefix, "_", tip_name, "_", suffix]), lower, tip);
 
     let r_upper = spec.radius;
     let r_lower = 0.7 * spec.radius;

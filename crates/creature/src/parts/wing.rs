@@ -7,6 +7,7 @@ use super::{PartMesh, along_chain, rigid};
 use crate::limb_genes::WingStyle;
 use crate::rig::Skeleton;
 use crate::rig::autorig::Side;
+use crate::rig::skeleton::{Digits, joined};
 
 /// Bones of a flapping wing.
 pub const BIRD_BONES: usize = 4;
@@ -99,7 +100,8 @@ pub fn build(spec: &WingSpec, skeleton: &mut Skeleton, model: &mut Vec<Affine3A>
     let mut parent = spec.parent;
     for b in 0..bones {
         let at = spec.root + u * (b as f32 / bones as f32);
-        let j = skeleton.push_at(model, format!("{}_{b:02}_{suffix}", spec.prefix), parent, at);
+        let j =
+            skeleton.push_at(model, joined(&[&spec.prefix, "_", Digits::new(b, 2).as_str(), "_", suffix]), parent, at);
         chain.push(j);
         parent = j;
     }

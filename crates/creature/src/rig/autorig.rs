@@ -4,7 +4,7 @@
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use super::skeleton::{Skeleton, Transform};
+use super::skeleton::{Digits, Skeleton, Transform, joined};
 use super::skin::SkinBone;
 use crate::genome::Kind;
 
@@ -171,7 +171,7 @@ pub fn rig(kind: Kind, front: Vec3, back: Vec3, n: usize) -> BodyRig {
         let mut parent = s;
         for j in 0..c {
             let k = c - 1 - j;
-            let joint = add(&mut sk, format!("neck_{j:02}"), parent, points[k + 1]);
+            let joint = add(&mut sk, joined(&["neck_", Digits::new(j, 2).as_str()]), parent, points[k + 1]);
             spine[k] = joint;
             bones[k] = SkinBone { joint, start: points[k + 1], end: points[k] };
             neck.push(joint);
@@ -180,7 +180,7 @@ pub fn rig(kind: Kind, front: Vec3, back: Vec3, n: usize) -> BodyRig {
         let mut parent = s;
         for j in 0..n - c - 1 {
             let k = c + 1 + j;
-            let joint = add(&mut sk, format!("tail_{j:02}"), parent, points[k]);
+            let joint = add(&mut sk, joined(&["tail_", Digits::new(j, 2).as_str()]), parent, points[k]);
             spine[k] = joint;
             bones[k] = SkinBone { joint, start: points[k], end: points[k + 1] };
             tail.push(joint);
@@ -189,7 +189,7 @@ pub fn rig(kind: Kind, front: Vec3, back: Vec3, n: usize) -> BodyRig {
     } else {
         let mut parent = root;
         for k in 0..n {
-            let joint = add(&mut sk, format!("spine_{k:02}"), parent, points[k]);
+            let joint = add(&mut sk, joined(&["spine_", Digits::new(k, 2).as_str()]), parent, points[k]);
             spine[k] = joint;
             bones[k] = SkinBone { joint, start: points[k], end: points[k + 1] };
             parent = joint;
@@ -253,7 +253,7 @@ pub fn sockets(
                 Side::Top => {}
             }
             out.push(Socket {
-                name: format!("socket_{k:02}_{}", side.suffix()),
+                name: joined(&["socket_", Digits::new(k, 2).as_str(), "_", side.suffix()]),
                 spine_index: k,
                 side,
                 joint: rig.spine[k],

@@ -119,9 +119,55 @@ impl Skeleton {
     }
 }
 
+/// A number in decimal, at least `width` digits (zeros in front), as `format!("{k:0width$}")`
+/// writes it, without the formatter: joint names are made for every limb the build tries.
+pub(crate) struct Digits {
+    buf: [u8; 20],
+    start: usize,
+}
+
+impl Digits {
+    /// `k` in at least `width` digits (at most 20).
+    pub(crate) fn new(mut k: usize, width: usize) -> Digits {
+        let mut buf = [b'0'; 20];
+        let mut start = buf.len();
+        while k > 0 || start == buf.len() {
+            start -= 1;
+            buf[start] = b'0' + (k % 10) as u8;
+            k /= 10;
+        }
+        Digits { buf, start: start.min(buf.len() - width.min(buf.len())) }
+    }
+
+    /// The digits.
+    pub(crate) fn as_str(&self) -> &str {
+        std::str::from_utf8(&self.buf[self.start..]).unwrap_or_default()
+    }
+}
+
+/// The pieces joined in order, in a string made once at its length.
+pub(crate) fn joined(pieces: &[&str]) -> String {
+    let mut s = String::with_capacity(pieces.iter().map(|p| p.len()).sum());
+    for p in pieces {
+        s.push_str(p);
+    }
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn digits_and_names_are_the_formatter_s() {
+        for k in [0, 1, 7, 9, 10, 42, 99, 100, 101, 999, 12_345, usize::MAX] {
+            assert_eq!(Digits::new(k, 2).as_str(), format!("{k:02}"));
+            assert_eq!(Digits::new(k, 1).as_str(), format!("{k}"));
+            assert_eq!(Digits::new(k, 0).as_str(), format!("{k}"));
+        }
+        assert_eq!(joined(&["leg", "1", "_upper_", "L"]), "leg1_upper_L");
+        assert_eq!(joined(&[]), "");
+    }
 
     #[test]
     fn forward_loop_composes_parents() {
