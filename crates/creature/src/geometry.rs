@@ -356,6 +356,31 @@ mod tests {
     }
 
     #[test]
+    fn ray_mesh_inside_test_is_the_plain_one() {
+        // Two spheres in one mesh (one inside the other's reach), and points inside, outside,
+        // on and a rounding off the surface: the runs passed over change no parity.
+        let (mut p, mut t) = crate::body::head::sphere(Vec3::ZERO, Vec3::Z, 1.0);
+        let (q, u) = crate::body::head::sphere(Vec3::new(0.6, 0.2, 0.1), Vec3::X, 0.5);
+        let n = p.len() as u32;
+        p.extend(q);
+        t.extend(u.iter().map(|tri| tri.map(|i| i + n)));
+        let mesh = RayMesh::new(&p, &t);
+        let mut rnd = crate::test_stream(0x5eed_1234_abcd_0001);
+        let mut points: Vec<Vec3> =
+            (0..4000).map(|_| Vec3::new(rnd(), rnd(), rnd()) * 3.0 - Vec3::splat(1.5)).collect();
+        for v in &p {
+            points.extend([*v, *v * 1.0001, *v * 0.9999, *v + Vec3::splat(1e-6)]);
+        }
+        let mut inside = 0;
+        for q in points {
+            let want = contains(q, &p, &t);
+            assert_eq!(mesh.contains(q), want, "{q}");
+            inside += usize::from(want);
+        }
+        assert!(inside > 500, "{inside} inside");
+    }
+
+    #[test]
     fn inside_outside_and_distance() {
         let (p, t) = cube();
         assert!(contains(Vec3::splat(0.5), &p, &t));

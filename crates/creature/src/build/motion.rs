@@ -227,9 +227,9 @@ impl WingTest {
     fn clears_above(&self, tris: &[[Vec3; 3]]) -> bool {
         let wing = Probe::new(tris);
         let (lo, hi) = wing.bound();
+        let near_head = lo.cmple(self.head_box.1).all() && self.head_box.0.cmple(hi).all();
         self.clears_mirror(&wing, tris)
-            && (!(lo.cmple(self.head_box.1).all() && self.head_box.0.cmple(hi).all())
-                || !wing.crosses_beyond(&self.head, &[], self.eps, self.tolerance))
+            && !(near_head && wing.crosses_beyond(&self.head, &[], self.eps, self.tolerance))
     }
 
     /// The first fold of the default and [`FOLDS`] that clears both; else the default.
