@@ -79,14 +79,14 @@ fn colour_faces(
             ffd::bounds(&bent[part.vertices.clone()])
         };
         let size = (hi - lo).max(Vec3::splat(1e-6));
-        // The body's mottling, four faces at a time, at the faces the pattern paints.
-        let mut mottles = Vec::new();
+        // The body's mottling, four faces at a time, at the centroids of the faces the
+        // pattern paints (each kept for its face's colour).
+        let (mut at, mut mottles) = (Vec::new(), Vec::new());
         if part.kind == PartKind::Body && g.paint.mottle > 0.0 {
-            let at: Vec<Vec3> =
-                part.triangles.clone().filter(|&i| paint[i].is_none()).map(|i| centroid(straight, &tris[i])).collect();
+            at = part.triangles.clone().filter(|&i| paint[i].is_none()).map(|i| centroid(straight, &tris[i])).collect();
             mottles = crate::paint::mottles(&mut cells, &g.paint, &at, size.z);
         }
-        let mut mottles = mottles.into_iter();
+        let (mut at, mut mottles) = (at.into_iter(), mottles.into_iter());
         for i in part.triangles.clone() {
             let t = &tris[i];
             let c = if let Some(c) = paint[i] {
@@ -94,7 +94,7 @@ fn colour_faces(
             } else {
                 match part.kind {
                     PartKind::Body => {
-                        let cs = centroid(straight, t);
+                        let cs = at.next().unwrap_or_else(|| centroid(straight, t));
                         let rel = ((cs - lo) / size).clamp(Vec3::ZERO, Vec3::ONE);
                         let mottle = mottles.next();
                         crate::paint::body_colour_with(&g.paint, &pal, g.stripes, rel, cs, size.z, mottle)
