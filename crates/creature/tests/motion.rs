@@ -192,13 +192,14 @@ impl creature::Ground for Course {
 /// low before one). Over 300 walkers ([`course_figures`]): a foot goes inside for 7 (6
 /// before digitigrade legs, 99
 /// before), 4 of them among the 6 (eight-legged and long bodies) that do not reach the top in
-/// a minute; a planted foot hovers for 1 (26 before). Not yet asserted (issue 10, open): the
-/// knee of a leg goes below its foot at some tick for 55 of 300 (57 before digitigrade legs,
-/// 98 before the footing, 123
-/// with it until swinging feet were kept 0.4 of their leg under their hips,
-/// `SWING_UNDER_HIP`, 81 until a knee could turn out 40° a tick, `KNEE_TICK`), a folded
-/// leg's backward knee with its foot high on the ramp or a step; the deepest 0.106 of the
-/// body length (walker 66).
+/// a minute; a planted foot hovers for 1 (26 before). The knee of a leg goes below its foot at
+/// some tick for 35 of 300 (issue 10, open), by more than 1% of the body length for 15 (39
+/// before the body was kept up for the knees and landing points fitted to them, 55 walkers
+/// then; 57 before digitigrade legs, 98 before the footing, 123 with it until swinging feet
+/// were kept 0.4 of their leg under their hips, `SWING_UNDER_HIP`, 81 until a knee could
+/// turn out 40° a tick, `KNEE_TICK`); the deepest 0.068 of the body length (walker 286, a
+/// long body's front hips sunk towards the ramp), 0.106 before (walker 66). Here no knee goes
+/// more than 3% of the body length under its foot (walker 6's went 5.3%).
 /// The body pitches with the slope under its feet but does not roll.
 #[test]
 fn walkers_climb_a_ramp_and_stairs() {
@@ -212,9 +213,24 @@ fn walkers_climb_a_ramp_and_stairs() {
         assert!(r.top, "seed {seed}: stuck");
         assert!(!r.inside, "seed {seed}: a foot more than 2% of the body length inside the ground");
         assert!(!r.hover, "seed {seed}: a planted foot more than 2% of the body length over the ground");
+        assert!(r.knee_depth < 0.03, "seed {seed}: a knee {} of the body length under its foot", r.knee_depth);
         climbed += 1;
     }
     assert!(climbed > 20);
+}
+
+/// Knees that went under their feet on the course stay over them: walker 66's backward
+/// knees (10.6% of its body length under, its body lowered on the ramp for its hind legs'
+/// reach and its front feet landing high up it) and walker 199's forward ones (4.4%, swinging
+/// feet held over the ground of their landing points high up the ramp and the steps while
+/// they passed their hips).
+#[test]
+fn knees_stay_over_their_feet_up_the_course() {
+    for seed in [66, 199] {
+        let c = creature::build(&Genome::sample(Kind::Walking, seed));
+        let r = climb(&c);
+        assert!(r.top && !r.knee, "walker {seed}: {r:?}");
+    }
 }
 
 /// What a walker does on the course, climbing it straight at its cruising speed: whether it

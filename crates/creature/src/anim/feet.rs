@@ -4,9 +4,12 @@
 //! predicted for the middle of its next stance, so that the body passes over it then. A foot
 //! that is already where it would step to (a standing creature) skips the swing.
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 
 use super::gait::wrap;
+use super::ik;
+use super::legs::KNEE_TURN;
+use super::root::KNEE_ROOM;
 
 /// The share of a swing over which a foot rises to the height it must clear (and, at its end,
 /// comes down from it).
@@ -75,6 +78,10 @@ pub struct FootInput {
     /// foot's radius), metres: a landing point within it of an edge moves back onto the lower
     /// tread or on onto the upper one.
     pub footing: f32,
+    /// The leg's upper and lower bones, its knee's pole in the heading's frame and the
+    /// heading, where a landing point is to be one that the leg can stand on with its knee
+    /// over the foot (see [`Foot::knee_fit`]); `None` to take landing points by reach alone.
+    pub chain: Option<(f32, f32, Vec3, Quat)>,
 }
 
 impl Foot {
@@ -165,6 +172,64 @@ impl Foot {
     /// it stays reachable and near, so that the aim does not flicker between tries. Out of
     /// reach everywhere (a hole under the hip), the foot aims where asked and waits over it.
     fn predict(inp: &FootInput, progress: f32, keep: Option<Vec3>, height: &mut impl FnMut(f32, f32) -> f32) -> Vec3 {
+        let rate = inp.rate.max(1e-3);
+        let v = inp.velocity.with_y(0.0);
+        let swing_left = (1.0 - progress) * (1.0 - inp.duty) / rate;
+        let hip = inp.hip + v * swing_left;
+        let p = Foot::predict_in_reach(inp, progress, keep, height);
+        Foot::knee_fit(inp, p, hip, height)
+    }
+
+    /// Where a landing point `p` that the leg would stand on with its knee under its foot
+    /// (turned out as far as it may, [`KNEE_TURN`]) moves instead: towards the point under
+    /// the `hip` it lands under, as little as brings the knee [`KNEE_ROOM`] of the leg over
+    /// the foot (five halvings). A foot far up a slope or a step ahead of a backward knee
+    /// lands nearer. Where even the point under the hip leaves the knee low, or the way there
+    /// leaves the hip's reach, `p` stays.
+    fn knee_fit(inp: &FootInput, p: Vec3, hip: Vec3, height: &mut impl FnMut(f32, f32) -> f32) -> Vec3 {
+        let Some((l1, l2, pole, heading)) = inp.chain else { return p };
+        let margin = KNEE_ROOM * (l1 + l2);
+        // A knee can stand no lower than the upper bone under the hip: a foot under that
+        // (most landing points) needs no solving.
+        if hip.y - l1 >= p.y + margin {
+            return p;
+        }
+        let pole = heading * pole;
+        let r2 = inp.reach * inp.reach;
+        let mut fits = |q: Vec3| {
+            let q = q.with_y(height(q.x, q.z) + inp.tip_y);
+            let ok = q.distance_squared(hip) <= r2
+                && (hip.y - l1 >= q.y + margin || ik::knee_clearance(hip, q, l1, l2, pole, 0.97, KNEE_TURN) >= margin);
+            (ok, q)
+        };
+        if ik::knee_clearance(hip, p, l1, l2, pole, 0.97, KNEE_TURN) >= margin {
+            return p;
+        }
+        let under = hip.with_y(p.y);
+        let (ok, mut best) = fits(under);
+        if !ok {
+            return p;
+        }
+        let (mut lo, mut hi) = (0.0f32, 1.0f32);
+        for _ in 0..5 {
+            let mid = 0.5 * (lo + hi);
+            let (ok, q) = fits(p.lerp(under, mid));
+            if ok {
+                (hi, best) = (mid, q);
+            } else {
+                lo = mid;
+            }
+        }
+        best
+    }
+
+    /// [`Foot::predict`] by reach alone.
+    fn predict_in_reach(
+        inp: &FootInput,
+        progress: f32,
+        keep: Option<Vec3>,
+        height: &mut impl FnMut(f32, f32) -> f32,
+    ) -> Vec3 {
         let rate = inp.rate.max(1e-3);
         let v = inp.velocity.with_y(0.0);
         let swing_left = (1.0 - progress) * (1.0 - inp.duty) / rate;
@@ -358,6 +423,7 @@ mod tests {
                 hip: rest + Vec3::Y,
                 reach: 10.0,
                 footing: 0.0,
+                chain: None,
             };
             foot.update(&inp, &mut |_, _| 0.0);
             out.push((foot.stepping, foot.position(0.1)));
@@ -455,6 +521,7 @@ mod tests {
                 hip: rest + 0.95 * Vec3::Y,
                 reach,
                 footing: 0.0,
+                chain: None,
             };
             let was = foot.stepping;
             foot.update(&inp, &mut |x, z| ditch(x, z));
@@ -488,6 +555,7 @@ mod tests {
             hip: Vec3::Y,
             reach: 2.0,
             footing: 0.1,
+            chain: None,
         };
         let v = inp.velocity;
         let mut step = |_: f32, z: f32| if z >= 1.0 { 0.3 } else { 0.0 };
@@ -505,6 +573,50 @@ mod tests {
         assert_eq!(p.z, 1.0);
         let p = Foot::footing(Vec3::new(0.3, 9.0, 0.5), v, &inp, &mut |_, _| 0.0);
         assert_eq!(p, Vec3::new(0.3, 0.05, 0.5));
+    }
+
+    /// A foot stepping up a 30° slope far ahead of a backward knee (a leg with the longer
+    /// upper bone) lands where its knee can stand over it, nearer its hip; with landing
+    /// points taken by reach alone, the knee of that leg would stand under the foot.
+    #[test]
+    fn a_foot_up_a_slope_lands_where_its_backward_knee_stands_over_it() {
+        let (l1, l2) = (0.56f32, 0.44f32);
+        let pole = Vec3::NEG_Z;
+        let slope = 30f32.to_radians().tan();
+        let mut ramp = |_: f32, z: f32| slope * z.max(0.0);
+        let hip = Vec3::new(0.0, 0.62, 0.0);
+        let inp = |chain| FootInput {
+            phase: 0.7,
+            duty: 0.6,
+            rate: 1.0,
+            rest: Vec3::ZERO,
+            velocity: Vec3::new(0.0, 0.0, 0.9),
+            moving: true,
+            settle: 0.01,
+            search: 0.1,
+            tip_y: 0.0,
+            max_rate: 1.0 / 0.05,
+            dt: H,
+            stance_max: 10.0,
+            hip,
+            reach: 0.98 * (l1 + l2),
+            footing: 0.0,
+            chain,
+        };
+        let margin = KNEE_ROOM * (l1 + l2);
+        let by_reach = Foot::predict(&inp(None), 0.0, None, &mut ramp);
+        // Where the hip is when the foot lands.
+        let landing_hip = hip + Vec3::new(0.0, 0.0, 0.9 * 0.4);
+        let low = ik::knee_clearance(landing_hip, by_reach, l1, l2, pole, 0.97, KNEE_TURN);
+        assert!(low < 0.0, "the case needs a knee under its foot: {low} at {by_reach}");
+        let fitted = Foot::predict(&inp(Some((l1, l2, pole, Quat::IDENTITY))), 0.0, None, &mut ramp);
+        let clear = ik::knee_clearance(landing_hip, fitted, l1, l2, pole, 0.97, KNEE_TURN);
+        assert!(clear >= margin - 1e-5, "the knee stands {clear} over the foot at {fitted}");
+        assert!(fitted.z < by_reach.z && fitted.z > landing_hip.z, "nearer, still ahead: {fitted} {by_reach}");
+        assert!((fitted.y - ramp(0.0, fitted.z)).abs() < 1e-6, "on the ground");
+        // Flat ground, where the knee stands over the foot anyway: the same point.
+        let flat = Foot::predict(&inp(Some((l1, l2, pole, Quat::IDENTITY))), 0.0, None, &mut |_, _| 0.0);
+        assert_eq!(flat, Foot::predict(&inp(None), 0.0, None, &mut |_, _| 0.0));
     }
 
     #[test]
@@ -538,6 +650,7 @@ mod tests {
                 hip: Vec3::new(0.0, 1.0, 0.01 * k as f32),
                 reach: 10.0,
                 footing: 0.0,
+                chain: None,
             };
             let was = foot.stepping;
             foot.update(&inp, &mut |_, _| 0.0);

@@ -112,6 +112,27 @@ pub fn knee_above(root: Vec3, knee: Vec3, tip: Vec3, floor: f32, turns: (f32, f3
     (centre + (e1 * c + e2 * s) * r, theta)
 }
 
+/// How high over `target` the knee of a chain from `root` can stand (solved as
+/// [`solve_soft`] with `soft`, then turned about the root-to-tip axis by at most `max_turn`
+/// radians either way, as [`knee_above`] may turn it), metres; negative where even the best
+/// turn leaves it below.
+#[must_use]
+pub fn knee_clearance(root: Vec3, target: Vec3, upper: f32, lower: f32, pole: Vec3, soft: f32, max_turn: f32) -> f32 {
+    let (knee, tip) = solve_soft(root, target, upper, lower, pole, soft);
+    let Some((centre, e1, e2, r)) = knee_circle(root, knee, tip) else {
+        return knee.y - tip.y;
+    };
+    // The height on the circle is centre.y + r·amp·cos(θ − phi): its highest within the turn.
+    let phi = e2.y.atan2(e1.y);
+    let best = if phi.abs() <= max_turn {
+        (e1.y * e1.y + e2.y * e2.y).sqrt()
+    } else {
+        let (s, c) = max_turn.sin_cos();
+        c * e1.y + s * e2.y.abs()
+    };
+    centre.y + r * best - tip.y
+}
+
 /// Turns a solved chain's knee by `theta` radians about the root-to-tip axis (the sign as
 /// [`knee_above`]'s turn), bone lengths and the tip staying as they are; a chain too straight
 /// or too short to turn is returned as it is.
@@ -274,6 +295,26 @@ mod tests {
             }
         }
         assert!(capped > 100, "the cases need capped turns: {capped}");
+    }
+
+    #[test]
+    fn knee_clearance_is_the_highest_turn_within_its_limit() {
+        // Chains bent every way to feet all round: the clearance is the highest the knee
+        // stands over the tip turned anywhere within ±max_turn (sampled every half degree).
+        let mut u = crate::test_stream(0x9e37_79b9_7f4a_7c15);
+        let root = Vec3::new(0.0, 1.0, 0.0);
+        for _ in 0..500 {
+            let target = Vec3::new(u() - 0.5, 0.2 + 0.7 * u(), 1.6 * u() - 0.8);
+            let pole = Vec3::new(u() - 0.5, u() - 0.5, u() - 0.5).normalize_or(Vec3::Z);
+            let max_turn = 0.8 * u();
+            let got = knee_clearance(root, target, 0.6, 0.45, pole, 0.97, max_turn);
+            let (k, tip) = solve_soft(root, target, 0.6, 0.45, pole, 0.97);
+            let steps = (max_turn.to_degrees() * 2.0).ceil().max(1.0) as i32;
+            let best = (-steps..=steps)
+                .map(|i| turn_knee(root, k, tip, max_turn * i as f32 / steps as f32).y - tip.y)
+                .fold(f32::MIN, f32::max);
+            assert!(got >= best - 1e-4 && got <= best + 2e-3, "{got} vs {best} within {max_turn}");
+        }
     }
 
     #[test]

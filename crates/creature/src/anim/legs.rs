@@ -34,6 +34,11 @@ pub const FOOTING: f32 = 0.1;
 /// `run`s (by at most 0.021 of the leg) and one turn, by nothing to speak of.
 pub const SWING_UNDER_HIP: f32 = 0.4;
 
+/// How far on along its way to its landing point a swinging foot held low for its knee keeps
+/// over the ground, per unit of the way left (see `knee_over_foot`): near enough a step's
+/// edge, it keeps over the step.
+pub const SWING_FLOOR_AHEAD: f32 = 0.25;
+
 /// The ground's height under `(x, z)`, or `fallback` where it has none: a miss, or a height
 /// that is not finite (also from a [`Ground::height_or`] of the ground's own).
 #[inline]
@@ -184,6 +189,7 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                     hip,
                     reach: 0.98 * (leg.l1 + leg.l2),
                     footing: FOOTING * (leg.l1 + leg.l2),
+                    chain: Some((leg.l1, leg.l2, leg.pole, inp.rot)),
                 };
                 let body_y = inp.body_y;
                 // Updated in place (a copy in and out costs more than the borrow).
@@ -272,11 +278,13 @@ pub(crate) fn solve<G: Ground + ?Sized>(
     out
 }
 
-/// A swinging foot far ahead of a backward knee (or behind a forward one) would lift above
-/// its knee: holds the target lower (three times at most), never below the ground under it
-/// nor below the ground on the rest of its way to `ahead`, its landing point: a foot held low
-/// before a step's edge would meet the riser, as the chain cannot rise over it in a tick.
-/// Returns the knee and tip solved for the lowered target.
+/// A swinging foot far ahead of a backward knee (or behind a forward one, or inside a
+/// sideways one) would lift above its knee: holds the target lower (three times at most),
+/// never below the ground under it nor below the ground [`SWING_FLOOR_AHEAD`] of its way on
+/// to `ahead`, its landing point: a foot held low just before a step's edge would meet the
+/// riser, as the chain cannot rise over it in a tick. (Held over the ground all the way to
+/// its landing point, a foot rising to a landing high up a slope or a step stayed high as it
+/// passed its hip, its knee under it.) Returns the knee and tip solved for the lowered target.
 #[allow(clippy::too_many_arguments)]
 fn knee_over_foot<G: Ground + ?Sized>(
     hip: Vec3,
@@ -301,10 +309,8 @@ fn knee_over_foot<G: Ground + ?Sized>(
         }
         let floor = *floor.get_or_insert_with(|| {
             let way = ahead.map_or(0.0, |to| {
-                [1.0 / 3.0, 2.0 / 3.0, 1.0]
-                    .map(|s| target.lerp(to, s))
-                    .iter()
-                    .fold(f32::MIN, |m, q| m.max(height(ground, q.x, q.z, body_y)))
+                let q = target.lerp(to, SWING_FLOOR_AHEAD);
+                height(ground, q.x, q.z, body_y)
             });
             height(ground, target.x, target.z, body_y).max(way) + leg.rest_tip.y
         });

@@ -6,13 +6,15 @@
 //!   follows the ground under the feet (under the body for flyers, swimmers and slitherers),
 //!   never so low that a bump under the belly pierces it, and pitches to the line fitted
 //!   through the ground under the feet.
-//! - `lowering`: how far to lower the body so that planted legs keep within reach.
+//! - `lowering`: how far to lower the body so that planted legs keep within reach, no
+//!   further than their knees can stay over their feet.
 
 use glam::{Quat, Vec3};
 
 use super::animator::Control;
 use super::feet::Foot;
-use super::legs::{Leg, height};
+use super::ik;
+use super::legs::{KNEE_TURN, Leg, height};
 use super::pass::{Pitch, Yaw, rotation_x, rotation_z};
 use super::rig::LegRig;
 use crate::creature::LimbKind;
@@ -32,6 +34,9 @@ pub const MIN_BELLY_SHARE: f32 = 0.3;
 pub const REACH_SHARE: f32 = 0.96;
 /// …by at most this share of the hip's height.
 pub const MAX_DROP_OF_HIP: f32 = 0.25;
+/// The body is lowered no further than lets each planted leg's knee stand this share of the
+/// leg over its foot.
+pub const KNEE_ROOM: f32 = 0.02;
 
 /// The root's motion state: speed and turn rate, eased towards the control.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -195,8 +200,9 @@ fn atan(x: f32) -> f32 {
 
 /// How far to lower the body so that no planted foot (nor a landing one, weighted by its
 /// swing's progress squared) pulls its leg past [`REACH_SHARE`] of its length: at most
-/// [`MAX_DROP_OF_HIP`] of the hip's height, [`MIN_BELLY_SHARE`] of the belly's clearance, and
-/// never below a bump's floor.
+/// [`MAX_DROP_OF_HIP`] of the hip's height, [`MIN_BELLY_SHARE`] of the belly's clearance,
+/// never below a bump's floor, and no further than lets every planted leg's knee stand over
+/// its foot (see `knee_room`).
 pub(crate) fn lowering(
     rigs: &[LegRig],
     feet: &[Foot],
@@ -205,22 +211,75 @@ pub(crate) fn lowering(
     bump: f32,
 ) -> f32 {
     let mut drop = 0.0f32;
-    let rot = Yaw::of(rot);
+    let yaw = Yaw::of(rot);
+    // How far the body may surely go down with every knee over its foot: a knee stands no
+    // lower than the upper bone under the hip (`knee_room` solves the legs only beyond it).
+    let mut surely = f32::MAX;
     for leg in rigs {
         if leg.kind != LimbKind::Leg {
             continue;
         }
         let f = feet[leg.foot];
         let foot = if f.stepping { f.target } else { f.planted };
-        let hip = Vec3::new(position.x, body_y, position.z) + rot.rotate(leg.rest_hip);
+        let hip = Vec3::new(position.x, body_y, position.z) + yaw.rotate(leg.rest_hip);
         let reach = REACH_SHARE * (leg.l1 + leg.l2);
         let flat2 = (hip - foot).with_y(0.0).length_squared();
         let up = (reach * reach - flat2).max(0.0).sqrt();
         let weight = if f.stepping { f.progress * f.progress } else { 1.0 };
         drop = drop.max(weight * (hip.y - foot.y - up).clamp(0.0, MAX_DROP_OF_HIP * leg.rest_hip.y));
+        surely = surely.min(hip.y - leg.l1 - foot.y - KNEE_ROOM * (leg.l1 + leg.l2));
     }
     drop = drop.min(MIN_BELLY_SHARE * belly_clearance);
-    drop.min((body_y - bump).max(0.0))
+    drop = drop.min((body_y - bump).max(0.0));
+    if drop > surely.max(0.0) { drop.min(knee_room(rigs, feet, (position, body_y, rot), drop)) } else { drop }
+}
+
+/// The most the body may be lowered, up to `drop`, with every planted leg's knee (and a
+/// landing one's, weighted by its swing's progress squared) still able to stand
+/// [`KNEE_ROOM`] of its leg over its foot, turned out as far as [`KNEE_TURN`]: on a slope
+/// or a stair, a body lowered for the hind legs' reach would fold a front leg whose foot
+/// stands high ahead (a backward knee) until its knee dropped under the foot.
+fn knee_room(rigs: &[LegRig], feet: &[Foot], (position, body_y, rot): (Vec3, f32, Quat), drop: f32) -> f32 {
+    let mut room = drop;
+    for leg in rigs {
+        if leg.kind != LimbKind::Leg {
+            continue;
+        }
+        let f = feet[leg.foot];
+        let (foot, weight) = if f.stepping { (f.target, f.progress * f.progress) } else { (f.planted, 1.0) };
+        if weight <= 0.0 {
+            continue;
+        }
+        let hip = Vec3::new(position.x, body_y, position.z) + rot * leg.rest_hip;
+        let margin = KNEE_ROOM * (leg.l1 + leg.l2);
+        if hip.y - room - leg.l1 >= foot.y + margin {
+            continue;
+        }
+        let pole = rot * leg.pole;
+        // (A knee stands no lower than the upper bone under the hip: a foot under that needs
+        // no solving.)
+        let clear = |d: f32| {
+            hip.y - d - leg.l1 >= foot.y + margin
+                || ik::knee_clearance(hip - Vec3::Y * d, foot, leg.l1, leg.l2, pole, 0.97, KNEE_TURN) >= margin
+        };
+        if clear(room) {
+            continue;
+        }
+        // The deepest lowering that keeps the knee clear (lower hips fold the leg more).
+        let (mut lo, mut hi) = (0.0f32, room);
+        if clear(0.0) {
+            for _ in 0..6 {
+                let mid = 0.5 * (lo + hi);
+                if clear(mid) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+        }
+        room = room - weight * (room - lo);
+    }
+    room
 }
 
 #[cfg(test)]
@@ -359,5 +418,43 @@ mod tests {
         // Never below a bump's floor.
         let d = lowering(legs, &feet, (Vec3::ZERO, 0.0, Quat::IDENTITY), rig.belly_clearance, -0.001);
         assert!(d <= 0.001 + 1e-6);
+    }
+    /// Hind feet far behind ask the body down for their reach; a front foot standing high
+    /// ahead of a backward knee (up a step) keeps it up as far as its knee needs: lowered
+    /// for the hind legs alone, that knee would stand under its foot.
+    #[test]
+    fn lowering_keeps_a_front_knee_over_its_high_foot() {
+        // Walker 66 (four backward knees) and the stairs of its course.
+        let c = build(&Genome::sample(Kind::Walking, 66));
+        let rig = &c.motion.rig;
+        let legs = &rig.legs;
+        assert!(legs.iter().filter(|l| l.kind == LimbKind::Leg).all(|l| l.pole.z < -0.9), "backward knees");
+        let mut feet: Vec<Foot> =
+            legs.iter().filter(|l| l.kind != LimbKind::HangingLeg).map(|l| Foot::planted_at(l.rest_tip)).collect();
+        let front = legs.iter().map(|l| l.rest_hip.z).fold(f32::MIN, f32::max);
+        for l in legs.iter().filter(|l| l.kind == LimbKind::Leg) {
+            let leg = l.l1 + l.l2;
+            feet[l.foot].planted += if l.rest_hip.z == front {
+                Vec3::new(0.0, 0.2 * leg, 0.4 * leg)
+            } else {
+                Vec3::new(0.0, 0.0, -0.85 * leg)
+            };
+        }
+        let at = (Vec3::ZERO, 0.0, Quat::IDENTITY);
+        let d = lowering(legs, &feet, at, rig.belly_clearance, f32::MIN);
+        // The hind legs alone: the front feet back at rest.
+        let mut hind_only = feet.clone();
+        for l in legs.iter().filter(|l| l.rest_hip.z == front) {
+            hind_only[l.foot].planted = l.rest_tip;
+        }
+        let d_hind = lowering(legs, &hind_only, at, rig.belly_clearance, f32::MIN);
+        assert!(d_hind > 0.05 * rig.belly_clearance && d < d_hind, "{d} {d_hind}");
+        for l in legs.iter().filter(|l| l.kind == LimbKind::Leg && l.rest_hip.z == front) {
+            let foot = feet[l.foot].planted;
+            let knee =
+                |drop: f32| ik::knee_clearance(l.rest_hip - Vec3::Y * drop, foot, l.l1, l.l2, l.pole, 0.97, KNEE_TURN);
+            assert!(knee(d_hind) < 0.0, "the case needs a knee under its foot: {}", knee(d_hind));
+            assert!(knee(d) >= KNEE_ROOM * (l.l1 + l.l2) - 1e-4, "{} at {d}", knee(d));
+        }
     }
 }
