@@ -80,7 +80,7 @@ pub struct FootInput {
     pub footing: f32,
     /// The leg's upper and lower bones, its knee's pole in the heading's frame and the
     /// heading, where a landing point is to be one that the leg can stand on with its knee
-    /// over the foot (see [`Foot::knee_fit`]); `None` to take landing points by reach alone.
+    /// over the foot (see `Foot::knee_fit`); `None` to take landing points by reach alone.
     pub chain: Option<(f32, f32, Vec3, Quat)>,
 }
 
