@@ -40,8 +40,12 @@ pub const MAX_BEND_TURN: f32 = 1.5;
 
 /// How far each neck and tail joint turns about its own `y` axis per radian a second of the
 /// body's turn rate, radians: they bend into the turn, at most
-/// `MAX_BEND_TURN * BEND_PER_TURN` (6°) a joint.
+/// [`MAX_BEND`] (6°) a joint.
 pub const BEND_PER_TURN: f32 = 0.07;
+
+/// The most each neck and tail joint bends into a turn, radians: [`MAX_BEND_TURN`] times
+/// [`BEND_PER_TURN`].
+pub const MAX_BEND: f32 = MAX_BEND_TURN * BEND_PER_TURN;
 
 /// The most a leg or arm joint turns in one tick, radians (28°): a chain that would turn
 /// faster lags its target for a tick.
@@ -498,6 +502,8 @@ impl Animator {
         let (rot, want) = self.root.advance(control, (h, f_speed, f_turn), &mut self.position, &mut self.yaw);
         let pace = (self.root.speed / rig.pace_speed).min(2.0);
         let walking = rig.kind == crate::Kind::Walking;
+        // The turn rate the neck and tail bend by (beyond `MAX_BEND_TURN` they bend no further).
+        let bend_turn = self.root.turn.clamp(-MAX_BEND_TURN, MAX_BEND_TURN);
         let inp = GroundInput {
             base: self.position.with_y(0.0),
             rot,
@@ -506,7 +512,7 @@ impl Animator {
             body_length: rig.body_length,
             belly_probes: &rig.belly_probes,
             belly_bends: &rig.belly_bends,
-            bend: self.root.turn.clamp(-MAX_BEND_TURN, MAX_BEND_TURN) / MAX_BEND_TURN,
+            bend: bend_turn / MAX_BEND_TURN,
             f_body,
         };
         let bump = root::follow_ground(&mut self.body, &rig.legs, arr.legs, ground, &inp);
@@ -524,7 +530,7 @@ impl Animator {
         self.period = r.period;
         // Turning bends neck and tail towards the turn, more for longer spines (a swimmer's
         // whole spine bends into a C with its body wave).
-        let bend = self.root.turn.clamp(-MAX_BEND_TURN, MAX_BEND_TURN) * BEND_PER_TURN;
+        let bend = bend_turn * BEND_PER_TURN;
         let q_bend = (bend != 0.0).then(|| Quat::from_rotation_y(bend));
         let drop = root::lowering(&rig.legs, arr.feet, (self.position, self.body.y, rot), rig.belly_clearance, bump);
         let f_drop = if drop > self.body.drop { f_drop_down } else { f_hang };

@@ -8,6 +8,7 @@
 
 use glam::{Quat, Vec3};
 
+use crate::anim::animator::MAX_BEND;
 use crate::creature::{Creature, LimbKind};
 use crate::rig::Transform;
 use crate::{Kind, Side};
@@ -560,20 +561,11 @@ fn tail_bend_joints(c: &Creature, rest: &[glam::Affine3A], tail: &[usize]) -> us
     if capsules.is_empty() {
         return tail.len();
     }
-    let most = crate::anim::animator::MAX_BEND_TURN * crate::anim::animator::BEND_PER_TURN;
     // The least clearance of the tip's sphere bent by the first `k` tail joints, either way.
     let clearance = |k: usize| {
         let mut least = f32::INFINITY;
-        for angle in [most, -most] {
-            let mut q = centre;
-            let mut j = Some(carrier);
-            while let Some(b) = j {
-                if tail[..k].contains(&b) {
-                    let axis = rest[b].transform_vector3(Vec3::Y).normalize_or(Vec3::Y);
-                    q = at(b) + glam::Quat::from_axis_angle(axis, angle) * (q - at(b));
-                }
-                j = c.skeleton.parents[b];
-            }
+        for angle in [MAX_BEND, -MAX_BEND] {
+            let q = bent(c, rest, carrier, centre, angle, |b| tail[..k].contains(&b));
             for (a, b, r) in &capsules {
                 least = least.min(crate::geometry::point_segment_distance(q, *a, *b) - r - radius);
             }
@@ -619,10 +611,26 @@ fn belly_probes(c: &Creature) -> ([Vec3; 8], [Option<usize>; 8]) {
     (probes, vertices)
 }
 
-/// Where the largest bend of a turn either way ([`crate::anim::animator::MAX_BEND_TURN`]
-/// times [`crate::anim::animator::BEND_PER_TURN`] at each neck and tail joint) carries each belly probe, as an offset along the ground: its vertex
-/// turned with its strongest joint, each bending joint from it up to the root turning it
-/// about that joint's own `y` axis at rest, the deepest first (as the chain's locals do).
+/// Point `p` (model space, at rest) carried by joint `j`, with each joint from `j` up to the
+/// root that `bends` picks turned by `angle` about its own `y` axis at rest, the deepest
+/// first: as the pass turns those joints' locals by a turn's bend.
+fn bent(c: &Creature, rest: &[glam::Affine3A], j: usize, p: Vec3, angle: f32, bends: impl Fn(usize) -> bool) -> Vec3 {
+    let mut q = p;
+    let mut j = Some(j);
+    while let Some(k) = j {
+        if bends(k) {
+            let axis = rest[k].transform_vector3(Vec3::Y).normalize_or(Vec3::Y);
+            let at = Vec3::from(rest[k].translation);
+            q = at + Quat::from_axis_angle(axis, angle) * (q - at);
+        }
+        j = c.skeleton.parents[k];
+    }
+    q
+}
+
+/// Where the largest bend of a turn either way ([`MAX_BEND`] at each neck and tail joint)
+/// carries each belly probe, as an offset along the ground: its vertex [`bent`] with its
+/// strongest joint by the joints that bend.
 fn belly_bends(
     c: &Creature,
     rest: &[glam::Affine3A],
@@ -630,25 +638,13 @@ fn belly_bends(
     probes: &[Vec3; 8],
     vertices: &[Option<usize>; 8],
 ) -> [[Vec3; 2]; 8] {
-    let sk = &c.skeleton;
     let mut bends = [[Vec3::ZERO; 2]; 8];
     for ((bend, &p), v) in bends.iter_mut().zip(probes).zip(vertices) {
         let Some(v) = *v else { continue };
         let (js, ws) = (c.mesh.joints[v], c.mesh.weights[v]);
-        let strongest = (0..js.len()).fold(0, |best, i| if ws[i] > ws[best] { i } else { best });
-        let most = crate::anim::animator::MAX_BEND_TURN * crate::anim::animator::BEND_PER_TURN;
-        for (side, angle) in [(0, most), (1, -most)] {
-            let mut q = p;
-            let mut j = Some(usize::from(js[strongest]));
-            while let Some(k) = j {
-                if joints[k].moves.bend {
-                    let axis = rest[k].transform_vector3(Vec3::Y).normalize_or(Vec3::Y);
-                    let at = Vec3::from(rest[k].translation);
-                    q = at + glam::Quat::from_axis_angle(axis, angle) * (q - at);
-                }
-                j = sk.parents[k];
-            }
-            bend[side] = (q - p).with_y(0.0);
+        let strongest = usize::from(js[(0..js.len()).fold(0, |best, i| if ws[i] > ws[best] { i } else { best })]);
+        for (side, angle) in [(0, MAX_BEND), (1, -MAX_BEND)] {
+            bend[side] = (bent(c, rest, strongest, p, angle, |k| joints[k].moves.bend) - p).with_y(0.0);
         }
     }
     bends
@@ -691,7 +687,7 @@ mod tests {
     /// vertex, carried by its strongest joint, lands where probe plus offset says.
     #[test]
     fn belly_bends_follow_the_bent_skeleton() {
-        let most = crate::anim::animator::MAX_BEND_TURN * crate::anim::animator::BEND_PER_TURN;
+        let most = MAX_BEND;
         let mut carried = 0;
         for seed in 0..40 {
             let c = creature(Kind::Walking, seed);
