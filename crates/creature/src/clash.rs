@@ -419,20 +419,30 @@ fn inside(a: &[[Vec3; 3]], b: &[[Vec3; 3]], b_box: (Vec3, Vec3), zones: &[(Vec3,
 
 /// The corner of `a` outside the balls `zones` farthest from their first centre.
 fn farthest_free(a: &[[Vec3; 3]], zones: &[(Vec3, f32)]) -> Option<Vec3> {
-    let free = |p: &Vec3| zones.iter().all(|(c, r)| p.distance_squared(*c) > r * r);
-    let from = zones.first().map_or(Vec3::ZERO, |z| z.0);
-    // The last of the farthest, as `Iterator::max_by` keeps, each distance made once.
-    let mut best: Option<(f32, Vec3)> = None;
+    // The first ball's test uses the distance from its centre, which is also the distance
+    // the corners are ranked by (made once).
+    let (from, first) = zones.first().map_or((Vec3::ZERO, None), |&(c, r)| (c, Some(r * r)));
+    let rest = zones.get(1..).unwrap_or_default();
+    // The last of the farthest, as `Iterator::max_by` keeps, in `total_cmp`'s order.
+    let mut best: Option<(i32, Vec3)> = None;
     for p in a.iter().flatten() {
-        if !free(p) {
+        let d = p.distance_squared(from);
+        let free = first.is_none_or(|r2| d > r2) && rest.iter().all(|(c, r)| p.distance_squared(*c) > r * r);
+        if !free {
             continue;
         }
-        let d = p.distance_squared(from);
-        if best.is_none_or(|(b, _)| d.total_cmp(&b).is_ge()) {
-            best = Some((d, *p));
+        let key = total_key(d);
+        if best.is_none_or(|(b, _)| key >= b) {
+            best = Some((key, *p));
         }
     }
     best.map(|(_, p)| p)
+}
+
+/// `x`'s place in `f32::total_cmp`'s order, as an integer.
+fn total_key(x: f32) -> i32 {
+    let bits = x.to_bits() as i32;
+    bits ^ ((((bits >> 31) as u32) >> 1) as i32)
 }
 
 /// The inside test's ray: a fixed direction, slightly skewed so that it does not graze the

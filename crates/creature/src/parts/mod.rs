@@ -82,6 +82,7 @@ impl PartMesh {
     pub fn loft(&mut self, start: Vec3, rings: &[Vec<Vec3>], end: Vec3, skin: ([u16; INFLUENCES], [f32; INFLUENCES])) {
         let t0 = self.triangles.len();
         let m = rings[0].len();
+        self.reserve(2 + rings.len() * m, 2 * m * rings.len());
         let s = self.push(start, skin);
         let ids: Vec<Vec<u32>> = rings.iter().map(|r| r.iter().map(|p| self.push(*p, skin)).collect()).collect();
         let e = self.push(end, skin);
@@ -115,6 +116,15 @@ impl PartMesh {
                 t.swap(1, 2);
             }
         }
+    }
+
+    /// Room for `vertices` more vertices and `triangles` more triangles, so that a part
+    /// built vertex by vertex grows its lists once.
+    fn reserve(&mut self, vertices: usize, triangles: usize) {
+        self.positions.reserve(vertices);
+        self.joints.reserve(vertices);
+        self.weights.reserve(vertices);
+        self.triangles.reserve(triangles);
     }
 
     fn push(&mut self, p: Vec3, skin: ([u16; INFLUENCES], [f32; INFLUENCES])) -> u32 {
@@ -182,6 +192,7 @@ impl PartMesh {
             .sum();
         let pts: Vec<Vec2> = if area >= 0.0 { outline.to_vec() } else { outline.iter().rev().copied().collect() };
         let at = |q: Vec2| origin + u * q.x + v * q.y;
+        self.reserve(2 + 2 * pts.len(), 4 * pts.len());
         let top_hub = self.push(at(hub) + n, skin(hub));
         let bot_hub = self.push(at(hub) - n, skin(hub));
         let top: Vec<u32> = pts.iter().map(|q| self.push(at(*q) + n, skin(*q))).collect();
