@@ -767,7 +767,7 @@ impl From<Vec<[Vec3; 3]>> for Soup {
 
 /// The length of segment `s`–`e` outside the common part of the balls `zones` (all of it
 /// without a ball).
-fn outside_length(s: Vec3, e: Vec3, zones: &[(Vec3, f32)]) -> f32 {
+pub(crate) fn outside_length(s: Vec3, e: Vec3, zones: &[(Vec3, f32)]) -> f32 {
     let len = s.distance(e);
     if zones.is_empty() {
         return len;

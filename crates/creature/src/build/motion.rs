@@ -142,7 +142,9 @@ struct WingTest {
     /// The root joint's rest rotation and position.
     r: glam::Quat,
     t: Vec3,
-    wing: Vec<[Vec3; 3]>,
+    /// The wing's vertices, and its triangles over them (each vertex turned once).
+    wing_points: Vec<Vec3>,
+    wing: Vec<[u32; 3]>,
     body: Soup,
     /// Its side's hanging legs (they hang at rest in flight), each with its zone (the wing
     /// and a thigh may meet within both parts' zones).
@@ -172,12 +174,22 @@ impl WingTest {
         WingTest {
             r,
             t,
-            wing: corners(part.triangles.clone()),
+            wing_points: verts.to_vec(),
+            wing: c.mesh.triangles[part.triangles.clone()]
+                .iter()
+                .map(|t| t.map(|i| i - part.vertices.start as u32))
+                .collect(),
+            // The body as it was before the paint subdivided it: the same surface, a quarter
+            // of the triangles to test.
             body: Soup::new(
                 c.parts
                     .iter()
                     .find(|p| p.kind == PartKind::Body)
-                    .map(|p| corners(p.triangles.clone()))
+                    .map(|p| {
+                        crate::paint::coarse(&c.mesh.triangles[p.triangles.clone()])
+                            .map(|t| t.map(|i| c.mesh.positions[i as usize]))
+                            .collect()
+                    })
                     .unwrap_or_default(),
             ),
             legs: c
@@ -200,7 +212,8 @@ impl WingTest {
     /// The wing swept by `sweep` and flapped by `flap` (the runtime's turns of a left wing).
     fn turned(&self, sweep: f32, flap: f32) -> Vec<[Vec3; 3]> {
         let q = self.r * glam::Quat::from_rotation_y(-sweep) * glam::Quat::from_rotation_z(flap) * self.r.inverse();
-        self.wing.iter().map(|tri| tri.map(|p| self.t + q * (p - self.t))).collect()
+        let moved: Vec<Vec3> = self.wing_points.iter().map(|&p| self.t + q * (p - self.t)).collect();
+        self.wing.iter().map(|tri| tri.map(|i| moved[i as usize])).collect()
     }
 
     /// Clear of the body (beyond the root zone) and of its side's hanging legs.
@@ -219,8 +232,59 @@ impl WingTest {
         if wing.bound().0.x > 0.0 {
             return true;
         }
+        // Nor beyond the zone where all of it at the midline or past it lies in the zone and
+        // so does its mirror image: a point where the two meet is on the wing with its mirror
+        // image, one of the two at `x ≤ 0`, so both in the zone; the wing's inside past the
+        // midline is held by its surface there, in the zone and its mirror (two balls), so no
+        // corner outside the zone lies inside its mirror. A triangle's part at `x ≤ 0` is the
+        // hull of its corners there and of where its edges cross the midline; they are tested
+        // against balls a little smaller than the zone, for the roundings of the full test.
+        let (c, r) = self.zone;
+        let r2 = 0.998 * r * r;
+        let in_zone = |p: Vec3| p.distance_squared(c) <= r2 && Vec3::new(-p.x, p.y, p.z).distance_squared(c) <= r2;
+        let held = |t: &[Vec3; 3]| {
+            (0..3).all(|i| {
+                let (p, q) = (t[i], t[(i + 1) % 3]);
+                let crosses = (p.x < 0.0 && q.x > 0.0) || (p.x > 0.0 && q.x < 0.0);
+                (p.x > 0.0 || in_zone(p)) && (!crosses || in_zone(p + (q - p) * (p.x / (p.x - q.x))))
+            })
+        };
+        if tris.iter().all(held) {
+            return true;
+        }
+        if self.mirror_section(tris) > 1.01 * self.tolerance + 10.0 * self.eps {
+            return false;
+        }
         let mirror = Soup::new(tris.iter().map(|tri| tri.map(|p| Vec3::new(-p.x, p.y, p.z))).collect());
         !wing.crosses_beyond(&mirror, &[self.zone], self.eps, self.tolerance)
+    }
+
+    /// As long a crossing with its mirror beyond the zone as the full test surely finds: a
+    /// triangle that passes through the midline (each corner clearly off it, its plane
+    /// clearly not square to it nor along it) crosses its own mirror image along its section
+    /// there, and the full test adds that pair's crossing to others, none negative.
+    fn mirror_section(&self, tris: &[[Vec3; 3]]) -> f32 {
+        let clear = 4.0 * self.eps;
+        let mut length = 0.0;
+        for t in tris {
+            let Some(n) = (t[1] - t[0]).cross(t[2] - t[0]).try_normalize() else { continue };
+            let nx = n.x.abs();
+            if !(0.05..=0.998).contains(&nx) || t.iter().any(|p| 2.0 * nx * p.x.abs() <= clear) {
+                continue;
+            }
+            let mut cut = [Vec3::ZERO; 2];
+            let mut cuts = 0;
+            for (p, q) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                if (p.x < 0.0) != (q.x < 0.0) && cuts < 2 {
+                    cut[cuts] = p + (q - p) * (p.x / (p.x - q.x));
+                    cuts += 1;
+                }
+            }
+            if cuts == 2 && cut[0].distance(cut[1]) > clear {
+                length += crate::clash::outside_length(cut[0], cut[1], &[self.zone]);
+            }
+        }
+        length
     }
 
     /// Clear of its mirror and of the head.
@@ -232,7 +296,8 @@ impl WingTest {
             && !(near_head && wing.crosses_beyond(&self.head, &[], self.eps, self.tolerance))
     }
 
-    /// The first fold of the default and [`FOLDS`] that clears both; else the default.
+    /// The first fold of the default and [`FOLDS`] that clears both; else the default. The
+    /// mirror goes first: most folds that fail cross it, and its test is the cheaper.
     fn fold(&self) -> (f32, f32) {
         let first = (crate::anim::fly::FOLD_SWEEP, crate::anim::fly::FOLD_FLAP);
         std::iter::once(first)
@@ -240,7 +305,7 @@ impl WingTest {
             .find(|&(sweep, flap)| {
                 let w = self.turned(sweep, flap);
                 let probe = Probe::new(&w);
-                self.clears_body(&probe) && self.clears_mirror(&probe, &w)
+                self.clears_mirror(&probe, &w) && self.clears_body(&probe)
             })
             .unwrap_or(first)
     }

@@ -179,6 +179,13 @@ impl Subdivision {
     }
 }
 
+/// The triangles one step of [`subdivide`] made `fine` from, in order: each source
+/// triangle's corners are the first corner of the first of its four, the second of the
+/// second's, the third of the third's (the same surface, a quarter of the triangles).
+pub(crate) fn coarse(fine: &[[u32; 3]]) -> impl Iterator<Item = [u32; 3]> + '_ {
+    fine.chunks_exact(4).map(|q| [q[0][0], q[1][1], q[2][2]])
+}
+
 /// One step of midpoint subdivision: every triangle into four, each edge's midpoint shared by
 /// the triangles on both sides (the surface stays closed), its skin the mean of the edge's ends.
 pub(crate) fn subdivide(m: &Fine) -> Fine {
@@ -751,6 +758,7 @@ mod tests {
         };
         let f = subdivide(&m);
         assert_eq!(f.triangles.len(), 4 * t.len());
+        assert!(coarse(&f.triangles).eq(t.iter().copied()), "the source triangles back");
         let mut edges = std::collections::HashSet::new();
         for tri in &f.triangles {
             for e in 0..3 {
