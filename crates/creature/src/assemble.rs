@@ -453,7 +453,7 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
                 let (mut fits, mut any) = (false, false);
                 for (k, slot) in turns.iter_mut().enumerate() {
                     let (leg, free) = slot.get_or_insert_with(|| {
-                        let (_, m) =
+                        let (_, m, _) =
                             hanging_leg(asm, info, (pair, h), turned(k, 1.0) * pair_foot(h, Side::Left), Side::Left);
                         let (at, reach) = (info.socket(h.station, Side::Left).position, h.upper + h.radius);
                         let free = !in_body(&body, &Probe::new(&soup(&m)), at, reach, l);
@@ -505,30 +505,41 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
     } else {
         Vec::new()
     };
+    // The hanging legs placed so far: hip, knee and foot, and the thigh's radius.
+    let mut placed: Vec<([Vec3; 3], f32)> = Vec::new();
     for (pair, h) in plan.legs.iter().enumerate() {
         for side in SIDES {
             let hip = info.socket(h.station, side).position;
             let sx = if side == Side::Right { -1.0 } else { 1.0 };
             // A hanging leg whose knee, shin or foot passes through the belly swings out
-            // sideways in steps of 5°, to at most 60°, until it clears it and an insect's
-            // wings (else until it clears the belly, else not at all).
+            // sideways in steps of 5°, to at most 60°, until it clears it, the legs placed
+            // before it and its own mirror image (the other side's), and an insect's wings
+            // (else until it clears the belly and the legs, else the belly, else not at all).
             let mut best = None;
+            let mut apart = None;
             let mut body_only = None;
             for k in 0..=LEG_TURNS {
-                let (spec, mesh) = hanging_leg(asm, info, (pair, h), turned(k, sx) * pair_foot(h, side), side);
+                let (spec, mesh, bones) = hanging_leg(asm, info, (pair, h), turned(k, sx) * pair_foot(h, side), side);
                 let leg = soup(&mesh);
                 let leg = Probe::new(&leg);
                 if !in_body(&body, &leg, hip, h.upper + h.radius, l) {
                     body_only = body_only.or(Some(spec.clone()));
-                    if !(g.wing.buzzing() && in_wing(&wings, &leg, l)) {
-                        best = Some(spec);
-                        break;
+                    if clear_of_legs(&placed, bones, h.radius, l) {
+                        apart = apart.or(Some(spec.clone()));
+                        if !(g.wing.buzzing() && in_wing(&wings, &leg, l)) {
+                            best = Some(spec);
+                            break;
+                        }
                     }
                 }
             }
-            let spec =
-                best.or(body_only).unwrap_or_else(|| hanging_leg(asm, info, (pair, h), pair_foot(h, side), side).0);
+            let spec = best
+                .or(apart)
+                .or(body_only)
+                .unwrap_or_else(|| hanging_leg(asm, info, (pair, h), pair_foot(h, side), side).0);
             add_leg(asm, &spec, LimbKind::HangingLeg, pair, info.stations[h.station].spine_index, 0.0, 0.0, 0.0);
+            let j = &asm.limbs[asm.limbs.len() - 1].joints;
+            placed.push(([asm.position(j[0]), asm.position(j[1]), asm.position(j[2])], h.radius));
         }
     }
 }
@@ -549,7 +560,7 @@ fn hanging_leg(
     (pair, h): (usize, &flying::HangingPair),
     foot: Vec3,
     side: Side,
-) -> (LegSpec, PartMesh) {
+) -> (LegSpec, PartMesh, [Vec3; 3]) {
     let hip = info.socket(h.station, side).position;
     let spec = LegSpec {
         prefix: joined(&["leg", Digits::new(pair, 0).as_str()]),
@@ -566,9 +577,29 @@ fn hanging_leg(
     };
     let mark = asm.mark();
     let mut mesh = leg_mesh();
-    leg::build(&spec, &mut asm.skeleton, &mut asm.model, &mut mesh);
+    let j = leg::build(&spec, &mut asm.skeleton, &mut asm.model, &mut mesh);
+    let bones = [asm.position(j.upper), asm.position(j.lower), asm.position(j.tip)];
     asm.truncate(&mark);
-    (spec, mesh)
+    (spec, mesh, bones)
+}
+
+/// Whether a hanging leg with hip, knee and foot `bones` and thigh radius `radius` clears the
+/// legs `placed` and its own mirror image across the midline, bone by bone, as
+/// [`crate::quality::limb_clearance`] measures legs (capsules of the thigh's radius and 0.7 of
+/// it for the shin), with a millionth of the body's `length` to spare for the roundings of
+/// the skeleton's rest pose: two legs of a narrow body hanging in under it would otherwise
+/// cross.
+fn clear_of_legs(placed: &[([Vec3; 3], f32)], bones: [Vec3; 3], radius: f32, length: f32) -> bool {
+    let capsules = |b: [Vec3; 3], r: f32| [(b[0], b[1], r), (b[1], b[2], 0.7 * r)];
+    let mirrored = bones.map(|p| Vec3::new(-p.x, p.y, p.z));
+    let mine = capsules(bones, radius);
+    std::iter::once((mirrored, radius)).chain(placed.iter().copied()).all(|(other, r)| {
+        mine.iter().all(|a| {
+            capsules(other, r)
+                .iter()
+                .all(|b| crate::geometry::segment_distance(a.0, a.1, b.0, b.1) - a.2 - b.2 >= 1e-6 * length)
+        })
+    })
 }
 
 /// An empty mesh with room for a leg's (four prisms: 52 vertices and 88 triangles with a
