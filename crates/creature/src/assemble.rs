@@ -514,7 +514,8 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
             // A hanging leg whose knee, shin or foot passes through the belly swings out
             // sideways in steps of 5°, to at most 60°, until it clears it, the legs placed
             // before it and its own mirror image (the other side's), and an insect's wings
-            // (else until it clears the belly and the legs, else the belly, else not at all).
+            // (else until it clears the belly and the legs, else the belly, else not at all;
+            // then thinner where the legs still meet).
             let mut best = None;
             let mut apart = None;
             let mut body_only = None;
@@ -533,13 +534,26 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
                     }
                 }
             }
-            let spec = best
+            let legs_clear = best.is_some() || apart.is_some();
+            let mut spec = best
                 .or(apart)
                 .or(body_only)
                 .unwrap_or_else(|| hanging_leg(asm, info, (pair, h), pair_foot(h, side), side).0);
+            if !legs_clear {
+                // Legs hanging in under a narrow body that no turn parts (knees leaning in
+                // towards the midline): thinner, by 5% at a time, until they clear, to at most
+                // half their thickness.
+                let (_, _, bones) = hanging_leg(asm, info, (pair, h), spec.target - spec.hip, side);
+                let mut r = h.radius;
+                while r > 0.5 * h.radius && !clear_of_legs(&placed, bones, r, l) {
+                    r *= 0.95;
+                }
+                spec.radius = r;
+                spec.foot_radius = 1.1 * r;
+            }
             add_leg(asm, &spec, LimbKind::HangingLeg, pair, info.stations[h.station].spine_index, 0.0, 0.0, 0.0);
             let j = &asm.limbs[asm.limbs.len() - 1].joints;
-            placed.push(([asm.position(j[0]), asm.position(j[1]), asm.position(j[2])], h.radius));
+            placed.push(([asm.position(j[0]), asm.position(j[1]), asm.position(j[2])], spec.radius));
         }
     }
 }
