@@ -16,6 +16,7 @@ use crate::limb_genes::{DorsalStyle, FlyGenes, PectoralStyle, SwimGenes, WalkGen
 use crate::parts::leg::{self, LegSpec, Tip};
 use crate::parts::wing::{self, WingSpec};
 use crate::parts::{PartMesh, fin};
+use crate::quality::{bone_capsules, capsule_gap};
 use crate::rig::Skeleton;
 use crate::rig::autorig::{Side, Socket};
 use crate::rig::skeleton::{Digits, joined};
@@ -516,6 +517,7 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
             // before it and its own mirror image (the other side's), and an insect's wings
             // (else until it clears the belly and the legs, else the belly, else not at all;
             // then thinner where the legs still meet).
+            // Each with its hip, knee and foot.
             let mut best = None;
             let mut apart = None;
             let mut body_only = None;
@@ -524,26 +526,25 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
                 let leg = soup(&mesh);
                 let leg = Probe::new(&leg);
                 if !in_body(&body, &leg, hip, h.upper + h.radius, l) {
-                    body_only = body_only.or(Some(spec.clone()));
+                    body_only = body_only.or(Some((spec.clone(), bones)));
                     if clear_of_legs(&placed, bones, h.radius, l) {
-                        apart = apart.or(Some(spec.clone()));
+                        apart = apart.or(Some((spec.clone(), bones)));
                         if !(g.wing.buzzing() && in_wing(&wings, &leg, l)) {
-                            best = Some(spec);
+                            best = Some((spec, bones));
                             break;
                         }
                     }
                 }
             }
             let legs_clear = best.is_some() || apart.is_some();
-            let mut spec = best
-                .or(apart)
-                .or(body_only)
-                .unwrap_or_else(|| hanging_leg(asm, info, (pair, h), pair_foot(h, side), side).0);
+            let (mut spec, bones) = best.or(apart).or(body_only).unwrap_or_else(|| {
+                let (spec, _, bones) = hanging_leg(asm, info, (pair, h), pair_foot(h, side), side);
+                (spec, bones)
+            });
             if !legs_clear {
                 // Legs hanging in under a narrow body that no turn parts (knees leaning in
                 // towards the midline): thinner, by 5% at a time, until they clear, to at most
                 // half their thickness.
-                let (_, _, bones) = hanging_leg(asm, info, (pair, h), spec.target - spec.hip, side);
                 let mut r = h.radius;
                 while r > 0.5 * h.radius && !clear_of_legs(&placed, bones, r, l) {
                     r *= 0.95;
@@ -604,15 +605,11 @@ fn hanging_leg(
 /// the skeleton's rest pose: two legs of a narrow body hanging in under it would otherwise
 /// cross.
 fn clear_of_legs(placed: &[([Vec3; 3], f32)], bones: [Vec3; 3], radius: f32, length: f32) -> bool {
-    let capsules = |b: [Vec3; 3], r: f32| [(b[0], b[1], r), (b[1], b[2], 0.7 * r)];
     let mirrored = bones.map(|p| Vec3::new(-p.x, p.y, p.z));
-    let mine = capsules(bones, radius);
+    let mine = bone_capsules(bones, radius);
     std::iter::once((mirrored, radius)).chain(placed.iter().copied()).all(|(other, r)| {
-        mine.iter().all(|a| {
-            capsules(other, r)
-                .iter()
-                .all(|b| crate::geometry::segment_distance(a.0, a.1, b.0, b.1) - a.2 - b.2 >= 1e-6 * length)
-        })
+        let theirs = bone_capsules(other, r);
+        mine.iter().all(|&a| theirs.iter().all(|&b| capsule_gap(a, b) >= 1e-6 * length))
     })
 }
 

@@ -463,26 +463,36 @@ pub fn stride_gap(c: &Creature) -> f32 {
 pub fn limb_clearance(c: &Creature) -> f32 {
     let model = c.skeleton.rest_model();
     let at = |j: usize| Vec3::from(model[j].translation);
-    let capsules: Vec<(usize, Vec3, Vec3, f32)> = c
+    let capsules: Vec<(usize, Capsule)> = c
         .limbs
         .iter()
         .enumerate()
         .filter(|(_, l)| matches!(l.kind, crate::LimbKind::Leg | crate::LimbKind::Arm | crate::LimbKind::HangingLeg))
-        .flat_map(|(i, l)| {
-            let (h, k, f) = (at(l.joints[0]), at(l.joints[1]), at(l.joints[2]));
-            [(i, h, k, l.radius), (i, k, f, 0.7 * l.radius)]
-        })
+        .flat_map(|(i, l)| bone_capsules([at(l.joints[0]), at(l.joints[1]), at(l.joints[2])], l.radius).map(|b| (i, b)))
         .collect();
     let mut worst = f32::MAX;
     for (n, a) in capsules.iter().enumerate() {
         for b in &capsules[n + 1..] {
             if a.0 != b.0 {
-                let d = geometry::segment_distance(a.1, a.2, b.1, b.2) - a.3 - b.3;
-                worst = worst.min(d / c.body_length);
+                worst = worst.min(capsule_gap(a.1, b.1) / c.body_length);
             }
         }
     }
     worst
+}
+
+/// A bone as a capsule: its two ends and its radius.
+pub(crate) type Capsule = (Vec3, Vec3, f32);
+
+/// A two-bone limb's bones, from its hip, knee and tip, as [`limb_clearance`] measures them:
+/// the upper bone of the limb's radius, the lower of 0.7 of it.
+pub(crate) fn bone_capsules([hip, knee, tip]: [Vec3; 3], radius: f32) -> [Capsule; 2] {
+    [(hip, knee, radius), (knee, tip, 0.7 * radius)]
+}
+
+/// The gap between two capsules (negative: they intersect).
+pub(crate) fn capsule_gap(a: Capsule, b: Capsule) -> f32 {
+    geometry::segment_distance(a.0, a.1, b.0, b.1) - a.2 - b.2
 }
 
 /// The worst resting reach of a leg: how far inside `[0.5, 0.98]` of its full length each
