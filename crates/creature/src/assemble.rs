@@ -322,6 +322,23 @@ fn add_leg(
 ) {
     let mut mesh = leg_mesh();
     let j = leg::build(spec, &mut asm.skeleton, &mut asm.model, &mut mesh);
+    add_built_leg(asm, spec, (j, mesh), kind, pair, spine_index, step, half_extent, foot_length);
+}
+
+/// [`add_leg`] of a leg already built from `spec` (its joints `j`, the last the skeleton
+/// holds, and its mesh): its part and its [`Limb`].
+#[allow(clippy::too_many_arguments)]
+fn add_built_leg(
+    asm: &mut Assembly,
+    spec: &LegSpec,
+    (j, mesh): (leg::LegJoints, PartMesh),
+    kind: LimbKind,
+    pair: usize,
+    spine_index: usize,
+    step: f32,
+    half_extent: f32,
+    foot_length: f32,
+) {
     let name = format!("{}_{}", spec.prefix, spec.side.suffix());
     let part = asm.add_part(name.clone(), PartKind::Limb(kind), mesh, Some(spec.hip));
     let tip = asm.position(j.tip);
@@ -517,7 +534,8 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
             // before it and its own mirror image (the other side's), and an insect's wings
             // (else until it clears the belly and the legs, else the belly, else not at all;
             // then thinner where the legs still meet).
-            // Each with its hip, knee and foot.
+            // Each with its hip, knee and foot; the one that clears all with its mesh, kept
+            // to add as it is.
             let mut best = None;
             let mut apart = None;
             let mut body_only = None;
@@ -525,36 +543,49 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
                 let (spec, mesh, bones) = hanging_leg(asm, info, (pair, h), turned(k, sx) * pair_foot(h, side), side);
                 let leg = soup(&mesh);
                 let leg = Probe::new(&leg);
-                if !in_body(&body, &leg, hip, h.upper + h.radius, l) {
+                // An insect's left leg was tested against the belly at this turn already,
+                // if its wings were tested against it there: the same leg, the same test.
+                let tested = if side == Side::Left { legs.get(pair).and_then(|t| t[k].as_ref()) } else { None };
+                let free = tested.map_or_else(|| !in_body(&body, &leg, hip, h.upper + h.radius, l), |(_, free)| *free);
+                if free {
                     body_only = body_only.or(Some((spec.clone(), bones)));
                     if clear_of_legs(&placed, bones, h.radius, l) {
                         apart = apart.or(Some((spec.clone(), bones)));
                         if !(g.wing.buzzing() && in_wing(&wings, &leg, l)) {
-                            best = Some((spec, bones));
+                            best = Some((spec, mesh, bones));
                             break;
                         }
                     }
                 }
             }
-            let legs_clear = best.is_some() || apart.is_some();
-            let (mut spec, bones) = best.or(apart).or(body_only).unwrap_or_else(|| {
-                let (spec, _, bones) = hanging_leg(asm, info, (pair, h), pair_foot(h, side), side);
-                (spec, bones)
-            });
-            if !legs_clear {
-                // Legs hanging in under a narrow body that no turn parts (knees leaning in
-                // towards the midline): thinner, by 5% at a time, until they clear, to at most
-                // half their thickness.
-                let mut r = h.radius;
-                while r > 0.5 * h.radius && !clear_of_legs(&placed, bones, r, l) {
-                    r *= 0.95;
+            let spine_index = info.stations[h.station].spine_index;
+            let radius = if let Some((spec, mesh, [_, knee, tip])) = best {
+                // Shaped on the joints it now gets.
+                let j = leg::joints(&spec, (knee, tip), &mut asm.skeleton, &mut asm.model);
+                add_built_leg(asm, &spec, (j, mesh), LimbKind::HangingLeg, pair, spine_index, 0.0, 0.0, 0.0);
+                spec.radius
+            } else {
+                let legs_clear = apart.is_some();
+                let (mut spec, bones) = apart.or(body_only).unwrap_or_else(|| {
+                    let (spec, _, bones) = hanging_leg(asm, info, (pair, h), pair_foot(h, side), side);
+                    (spec, bones)
+                });
+                if !legs_clear {
+                    // Legs hanging in under a narrow body that no turn parts (knees leaning in
+                    // towards the midline): thinner, by 5% at a time, until they clear, to at
+                    // most half their thickness.
+                    let mut r = h.radius;
+                    while r > 0.5 * h.radius && !clear_of_legs(&placed, bones, r, l) {
+                        r *= 0.95;
+                    }
+                    spec.radius = r;
+                    spec.foot_radius = 1.1 * r;
                 }
-                spec.radius = r;
-                spec.foot_radius = 1.1 * r;
-            }
-            add_leg(asm, &spec, LimbKind::HangingLeg, pair, info.stations[h.station].spine_index, 0.0, 0.0, 0.0);
+                add_leg(asm, &spec, LimbKind::HangingLeg, pair, spine_index, 0.0, 0.0, 0.0);
+                spec.radius
+            };
             let j = &asm.limbs[asm.limbs.len() - 1].joints;
-            placed.push(([asm.position(j[0]), asm.position(j[1]), asm.position(j[2])], spec.radius));
+            placed.push(([asm.position(j[0]), asm.position(j[1]), asm.position(j[2])], radius));
         }
     }
 }
@@ -567,10 +598,11 @@ fn pair_foot(h: &flying::HangingPair, side: Side) -> Vec3 {
     mirror(h.foot, side)
 }
 
-/// Hanging leg pair `pair`, `h`, on `side` with its foot at `foot` from the hip: its spec and its
-/// mesh (built and taken back, so the assembly is unchanged).
+/// Hanging leg pair `pair`, `h`, on `side` with its foot at `foot` from the hip: its spec, its
+/// mesh and its hip, knee and foot, shaped on the joints it would get next (the assembly is
+/// unchanged: [`leg::joints`] adds them, where it is kept).
 fn hanging_leg(
-    asm: &mut Assembly,
+    asm: &Assembly,
     info: &BodyInfo,
     (pair, h): (usize, &flying::HangingPair),
     foot: Vec3,
@@ -590,12 +622,14 @@ fn hanging_leg(
         foot_radius: 1.1 * h.radius,
         tip: Tip::HangingFoot,
     };
-    let mark = asm.mark();
+    // The joints [`leg::joints`] would add, and where (a joint's rest position is where it
+    // is put).
+    let (knee, tip) = leg::rest_pose(&spec);
+    let next = asm.skeleton.len();
+    let j = leg::LegJoints { upper: next, lower: next + 1, tip: next + 2, knee };
     let mut mesh = leg_mesh();
-    let j = leg::build(&spec, &mut asm.skeleton, &mut asm.model, &mut mesh);
-    let bones = [asm.position(j.upper), asm.position(j.lower), asm.position(j.tip)];
-    asm.truncate(&mark);
-    (spec, mesh, bones)
+    leg::shape(&spec, &j, tip, &mut mesh);
+    (spec, mesh, [hip, knee, tip])
 }
 
 /// Whether a hanging leg with hip, knee and foot `bones` and thigh radius `radius` clears the

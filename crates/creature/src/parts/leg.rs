@@ -107,7 +107,26 @@ pub fn sole_top(tip: Vec3, hock: f32) -> Vec3 {
 
 /// Adds the leg's joints to the skeleton and its geometry to `mesh`.
 pub fn build(spec: &LegSpec, skeleton: &mut Skeleton, model: &mut Vec<Affine3A>, mesh: &mut PartMesh) -> LegJoints {
-    let (knee, tip) = ik::solve(spec.hip, spec.target, spec.upper, spec.lower, spec.pole);
+    let (knee, tip) = rest_pose(spec);
+    let j = joints(spec, (knee, tip), skeleton, model);
+    shape(spec, &j, tip, mesh);
+    j
+}
+
+/// Where the knee and the foot (or hand) joint of leg `spec` lie at rest.
+#[must_use]
+pub fn rest_pose(spec: &LegSpec) -> (Vec3, Vec3) {
+    ik::solve(spec.hip, spec.target, spec.upper, spec.lower, spec.pole)
+}
+
+/// The joints of leg `spec` with its knee and tip at `(knee, tip)` ([`rest_pose`]), added
+/// to the skeleton after its last.
+pub fn joints(
+    spec: &LegSpec,
+    (knee, tip): (Vec3, Vec3),
+    skeleton: &mut Skeleton,
+    model: &mut Vec<Affine3A>,
+) -> LegJoints {
     let suffix = spec.side.suffix();
     let (upper_name, lower_name, tip_name) = match spec.tip {
         Tip::Foot { .. } | Tip::HangingFoot => ("upper", "lower", "foot"),
@@ -116,7 +135,14 @@ pub fn build(spec: &LegSpec, skeleton: &mut Skeleton, model: &mut Vec<Affine3A>,
     let upper = skeleton.push_at(model, joined(&[&spec.prefix, "_", upper_name, "_", suffix]), spec.parent, spec.hip);
     let lower = skeleton.push_at(model, joined(&[&spec.prefix, "_", lower_name, "_", suffix]), upper, knee);
     let tip_joint = skeleton.push_at(model, joined(&[&spec.prefix, "_", tip_name, "_", suffix]), lower, tip);
+    LegJoints { upper, lower, tip: tip_joint, knee }
+}
 
+/// The mesh of leg `spec` on its joints `j`, its tip joint at `tip`: what [`build`] adds to
+/// `mesh` (the mesh depends on the skeleton only through the joints' numbers, so a leg can
+/// be shaped for a test before, or without, its joints being added).
+pub fn shape(spec: &LegSpec, j: &LegJoints, tip: Vec3, mesh: &mut PartMesh) {
+    let LegJoints { upper, lower, tip: tip_joint, knee } = *j;
     let r_upper = spec.radius;
     let r_lower = 0.7 * spec.radius;
     // A thick thigh tapering to the knee, a knee (or hock) a little wider than the bones it
@@ -174,5 +200,4 @@ pub fn build(spec: &LegSpec, skeleton: &mut Skeleton, model: &mut Vec<Affine3A>,
             mesh.prism(tip, tip + reach, spec.foot_radius * 0.8, spec.foot_radius * 0.4, 4, tip_joint);
         }
     }
-    LegJoints { upper, lower, tip: tip_joint, knee }
 }

@@ -145,27 +145,38 @@ impl PartMesh {
         self.joints.reserve(2 * sides + 2);
         self.weights.reserve(2 * sides + 2);
         self.triangles.reserve(4 * sides);
+        // Each side's sine and cosine, made once for both rings (on the stack for the few
+        // sides every caller asks for).
+        let turn = |i: usize| (std::f32::consts::TAU * i as f32 / sides as f32).sin_cos();
+        let mut few = [(0.0, 0.0); 8];
+        let many: Vec<(f32, f32)>;
+        let turns: &[(f32, f32)] = if sides <= few.len() {
+            for (i, t) in few[..sides].iter_mut().enumerate() {
+                *t = turn(i);
+            }
+            &few[..sides]
+        } else {
+            many = (0..sides).map(turn).collect();
+            &many
+        };
         let ca = self.push(a, skin);
-        let ring_a: Vec<u32> = (0..sides)
-            .map(|i| {
-                let (s, c) = (std::f32::consts::TAU * i as f32 / sides as f32).sin_cos();
-                self.push(a + ra * (c * x + s * y), skin)
-            })
-            .collect();
-        let ring_b: Vec<u32> = (0..sides)
-            .map(|i| {
-                let (s, c) = (std::f32::consts::TAU * i as f32 / sides as f32).sin_cos();
-                self.push(b + rb * (c * x + s * y), skin)
-            })
-            .collect();
+        for &(s, c) in turns {
+            self.push(a + ra * (c * x + s * y), skin);
+        }
+        for &(s, c) in turns {
+            self.push(b + rb * (c * x + s * y), skin);
+        }
         let cb = self.push(b, skin);
+        // The rings' vertices follow the first centre's, in order.
+        let ring_a = |i: usize| ca + 1 + i as u32;
+        let ring_b = |i: usize| ca + 1 + (sides + i) as u32;
         for i in 0..sides {
             let j = (i + 1) % sides;
             // x, y, axis is right-handed, so increasing angle runs counter-clockwise seen from b.
-            self.triangles.push([ca, ring_a[j], ring_a[i]]);
-            self.triangles.push([ring_a[i], ring_a[j], ring_b[j]]);
-            self.triangles.push([ring_a[i], ring_b[j], ring_b[i]]);
-            self.triangles.push([cb, ring_b[i], ring_b[j]]);
+            self.triangles.push([ca, ring_a(j), ring_a(i)]);
+            self.triangles.push([ring_a(i), ring_a(j), ring_b(j)]);
+            self.triangles.push([ring_a(i), ring_b(j), ring_b(i)]);
+            self.triangles.push([cb, ring_b(i), ring_b(j)]);
         }
     }
 
