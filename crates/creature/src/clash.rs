@@ -475,6 +475,18 @@ fn held(t: &[Vec3; 3], zones: &[(Vec3, f32)]) -> bool {
     !zones.is_empty() && zones.iter().all(|(c, r)| t.iter().all(|p| p.distance_squared(*c) <= r * r))
 }
 
+/// Whether every triangle in the box `lo`–`hi` is [`held`]: the box's farthest corner from
+/// each ball's centre lies in it. Each corner's rounded distance is no larger than that
+/// corner's (the same sum of squares of differences at least as large, and rounding keeps
+/// order), so the answer holds for the triangles' own tests.
+fn box_held((lo, hi): (Vec3, Vec3), zones: &[(Vec3, f32)]) -> bool {
+    !zones.is_empty()
+        && zones.iter().all(|(c, r)| {
+            let m = (lo - *c).abs().max((hi - *c).abs());
+            m.dot(m) <= r * r
+        })
+}
+
 /// The crossing of triangles `ta` and `tb`, each with its triangles' boxes, both already
 /// kept to the box `within` and to what the balls `zones` do not hold, outside where every
 /// ball holds it; once its length passes `limit`, what it has found so far (the rest could
@@ -679,7 +691,7 @@ fn crossing_sum(
 }
 
 /// How many consecutive triangles of a [`Soup`] share one box.
-const CHUNK: usize = 16;
+const CHUNK: usize = 8;
 
 /// A part's triangles as corners, with each triangle's box, the box of each run of
 /// [`CHUNK`] consecutive triangles (a part's triangles are built strip by strip, so
@@ -716,12 +728,12 @@ impl Soup {
     }
 
     /// The triangles whose boxes meet the box `lo`–`hi` and that the balls `zones` do not
-    /// hold, in order, with their boxes.
+    /// hold, in order, with their boxes; a run wholly beyond the box or held is passed over.
     fn select(&self, lo: Vec3, hi: Vec3, zones: &[(Vec3, f32)]) -> (Vec<&[Vec3; 3]>, Vec<(Vec3, Vec3)>) {
         let (mut tris, mut boxes) = (Vec::with_capacity(self.tris.len()), Vec::with_capacity(self.tris.len()));
         let meets = |(l, h): &(Vec3, Vec3)| l.cmple(hi).all() && h.cmpge(lo).all();
         for (k, chunk) in self.chunks.iter().enumerate() {
-            if !meets(chunk) {
+            if !meets(chunk) || box_held(*chunk, zones) {
                 continue;
             }
             let range = k * CHUNK..((k + 1) * CHUNK).min(self.tris.len());
@@ -803,18 +815,27 @@ pub(crate) fn crosses_beyond(a: &[[Vec3; 3]], b: &Soup, zones: &[(Vec3, f32)], e
 }
 
 /// Triangles tested against several [`Soup`]s (a limb at one try against the body, the
-/// legs, its mirror), with their box made once.
-#[derive(Clone, Copy)]
+/// legs, its mirror), with their boxes made once, as a [`Soup`]'s are: each triangle's, each
+/// run of [`CHUNK`]'s and all of them. A run whose box lies beyond the `b` triangles that a
+/// test keeps or wholly in its zones, or no farther from the first zone's centre than the
+/// farthest corner found so far, is passed over whole.
+#[derive(Clone)]
 pub(crate) struct Probe<'a> {
     tris: &'a [[Vec3; 3]],
+    boxes: Vec<(Vec3, Vec3)>,
+    chunks: Vec<(Vec3, Vec3)>,
     bound: (Vec3, Vec3),
 }
 
 impl<'a> Probe<'a> {
-    /// Triangles `tris` and the box of their corners (inverted when there are none).
+    /// Triangles `tris` and their boxes (the box of all inverted when there are none).
     pub(crate) fn new(tris: &'a [[Vec3; 3]]) -> Probe<'a> {
-        let bound = tris.iter().flatten().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
-        Probe { tris, bound }
+        let boxes: Vec<(Vec3, Vec3)> = tris.iter().map(tri_box).collect();
+        let join = |(l, h): (Vec3, Vec3), b: &(Vec3, Vec3)| (l.min(b.0), h.max(b.1));
+        let chunks: Vec<(Vec3, Vec3)> =
+            boxes.chunks(CHUNK).map(|c| c.iter().fold((Vec3::MAX, Vec3::MIN), join)).collect();
+        let bound = chunks.iter().fold((Vec3::MAX, Vec3::MIN), join);
+        Probe { tris, boxes, chunks, bound }
     }
 
     /// The box of the triangles' corners.
@@ -824,15 +845,68 @@ impl<'a> Probe<'a> {
 
     /// [`crosses_beyond`] of these triangles.
     pub(crate) fn crosses_beyond(&self, b: &Soup, zones: &[(Vec3, f32)], eps: f32, limit: f32) -> bool {
-        crossing_length_upto(*self, b, zones, eps, limit) > limit
+        crossing_length_upto(self, b, zones, eps, limit) > limit
+    }
+
+    /// The triangles of run `k`, with their boxes.
+    fn run(&self, k: usize) -> impl DoubleEndedIterator<Item = (&'a [Vec3; 3], &(Vec3, Vec3))> {
+        let range = k * CHUNK..((k + 1) * CHUNK).min(self.tris.len());
+        self.tris[range.clone()].iter().zip(&self.boxes[range])
+    }
+
+    /// [`farthest_free`] of these triangles where it may lie in the box `lo`–`hi`; `None`
+    /// also where it surely lies beyond it. The corners are looked at from the last, a
+    /// run at a time: where a limb's far end is built, the farthest is met early, and a run
+    /// whose box lies no farther than it from the first zone's centre is passed over (a
+    /// distance is a sum of squares: not negative, so `<=` ranks it as `total_cmp` does,
+    /// except for NaN, which goes the full way). Once a corner lies farther than the box's
+    /// farthest corner, the farthest one cannot lie in the box. Both bounds hold for the
+    /// rounded distances too: each is the same sum of squares of differences at least as
+    /// large, and rounding keeps order.
+    fn farthest_free_in(&self, zones: &[(Vec3, f32)], (lo, hi): (Vec3, Vec3)) -> Option<Vec3> {
+        let (from, first) = zones.first().map_or((Vec3::ZERO, None), |&(c, r)| (c, Some(r * r)));
+        let rest = zones.get(1..).unwrap_or_default();
+        let reach = |(l, h): (Vec3, Vec3)| {
+            let m = (l - from).abs().max((h - from).abs());
+            m.dot(m)
+        };
+        let beyond = reach((lo, hi));
+        // The last of the farthest in `total_cmp`'s order: from the end, the first of them,
+        // replaced only by one strictly farther.
+        let mut best: Option<(i32, Vec3)> = None;
+        let mut far = f32::NEG_INFINITY;
+        for k in (0..self.chunks.len()).rev() {
+            if reach(self.chunks[k]) <= far {
+                continue;
+            }
+            for p in self.run(k).rev().flat_map(|(t, _)| t.iter().rev()) {
+                let d = p.distance_squared(from);
+                if d <= far {
+                    continue;
+                }
+                let free = first.is_none_or(|r2| d > r2) && rest.iter().all(|(c, r)| p.distance_squared(*c) > r * r);
+                if !free {
+                    continue;
+                }
+                let key = total_key(d);
+                if best.is_none_or(|(b, _)| key > b) {
+                    best = Some((key, *p));
+                    far = d;
+                    if far > beyond {
+                        return None;
+                    }
+                }
+            }
+        }
+        best.map(|(_, p)| p)
     }
 }
 
 /// The length [`crosses_beyond`] measures, or once the crossings found pass `limit`, their
 /// length so far.
-fn crossing_length_upto(probe: Probe<'_>, b: &Soup, zones: &[(Vec3, f32)], eps: f32, limit: f32) -> f32 {
+fn crossing_length_upto(probe: &Probe<'_>, b: &Soup, zones: &[(Vec3, f32)], eps: f32, limit: f32) -> f32 {
     // The box of `a` (the smaller, a limb or a head part): only `b`'s triangles in it count.
-    let (a, (lo, hi)) = (probe.tris, probe.bound);
+    let (lo, hi) = probe.bound;
     let within = (lo - eps, hi + eps);
     // Boxes apart: nothing crosses, and no corner of `a` lies in `b`'s box.
     let (bl, bh) = b.bound();
@@ -842,16 +916,23 @@ fn crossing_length_upto(probe: Probe<'_>, b: &Soup, zones: &[(Vec3, f32)], eps: 
     let (tb, boxes) = b.select(within.0, within.1, zones);
     if !tb.is_empty() {
         // Every triangle of `a` lies in `within` (its own box, widened). One beyond the box
-        // of the `b` triangles kept meets none of them (`crossings` would pass over it).
+        // of the `b` triangles kept meets none of them (`crossings` would pass over it), nor
+        // does a run of them beyond it.
         let (ul, uh) = boxes.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h), b| (l.min(b.0), h.max(b.1)));
-        let (mut ta, mut a_boxes) = (Vec::with_capacity(a.len()), Vec::with_capacity(a.len()));
-        for t in a {
-            let (l, h) = tri_box(t);
-            if ul.cmpgt(h + eps).any() || uh.cmplt(l - eps).any() || held(t, zones) {
+        let apart = |(l, h): (Vec3, Vec3)| ul.cmpgt(h + eps).any() || uh.cmplt(l - eps).any();
+        let n = probe.tris.len();
+        let (mut ta, mut a_boxes) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for k in 0..probe.chunks.len() {
+            if apart(probe.chunks[k]) || box_held(probe.chunks[k], zones) {
                 continue;
             }
-            ta.push(t);
-            a_boxes.push((l, h));
+            for (t, &b) in probe.run(k) {
+                if apart(b) || held(t, zones) {
+                    continue;
+                }
+                ta.push(t);
+                a_boxes.push(b);
+            }
         }
         let length = crossing_sum((&ta, &a_boxes), (&tb, &boxes), within, zones, eps, limit);
         if length > 0.0 {
@@ -859,13 +940,13 @@ fn crossing_length_upto(probe: Probe<'_>, b: &Soup, zones: &[(Vec3, f32)], eps: 
         }
     }
     // Inside `b` without crossing it (a leg buried in the belly): as long as `a` is.
-    if inside_soup(a, b, zones).is_some() { lo.distance(hi) } else { 0.0 }
+    if inside_soup(probe, b, zones).is_some() { lo.distance(hi) } else { 0.0 }
 }
 
 /// [`inside`] against a [`Soup`]: its runs wholly behind the tested corner are not looked at.
-fn inside_soup(a: &[[Vec3; 3]], b: &Soup, zones: &[(Vec3, f32)]) -> Option<Vec3> {
-    let p = farthest_free(a, zones)?;
+fn inside_soup(a: &Probe<'_>, b: &Soup, zones: &[(Vec3, f32)]) -> Option<Vec3> {
     let b_box = b.bound();
+    let p = a.farthest_free_in(zones, b_box)?;
     if p.cmplt(b_box.0).any() || p.cmpgt(b_box.1).any() {
         return None;
     }
