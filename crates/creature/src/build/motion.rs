@@ -138,7 +138,7 @@ type Ball = (Vec3, f32);
 
 /// A flyer's left wing turned about its root joint, tested against the body and against its
 /// own mirror (the right wing) with the clash test's root zone and the build's tolerance.
-struct WingTest {
+struct WingTest<'c> {
     /// The root joint's rest rotation and position.
     r: glam::Quat,
     t: Vec3,
@@ -149,17 +149,22 @@ struct WingTest {
     /// Its side's hanging legs (they hang at rest in flight), each with its zone (the wing
     /// and a thigh may meet within both parts' zones).
     legs: Vec<(Soup, Ball)>,
-    /// The head and what it carries (eyes, ears, horns, antennae, jaw, beak), and their box.
-    head: Soup,
-    head_box: (Vec3, Vec3),
+    /// The head and what it carries (eyes, ears, horns, antennae, jaw, beak): the box of
+    /// their vertices, and their triangles with the box of their corners, made the first time
+    /// the wing's box meets the vertices' (most wings' never does). A part's triangles are
+    /// over its own vertices, so the corners' box lies in the vertices': a wing apart from
+    /// the first is apart from the second.
+    head_reach: (Vec3, Vec3),
+    head: std::cell::OnceCell<(Soup, (Vec3, Vec3))>,
+    creature: &'c Creature,
     /// The root and its zone's radius.
     zone: Ball,
     eps: f32,
     tolerance: f32,
 }
 
-impl WingTest {
-    fn new(c: &Creature, w: &crate::Limb) -> WingTest {
+impl<'c> WingTest<'c> {
+    fn new(c: &'c Creature, w: &crate::Limb) -> WingTest<'c> {
         let (_, r, t) = c.skeleton.rest_model()[w.joints[0]].to_scale_rotation_translation();
         let part = &c.parts[w.part];
         let corners = |tris: std::ops::Range<usize>| -> Vec<[Vec3; 3]> {
@@ -167,10 +172,12 @@ impl WingTest {
         };
         let verts = &c.mesh.positions[part.vertices.clone()];
         let zone = crate::clash::ATTACH_REACH * crate::clash::root_section(verts, w.root, w.tip - w.root);
-        let mut head: Vec<[Vec3; 3]> = Vec::new();
-        for p in c.parts.iter().filter(|p| p.kind.on_head()) {
-            head.extend(c.mesh.triangles[p.triangles.clone()].iter().map(|t| t.map(|i| c.mesh.positions[i as usize])));
-        }
+        let head_reach = c
+            .parts
+            .iter()
+            .filter(|p| p.kind.on_head())
+            .flat_map(|p| &c.mesh.positions[p.vertices.clone()])
+            .fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
         WingTest {
             r,
             t,
@@ -201,8 +208,9 @@ impl WingTest {
                     (Soup::new(corners(c.parts[l.part].triangles.clone())), (l.root, reach))
                 })
                 .collect(),
-            head_box: bounds(&head),
-            head: Soup::new(head),
+            head_reach,
+            head: std::cell::OnceCell::new(),
+            creature: c,
             zone: (w.root, zone),
             eps: crate::clash::EPS * c.body_length,
             tolerance: 0.5 * crate::quality::PARTS_TOLERANCE * c.body_length,
@@ -287,13 +295,30 @@ impl WingTest {
         length
     }
 
+    /// The head's triangles and the box of their corners.
+    fn head(&self) -> &(Soup, (Vec3, Vec3)) {
+        self.head.get_or_init(|| {
+            let c = self.creature;
+            let mut head: Vec<[Vec3; 3]> = Vec::new();
+            for p in c.parts.iter().filter(|p| p.kind.on_head()) {
+                head.extend(
+                    c.mesh.triangles[p.triangles.clone()].iter().map(|t| t.map(|i| c.mesh.positions[i as usize])),
+                );
+            }
+            let bound = bounds(&head);
+            (Soup::new(head), bound)
+        })
+    }
+
     /// Clear of its mirror and of the head.
     fn clears_above(&self, tris: &[[Vec3; 3]]) -> bool {
         let wing = Probe::new(tris);
         let (lo, hi) = wing.bound();
-        let near_head = lo.cmple(self.head_box.1).all() && self.head_box.0.cmple(hi).all();
+        let meets = |(l, h): (Vec3, Vec3)| lo.cmple(h).all() && l.cmple(hi).all();
         self.clears_mirror(&wing, tris)
-            && !(near_head && wing.crosses_beyond(&self.head, &[], self.eps, self.tolerance))
+            && !(meets(self.head_reach)
+                && meets(self.head().1)
+                && wing.crosses_beyond(&self.head().0, &[], self.eps, self.tolerance))
     }
 
     /// The first fold of the default and [`FOLDS`] that clears both; else the default. The
