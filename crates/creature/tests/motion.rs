@@ -193,13 +193,17 @@ impl creature::Ground for Course {
 /// before digitigrade legs, 99
 /// before), 4 of them among the 6 (eight-legged and long bodies) that do not reach the top in
 /// a minute; a planted foot hovers for 1 (26 before). The knee of a leg goes below its foot at
-/// some tick for 35 of 300 (issue 10, open), by more than 1% of the body length for 15 (39
-/// before the body was kept up for the knees and landing points fitted to them, 55 walkers
-/// then; 57 before digitigrade legs, 98 before the footing, 123 with it until swinging feet
+/// some tick for 20 of 300 (issue 10, open), by more than 1% of the body length for 4 (35
+/// and 16 before a swinging foot held low for its knee was held over a floor rising ahead of
+/// a step's edge and knees could turn out to 69° rather than 45°, `legs::FLOOR_SLOPE`,
+/// `KNEE_TURN_MOST`; 55 before the body was kept up for the knees and landing points fitted
+/// to them; 57 before digitigrade legs, 98 before the footing, 123 with it until swinging feet
 /// were kept 0.4 of their leg under their hips, `SWING_UNDER_HIP`, 81 until a knee could
-/// turn out 40° a tick, `KNEE_TICK`); the deepest 0.068 of the body length (walker 286, a
-/// long body's front hips sunk towards the ramp), 0.106 before (walker 66). Here no knee goes
-/// more than 3% of the body length under its foot (walker 6's went 5.3%).
+/// turn out 40° a tick, `KNEE_TICK`); the deepest 0.044 of the body length (walker 76, a
+/// sideways knee that keeps to its side as its foot swings up a step), 0.068 before (walker
+/// 286, a long body's front hips sunk towards the ramp: 0.031 now), 0.106 before that (walker
+/// 66). Here no knee goes more than 1% of the body length under its foot (walker 6's went
+/// 5.3%, and walker 16's 2.2% until the changes above; walker 7's goes 0.3% for a tick).
 /// The body pitches with the slope under its feet but does not roll.
 #[test]
 fn walkers_climb_a_ramp_and_stairs() {
@@ -213,7 +217,7 @@ fn walkers_climb_a_ramp_and_stairs() {
         assert!(r.top, "seed {seed}: stuck");
         assert!(!r.inside, "seed {seed}: a foot more than 2% of the body length inside the ground");
         assert!(!r.hover, "seed {seed}: a planted foot more than 2% of the body length over the ground");
-        assert!(r.knee_depth < 0.03, "seed {seed}: a knee {} of the body length under its foot", r.knee_depth);
+        assert!(r.knee_depth < 0.01, "seed {seed}: a knee {} of the body length under its foot", r.knee_depth);
         climbed += 1;
     }
     assert!(climbed > 20);
@@ -221,12 +225,15 @@ fn walkers_climb_a_ramp_and_stairs() {
 
 /// Knees that went under their feet on the course stay over them: walker 66's backward
 /// knees (10.6% of its body length under, its body lowered on the ramp for its hind legs'
-/// reach and its front feet landing high up it) and walker 199's forward ones (4.4%, swinging
+/// reach and its front feet landing high up it), walker 199's forward ones (4.4%, swinging
 /// feet held over the ground of their landing points high up the ramp and the steps while
-/// they passed their hips).
+/// they passed their hips), walker 16's backward ones (2.2%, a foot held low for its knee
+/// rising onto a step in the tick it passed the edge, its knee turning out faster than the
+/// chain follows) and walker 1's (0.5%, a front foot landing high up the ramp under a hip
+/// too low for a knee turned out 45° to clear it).
 #[test]
 fn knees_stay_over_their_feet_up_the_course() {
-    for seed in [66, 199] {
+    for seed in [1, 16, 66, 199] {
         let c = creature::build(&Genome::sample(Kind::Walking, seed));
         let r = climb(&c);
         assert!(r.top && !r.knee, "walker {seed}: {r:?}");

@@ -15,8 +15,19 @@ use super::rig::{LegRig, STAND_FOOT};
 use crate::creature::LimbKind;
 use crate::ground::Ground;
 
-/// The most a leg's knee turns out to the side to keep above its foot, radians (45°).
+/// The most a leg's knee is planned to turn out to the side to keep above its foot, radians
+/// (45°): landing points ([`super::feet`]) and the body's lowering ([`super::root`]) are
+/// fitted to it, and a knee may turn further, up to [`KNEE_TURN_MOST`], where the plan falls
+/// short.
 pub const KNEE_TURN: f32 = std::f32::consts::FRAC_PI_4;
+/// The most a leg's knee turns out to the side, radians (69°): beyond the planned
+/// [`KNEE_TURN`], for a foot that lands or stands higher up a slope or a step than planned (a
+/// long body's front legs on the course's ramp, their hips sunk as the body pitches half the
+/// slope about its middle). With the floor ramp of `knee_over_foot`, it took the course's
+/// knees below their feet from 23 walkers of 300 to 20 (by more than 1% of the body length
+/// from 10 to 4; the deepest 0.068 of the body length to 0.044); at 90° no fewer and no
+/// shallower.
+pub const KNEE_TURN_MOST: f32 = 1.2;
 /// The most that turn changes in a tick, radians (40°): enough for a knee that drops fast at
 /// speed over rough ground to turn clear in the tick it would go under its foot (at 23°, the
 /// hind knees of ten walkers in 10,000 dipped under their feet, by up to 1.5% of the body
@@ -34,10 +45,15 @@ pub const FOOTING: f32 = 0.1;
 /// `run`s (by at most 0.021 of the leg) and one turn, by nothing to speak of.
 pub const SWING_UNDER_HIP: f32 = 0.4;
 
-/// How far on along its way to its landing point a swinging foot held low for its knee keeps
-/// over the ground, per unit of the way left (see `knee_over_foot`): near enough a step's
-/// edge, it keeps over the step.
-pub const SWING_FLOOR_AHEAD: f32 = 0.25;
+/// How far along the way on to its landing point the ground holds up a swinging foot held low
+/// for its knee, per unit of leg length ([`FLOOR_SAMPLES`] points over it, see
+/// `knee_over_foot`)…
+pub const FLOOR_AHEAD: f32 = 1.0;
+/// …each point's ground lowered by this much per unit of its distance ahead: the floor rises
+/// towards a step's edge at a slope of 1 in 2.
+pub const FLOOR_SLOPE: f32 = 0.5;
+/// How many points along the way ahead hold up a swinging foot held low for its knee.
+pub const FLOOR_SAMPLES: u32 = 8;
 
 /// The ground's height under `(x, z)`, or `fallback` where it has none: a miss, or a height
 /// that is not finite (also from a [`Ground::height_or`] of the ground's own).
@@ -238,7 +254,7 @@ pub(crate) fn solve<G: Ground + ?Sized>(
         if leg.kind == LimbKind::Leg {
             (knee, tip) = knee_over_foot(hip, target, knee, tip, pole, leg, ground, inp.body_y, ahead);
             // Where holding the foot lower is not enough (the foot held on the ground), the knee
-            // turns out to the side about the hip–foot line (at most 45°, at most 40° more a
+            // turns out to the side about the hip–foot line (at most 69°, at most 40° more a
             // tick, the same way while it must) rather than under its foot: a swinging foot far
             // ahead of a backward knee, a planted one far up a slope. The turn carries on from
             // the swing into the stance, where the foot stays put, and goes back into the
@@ -246,8 +262,10 @@ pub(crate) fn solve<G: Ground + ?Sized>(
             // lands ahead of a backward knee at speed lands with its knee still out.
             let prefer = *knee_turn;
             let floor = tip.y + 0.01 * (leg.l1 + leg.l2);
-            let turns =
-                ((prefer - KNEE_TICK).clamp(-KNEE_TURN, KNEE_TURN), (prefer + KNEE_TICK).clamp(-KNEE_TURN, KNEE_TURN));
+            let turns = (
+                (prefer - KNEE_TICK).clamp(-KNEE_TURN_MOST, KNEE_TURN_MOST),
+                (prefer + KNEE_TICK).clamp(-KNEE_TURN_MOST, KNEE_TURN_MOST),
+            );
             // (A knee already above its floor, the usual case, without the call.)
             let (turned, turn) =
                 if knee.y >= floor { (knee, 0.0) } else { ik::knee_above(hip, knee, tip, floor, turns, prefer) };
@@ -280,11 +298,18 @@ pub(crate) fn solve<G: Ground + ?Sized>(
 
 /// A swinging foot far ahead of a backward knee (or behind a forward one, or inside a
 /// sideways one) would lift above its knee: holds the target lower (three times at most),
-/// never below the ground under it nor below the ground [`SWING_FLOOR_AHEAD`] of its way on
-/// to `ahead`, its landing point: a foot held low just before a step's edge would meet the
-/// riser, as the chain cannot rise over it in a tick. (Held over the ground all the way to
-/// its landing point, a foot rising to a landing high up a slope or a step stayed high as it
-/// passed its hip, its knee under it.) Returns the knee and tip solved for the lowered target.
+/// never below the ground under it nor below a floor that rises ahead of a step's edge: the
+/// ground at [`FLOOR_SAMPLES`] points along its way on to `ahead`, its landing point, up to
+/// [`FLOOR_AHEAD`] of its leg on, each lowered by [`FLOOR_SLOPE`] of its distance ahead. A
+/// foot held low just before a step's edge would meet the riser, as the chain cannot rise over
+/// it in a tick; held over the ground a quarter of its way on, as before, it rose onto the
+/// step in the one tick that quarter passed the edge (by up to a fifth of its leg), its knee
+/// turning out by up to 40° in that tick, more than the chain follows (the drawn knee lagged
+/// below the foot), and the course's knees went below their feet for 35 walkers of 300 (23
+/// with the ramp; by more than 1% of the body length for 16, 10 with it). Held over the
+/// ground all the way to its landing point, a foot rising to a landing high up a slope or a
+/// step stayed high as it passed its hip, its knee under it. Returns the knee and tip solved
+/// for the lowered target.
 #[allow(clippy::too_many_arguments)]
 fn knee_over_foot<G: Ground + ?Sized>(
     hip: Vec3,
@@ -308,11 +333,19 @@ fn knee_over_foot<G: Ground + ?Sized>(
             break;
         }
         let floor = *floor.get_or_insert_with(|| {
-            let way = ahead.map_or(0.0, |to| {
-                let q = target.lerp(to, SWING_FLOOR_AHEAD);
-                height(ground, q.x, q.z, body_y)
-            });
-            height(ground, target.x, target.z, body_y).max(way) + leg.rest_tip.y
+            let mut g = height(ground, target.x, target.z, body_y);
+            if let Some(to) = ahead {
+                let way = (to - target).with_y(0.0);
+                let len = way.length();
+                if len > 1e-6 {
+                    let d = len.min(FLOOR_AHEAD * (leg.l1 + leg.l2)) / FLOOR_SAMPLES as f32;
+                    for i in 1..=FLOOR_SAMPLES {
+                        let q = target + way * (d * i as f32 / len);
+                        g = g.max(height(ground, q.x, q.z, body_y) - FLOOR_SLOPE * d * i as f32);
+                    }
+                }
+            }
+            g + leg.rest_tip.y
         });
         if t.y <= floor {
             break;
