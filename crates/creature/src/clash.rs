@@ -693,6 +693,17 @@ fn crossing_sum(
 /// How many consecutive triangles of a [`Soup`] share one box.
 const CHUNK: usize = 8;
 
+/// Each triangle's box, the box of each run of [`CHUNK`] of them and the box of all (inverted
+/// where there are none): what a [`Soup`] and a [`Probe`] keep.
+#[allow(clippy::type_complexity)]
+fn boxes_of(tris: &[[Vec3; 3]]) -> (Vec<(Vec3, Vec3)>, Vec<(Vec3, Vec3)>, (Vec3, Vec3)) {
+    let boxes: Vec<(Vec3, Vec3)> = tris.iter().map(tri_box).collect();
+    let join = |(l, h): (Vec3, Vec3), b: &(Vec3, Vec3)| (l.min(b.0), h.max(b.1));
+    let chunks: Vec<(Vec3, Vec3)> = boxes.chunks(CHUNK).map(|c| c.iter().fold((Vec3::MAX, Vec3::MIN), join)).collect();
+    let bound = chunks.iter().fold((Vec3::MAX, Vec3::MIN), join);
+    (boxes, chunks, bound)
+}
+
 /// A part's triangles as corners, with each triangle's box, the box of each run of
 /// [`CHUNK`] consecutive triangles (a part's triangles are built strip by strip, so
 /// neighbours in the list are neighbours on the surface) and the box of all: tested against
@@ -709,11 +720,7 @@ pub(crate) struct Soup {
 impl Soup {
     /// The boxes of triangles `tris`.
     pub(crate) fn new(tris: Vec<[Vec3; 3]>) -> Soup {
-        let boxes: Vec<(Vec3, Vec3)> = tris.iter().map(tri_box).collect();
-        let join = |(l, h): (Vec3, Vec3), b: &(Vec3, Vec3)| (l.min(b.0), h.max(b.1));
-        let chunks: Vec<(Vec3, Vec3)> =
-            boxes.chunks(CHUNK).map(|c| c.iter().fold((Vec3::MAX, Vec3::MIN), join)).collect();
-        let bound = chunks.iter().fold((Vec3::MAX, Vec3::MIN), join);
+        let (boxes, chunks, bound) = boxes_of(&tris);
         Soup { tris, boxes, chunks, bound }
     }
 
@@ -830,11 +837,7 @@ pub(crate) struct Probe<'a> {
 impl<'a> Probe<'a> {
     /// Triangles `tris` and their boxes (the box of all inverted when there are none).
     pub(crate) fn new(tris: &'a [[Vec3; 3]]) -> Probe<'a> {
-        let boxes: Vec<(Vec3, Vec3)> = tris.iter().map(tri_box).collect();
-        let join = |(l, h): (Vec3, Vec3), b: &(Vec3, Vec3)| (l.min(b.0), h.max(b.1));
-        let chunks: Vec<(Vec3, Vec3)> =
-            boxes.chunks(CHUNK).map(|c| c.iter().fold((Vec3::MAX, Vec3::MIN), join)).collect();
-        let bound = chunks.iter().fold((Vec3::MAX, Vec3::MIN), join);
+        let (boxes, chunks, bound) = boxes_of(tris);
         Probe { tris, boxes, chunks, bound }
     }
 
