@@ -722,12 +722,14 @@ pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
     let tail_fin = Soup::new(soup(&fin_mesh(asm, &tail_spec)));
     let (eps, tolerance) = (crate::clash::EPS * l, 0.25 * crate::quality::PARTS_TOLERANCE * l);
     let mut dorsals: Vec<Soup> = Vec::new();
-    for (i, f) in plan.dorsal.iter().enumerate() {
+    for f in &plan.dorsal {
         let gene = &g.dorsal[f.gene];
         let root = info.socket(f.station, Side::Top).position;
         // A dorsal fin that reaches back into the tail fin (over a tail bent up) or into the
         // dorsal fin before it shrinks in steps of 10%, to at most a quarter of its size, until it
-        // clears them.
+        // clears them; one that clears them at no size (its root under the fin before it) is left
+        // out, and the fins after it take its number.
+        let i = dorsals.len();
         let mut size = 1.0f32;
         let spec = loop {
             let spec = fin::FinSpec {
@@ -743,13 +745,18 @@ pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
             };
             let fin = soup(&fin_mesh(asm, &spec));
             let clear = |other: &Soup| !crate::clash::crosses_beyond(&fin, other, &[], eps, tolerance);
-            if size < 0.25 || clear(&tail_fin) && dorsals.iter().all(clear) {
+            if clear(&tail_fin) && dorsals.iter().all(clear) {
                 dorsals.push(Soup::new(fin));
-                break spec;
+                break Some(spec);
+            }
+            if size < 0.25 {
+                break None;
             }
             size -= 0.1;
         };
-        add_fin(asm, &spec, LimbKind::DorsalFin, i, None, info.stations[f.station].spine_index);
+        if let Some(spec) = spec {
+            add_fin(asm, &spec, LimbKind::DorsalFin, i, None, info.stations[f.station].spine_index);
+        }
     }
     // A pectoral fin that reaches back into the one behind it on its side shrinks the same way.
     let mut pectorals: Vec<Soup> = Vec::new();

@@ -927,6 +927,26 @@ mod tests {
     }
 
     #[test]
+    fn a_dorsal_fin_that_clears_the_one_before_it_at_no_size_is_left_out() {
+        // Swimmer 7469's genes ask for two dorsal fins; the second's root lies under the
+        // first's trailing edge, so at no size does it clear it. Left out, the rest is clear
+        // and the fin kept is numbered from 0.
+        let g = Genome::sample(Kind::Swimming, 7469);
+        let crate::Limbs::Swimming(s) = &g.limbs else { panic!("a swimmer") };
+        assert!(s.dorsal.len() >= 2, "{:?}", s.dorsal);
+        let c = crate::build(&g);
+        let m = parts_clear_margin(&c);
+        assert!(m >= 0.0, "{m}");
+        let dorsals: Vec<&str> = c
+            .parts
+            .iter()
+            .filter(|p| p.kind == crate::PartKind::Limb(crate::LimbKind::DorsalFin))
+            .map(|p| p.name.as_str())
+            .collect();
+        assert_eq!(dorsals, ["fin_dorsal0"]);
+    }
+
+    #[test]
     fn parts_clear_passes_at_rest_and_fails_for_a_part_moved_into_another() {
         for kind in Kind::ALL {
             for seed in 0..6 {
