@@ -73,17 +73,35 @@ fn mix(
     // ties by joint (the joints differ, so the order is total and any sort gives the same).
     let mut acc = [(0i64, 0u16, 0f32); 2 * INFLUENCES];
     let mut len = 0;
-    for (js, ws) in [(ja, wa), (jb, wb)] {
+    // The influences a skin counts (a weight that is not zero or less), a bit each.
+    let counted = |w: [f32; INFLUENCES]| Vec4::from_array(w).cmple(Vec4::ZERO).bitmask() ^ 0b1111;
+    let ca = counted(wa);
+    let same = ja == jb
+        && ca == counted(wb)
+        && (0..INFLUENCES).all(|k| (k + 1..INFLUENCES).all(|m| (ca >> k) & (ca >> m) & 1 == 0 || ja[k] != ja[m]));
+    if same {
+        // Both skins on the same joints in the same slots (half the edges of a body): each of
+        // the first skin's influences in turn, the second's weight added to it, as the merge
+        // below makes them.
         for k in 0..INFLUENCES {
-            let (j, w) = (js[k], ws[k]);
-            if w <= 0.0 {
-                continue;
+            if (ca >> k) & 1 != 0 {
+                acc[len] = (0, ja[k], 0.5 * wa[k] + 0.5 * wb[k]);
+                len += 1;
             }
-            match acc[..len].iter().position(|e| e.1 == j) {
-                Some(e) => acc[e].2 += 0.5 * w,
-                None => {
-                    acc[len] = (0, j, 0.5 * w);
-                    len += 1;
+        }
+    } else {
+        for (js, ws) in [(ja, wa), (jb, wb)] {
+            for k in 0..INFLUENCES {
+                let (j, w) = (js[k], ws[k]);
+                if w <= 0.0 {
+                    continue;
+                }
+                match acc[..len].iter().position(|e| e.1 == j) {
+                    Some(e) => acc[e].2 += 0.5 * w,
+                    None => {
+                        acc[len] = (0, j, 0.5 * w);
+                        len += 1;
+                    }
                 }
             }
         }
@@ -718,7 +736,13 @@ mod tests {
                 });
                 (j, w)
             };
-            let ((ja, wa), (jb, wb)) = (skin(), skin());
+            let ((ja, wa), (mut jb, mut wb)) = (skin(), skin());
+            if case % 3 == 0 {
+                // On the same joints in the same slots, as most edges of a body are, with the
+                // same weights now and then, and zero where the first's are.
+                jb = ja;
+                wb = if case % 2 == 0 { wa } else { std::array::from_fn(|k| if wa[k] <= 0.0 { 0.0 } else { wb[k] }) };
+            }
             let (got, want) = (mix(ja, wa, jb, wb), mix_reference(ja, wa, jb, wb));
             assert_eq!(got.0, want.0, "case {case}");
             assert_eq!(got.1.map(f32::to_bits), want.1.map(f32::to_bits), "case {case}");
