@@ -116,3 +116,13 @@ fn fins_and_wings_keep_out_of_the_body_and_each_other_in_every_clip() {
         assert!(clear >= need, "{kind}: {clear} of 24 clear; worst {worst:?}");
     }
 }
+
+#[test]
+fn a_sail_near_the_tail_keeps_clear_of_the_tail_fin_as_the_tail_swings() {
+    // Swimmer 390's rear dorsal fin ends just ahead of its tail fin: at rest they are clear, but
+    // the body wave and the turns' bend swung the tail fin into the sail's trailing edge in
+    // `swim`, `turn_left` and `turn_right` until dorsal fins kept clear of the tail fin with a
+    // longer chord (`DORSAL_TAIL_REACH`).
+    let (clear, worst) = clips_clear(Kind::Swimming, 390..391);
+    assert_eq!(clear, 1, "{worst:?}");
+}

@@ -700,6 +700,12 @@ fn span_zone(mesh: &PartMesh, root: Vec3, sx: f32, dihedral: f32, span: f32) -> 
     crate::clash::ATTACH_REACH * crate::clash::root_section(&mesh.positions, root, u)
 }
 
+/// How much longer than its chord a dorsal fin keeps clear of the tail fin at rest: the body
+/// wave and a turn's bend swing the tail fin up to a dorsal fin's trailing edge. Over 1,000
+/// swimmers' baked clips, one sail (swimmer 390's) crossed the tail fin in `swim` and both
+/// turns; at 5% longer, 18 swimmers of 1,000 have a dorsal fin a tenth smaller, and none crosses.
+const DORSAL_TAIL_REACH: f32 = 1.05;
+
 /// Fins of a swimmer.
 pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
     let nose = asm.positions.iter().map(|p| p.z).fold(f32::MIN, f32::max);
@@ -725,10 +731,10 @@ pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
     for f in &plan.dorsal {
         let gene = &g.dorsal[f.gene];
         let root = info.socket(f.station, Side::Top).position;
-        // A dorsal fin that reaches back into the tail fin (over a tail bent up) or into the
-        // dorsal fin before it shrinks in steps of 10%, to at most a quarter of its size, until it
-        // clears them; one that clears them at no size (its root under the fin before it) is left
-        // out, and the fins after it take its number.
+        // A dorsal fin that reaches back into the tail fin (over a tail bent up; with its chord
+        // [`DORSAL_TAIL_REACH`] longer) or into the dorsal fin before it shrinks in steps of 10%,
+        // to at most a quarter of its size, until it clears them; one that clears them at no size
+        // (its root under the fin before it) is left out, and the fins after it take its number.
         let i = dorsals.len();
         let mut size = 1.0f32;
         let spec = loop {
@@ -745,7 +751,10 @@ pub(crate) fn swimming(asm: &mut Assembly, info: &BodyInfo, g: &SwimGenes) {
             };
             let fin = soup(&fin_mesh(asm, &spec));
             let clear = |other: &Soup| !crate::clash::crosses_beyond(&fin, other, &[], eps, tolerance);
-            if clear(&tail_fin) && dorsals.iter().all(clear) {
+            let long = fin::FinSpec { chord: spec.chord * DORSAL_TAIL_REACH, ..spec.clone() };
+            let clear_tail =
+                !crate::clash::crosses_beyond(&soup(&fin_mesh(asm, &long)), &tail_fin, &[], eps, tolerance);
+            if clear_tail && dorsals.iter().all(clear) {
                 dorsals.push(Soup::new(fin));
                 break Some(spec);
             }
