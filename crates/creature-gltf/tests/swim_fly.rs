@@ -107,12 +107,15 @@ fn clips_clear(kind: Kind, seeds: std::ops::Range<u64>) -> (usize, Option<(u64, 
 
 #[test]
 fn fins_and_wings_keep_out_of_the_body_and_each_other_in_every_clip() {
-    // Over 1,000 seeds of each kind about 99.6% of swimmers and 94% of flyers pass (before:
+    // Over 1,000 seeds of each kind about 99.6% of swimmers and 97.7% of flyers pass (before:
     // swimmers' pectoral fins on one side crossed where the body bends for 19%, flyers' wings
     // dipped into their bodies, folded wings crossed over the back, hanging legs swung into
-    // the belly in turns: 2.4% passed).
-    for (kind, need) in [(Kind::Swimming, 23), (Kind::Flying, 21)] {
-        let (clear, worst) = clips_clear(kind, 0..24);
-        assert!(clear >= need, "{kind}: {clear} of 24 clear; worst {worst:?}");
+    // the belly in turns: 2.4% passed; then 94.8% of flyers, their hanging feet held level
+    // under a body banked into a turn, toes into the belly, and a flyer put down at once
+    // standing with its feet pulled down to the ground: 95 of these 100).
+    for (kind, seeds, need) in [(Kind::Swimming, 0..24, 23), (Kind::Flying, 0..100, 97)] {
+        let n = seeds.end - seeds.start;
+        let (clear, worst) = clips_clear(kind, seeds);
+        assert!(clear >= need, "{kind}: {clear} of {n} clear; worst {worst:?}");
     }
 }

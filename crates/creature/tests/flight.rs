@@ -124,3 +124,76 @@ fn walkers_and_swimmers_ignore_landing() {
         assert_eq!(a.airborne(), 1.0);
     }
 }
+
+/// A flyer put down at once ([`Animator::land_now`]) stands from its first tick as it stays:
+/// its hanging feet do not move over its first second (the first tick used to carry them down
+/// by the whole drop from flying height, onto the ground, and a foot whose rest point under a
+/// body standing on its belly is above it rose back over a second, its leg straightened into
+/// the belly).
+#[test]
+fn flyers_put_down_stand_still_from_the_first_tick() {
+    let g = creature::Flat::default();
+    let (mut legs, mut hanging_free) = (0, 0);
+    for seed in 0..60 {
+        let c = creature::build(&Genome::sample(Kind::Flying, seed));
+        let feet: Vec<usize> = c.limbs.iter().filter(|l| l.kind == LimbKind::HangingLeg).map(|l| l.joints[2]).collect();
+        if feet.is_empty() {
+            continue;
+        }
+        let mut a = Animator::new(&c, &g);
+        let mut pose = Pose::rest(&c);
+        a.land_now(&c, &g);
+        let still = Control { forward: 0.0, turn: 0.0 };
+        a.tick(&c, &g, still, &mut pose);
+        let first: Vec<Vec3> = feet.iter().map(|&j| Vec3::from(pose.world[j].translation)).collect();
+        for _ in 0..60 {
+            a.tick(&c, &g, still, &mut pose);
+        }
+        for (&j, p) in feet.iter().zip(&first) {
+            let now = Vec3::from(pose.world[j].translation);
+            let moved = now.distance(*p) / c.body_length;
+            assert!(moved < 1e-3, "seed {seed}: a standing foot moved {moved} body lengths in its first second");
+            legs += 1;
+            let leg = c.limbs.iter().find(|l| l.kind == LimbKind::HangingLeg && l.joints[2] == j).unwrap();
+            if now.y > 2.0 * STAND_FOOT * leg.length() {
+                hanging_free += 1;
+            }
+        }
+    }
+    // Some feet hang over the ground (their body rests on its belly): the case that moved.
+    assert!(hanging_free > 0 && legs > hanging_free, "{hanging_free} of {legs} feet off the ground");
+}
+
+/// A hanging foot keeps its turn against the body in a banked turn as in straight flight: the
+/// body carries it, as it carries the leg (held level to the heading, a foot under a body
+/// banked by 45° turned as far against it and its shin, its toes into the belly).
+#[test]
+fn hanging_feet_bank_with_the_body() {
+    let g = creature::Flat::default();
+    let (mut banked, mut feet) = (0, 0);
+    for seed in 0..24 {
+        let c = creature::build(&Genome::sample(Kind::Flying, seed));
+        let (mut a, mut b) = (Animator::new(&c, &g), Animator::new(&c, &g));
+        let (mut pa, mut pb) = (Pose::rest(&c), Pose::rest(&c));
+        for _ in 0..120 {
+            a.tick(&c, &g, Control { forward: c.speed, turn: 0.0 }, &mut pa);
+            b.tick(&c, &g, Control { forward: c.speed, turn: 1.0 }, &mut pb);
+        }
+        let (_, ra, _) = pa.world[0].to_scale_rotation_translation();
+        let (_, rb, _) = pb.world[0].to_scale_rotation_translation();
+        let (_, _, roll) = (ra.inverse() * rb).to_euler(glam::EulerRot::YXZ);
+        if roll.abs() > 0.2 {
+            banked += 1;
+        }
+        for l in c.limbs.iter().filter(|l| l.kind == LimbKind::HangingLeg) {
+            // The foot's rotation in the frame of the body joint its leg hangs from.
+            let parent = c.skeleton.parents[l.joints[0]].unwrap();
+            let carried =
+                |p: &Pose| (p.world[parent].inverse() * p.world[l.joints[2]]).to_scale_rotation_translation().1;
+            let turn = carried(&pa).angle_between(carried(&pb));
+            assert!(turn < 0.02, "seed {seed}: {} turned {turn} rad against the body in a turn", l.name);
+            feet += 1;
+        }
+    }
+    assert!(banked > 12 && feet > 0, "{banked} banked, {feet} feet");
+}

@@ -330,7 +330,13 @@ impl Animator {
         for (leg, rig) in arr.legs.iter_mut().zip(&c.motion.rig.legs).filter(|(_, r)| r.kind == LimbKind::HangingLeg) {
             let b = self.position.with_y(0.0) + rot * rig.rest_tip.with_y(0.0);
             let g = height(ground, b.x, b.z, self.body.y);
-            leg.hang = b.with_y(g + super::rig::STAND_FOOT * (rig.l1 + rig.l2));
+            // Its rest point under the lowered body, the last tick's as far as the next tick
+            // knows (else it would carry the foot down by the whole drop, into the ground,
+            // and the foot rise back over many ticks, its leg straightened into the belly).
+            let rest = b.with_y(g + rig.rest_tip.y - c.motion.rig.land_drop);
+            leg.rest_prev = rest;
+            // On the ground, or where the body rests on its belly, hanging at its rest point.
+            leg.hang = rest.with_y(rest.y.max(g + super::rig::STAND_FOOT * (rig.l1 + rig.l2)));
             leg.last = None;
         }
     }

@@ -142,6 +142,8 @@ pub(crate) fn solve<G: Ground + ?Sized>(
     let mut out = LegsOutput::default();
     let h = inp.h;
     let yaw = pass::Yaw::of(inp.rot);
+    // The rotation the body carries hanging feet at this tick (see below).
+    let mut carried_feet: Option<Quat> = None;
     for (k, (state, leg)) in legs.iter_mut().zip(rigs).enumerate() {
         // Borrowed field by field.
         let Leg { rest_now, rest_prev: prev_slot, hang, last, knee_turn } = state;
@@ -243,11 +245,16 @@ pub(crate) fn solve<G: Ground + ?Sized>(
             }
             _ => rest,
         };
-        // Hanging legs bend as they do at rest, in the plane the body carries.
-        let pole = if leg.kind == LimbKind::HangingLeg {
-            pose.world[leg.parent].transform_vector3(leg.carried.1)
+        // Hanging legs bend as they do at rest, in the plane the body carries, and the body
+        // carries their feet too: held to the heading, a foot under a body banked into a turn
+        // or pitched up to hover turned against its shin by the whole bank, its toes into the
+        // belly. The tick turns no joint between a flyer's hanging legs (its spine bends only
+        // beyond its legs and wings), so every foot takes the first's turn.
+        let (pole, heading) = if leg.kind == LimbKind::HangingLeg {
+            let feet = *carried_feet.get_or_insert_with(|| joints[leg.parent].rot * leg.carried.2);
+            (pose.world[leg.parent].transform_vector3(leg.carried.1), feet)
         } else {
-            yaw.rotate(leg.pole)
+            (yaw.rotate(leg.pole), inp.rot)
         };
         let (mut knee, tip) = ik::solve_soft(hip, target, leg.l1, leg.l2, pole, 0.97);
         let mut tip = tip;
@@ -285,7 +292,7 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                 turn
             };
         }
-        let now = aim(pose, joints, leg, hip, knee, tip, inp.rot, *last);
+        let now = aim(pose, joints, leg, hip, knee, tip, heading, *last);
         *last = Some(now);
         if leg.kind == LimbKind::Leg {
             let sign = if leg.foot.is_multiple_of(2) { 1.0 } else { -1.0 };

@@ -153,8 +153,9 @@ pub struct LegRig {
     /// Legs: cycles per gait cycle.
     pub rate: f32,
     /// Hanging legs: the rest tip and the knee's bend (unit), in the parent joint's rest
-    /// frame; the body carries them (zero for other limbs).
-    pub carried: (Vec3, Vec3),
+    /// frame, and the foot's rotation in it (level in straight, level flight, as the tick's
+    /// heading holds other feet); the body carries them (zero and identity for other limbs).
+    pub carried: (Vec3, Vec3, Quat),
     /// Legs: how far under its hip a swinging foot stays at least, metres:
     /// `SWING_UNDER_HIP` (0.4) of the leg, or more for a leg whose upper bone
     /// is the longer (see [`swing_under`]).
@@ -362,9 +363,14 @@ impl MotionRig {
                             let parent = rest[sk.parents[l.joints[0]].unwrap_or(0)].inverse();
                             let (hip, knee, tip) = (pos(l.joints[0]), pos(l.joints[1]), pos(l.joints[2]));
                             let bend = rest_bend(hip, knee, tip).unwrap_or(l.pole);
-                            (parent.transform_point3(tip), parent.transform_vector3(bend).normalize_or(Vec3::Z))
+                            let (_, turn, _) = parent.to_scale_rotation_translation();
+                            (
+                                parent.transform_point3(tip),
+                                parent.transform_vector3(bend).normalize_or(Vec3::Z),
+                                turn.normalize(),
+                            )
                         } else {
-                            (Vec3::ZERO, Vec3::ZERO)
+                            (Vec3::ZERO, Vec3::ZERO, Quat::IDENTITY)
                         },
                         swing_under: swing_under(l.lengths[0], l.lengths[1]),
                     });
