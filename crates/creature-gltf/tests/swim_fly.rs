@@ -107,7 +107,7 @@ fn clips_clear(kind: Kind, seeds: std::ops::Range<u64>) -> (usize, Option<(u64, 
 
 #[test]
 fn fins_and_wings_keep_out_of_the_body_and_each_other_in_every_clip() {
-    // Over 1,000 seeds of each kind about 99.6% of swimmers and 97.7% of flyers pass (before:
+    // Over 1,000 seeds of each kind about 99.7% of swimmers and 97.7% of flyers pass (before:
     // swimmers' pectoral fins on one side crossed where the body bends for 19%, flyers' wings
     // dipped into their bodies, folded wings crossed over the back, hanging legs swung into
     // the belly in turns: 2.4% passed; then 94.8% of flyers, their hanging feet held level
