@@ -63,3 +63,35 @@ fn tail_tips_that_would_swing_into_a_turning_leg_keep_clear() {
         }
     }
 }
+
+/// Clips of walker `seed` in which a leg crosses the body beyond its attachment (the thigh
+/// may lie in the flank up to the knee; the knee and shin may not).
+fn legs_in_body(seed: u64) -> Vec<String> {
+    let c = creature::build(&Genome::sample(Kind::Walking, seed));
+    let glb = creature_gltf::to_glb(&c);
+    let clips = creature_gltf::clear::clips_clear(&c, &glb, creature_gltf::clear::FRAMES_PER_CLIP).unwrap();
+    let kind = |n: &str| c.part(n).map(|p| p.kind);
+    clips
+        .into_iter()
+        .filter(|k| k.margin < 0.0)
+        .filter_map(|k| k.parts.map(|(a, b)| (k.name, k.margin, a, b)))
+        .filter(|(_, _, a, b)| {
+            let (a, b) = (kind(a), kind(b));
+            let leg = Some(creature::PartKind::Limb(creature::LimbKind::Leg));
+            (a == Some(creature::PartKind::Body) && b == leg) || (b == Some(creature::PartKind::Body) && a == leg)
+        })
+        .map(|(clip, margin, a, b)| format!("{seed} {clip}: {a} × {b} by {margin}"))
+        .collect()
+}
+
+#[test]
+fn legs_passing_inside_or_striding_long_keep_out_of_the_belly() {
+    // A foot that passes its neighbour inside leaned its leg in under the belly, and the
+    // knee and shin crossed it at the stance's front or in the swing (186: by 7% of the body
+    // length); other legs crossed it at a long stance's ends (12, 173, 272). The feet now move
+    // in only as far as the leg clears the body over its stance and swing, and a leg that
+    // crosses even so takes shorter stances: none of these legs crosses the body in any clip.
+    // Walkers 0-63 had one such walker (12).
+    let bad: Vec<String> = [173, 186, 272].into_iter().chain(0..64).flat_map(legs_in_body).collect();
+    assert!(bad.is_empty(), "legs in the body: {bad:?}");
+}

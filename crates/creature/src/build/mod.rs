@@ -130,6 +130,6 @@ fn build_valid(g: &Genome, fixes: Fixes) -> Creature {
     // Paint, scale and place on the ground, and the motion data last.
     let face_colors = paint::faces(&mut asm, g, &body.positions);
     let placed = place::on_ground(asm, sockets, placement, g.scale, ride);
-    let (speed, motion) = motion::gaits(g, &placed);
+    let (speed, motion) = motion::gaits(g, &placed, body.length * g.scale);
     motion::rigs(placed.creature(g, &body, grown, face_colors, speed, motion))
 }

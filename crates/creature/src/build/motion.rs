@@ -15,16 +15,80 @@ use crate::genome::{Genome, Kind};
 use crate::limb_genes::Limbs;
 
 /// A walker's gaits and the speed it cruises at (in its slowest gait and within what its
-/// legs can do); the speed of genome `g` and no gaits for other kinds.
-pub(super) fn gaits(g: &Genome, placed: &Placed) -> (f32, Motion) {
+/// legs can do); the speed of genome `g` and no gaits for other kinds. `body_length` is the
+/// body's length in model space.
+pub(super) fn gaits(g: &Genome, placed: &Placed, body_length: f32) -> (f32, Motion) {
     let (kind, s) = (g.kind, g.scale);
     let (limbs, parts, skeleton) = (&placed.limbs, &placed.parts, &placed.skeleton);
     let place = |v: Vec3| placed.place.point(v);
     // A walker cruises in its slowest gait and within what its legs can do.
     let mut speed = BASE_SPEED * s * g.speed_factor;
     let reach = foot_reach(limbs, parts, &placed.positions, &place);
-    let inward = inward_room(limbs, parts, &placed.positions, &place, &reach);
-    let gaits = gait_set(g, limbs, skeleton, &reach, &inward);
+    let mut inward = inward_room(limbs, parts, &placed.positions, &place, &reach);
+    let mut gaits = gait_set(g, limbs, skeleton, &reach, &inward);
+    // A foot that passes its neighbour inside leans its leg in under the body: where the
+    // shin or knee would cross the belly at the stance's ends or in the swing, the foot may
+    // move in only as far as keeps it clear, and the feet pass again with that room.
+    if kind == Kind::Walking {
+        let lift = 0.22 * g.speed_factor.max(1.0);
+        let mut fit: Option<LegFit> = None;
+        for _ in 0..PASS_FITS {
+            let legs: Vec<usize> = (0..limbs.len()).filter(|&k| limbs[k].kind == LimbKind::Leg).collect();
+            let mut changed = false;
+            for (i, &k) in legs.iter().enumerate() {
+                let l = &limbs[k];
+                let sign = if l.side == Some(crate::Side::Left) { 1.0 } else { -1.0 };
+                let d = -sign * gaits.passing.get(i).map_or(0.0, |p| p.out);
+                // Left legs only: the right one is its mirror, as is the body.
+                if sign < 0.0 || d <= 1e-4 * body_length {
+                    continue;
+                }
+                let fit = fit.get_or_insert_with(|| LegFit::new(placed, body_length));
+                let share = fit.clear_share(placed, k, l, d, gaits.stance_max[i], lift);
+                if share < 1.0 {
+                    let room = share * d;
+                    for (m, other) in limbs.iter().enumerate() {
+                        if other.kind == LimbKind::Leg && other.pair == l.pair {
+                            inward[m] = inward[m].min(room);
+                        }
+                    }
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+            gaits = gait_set(g, limbs, skeleton, &reach, &inward);
+        }
+        // A leg that crosses the belly at its stance's ends or in its swing even so (a
+        // backward knee folded up behind a front hip, a forward knee raised ahead of a hind
+        // one) takes shorter stances, as short as keeps it clear, down to the least a stance
+        // may be ([`crate::anim::gait::STANCE_SHARE`] of its step).
+        let legs: Vec<usize> = (0..limbs.len()).filter(|&k| limbs[k].kind == LimbKind::Leg).collect();
+        for (i, &k) in legs.iter().enumerate() {
+            let l = &limbs[k];
+            if l.side != Some(crate::Side::Left) {
+                continue;
+            }
+            let d = -gaits.passing.get(i).map_or(0.0, |p| p.out);
+            let full = gaits.stance_max[i];
+            let fit = fit.get_or_insert_with(|| LegFit::new(placed, body_length));
+            if fit.clears_over(placed, k, l, d, full, lift) {
+                continue;
+            }
+            let least = (crate::anim::gait::STANCE_SHARE * l.step).min(full);
+            let (mut lo, mut hi) = (least, full);
+            for _ in 0..3 {
+                let mid = 0.5 * (lo + hi);
+                if fit.clears_over(placed, k, l, d, mid, lift) { lo = mid } else { hi = mid }
+            }
+            for (j, &m) in legs.iter().enumerate() {
+                if limbs[m].pair == l.pair {
+                    gaits.stance_max[j] = lo;
+                }
+            }
+        }
+    }
     let (run_speed, top_speed) = if gaits.is_empty() {
         (speed, speed)
     } else {
@@ -359,6 +423,236 @@ impl<'c> WingTest<'c> {
         let top = amp.max(2.0 * amp - down);
         let up = (1..=8).find(|&k| !self.clears_above(&self.turned(0.0, step(k, 0.5 * top)))).map_or(8, |k| k - 1);
         (down, step(up, 0.5 * top))
+    }
+}
+
+/// Rounds of fitting the feet that pass inside to the body ([`LegFit`]): a foot held back
+/// may leave its neighbour to move in instead.
+const PASS_FITS: usize = 3;
+
+/// Steps of a swing at whose ends a leg moved in is tested against the body ([`LegFit`]).
+const SWING_POSES: usize = 8;
+
+/// A walker's leg posed with its foot moved in towards the middle, tested against the body
+/// beyond the leg's attachment zone (the clash test's ball about the hip reaching the knee)
+/// with half the build's tolerance, as the clips are checked.
+struct LegFit {
+    body: Soup,
+    /// The body's coarse triangles over its vertices (model space).
+    corners: Vec<[u32; 3]>,
+    points: Vec<Vec3>,
+    /// The rest pose's joints, model space.
+    model: Vec<glam::Affine3A>,
+    /// Each leg tested so far (by limb index), as [`LegShape`] holds it.
+    shapes: std::cell::RefCell<Vec<(usize, std::rc::Rc<LegShape>)>>,
+    eps: f32,
+    tolerance: f32,
+}
+
+/// A leg's rest joints and how far its mesh reaches from its bones, and the corners of the
+/// body's triangles it might meet (those not wholly in its zone, the ball about the hip
+/// reaching the knee, and within its whole length and reach of the hip) with the longest of
+/// those triangles' edges.
+struct LegShape {
+    hip: Vec3,
+    knee: Vec3,
+    foot: Vec3,
+    /// The farthest of its vertices from the thigh (hip to knee) among those nearer it than
+    /// the shin, and from the shin and foot (knee to foot joint) among the others.
+    reach: (f32, f32),
+    near: Vec<Vec3>,
+    edge: f32,
+    /// The rest points of the mesh's corners that the shin or the foot moves and of their
+    /// triangles' other corners, each with its weights on the thigh, the shin, the foot and
+    /// the rest of the skeleton; and those triangles over them.
+    skin: Vec<(Vec3, [f32; 4])>,
+    tris: Vec<[u32; 3]>,
+}
+
+/// The distance from `p` to the segment `a`–`b`.
+fn segment_distance(p: Vec3, a: Vec3, b: Vec3) -> f32 {
+    let ab = b - a;
+    let t = ((p - a).dot(ab) / ab.length_squared().max(1e-12)).clamp(0.0, 1.0);
+    p.distance(a + ab * t)
+}
+
+impl LegFit {
+    fn new(placed: &Placed, length: f32) -> LegFit {
+        let points: Vec<Vec3> = placed.positions.iter().map(|v| placed.place.point(*v)).collect();
+        // The body as it was before the paint subdivided it: the same surface, a quarter of
+        // the triangles.
+        let corners: Vec<[u32; 3]> = placed
+            .parts
+            .iter()
+            .find(|p| p.kind == PartKind::Body)
+            .map(|p| crate::paint::coarse(&placed.triangles[p.triangles.clone()]).collect())
+            .unwrap_or_default();
+        LegFit {
+            body: Soup::new(corners.iter().map(|t| t.map(|i| points[i as usize])).collect()),
+            corners,
+            points,
+            model: placed.skeleton.rest_model(),
+            shapes: std::cell::RefCell::new(Vec::new()),
+            eps: crate::clash::EPS * length,
+            tolerance: 0.5 * crate::quality::PARTS_TOLERANCE * length,
+        }
+    }
+
+    /// Leg `l`'s [`LegShape`], made the first time it is asked for.
+    fn shape(&self, placed: &Placed, k: usize, l: &crate::Limb) -> std::rc::Rc<LegShape> {
+        if let Some((_, s)) = self.shapes.borrow().iter().find(|(m, _)| *m == k) {
+            return s.clone();
+        }
+        let at = |j: usize| Vec3::from(self.model[j].translation);
+        let (hip, knee, foot) = (at(l.joints[0]), at(l.joints[1]), at(l.joints[2]));
+        let reach =
+            placed.positions[placed.parts[l.part].vertices.clone()].iter().fold((0.0f32, 0.0f32), |(a, b), v| {
+                let p = placed.place.point(*v);
+                let (du, dl) = (segment_distance(p, hip, knee), segment_distance(p, knee, foot));
+                if du <= dl { (a.max(du), b) } else { (a, b.max(dl)) }
+            });
+        let (zone, far) = (l.lengths[0] + l.radius, l.length() + reach.0.max(reach.1));
+        // The corners of the triangles not wholly in the zone with a corner within the leg's
+        // length and reach of the hip, and their longest edge.
+        let mut edge = 0.0f32;
+        let mut near: Vec<u32> = Vec::new();
+        for t in &self.corners {
+            let p = t.map(|i| self.points[i as usize]);
+            if p.iter().all(|q| q.distance_squared(l.root) <= zone * zone) {
+                continue;
+            }
+            let e = p[0].distance(p[1]).max(p[1].distance(p[2])).max(p[2].distance(p[0]));
+            if p.iter().any(|q| q.distance(hip) <= far + e) {
+                edge = edge.max(e);
+                near.extend(t);
+            }
+        }
+        near.sort_unstable();
+        near.dedup();
+        // A point of the body beyond the zone lies within an edge of a corner: corners
+        // deeper in the zone than that cannot be the nearest to one.
+        let inner = (zone - edge).max(0.0);
+        let near = near
+            .into_iter()
+            .map(|i| self.points[i as usize])
+            .filter(|p| p.distance_squared(l.root) > inner * inner)
+            .collect();
+        // The mesh's triangles with a corner the shin or the foot moves (the others turn
+        // with the thigh about the hip, in the zone), and their corners' rest points with
+        // their weights on the thigh, the shin, the foot and the rest.
+        let part = &placed.parts[l.part];
+        let weights = |v: usize| {
+            let mut w = [0.0f32; 4];
+            for (&j, &x) in placed.joints[v].iter().zip(&placed.weights[v]) {
+                let j = usize::from(j);
+                let slot = l.joints.iter().position(|&m| m == j).unwrap_or(3).min(3);
+                w[slot] += x;
+            }
+            w
+        };
+        let moves = |v: u32| {
+            let w = weights(v as usize);
+            w[1] > 0.0 || w[2] > 0.0
+        };
+        let mut index = vec![u32::MAX; part.vertices.len()];
+        let mut skin = Vec::new();
+        let mut tris = Vec::new();
+        for t in &placed.triangles[part.triangles.clone()] {
+            if !t.iter().any(|&v| moves(v)) {
+                continue;
+            }
+            tris.push(t.map(|v| {
+                let i = v as usize - part.vertices.start;
+                if index[i] == u32::MAX {
+                    index[i] = skin.len() as u32;
+                    skin.push((placed.place.point(placed.positions[v as usize]), weights(v as usize)));
+                }
+                index[i]
+            }));
+        }
+        let s = std::rc::Rc::new(LegShape { hip, knee, foot, reach, near, edge, skin, tris });
+        self.shapes.borrow_mut().push((k, s.clone()));
+        s
+    }
+
+    /// Whether leg `l` (limb `k`) clears the body with its foot at `target` (model space):
+    /// the chain solved as the runtime solves it, each bone turned by the least arc from
+    /// rest, the foot level, the mesh skinned by its weights (only its triangles that the shin
+    /// or the foot moves: the rest stay in the zone). Where no corner of the body's triangles
+    /// near it lies within the mesh's reach of the shin and those triangles' longest edge, it
+    /// clears without the mesh test.
+    fn clears(&self, placed: &Placed, k: usize, l: &crate::Limb, target: Vec3) -> bool {
+        let shape = self.shape(placed, k, l);
+        let (hip, knee0, foot0) = (shape.hip, shape.knee, shape.foot);
+        let (knee, tip) = crate::anim::ik::solve_soft(hip, target, l.lengths[0], l.lengths[1], l.pole, 0.97);
+        // The mesh beyond the zone (the thigh's far end, the knee, the shin and the foot) lies
+        // within its reach of the shin (knee to foot joint), the skin's blend at the knee a
+        // little more: a body triangle that meets it there has a point within that reach and
+        // so a corner within it and its edge.
+        let r = shape.reach.0.max(shape.reach.1) * 1.25 + shape.edge;
+        let (lo, hi) = (knee.min(tip) - Vec3::splat(r), knee.max(tip) + Vec3::splat(r));
+        let near =
+            shape.near.iter().any(|&p| p.cmpge(lo).all() && p.cmple(hi).all() && segment_distance(p, knee, tip) <= r);
+        if !near {
+            return true;
+        }
+        let q1 = glam::Quat::from_rotation_arc((knee0 - hip).normalize(), (knee - hip).normalize());
+        let q2 = glam::Quat::from_rotation_arc(q1 * (foot0 - knee0).normalize(), (tip - knee).normalize()) * q1;
+        let moved: Vec<Vec3> = shape
+            .skin
+            .iter()
+            .map(|&(p, [wu, wl, wt, wo])| {
+                let mut q = p * wo;
+                if wu > 0.0 {
+                    q += (hip + q1 * (p - hip)) * wu;
+                }
+                if wl > 0.0 {
+                    q += (knee + q2 * (p - knee0)) * wl;
+                }
+                if wt > 0.0 {
+                    q += (tip + (p - foot0)) * wt;
+                }
+                q
+            })
+            .collect();
+        let tris: Vec<[Vec3; 3]> = shape.tris.iter().map(|t| t.map(|i| moved[i as usize])).collect();
+        let zone = (l.root, l.lengths[0] + l.radius);
+        !Probe::new(&tris).crosses_beyond(&self.body, &[zone], self.eps, self.tolerance)
+    }
+
+    /// Whether left leg `l` with its foot moved `d` in towards the middle (out for `d < 0`)
+    /// clears the body through a stance `stance` long (and a tenth more: a foot lands a
+    /// little beyond its planned stance at times) and the swing over it, lifting the foot
+    /// `lift` of its leg (at most [`crate::anim::rig::MAX_LIFT_OF_HIP`] of its hip's height)
+    /// on the runtime's arc ([`crate::anim::feet`]: along by the smoothstep of its progress,
+    /// up by the squared sine), at the ends of [`SWING_POSES`] steps of it.
+    fn clears_over(&self, placed: &Placed, k: usize, l: &crate::Limb, d: f32, stance: f32, lift: f32) -> bool {
+        let hip_y = self.model[l.joints[0]].translation.y;
+        let up = (lift * l.length()).min(crate::anim::rig::MAX_LIFT_OF_HIP * hip_y);
+        let half = 0.55 * stance;
+        // The stance's ends first: where most legs that cross do.
+        (0..=SWING_POSES).rev().step_by(SWING_POSES).chain(1..SWING_POSES).all(|n| {
+            let s = n as f32 / SWING_POSES as f32;
+            let along = s * s * (3.0 - 2.0 * s);
+            let (dz, dy) = (half * (2.0 * along - 1.0), up * (std::f32::consts::PI * s).sin().powi(2));
+            self.clears(placed, k, l, l.tip + Vec3::new(-d, dy, dz))
+        })
+    }
+
+    /// The share of a move `d` in towards the middle that left leg `l` may make (eighths,
+    /// found by halving; 1 where the whole move clears, 0 where none does) and stay clear of
+    /// the body over its stance and swing ([`LegFit::clears_over`]).
+    fn clear_share(&self, placed: &Placed, k: usize, l: &crate::Limb, d: f32, stance: f32, lift: f32) -> f32 {
+        let clear = |share: f32| self.clears_over(placed, k, l, share * d, stance, lift);
+        if clear(1.0) {
+            return 1.0;
+        }
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..3 {
+            let mid = 0.5 * (lo + hi);
+            if clear(mid) { lo = mid } else { hi = mid }
+        }
+        lo
     }
 }
 
