@@ -430,8 +430,12 @@ impl<'c> WingTest<'c> {
 /// may leave its neighbour to move in instead.
 const PASS_FITS: usize = 3;
 
-/// Steps of a swing at whose ends a leg moved in is tested against the body ([`LegFit`]).
-const SWING_POSES: usize = 8;
+/// The points of a swing (its progress, 0 at the stance's back end, 1 at its front end) at
+/// which a leg is tested against the body ([`LegFit`]): the stance's ends first, then the
+/// first and last eighths and quarters. Of the 3,326 tests of walkers 0-1499's legs at every
+/// eighth, the 247 that crossed all crossed at one of these (most near the front end, some
+/// near the back; none at the middle three eighths alone).
+const SWING_POSES: [f32; 6] = [0.0, 1.0, 0.125, 0.875, 0.25, 0.75];
 
 /// A walker's leg posed with its foot moved in towards the middle, tested against the body
 /// beyond the leg's attachment zone (the clash test's ball about the hip reaching the knee)
@@ -445,6 +449,8 @@ struct LegFit {
     model: Vec<glam::Affine3A>,
     /// Each leg tested so far (by limb index), as [`LegShape`] holds it.
     shapes: std::cell::RefCell<Vec<(usize, std::rc::Rc<LegShape>)>>,
+    /// The answers of [`LegFit::clears_over`] so far: limb, move, stance (their bits), clear.
+    answers: std::cell::RefCell<Vec<(usize, u32, u32, bool)>>,
     eps: f32,
     tolerance: f32,
 }
@@ -478,14 +484,19 @@ fn segment_distance(p: Vec3, a: Vec3, b: Vec3) -> f32 {
 
 impl LegFit {
     fn new(placed: &Placed, length: f32) -> LegFit {
-        let points: Vec<Vec3> = placed.positions.iter().map(|v| placed.place.point(*v)).collect();
         // The body as it was before the paint subdivided it: the same surface, a quarter of
-        // the triangles.
-        let corners: Vec<[u32; 3]> = placed
-            .parts
+        // the triangles; only its own vertices placed, counted from its first.
+        let body = placed.parts.iter().find(|p| p.kind == PartKind::Body);
+        let points: Vec<Vec3> = body
+            .map_or(&[][..], |p| &placed.positions[p.vertices.clone()])
             .iter()
-            .find(|p| p.kind == PartKind::Body)
-            .map(|p| crate::paint::coarse(&placed.triangles[p.triangles.clone()]).collect())
+            .map(|v| placed.place.point(*v))
+            .collect();
+        let corners: Vec<[u32; 3]> = body
+            .map(|p| {
+                let first = p.vertices.start as u32;
+                crate::paint::coarse(&placed.triangles[p.triangles.clone()]).map(|t| t.map(|i| i - first)).collect()
+            })
             .unwrap_or_default();
         LegFit {
             body: Soup::new(corners.iter().map(|t| t.map(|i| points[i as usize])).collect()),
@@ -493,6 +504,7 @@ impl LegFit {
             points,
             model: placed.skeleton.rest_model(),
             shapes: std::cell::RefCell::new(Vec::new()),
+            answers: std::cell::RefCell::new(Vec::new()),
             eps: crate::clash::EPS * length,
             tolerance: 0.5 * crate::quality::PARTS_TOLERANCE * length,
         }
@@ -515,7 +527,7 @@ impl LegFit {
         // The corners of the triangles not wholly in the zone with a corner within the leg's
         // length and reach of the hip, and their longest edge.
         let mut edge = 0.0f32;
-        let mut near: Vec<u32> = Vec::new();
+        let mut taken = vec![false; self.points.len()];
         for t in &self.corners {
             let p = t.map(|i| self.points[i as usize]);
             if p.iter().all(|q| q.distance_squared(l.root) <= zone * zone) {
@@ -524,18 +536,20 @@ impl LegFit {
             let e = p[0].distance(p[1]).max(p[1].distance(p[2])).max(p[2].distance(p[0]));
             if p.iter().any(|q| q.distance(hip) <= far + e) {
                 edge = edge.max(e);
-                near.extend(t);
+                for &i in t {
+                    taken[i as usize] = true;
+                }
             }
         }
-        near.sort_unstable();
-        near.dedup();
         // A point of the body beyond the zone lies within an edge of a corner: corners
         // deeper in the zone than that cannot be the nearest to one.
         let inner = (zone - edge).max(0.0);
-        let near = near
-            .into_iter()
-            .map(|i| self.points[i as usize])
-            .filter(|p| p.distance_squared(l.root) > inner * inner)
+        let near = self
+            .points
+            .iter()
+            .zip(&taken)
+            .filter(|&(p, &t)| t && p.distance_squared(l.root) > inner * inner)
+            .map(|(p, _)| *p)
             .collect();
         // The mesh's triangles with a corner the shin or the foot moves (the others turn
         // with the thigh about the hip, in the zone), and their corners' rest points with
@@ -625,14 +639,26 @@ impl LegFit {
     /// little beyond its planned stance at times) and the swing over it, lifting the foot
     /// `lift` of its leg (at most [`crate::anim::rig::MAX_LIFT_OF_HIP`] of its hip's height)
     /// on the runtime's arc ([`crate::anim::feet`]: along by the smoothstep of its progress,
-    /// up by the squared sine), at the ends of [`SWING_POSES`] steps of it.
+    /// up by the squared sine), at its [`SWING_POSES`].
     fn clears_over(&self, placed: &Placed, k: usize, l: &crate::Limb, d: f32, stance: f32, lift: f32) -> bool {
+        // The same leg, move and stance are asked again when the feet pass again and when the
+        // stances are fitted (`lift` is the walker's own): answer as before.
+        let key = (k, d.to_bits(), stance.to_bits());
+        if let Some(&(.., clear)) = self.answers.borrow().iter().find(|a| (a.0, a.1, a.2) == key) {
+            return clear;
+        }
+        let clear = self.poses_clear(placed, k, l, d, stance, lift);
+        self.answers.borrow_mut().push((key.0, key.1, key.2, clear));
+        clear
+    }
+
+    /// [`LegFit::clears_over`] worked out.
+    fn poses_clear(&self, placed: &Placed, k: usize, l: &crate::Limb, d: f32, stance: f32, lift: f32) -> bool {
         let hip_y = self.model[l.joints[0]].translation.y;
         let up = (lift * l.length()).min(crate::anim::rig::MAX_LIFT_OF_HIP * hip_y);
         let half = 0.55 * stance;
         // The stance's ends first: where most legs that cross do.
-        (0..=SWING_POSES).rev().step_by(SWING_POSES).chain(1..SWING_POSES).all(|n| {
-            let s = n as f32 / SWING_POSES as f32;
+        SWING_POSES.iter().all(|&s| {
             let along = s * s * (3.0 - 2.0 * s);
             let (dz, dy) = (half * (2.0 * along - 1.0), up * (std::f32::consts::PI * s).sin().powi(2));
             self.clears(placed, k, l, l.tip + Vec3::new(-d, dy, dz))
