@@ -564,8 +564,10 @@ impl LegFit {
             }
             w
         };
+        // Each of the part's vertices weighed once, not at each of its triangles.
+        let weighed: Vec<[f32; 4]> = part.vertices.clone().map(weights).collect();
         let moves = |v: u32| {
-            let w = weights(v as usize);
+            let w = weighed[v as usize - part.vertices.start];
             w[1] > 0.0 || w[2] > 0.0
         };
         let mut index = vec![u32::MAX; part.vertices.len()];
@@ -579,7 +581,7 @@ impl LegFit {
                 let i = v as usize - part.vertices.start;
                 if index[i] == u32::MAX {
                     index[i] = skin.len() as u32;
-                    skin.push((placed.place.point(placed.positions[v as usize]), weights(v as usize)));
+                    skin.push((placed.place.point(placed.positions[v as usize]), weighed[i]));
                 }
                 index[i]
             }));
