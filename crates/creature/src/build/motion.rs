@@ -32,8 +32,8 @@ pub(super) fn gaits(g: &Genome, placed: &Placed, body_length: f32) -> (f32, Moti
     if kind == Kind::Walking {
         let lift = 0.22 * g.speed_factor.max(1.0);
         let mut fit: Option<LegFit> = None;
+        let legs: Vec<usize> = (0..limbs.len()).filter(|&k| limbs[k].kind == LimbKind::Leg).collect();
         for _ in 0..PASS_FITS {
-            let legs: Vec<usize> = (0..limbs.len()).filter(|&k| limbs[k].kind == LimbKind::Leg).collect();
             let mut changed = false;
             for (i, &k) in legs.iter().enumerate() {
                 let l = &limbs[k];
@@ -64,7 +64,6 @@ pub(super) fn gaits(g: &Genome, placed: &Placed, body_length: f32) -> (f32, Moti
         // backward knee folded up behind a front hip, a forward knee raised ahead of a hind
         // one) takes shorter stances, as short as keeps it clear, down to the least a stance
         // may be ([`crate::anim::gait::STANCE_SHARE`] of its step).
-        let legs: Vec<usize> = (0..limbs.len()).filter(|&k| limbs[k].kind == LimbKind::Leg).collect();
         for (i, &k) in legs.iter().enumerate() {
             let l = &limbs[k];
             if l.side != Some(crate::Side::Left) {
@@ -77,11 +76,7 @@ pub(super) fn gaits(g: &Genome, placed: &Placed, body_length: f32) -> (f32, Moti
                 continue;
             }
             let least = (crate::anim::gait::STANCE_SHARE * l.step).min(full);
-            let (mut lo, mut hi) = (least, full);
-            for _ in 0..3 {
-                let mid = 0.5 * (lo + hi);
-                if fit.clears_over(placed, k, l, d, mid, lift) { lo = mid } else { hi = mid }
-            }
+            let lo = deepest_clear(least, full, |mid| fit.clears_over(placed, k, l, d, mid, lift));
             for (j, &m) in legs.iter().enumerate() {
                 if limbs[m].pair == l.pair {
                     gaits.stance_max[j] = lo;
@@ -410,20 +405,22 @@ impl<'c> WingTest<'c> {
         let step = |k: usize, widest: f32| widest * k as f32 / 4.0;
         // Down: the whole stroke where it fits, else halving the interval three times.
         let below = |a: f32| self.clears_body(&Probe::new(&self.turned(0.0, -a)));
-        let down = if below(amp) {
-            amp
-        } else {
-            let (mut lo, mut hi) = (0.0, amp);
-            for _ in 0..3 {
-                let mid = 0.5 * (lo + hi);
-                if below(mid) { lo = mid } else { hi = mid }
-            }
-            lo
-        };
+        let down = if below(amp) { amp } else { deepest_clear(0.0, amp, below) };
         let top = amp.max(2.0 * amp - down);
         let up = (1..=8).find(|&k| !self.clears_above(&self.turned(0.0, step(k, 0.5 * top)))).map_or(8, |k| k - 1);
         (down, step(up, 0.5 * top))
     }
+}
+
+/// The deepest of `lo..hi` that `clear` passes, found by halving the interval three times
+/// (eighths of it; `lo` where none of the midpoints passes): for a search that clears up
+/// to some point and not beyond.
+fn deepest_clear(mut lo: f32, mut hi: f32, mut clear: impl FnMut(f32) -> bool) -> f32 {
+    for _ in 0..3 {
+        let mid = 0.5 * (lo + hi);
+        if clear(mid) { lo = mid } else { hi = mid }
+    }
+    lo
 }
 
 /// Rounds of fitting the feet that pass inside to the body ([`LegFit`]): a foot held back
@@ -675,12 +672,7 @@ impl LegFit {
         if clear(1.0) {
             return 1.0;
         }
-        let (mut lo, mut hi) = (0.0, 1.0);
-        for _ in 0..3 {
-            let mid = 0.5 * (lo + hi);
-            if clear(mid) { lo = mid } else { hi = mid }
-        }
-        lo
+        deepest_clear(0.0, 1.0, clear)
     }
 }
 
