@@ -2,7 +2,7 @@
 //! knee on its chosen side. Bone lengths are kept exactly; an unreachable target straightens
 //! the chain towards it rather than popping.
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 /// Solves a two-bone chain from `root` towards `target` with bone lengths `upper` and `lower`;
 /// the knee bends towards `pole`. Returns `(knee, tip)`: `|knee - root| = upper` and
@@ -13,28 +13,33 @@ pub fn solve(root: Vec3, target: Vec3, upper: f32, lower: f32, pole: Vec3) -> (V
     solve_to(root, to, to.length(), upper, lower, pole)
 }
 
-/// [`solve`] with the target given as `to = target − root` and `dist = |to|`.
+/// [`solve`] with the target given as `to = target − root` and `dist = |to|`. Worked in
+/// `Vec3A` lanes: the same operations in the same order as on `Vec3` (sums of products left
+/// to right, a division and a square root per length), so the same results, with fewer
+/// instructions.
 #[inline]
 fn solve_to(root: Vec3, to: Vec3, dist: f32, upper: f32, lower: f32, pole: Vec3) -> (Vec3, Vec3) {
-    let dir = if dist > 1e-9 { to / dist } else { Vec3::NEG_Y };
+    let (root, to, pole) = (Vec3A::from(root), Vec3A::from(to), Vec3A::from(pole));
+    let dir = if dist > 1e-9 { to / dist } else { Vec3A::NEG_Y };
     // A bend direction perpendicular to the chain, on the pole's side.
     let mut bend = pole - dir * pole.dot(dir);
     if bend.length_squared() < 1e-12 {
         bend = dir.any_orthonormal_vector();
     }
-    let bend = bend.normalize();
+    // (`Vec3::normalize`'s product by the reciprocal length, not `Vec3A`'s quotient.)
+    let bend = bend * bend.length_recip();
     let max = upper + lower;
     let min = (upper - lower).abs();
     if dist >= max {
         let knee = root + dir * upper;
-        return (knee, knee + dir * lower);
+        return (knee.into(), (knee + dir * lower).into());
     }
     let d = dist.max(min + 1e-6 * max).max(1e-9);
     let cos_a = ((upper * upper + d * d - lower * lower) / (2.0 * upper * d)).clamp(-1.0, 1.0);
     let sin_a = (1.0 - cos_a * cos_a).max(0.0).sqrt();
     let knee = root + dir * (upper * cos_a) + bend * (upper * sin_a);
     let tip_dir = (root + dir * d - knee).normalize_or(dir);
-    (knee, knee + tip_dir * lower)
+    (knee.into(), (knee + tip_dir * lower).into())
 }
 
 /// [`solve`] with a soft limit: targets farther than `soft` of the chain's full length are
