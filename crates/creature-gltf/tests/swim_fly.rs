@@ -107,7 +107,7 @@ fn clips_clear(kind: Kind, seeds: std::ops::Range<u64>) -> (usize, Option<(u64, 
 
 #[test]
 fn fins_and_wings_keep_out_of_the_body_and_each_other_in_every_clip() {
-    // Over 1,000 seeds of each kind about 99.7% of swimmers and 97.7% of flyers pass (before:
+    // Over 1,000 seeds of each kind about 99.7% of swimmers and 98.2% of flyers pass (before:
     // swimmers' pectoral fins on one side crossed where the body bends for 19%, flyers' wings
     // dipped into their bodies, folded wings crossed over the back, hanging legs swung into
     // the belly in turns: 2.4% passed; then 94.8% of flyers, their hanging feet held level
@@ -128,4 +128,16 @@ fn a_sail_near_the_tail_keeps_clear_of_the_tail_fin_as_the_tail_swings() {
     // longer chord (`DORSAL_TAIL_REACH`).
     let (clear, worst) = clips_clear(Kind::Swimming, 390..391);
     assert_eq!(clear, 1, "{worst:?}");
+}
+
+#[test]
+fn a_neck_bending_into_a_turn_keeps_the_head_out_of_the_inner_wing() {
+    // These flyers' heads sit by their wings' roots: bending the whole neck into a turn swung
+    // the head through the inner wing's up-stroke in `turn_left` and `turn_right` (by 0.2 of
+    // a body length for 130), until the neck bent only as far as keeps the head clear of the
+    // wing at the top of its stroke.
+    for seed in [130, 388, 561, 660] {
+        let (clear, worst) = clips_clear(Kind::Flying, seed..seed + 1);
+        assert_eq!(clear, 1, "{worst:?}");
+    }
 }

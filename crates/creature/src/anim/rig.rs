@@ -402,7 +402,8 @@ impl MotionRig {
             }
         }
         let tail_bending = tail_bend_joints(c, &rest, &tail);
-        for &j in neck.iter().chain(&tail[..tail_bending]) {
+        let neck_bending = neck_bend_joints(c, &rest, &neck);
+        for &j in neck[..neck_bending].iter().chain(&tail[..tail_bending]) {
             joints[j].moves.bend = true;
         }
         // A hopper's tail is its counterweight: it swings from its root against the body's
@@ -582,6 +583,123 @@ fn tail_bend_joints(c: &Creature, rest: &[glam::Affine3A], tail: &[usize]) -> us
     // [`TAIL_TIP_ROOM`] away: the model is rough, so a tip it finds near is kept straight.
     let want = clearance(0).min(TAIL_TIP_ROOM * c.body_length);
     (0..=tail.len()).rev().find(|&k| clearance(k) >= want).unwrap_or(0)
+}
+
+/// How many of a flyer's neck joints (from the body out) bend into a turn: all of them, or
+/// as many as keep its head clear of the wing's up-stroke where it clears it with the neck
+/// straight. The head (its parts, each vertex carried by its strongest joint) is bent by the
+/// largest bend ([`MAX_BEND`] at each bending joint) towards the left wing and tested
+/// against that wing at the top of its widest stroke (hovering: the top of a stroke has no
+/// sweep); the bend the other way brings the head to the right wing, the left's mirror. A
+/// neck bending into a turn would otherwise swing the head through the inner wing's
+/// up-stroke: 5 of the 23 flyers of seeds 0–999 whose baked clips crossed parts did (50 of
+/// the 1,000 bend fewer joints, 60 of the 1,677 that bent). Only the top is tested, for
+/// the build's cost: a head beside a buzzing wing's root can still meet it lower in the
+/// stroke (seed 341). Walkers and swimmers bend their whole neck.
+fn neck_bend_joints(c: &Creature, rest: &[glam::Affine3A], neck: &[usize]) -> usize {
+    let (Some(fly), Some(w)) =
+        (c.motion.fly, c.limbs.iter().find(|l| l.kind == LimbKind::Wing && l.side == Some(Side::Left)))
+    else {
+        return neck.len();
+    };
+    let head: Vec<&crate::creature::Part> = c.parts.iter().filter(|p| p.kind.on_head()).collect();
+    if neck.is_empty() || head.is_empty() {
+        return neck.len();
+    }
+    let m = &c.mesh;
+    // The wing at rest with each triangle's box, and the turn that brings a point into the
+    // frame of the wing at its highest (the top of the stroke has no sweep): the head is
+    // brought into the wing's frame at rest instead of the (larger) wing into its pose.
+    let (_, r, t) = rest[w.joints[0]].to_scale_rotation_translation();
+    let wing: Vec<([Vec3; 3], (Vec3, Vec3))> = m.triangles[c.parts[w.part].triangles.clone()]
+        .iter()
+        .map(|tri| {
+            let p = tri.map(|i| m.positions[i as usize]);
+            (p, (p[0].min(p[1]).min(p[2]), p[0].max(p[1]).max(p[2])))
+        })
+        .collect();
+    // The widest stroke (hovering) rises highest.
+    let amp = fly.stroke(0.0).1;
+    let back = (r * Quat::from_rotation_z(amp + fly.lift(amp)) * r.inverse()).inverse();
+    let top = glam::Affine3A::from_rotation_translation(back, t - back * t);
+    // The head's vertices at rest, each with its strongest joint (as an index into the few
+    // joints that carry the head), and its triangles over them.
+    let (mut points, mut carried, mut carriers, mut tris) = (Vec::new(), Vec::new(), Vec::<usize>::new(), Vec::new());
+    for p in &head {
+        let offset = points.len() as u32;
+        for v in p.vertices.clone() {
+            let (js, ws) = (m.joints[v], m.weights[v]);
+            let j = usize::from(js[(0..4).fold(0, |b, i| if ws[i] > ws[b] { i } else { b })]);
+            let k = carriers.iter().position(|&c| c == j).unwrap_or_else(|| {
+                carriers.push(j);
+                carriers.len() - 1
+            });
+            points.push(m.positions[v]);
+            carried.push(k);
+        }
+        let first = p.vertices.start as u32;
+        tris.extend(m.triangles[p.triangles.clone()].iter().map(|t| t.map(|i| i - first + offset)));
+    }
+    if points.is_empty() {
+        return neck.len();
+    }
+    let eps = crate::clash::EPS * c.body_length;
+    let tolerance = 0.5 * crate::quality::PARTS_TOLERANCE * c.body_length;
+    // The head's vertices with the first `k` neck joints bent by `angle`: each
+    // carrier's map is its joint's chain of turns (`bent`'s, the deepest first).
+    let head_at = |k: usize, angle: f32| -> Vec<Vec3> {
+        let maps: Vec<glam::Affine3A> = carriers
+            .iter()
+            .map(|&j| {
+                let mut a = glam::Affine3A::IDENTITY;
+                let mut at = Some(j);
+                while let Some(b) = at {
+                    if neck[..k].contains(&b) {
+                        let axis = rest[b].transform_vector3(Vec3::Y).normalize_or(Vec3::Y);
+                        let o = Vec3::from(rest[b].translation);
+                        let q = Quat::from_axis_angle(axis, angle);
+                        a = glam::Affine3A::from_rotation_translation(q, o - q * o) * a;
+                    }
+                    at = c.skeleton.parents[b];
+                }
+                a
+            })
+            .collect();
+        points.iter().zip(&carried).map(|(&p, &i)| maps[i].transform_point3(p)).collect()
+    };
+    // Whether the head (its vertices bent) clears the wing at the top of its stroke: apart
+    // where no triangle's box of either meets the other's box.
+    let clears = |verts: &[Vec3]| {
+        let moved: Vec<Vec3> = verts.iter().map(|&p| top.transform_point3(p)).collect();
+        let (lo, hi) = moved.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
+        let (lo, hi) = (lo - eps, hi + eps);
+        let near: Vec<[Vec3; 3]> =
+            wing.iter().filter(|(_, (l, h))| l.cmple(hi).all() && h.cmpge(lo).all()).map(|(p, _)| *p).collect();
+        if near.is_empty() {
+            return true;
+        }
+        let near = crate::clash::Soup::new(near);
+        let (wl, wh) = near.bound();
+        let (wl, wh) = (wl - eps, wh + eps);
+        let head: Vec<[Vec3; 3]> = tris
+            .iter()
+            .map(|t| t.map(|i| moved[i as usize]))
+            .filter(|p| p[0].min(p[1]).min(p[2]).cmple(wh).all() && p[0].max(p[1]).max(p[2]).cmpge(wl).all())
+            .collect();
+        head.is_empty() || !crate::clash::crosses_beyond(&head, &near, &[], eps, tolerance)
+    };
+    // The bend that brings the head towards the left wing (`x` grows): the other brings it
+    // towards the right wing, which is the left's mirror as the bend is.
+    let centre = points.iter().sum::<Vec3>() / points.len() as f32;
+    let towards = if bent(c, rest, carriers[0], centre, MAX_BEND, |b| neck.contains(&b)).x >= centre.x {
+        MAX_BEND
+    } else {
+        -MAX_BEND
+    };
+    // A bend may not bring the head into the wing where it clears it straight.
+    let straight = std::cell::OnceCell::new();
+    let keeps = |k: usize| clears(&head_at(k, towards)) || !*straight.get_or_init(|| clears(&points));
+    (1..=neck.len()).rev().find(|&k| keeps(k)).unwrap_or(0)
 }
 
 /// The lowest body vertex in each of six slices along the body, then the body's two ends
