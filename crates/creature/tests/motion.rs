@@ -186,25 +186,29 @@ impl creature::Ground for Course {
 }
 
 /// Walkers climb a 30° ramp and stairs with risers of 40% of their legs: nothing breaks, every
-/// walker gets to the top, no foot goes more than 2% of the body length into the ground and
-/// no planted foot hovers more than 2% over it at any tick (seeds 0–29; 12 of them put a foot
+/// walker gets to the top, no foot goes more than 2% of the body length into the ground and no
+/// planted foot hovers more than 2% over it at any tick (seeds 0–29; 12 of them put a foot
 /// into a step before landing points kept clear of steps' edges and swings stopped being held
-/// low before one). Over 300 walkers ([`course_figures`]): a foot goes inside for 7 (6
-/// before digitigrade legs, 99
-/// before), 4 of them among the 6 (eight-legged and long bodies) that do not reach the top in
-/// a minute; a planted foot hovers for 1 (26 before). The knee of a leg goes below its foot at
-/// some tick for 20 of 300 (issue 10, open), by more than 1% of the body length for 4 (35
-/// and 16 before a swinging foot held low for its knee was held over a floor rising ahead of
-/// a step's edge and knees could turn out to 69° rather than 45°, `legs::FLOOR_SLOPE`,
-/// `KNEE_TURN_MOST`; 55 before the body was kept up for the knees and landing points fitted
-/// to them; 57 before digitigrade legs, 98 before the footing, 123 with it until swinging feet
-/// were kept 0.4 of their leg under their hips, `SWING_UNDER_HIP`, 81 until a knee could
-/// turn out 40° a tick, `KNEE_TICK`); the deepest 0.044 of the body length (walker 76, a
-/// sideways knee that keeps to its side as its foot swings up a step), 0.068 before (walker
-/// 286, a long body's front hips sunk towards the ramp: 0.031 now), 0.106 before that (walker
-/// 66). Here no knee goes more than 1% of the body length under its foot (walker 6's went
-/// 5.3%, and walker 16's 2.2% until the changes above; walker 7's goes 0.3% for a tick).
-/// The body pitches with the slope under its feet but does not roll.
+/// low before one). Over 300 walkers ([`course_figures`]): a foot goes inside for 8 (7 before
+/// swinging feet held on their floor moved towards their knee's side: walker 272's; 6 before
+/// digitigrade legs, 99 before), 4 of them among the 6 (eight-legged and long bodies) that do
+/// not reach the top in a minute; a planted foot hovers for 1 (26 before). The knee of a leg
+/// goes below its foot at some tick for 7 of 300 (issue 10, open), by more than 1% of the body
+/// length for 3 (18 and 4 before a swinging foot held on its floor for its knee moved towards
+/// the knee's side, `legs::SWING_SHIFT`, and a knee turned out stopped keeping a turn that
+/// stood it lower than easing back; 35 and 16 before a swinging foot held low for its knee was
+/// held over a floor rising ahead of a step's edge and knees could turn out to 69° rather than
+/// 45°, `legs::FLOOR_SLOPE`, `KNEE_TURN_MOST`; 55 before the body was kept up for the knees
+/// and landing points fitted to them; 57 before digitigrade legs, 98 before the footing, 123
+/// with it until swinging feet were kept 0.4 of their leg under their hips, `SWING_UNDER_HIP`,
+/// 81 until a knee could turn out 40° a tick, `KNEE_TICK`); the deepest 0.036 of the body
+/// length (walker 286, a long body's front hips sunk towards the ramp, its backward knee at
+/// its 69° cap: 0.031 before the swinging foot's shift), 0.044 before (walker 76, a sideways
+/// knee that kept its turn as its foot swung inside the hip up a step: 0.020 now), 0.068
+/// before that (walker 286) and 0.106 before that (walker 66). Here no knee goes more than 1%
+/// of the body length under its foot (walker 6's went 5.3%, and walker 16's 2.2% until the
+/// changes above; walker 7's goes 0.7% for a tick). The body pitches with the slope under its
+/// feet but does not roll.
 #[test]
 fn walkers_climb_a_ramp_and_stairs() {
     let mut climbed = 0;
@@ -230,10 +234,13 @@ fn walkers_climb_a_ramp_and_stairs() {
 /// they passed their hips), walker 16's backward ones (2.2%, a foot held low for its knee
 /// rising onto a step in the tick it passed the edge, its knee turning out faster than the
 /// chain follows) and walker 1's (0.5%, a front foot landing high up the ramp under a hip
-/// too low for a knee turned out 45° to clear it).
+/// too low for a knee turned out 45° to clear it); and walkers 140's and 217's backward knees
+/// and 241's sideways ones (0.9%, 1.1% and 0.9%, a swinging foot held on its floor rising
+/// onto a step, its knee turning out 40° in a tick that the chain lagged behind, until the
+/// foot moved towards the knee's side instead).
 #[test]
 fn knees_stay_over_their_feet_up_the_course() {
-    for seed in [1, 16, 66, 199] {
+    for seed in [1, 16, 66, 140, 199, 217, 241] {
         let c = creature::build(&Genome::sample(Kind::Walking, seed));
         let r = climb(&c);
         assert!(r.top && !r.knee, "walker {seed}: {r:?}");

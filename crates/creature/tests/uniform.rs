@@ -51,13 +51,16 @@ fn uniform(seed: u64) -> Genome {
 /// Over 100 such walkers on flat and rough ground: no NaN, no slide beyond 2% (straight,
 /// turning, gait change), each gait's footfall as defined, no joint turning more than 30° a
 /// tick, feet on the ground and in reach, the body above the ground, every one. Printed, not
-/// asserted (open in issue 10): knee above foot, 194 of 200 runs (190 before a standing knee
+/// asserted (open in issue 10): knee above foot, 197 of 200 runs (195 before a swinging foot
+/// held on its floor for its knee moved towards the knee's side and a knee turned out stopped
+/// keeping a turn that stood it lower than easing back; 190 before a standing knee
 /// was kept to 0.8 of the way down its hip–foot line and a knee capped short of its floor
 /// took the highest turn on its side; 185 before digitigrade legs, 184 before swinging feet
 /// kept clear of a long upper bone's fold, 182 with the knee's sideways turn limited to 23° a
 /// tick, 181 before knees turned out in the stance too): folded legs with long upper bones
-/// (share 0.6–0.7) over short reaches, and a hexapod's sideways knees over feet that pass
-/// inside their neighbours, still fail.
+/// (share 0.6–0.7) over short reaches (walker 5 turning on the spot, its knee at its 69° cap,
+/// 3.5% of the body length under), and a hexapod's sideways knees over feet that pass inside
+/// the hip (walker 54, 2.6%: the low side of the knee's circle sweeps past it), still fail.
 #[test]
 fn motion_audit_over_uniformly_drawn_genomes() {
     let mut report = quality::AuditReport::new(&quality::MOTION_CHECKS);

@@ -52,6 +52,9 @@ pub const FLOOR_AHEAD: f32 = 1.0;
 /// …each point's ground lowered by this much per unit of its distance ahead: the floor rises
 /// towards a step's edge at a slope of 1 in 2.
 pub const FLOOR_SLOPE: f32 = 0.5;
+/// How far a swinging foot held on its floor for its knee moves towards the knee's side at
+/// most, per unit of leg length (see `knee_over_foot`).
+pub const SWING_SHIFT: f32 = 0.05;
 /// How many points along the way ahead hold up a swinging foot held low for its knee.
 pub const FLOOR_SAMPLES: u32 = 8;
 
@@ -273,9 +276,12 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                 (prefer - KNEE_TICK).clamp(-KNEE_TURN_MOST, KNEE_TURN_MOST),
                 (prefer + KNEE_TICK).clamp(-KNEE_TURN_MOST, KNEE_TURN_MOST),
             );
-            // (A knee already above its floor, the usual case, without the call.)
-            let (turned, turn) =
-                if knee.y >= floor { (knee, 0.0) } else { ik::knee_above(hip, knee, tip, floor, turns, prefer) };
+            // (A knee already above its floor, the usual case, without the call.) A knee turned
+            // out beyond the planned 45° whose plane stands over its foot goes back: the foot
+            // swinging on under the hip sweeps the low side of the knee's circle past it
+            // (sideways knees over feet that pass inside the hip).
+            let clear = knee.y >= floor || (prefer.abs() > KNEE_TURN && knee.y >= tip.y);
+            let (turned, turn) = if clear { (knee, 0.0) } else { ik::knee_above(hip, knee, tip, floor, turns, prefer) };
             *knee_turn = if turn == 0.0 && prefer != 0.0 {
                 // Clear in its plane: back towards it, as far as the knee stays clear.
                 let back = prefer - prefer.signum() * prefer.abs().min(KNEE_TICK);
@@ -284,8 +290,17 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                     knee = eased;
                     back
                 } else {
-                    knee = ik::turn_knee(hip, knee, tip, prefer);
-                    prefer
+                    // Not clear eased back: whichever of that and the last turn stands higher
+                    // (keeping the last turn kept a knee that the foot's sweep had taken
+                    // under its foot there).
+                    let held = ik::turn_knee(hip, knee, tip, prefer);
+                    if eased.y >= held.y {
+                        knee = eased;
+                        back
+                    } else {
+                        knee = held;
+                        prefer
+                    }
                 }
             } else {
                 knee = turned;
@@ -303,20 +318,27 @@ pub(crate) fn solve<G: Ground + ?Sized>(
     out
 }
 
-/// A swinging foot far ahead of a backward knee (or behind a forward one, or inside a
-/// sideways one) would lift above its knee: holds the target lower (three times at most),
-/// never below the ground under it nor below a floor that rises ahead of a step's edge: the
-/// ground at [`FLOOR_SAMPLES`] points along its way on to `ahead`, its landing point, up to
+/// A swinging foot far ahead of a backward knee (or behind a forward one, or inside a sideways
+/// one) would lift above its knee: holds the target lower (three times at most), never below
+/// the ground under it nor below a floor that rises ahead of a step's edge: the ground at
+/// [`FLOOR_SAMPLES`] points along its way on to `ahead`, its landing point, up to
 /// [`FLOOR_AHEAD`] of its leg on, each lowered by [`FLOOR_SLOPE`] of its distance ahead. A
 /// foot held low just before a step's edge would meet the riser, as the chain cannot rise over
 /// it in a tick; held over the ground a quarter of its way on, as before, it rose onto the
 /// step in the one tick that quarter passed the edge (by up to a fifth of its leg), its knee
 /// turning out by up to 40° in that tick, more than the chain follows (the drawn knee lagged
 /// below the foot), and the course's knees went below their feet for 35 walkers of 300 (23
-/// with the ramp; by more than 1% of the body length for 16, 10 with it). Held over the
-/// ground all the way to its landing point, a foot rising to a landing high up a slope or a
-/// step stayed high as it passed its hip, its knee under it. Returns the knee and tip solved
-/// for the lowered target.
+/// with the ramp; by more than 1% of the body length for 16, 10 with it). Held over the ground
+/// all the way to its landing point, a foot rising to a landing high up a slope or a step
+/// stayed high as it passed its hip, its knee under it. Where the floor holds it, the swinging
+/// foot moves instead towards its knee's side (the level part of the pole), by at most
+/// [`SWING_SHIFT`] of its leg, so its knee needs less of a turn out in the tick it would drop
+/// (a turn the chain, at most 28° a tick, lagged behind): a backward knee whose foot rises
+/// onto a step ahead of it, a sideways one whose foot swings inside the hip. It took the
+/// course's knees below their feet from 18 walkers of 300 to 7 (with the knee's easing back
+/// below), and the uniform genomes' from 5 runs of 200 to 3; at 0.03, 0.07, 0.1, 0.14 and 0.2
+/// of the leg, 13, 8, 8, 13 and 22 of 300 (the foot springs back by the shift the tick its
+/// knee clears). Returns the knee and tip solved for the lowered (or moved) target.
 #[allow(clippy::too_many_arguments)]
 fn knee_over_foot<G: Ground + ?Sized>(
     hip: Vec3,
@@ -331,6 +353,7 @@ fn knee_over_foot<G: Ground + ?Sized>(
 ) -> (Vec3, Vec3) {
     let mut t = target;
     let mut floor = None;
+    let mut shifted = 0.0f32;
     // Aimed at a knee 1% of the leg over its foot (the chain lags its solution by up to a
     // tick's turn).
     let margin = 0.01 * (leg.l1 + leg.l2);
@@ -355,9 +378,17 @@ fn knee_over_foot<G: Ground + ?Sized>(
             g + leg.rest_tip.y
         });
         if t.y <= floor {
-            break;
+            // Held on its floor: a swinging foot moves towards its knee's side instead.
+            if ahead.is_none() || shifted >= SWING_SHIFT * (leg.l1 + leg.l2) {
+                break;
+            }
+            let side = pole.with_y(0.0).normalize_or_zero();
+            let step = (1.5 * under).min(SWING_SHIFT * (leg.l1 + leg.l2) - shifted);
+            shifted += step;
+            t += side * step;
+        } else {
+            t.y = (t.y - 1.5 * under).max(floor);
         }
-        t.y = (t.y - 1.5 * under).max(floor);
         (knee, tip) = ik::solve_soft(hip, t, leg.l1, leg.l2, pole, 0.97);
     }
     (knee, tip)
