@@ -64,6 +64,24 @@ fn tail_tips_that_would_swing_into_a_turning_leg_keep_clear() {
     }
 }
 
+#[test]
+fn a_turns_outer_feet_keep_clear_of_their_neighbours() {
+    // Turning, the outer side's feet travel farther than walking straight, and across the
+    // body, so that they cannot step aside to pass: the front and hind legs of that side met
+    // in these walkers' turn clips (395 by 41% of the body length, 975 by 37%, 153 by 20%).
+    // Their stances now keep within the room between them (the clock runs faster), and
+    // neither turn clip has a part crossing another.
+    for seed in [89, 153, 395, 505, 613, 975] {
+        let c = creature::build(&Genome::sample(Kind::Walking, seed));
+        let glb = creature_gltf::to_glb(&c);
+        let clips = creature_gltf::clear::clips_clear(&c, &glb, creature_gltf::clear::FRAMES_PER_CLIP).unwrap();
+        assert_eq!(clips.iter().filter(|k| k.name.starts_with("turn_")).count(), 2);
+        for k in clips.iter().filter(|k| k.name.starts_with("turn_")) {
+            assert!(k.margin >= 0.0, "walker {seed} {}: {:?} cross by {} at {} s", k.name, k.parts, k.margin, k.time);
+        }
+    }
+}
+
 /// Clips of walker `seed` in which a leg crosses the body beyond its attachment (the thigh
 /// may lie in the flank up to the knee; the knee and shin may not).
 fn legs_in_body(seed: u64) -> Vec<String> {

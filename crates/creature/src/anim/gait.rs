@@ -27,6 +27,11 @@
 //!   rises instead), and a swing may not be shorter than [`GaitSet::shortest_swing`]:
 //!   `SWING_MIN · √(h / g)` seconds, and never under [`SWING_FLOOR`] (about thirteen 60 Hz ticks, so
 //!   that no leg joint turns more than 30° in a tick).
+//! - Two bounds from the feet's neighbours, which raise the frequency (shorter, quicker
+//!   steps) but leave every speed as it was: feet of a side that cannot pass each other whole
+//!   ([`Passing::whole`]) keep their stances within the ground between them, as far as the
+//!   swings keep their shortest time; and turning, every foot's stance keeps within it
+//!   ([`turning_limit`]).
 
 use glam::Vec2;
 
@@ -80,6 +85,18 @@ pub const PASS_MOST: f32 = 0.5;
 /// cannot pass it whole on its own (more unsettles its steps: the walk does not come round to
 /// where it began).
 pub const PASS_HELP: f32 = 0.2;
+/// Turning, a foot's stance keeps within the room to its neighbour on its side
+/// ([`Passing::room`]) once this share of its rest point's speed is sideways, and
+/// proportionally less below it (straight ahead not at all): see [`GaitSet::cycle_in`].
+pub const TURN_ROOM_SIDEWAYS: f32 = 0.1;
+/// The room bounds (a turn's, and that of feet that cannot pass whole) shorten a stance to no
+/// less than this share of its [`stance_limit`], so that they at most double the frequency.
+pub const TURN_ROOM_LEAST: f32 = 0.5;
+/// Feet that cannot pass their neighbours whole step shorter and quicker by lowering their
+/// gait's duty factor down to its lowest, but not below this (a gallop's and a bound's
+/// lowest, 0.25, at the frequency a short stance takes, keeps a foot down for under three
+/// keys of a 30 Hz clip).
+pub const STUCK_DUTY_LEAST: f32 = 0.3;
 /// A foot starts to move aside when its stance fills this share of the room along the body it
 /// shares with a neighbour ([`Passing`]), and is all the way out when it fills all of it.
 pub const PASS_START: f32 = 0.3;
@@ -103,6 +120,11 @@ pub struct Passing {
     /// or another part than its width ([`LegLayout::inward`]), outward no farther than its
     /// leg reaches its whole stance; 0 for the foot of a pair that stays.
     pub out: f32,
+    /// Whether the feet of its side pass each other whole with their moves (at
+    /// [`PASS_WIDTH`] times both feet's widths apart): where they do not, their stances keep
+    /// within [`Passing::room`] instead, as far as the legs can step that fast
+    /// ([`GaitSet::cycle_in`]).
+    pub whole: bool,
 }
 
 impl Passing {
@@ -119,6 +141,28 @@ impl Passing {
     }
 }
 
+/// A foot's longest stance travel while its rest point moves at `velocity` (model `(x, z)`,
+/// m/s), metres: its [`stance_limit`] `limit`, and once the body turns, the room to its
+/// neighbour on its side too (`room`, [`Passing::room`]), at least [`TURN_ROOM_LEAST`] of
+/// the limit. A foot passes a neighbour aside only by the part of its stance that goes along
+/// the body (the sideways part of a turn would carry a foot stepped aside into the other
+/// side's or the belly, see `legs::solve`), so the feet on a turn's outer side, whose stances
+/// a turn lengthens and turns across, would meet their neighbours: their stances shorten
+/// (the clock runs faster) instead. The bound comes in with the sideways share of the speed,
+/// fully from [`TURN_ROOM_SIDEWAYS`] of it on, so that speeding up a turn does not change the
+/// cycle by a step, and straight ahead it is not there (but for feet that cannot pass whole:
+/// [`GaitSet::cycle_in`]).
+#[must_use]
+pub fn turning_limit(limit: f32, room: f32, velocity: Vec2) -> f32 {
+    let u = velocity.length();
+    if !room.is_finite() || u <= 0.0 {
+        return limit;
+    }
+    let sideways = (velocity.x.abs() / u / TURN_ROOM_SIDEWAYS).min(1.0);
+    let bound = limit.min(room.max(TURN_ROOM_LEAST * limit));
+    limit + (bound - limit) * sideways
+}
+
 /// Each foot's [`Passing`]: on each side, feet ordered front to back, each neighbouring two
 /// share the gap between their rest points less the front foot's reach behind, the hind
 /// foot's ahead and a clearance; the foot of the odd pair passes its neighbours inside them
@@ -131,7 +175,7 @@ impl Passing {
 /// both ways pass whole, the one that moves the feet least.
 #[must_use]
 pub fn passing(legs: &[LegLayout]) -> Vec<Passing> {
-    let mut out = vec![Passing { room: f32::INFINITY, out: 0.0 }; legs.len()];
+    let mut out = vec![Passing { room: f32::INFINITY, out: 0.0, whole: true }; legs.len()];
     // How far each foot may go inward and outward.
     let can: Vec<(f32, f32)> = legs
         .iter()
@@ -208,6 +252,7 @@ pub fn passing(legs: &[LegLayout]) -> Vec<Passing> {
         };
         for &k in &side {
             out[k].out = sign * best.1[k];
+            out[k].whole = best.0 >= whole;
         }
     }
     out
@@ -547,40 +592,67 @@ impl GaitSet {
     }
 
     /// The fastest speed any foot's rest point moves at for forward speed `v` and turn rate
-    /// `turn`, each foot's speed divided by its stance limit and rate: the worst foot's
-    /// "stances per second needed per unit duty".
-    fn stance_load(&self, v: f32, turn: f32) -> f32 {
+    /// `turn`, each foot's speed divided by its stance limit ([`turning_limit`]) and rate: the
+    /// worst foot's "stances per second needed per unit duty"; and the same for the feet that
+    /// cannot pass their neighbours whole ([`Passing::whole`]) with their stances within the
+    /// room between them ([`TURN_ROOM_LEAST`] of their limit at least), or 0 where none.
+    fn stance_load(&self, v: f32, turn: f32) -> (f32, f32) {
         let mut worst = 0.0f32;
-        for ((p, &s), &r) in self.feet.iter().zip(&self.stance_max).zip(&self.rates) {
+        let mut stuck = 0.0f32;
+        for (((p, &s), &r), pass) in self.feet.iter().zip(&self.stance_max).zip(&self.rates).zip(&self.passing) {
             // Velocity of a point at (x, z) on a body moving at v along +z and turning at
             // `turn` about +y: (turn·z, v − turn·x).
-            let u = Vec2::new(turn * p.y, v - turn * p.x).length();
-            worst = worst.max(u / (s.max(1e-4) * f32::from(r)));
+            let w = Vec2::new(turn * p.y, v - turn * p.x);
+            let u = w.length();
+            worst = worst.max(u / (turning_limit(s, pass.room, w).max(1e-4) * f32::from(r)));
+            if !pass.whole && pass.room.is_finite() {
+                stuck = stuck.max(u / (s.min(pass.room.max(TURN_ROOM_LEAST * s)).max(1e-4) * f32::from(r)));
+            }
         }
-        worst
+        (worst, stuck)
     }
 
     /// The gait cycle at forward speed `v` and turn rate `turn`, in gait `g` (from
     /// [`GaitSet::pick`] or [`GaitSet::gait_at`]): Alexander's frequency, raised where a foot's
-    /// stance would exceed its limit; where that makes swings shorter than the shortest
-    /// swing, the duty factor falls (to its gait's lowest) so that swings keep their time.
+    /// stance would exceed its limit (turning, also the room to its neighbour: see
+    /// [`turning_limit`]); where that makes swings shorter than the shortest swing, the duty
+    /// factor falls (to its gait's lowest) so that swings keep their time. Feet that cannot
+    /// pass their neighbours whole ([`Passing::whole`]) keep their stances within the room
+    /// between them too, but only as far as every swing keeps the shortest swing's time with
+    /// the duty down to the gait's lowest (and at least [`STUCK_DUTY_LEAST`]): where the legs
+    /// cannot step that fast the feet meet as before, and the bound never makes a cycle
+    /// infeasible that was not, so the top speed stays.
     #[must_use]
     pub fn cycle_in(&self, g: usize, v: f32, turn: f32) -> Cycle {
+        self.cycle_with(g, v, turn, true)
+    }
+
+    /// [`GaitSet::cycle_in`], with the bound for feet that cannot pass whole or without it.
+    fn cycle_with(&self, g: usize, v: f32, turn: f32, stuck_bound: bool) -> Cycle {
         let h = self.hip_height;
         let fr = froude(v, h);
-        let load = self.stance_load(v, turn);
+        let (load, stuck) = self.stance_load(v, turn);
         let lo = self.gaits.get(g).map_or(0.5, |d| d.duty.0);
+        let rate = f32::from(self.rates.iter().copied().max().unwrap_or(1));
+        let shortest = self.shortest_swing();
         // With f = duty · load, a swing lasts (1 − duty) / (rate · duty · load): at least the
         // shortest swing for duty ≤ 1 / (1 + shortest · rate · load).
-        let rate = f32::from(self.rates.iter().copied().max().unwrap_or(1));
-        let fits = 1.0 / (1.0 + self.shortest_swing() * rate * load);
+        let fits = |load: f32| 1.0 / (1.0 + shortest * rate * load);
         // And at Alexander's own frequency f0, a swing lasts (1 − duty) / (rate · f0).
         let f0 = stride_frequency(fr, h);
-        let fits0 = 1.0 - self.shortest_swing() * rate * f0;
-        let duty = self.duty(g, fr).min(fits).min(fits0).max(lo);
+        let fits0 = 1.0 - shortest * rate * f0;
+        let mut duty = self.duty(g, fr).min(fits(load)).min(fits0).max(lo);
+        let mut load = load;
+        if stuck_bound && stuck > load {
+            // Feet that cannot pass whole step shorter only as far as their swings keep the
+            // shortest swing's time with the duty down to its floor.
+            let floor = lo.max(STUCK_DUTY_LEAST).min(duty);
+            load = stuck.min((1.0 - floor) / (floor * rate * shortest)).max(load);
+            duty = duty.min(fits(load)).max(floor);
+        }
         // Short-legged creatures at their gait's lowest duty slow their clock below
         // Alexander's where their swings would be too short.
-        let f_swing = (1.0 - duty) / (rate * self.shortest_swing());
+        let f_swing = (1.0 - duty) / (rate * shortest);
         let f = f0.min(f_swing).max(duty * load);
         Cycle { gait: g, froude: fr, frequency: f, duty }
     }
@@ -651,7 +723,10 @@ impl GaitSet {
 
     /// The speed of the fastest comfortable gait: the last gait, at a Froude number a little
     /// above its threshold, no faster than a mean leg turn of [`COMFORT_LEG_TURN`] (trotters at 1.2, gallopers and bounders at 2.9, bipeds run or hop
-    /// at 1.2, tripods at 0.8, waves at 0.4), within the top speed.
+    /// at 1.2, tripods at 0.8, waves at 0.4), within the top speed. The leg turn is taken
+    /// without the bound for feet that cannot pass whole, which only lowers it (its shorter
+    /// stances come with a lower duty), so that the bound changes how a walker steps at its
+    /// speeds, not the speeds.
     #[must_use]
     pub fn run_speed(&self) -> f32 {
         let Some(last) = self.gaits.last() else {
@@ -669,7 +744,10 @@ impl GaitSet {
         let steps = 100;
         (1..=steps)
             .map(|k| want * k as f32 / steps as f32)
-            .take_while(|&v| self.leg_turn(&self.cycle(v, 0.0)) <= COMFORT_LEG_TURN)
+            .take_while(|&v| {
+                let c = self.cycle_with(self.gait_at(froude(v, self.hip_height)), v, 0.0, false);
+                self.leg_turn(&c) <= COMFORT_LEG_TURN
+            })
             .last()
             .unwrap_or(0.0)
     }
@@ -950,6 +1028,99 @@ mod tests {
         assert!((1..=99).all(|k| set.feasible(&set.cycle(0.01 * k as f32 * top, 0.0))));
         assert!(!set.feasible(&set.cycle(1.01 * top, 0.0)));
         assert!(set.run_speed() <= top);
+    }
+
+    #[test]
+    fn turning_stances_keep_within_the_room_to_a_neighbour() {
+        // Two pairs 0.5 apart along the body, each foot reaching 0.15 either way: 0.125 of
+        // room between neighbours, less than the legs' stance limit.
+        let mut legs = layout(&[0.2, 0.2]);
+        for l in &mut legs {
+            l.reach = (0.15, 0.15);
+            l.foot.y -= 0.25;
+        }
+        let set = GaitSet::for_legs(&legs, WALKER);
+        let room = set.passing[0].room;
+        assert!(room.is_finite() && room < set.stance_max[0], "room {room}, limit {}", set.stance_max[0]);
+        // Feet without width pass each other whole.
+        assert!(set.passing.iter().all(|p| p.whole), "{:?}", set.passing);
+        // The same legs with nothing beside them on either side.
+        let mut alone = set.clone();
+        for p in &mut alone.passing {
+            p.room = f32::INFINITY;
+        }
+        for v in [0.2, 0.4, 0.8] {
+            // Straight ahead the room does not count: the feet pass aside.
+            assert_eq!(set.cycle(v, 0.0), alone.cycle(v, 0.0), "v {v}");
+            for turn in [0.9, -0.9] {
+                let c = set.cycle(v, turn);
+                assert!(c.frequency > alone.cycle(v, turn).frequency, "v {v} turn {turn}: a faster clock");
+                for (p, &limit) in set.feet.iter().zip(&set.stance_max) {
+                    let w = Vec2::new(turn * p.y, v - turn * p.x);
+                    let stance = w.length() * c.duty / c.frequency;
+                    assert!(stance <= turning_limit(limit, room, w) + 1e-5, "v {v} turn {turn}: stance {stance}");
+                    if w.x.abs() >= TURN_ROOM_SIDEWAYS * w.length() {
+                        assert!(stance <= room.max(TURN_ROOM_LEAST * limit) + 1e-5, "v {v} turn {turn}: {stance}");
+                    }
+                }
+            }
+        }
+        // The bound comes in with the sideways share of the speed, without a step.
+        let limit = set.stance_max[0];
+        assert_eq!(turning_limit(limit, room, Vec2::new(0.0, 1.0)), limit);
+        assert_eq!(turning_limit(limit, f32::INFINITY, Vec2::new(1.0, 1.0)), limit);
+        let mut last = limit;
+        for k in 1..=100 {
+            let l = turning_limit(limit, room, Vec2::new(0.002 * k as f32, 1.0));
+            assert!(l <= last && last - l <= 0.03 * limit, "{k}: {l} after {last}");
+            last = l;
+        }
+        assert!((last - room.max(TURN_ROOM_LEAST * limit)).abs() < 1e-6, "{last}");
+    }
+
+    #[test]
+    fn feet_that_cannot_pass_whole_step_short_at_the_same_speeds() {
+        // Two pairs 0.5 apart, each foot reaching 0.15 either way and 0.04 wide, legs that
+        // cannot reach out (stretched) or in (nothing inside): the hind feet cannot pass the
+        // front ones, with 0.125 of room between them.
+        let mut legs = layout(&[0.2, 0.2]);
+        for l in &mut legs {
+            (l.reach, l.width, l.inward) = ((0.15, 0.15), 0.04, 0.0);
+            l.foot.y -= 0.25;
+        }
+        let set = GaitSet::for_legs(&legs, WALKER);
+        assert!(set.passing.iter().all(|p| !p.whole), "{:?}", set.passing);
+        let room = set.passing[0].room;
+        let limit = set.stance_max[0];
+        assert!(room < limit, "room {room}, limit {limit}");
+        // The same legs if they could pass.
+        let mut passing = set.clone();
+        for p in &mut passing.passing {
+            p.whole = true;
+        }
+        let shortest = set.shortest_swing();
+        for k in 1..=20 {
+            let v = 0.05 * k as f32;
+            let (c, free) = (set.cycle(v, 0.0), passing.cycle(v, 0.0));
+            assert!(c.frequency >= free.frequency && c.duty <= free.duty, "v {v}: {c:?} against {free:?}");
+            let lo = set.gaits[c.gait].duty.0.max(STUCK_DUTY_LEAST).min(free.duty);
+            assert!(c.duty >= lo - 1e-6, "v {v}: duty {} below {lo}", c.duty);
+            // The stance keeps within the room, or else every swing takes the shortest time at
+            // the lowest duty: the legs step as fast as they may.
+            let stance = v * c.duty / c.frequency;
+            let swing = (1.0 - c.duty) / c.frequency;
+            let bound = room.max(TURN_ROOM_LEAST * limit);
+            assert!(
+                stance <= bound.max(free.duty * v / free.frequency).min(limit) + 1e-5
+                    && (stance <= bound + 1e-5 || (c.duty - lo).abs() < 1e-6 && swing >= 0.999 * shortest),
+                "v {v}: stance {stance}, swing {swing} ({c:?})"
+            );
+            assert!(set.feasible(&c) || !passing.feasible(&free), "v {v}");
+        }
+        // Only how it steps changes: the speeds stay.
+        assert_eq!(set.top_speed(), passing.top_speed());
+        assert_eq!(set.run_speed(), passing.run_speed());
+        assert!(set.cycle(0.3, 0.0).frequency > passing.cycle(0.3, 0.0).frequency, "a quicker step");
     }
 
     #[test]
