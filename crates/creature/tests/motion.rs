@@ -189,12 +189,13 @@ impl creature::Ground for Course {
 /// walker gets to the top, no foot goes more than 2% of the body length into the ground and no
 /// planted foot hovers more than 2% over it at any tick (seeds 0–29; 12 of them put a foot
 /// into a step before landing points kept clear of steps' edges and swings stopped being held
-/// low before one). Over 300 walkers ([`course_figures`]): a foot goes inside for 8 (7 before
-/// swinging feet held on their floor moved towards their knee's side: walker 272's; 6 before
+/// low before one). Over 300 walkers ([`course_figures`], measured again on 1e3dedb and after
+/// it, the same lists): a foot goes inside for 9 (8 as measured on the branch that moved
+/// swinging feet held on their floor towards their knee's side, 7 before it; 6 before
 /// digitigrade legs, 99 before), 4 of them among the 6 (eight-legged and long bodies) that do
-/// not reach the top in a minute; a planted foot hovers for 1 (26 before). The knee of a leg
-/// goes below its foot at some tick for 7 of 300 (issue 10, open), by more than 1% of the body
-/// length for 3 (18 and 4 before a swinging foot held on its floor for its knee moved towards
+/// not reach the top in a minute; a planted foot hovers for none (1 on that branch, 26
+/// before). The knee of a leg goes below its foot at some tick for 5 of 300 (7 on that
+/// branch; issue 10, open); on that branch by more than 1% of the body length for 3 (18 and 4 before a swinging foot held on its floor for its knee moved towards
 /// the knee's side, `legs::SWING_SHIFT`, and a knee turned out stopped keeping a turn that
 /// stood it lower than easing back; 35 and 16 before a swinging foot held low for its knee was
 /// held over a floor rising ahead of a step's edge and knees could turn out to 69° rather than
