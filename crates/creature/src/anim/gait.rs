@@ -159,8 +159,12 @@ pub fn turning_limit(limit: f32, room: f32, velocity: Vec2) -> f32 {
         return limit;
     }
     let sideways = (velocity.x.abs() / u / TURN_ROOM_SIDEWAYS).min(1.0);
-    let bound = limit.min(room.max(TURN_ROOM_LEAST * limit));
-    limit + (bound - limit) * sideways
+    limit + (room_bound(limit, room) - limit) * sideways
+}
+
+/// A stance limit `limit` kept within `room`, but no shorter than [`TURN_ROOM_LEAST`] of it.
+fn room_bound(limit: f32, room: f32) -> f32 {
+    limit.min(room.max(TURN_ROOM_LEAST * limit))
 }
 
 /// Each foot's [`Passing`]: on each side, feet ordered front to back, each neighbouring two
@@ -606,7 +610,7 @@ impl GaitSet {
             let u = w.length();
             worst = worst.max(u / (turning_limit(s, pass.room, w).max(1e-4) * f32::from(r)));
             if !pass.whole && pass.room.is_finite() {
-                stuck = stuck.max(u / (s.min(pass.room.max(TURN_ROOM_LEAST * s)).max(1e-4) * f32::from(r)));
+                stuck = stuck.max(u / (room_bound(s, pass.room).max(1e-4) * f32::from(r)));
             }
         }
         (worst, stuck)

@@ -655,9 +655,7 @@ fn neck_bend_joints(c: &Creature, rest: &[glam::Affine3A], neck: &[usize]) -> us
                 let mut at = Some(j);
                 while let Some(b) = at {
                     if neck[..k].contains(&b) {
-                        let axis = rest[b].transform_vector3(Vec3::Y).normalize_or(Vec3::Y);
-                        let o = Vec3::from(rest[b].translation);
-                        let q = Quat::from_axis_angle(axis, angle);
+                        let (o, q) = bend_turn(rest, b, angle);
                         a = glam::Affine3A::from_rotation_translation(q, o - q * o) * a;
                     }
                     at = c.skeleton.parents[b];
@@ -743,13 +741,19 @@ fn bent(c: &Creature, rest: &[glam::Affine3A], j: usize, p: Vec3, angle: f32, be
     let mut j = Some(j);
     while let Some(k) = j {
         if bends(k) {
-            let axis = rest[k].transform_vector3(Vec3::Y).normalize_or(Vec3::Y);
-            let at = Vec3::from(rest[k].translation);
-            q = at + Quat::from_axis_angle(axis, angle) * (q - at);
+            let (at, turn) = bend_turn(rest, k, angle);
+            q = at + turn * (q - at);
         }
         j = c.skeleton.parents[k];
     }
     q
+}
+
+/// The bend of joint `j` by `angle` at rest: about its own `y` axis, through its origin (the
+/// origin and the turn).
+fn bend_turn(rest: &[glam::Affine3A], j: usize, angle: f32) -> (Vec3, Quat) {
+    let axis = rest[j].transform_vector3(Vec3::Y).normalize_or(Vec3::Y);
+    (Vec3::from(rest[j].translation), Quat::from_axis_angle(axis, angle))
 }
 
 /// Where the largest bend of a turn either way ([`MAX_BEND`] at each neck and tail joint)
