@@ -113,3 +113,20 @@ fn legs_passing_inside_or_striding_long_keep_out_of_the_belly() {
     let bad: Vec<String> = [173, 186, 272].into_iter().chain(0..64).flat_map(legs_in_body).collect();
     assert!(bad.is_empty(), "legs in the body: {bad:?}");
 }
+
+#[test]
+fn knees_that_reach_under_the_belly_turn_out_round_it() {
+    // A forward knee raised ahead of a hind hip (866's walk, 408's and 516's trot, 620's
+    // gallop) or a backward one folded up behind a front hip (936, 752) came up into the
+    // belly as the foot reached towards the knee's side, its shin through it by up to 9% of
+    // the body length, in walkers whose stances were already as short as a stance may be. The
+    // knee now turns out to the side round the belly as the foot comes forward
+    // (`creature::anim::gait::KneeTilt`), and no leg crosses the body in any of their clips.
+    let seeds = [327, 408, 415, 516, 620, 661, 703, 752, 834, 858, 866, 879, 880, 936];
+    for seed in seeds {
+        let c = creature::build(&Genome::sample(Kind::Walking, seed));
+        assert!(c.motion.gaits.knee_tilts.iter().any(|t| t.any()), "walker {seed}'s knees do not turn out");
+    }
+    let bad: Vec<String> = seeds.into_iter().flat_map(legs_in_body).collect();
+    assert!(bad.is_empty(), "legs in the body: {bad:?}");
+}

@@ -33,7 +33,7 @@
 //!   swings keep their shortest time; and turning, every foot's stance keeps within it
 //!   ([`turning_limit`]).
 
-use glam::Vec2;
+use glam::{Vec2, Vec3};
 
 /// Gravity, m/s².
 pub const G: f32 = 9.81;
@@ -380,6 +380,80 @@ pub struct GaitChoice {
     pub lead: f32,
 }
 
+/// How many foot offsets [`KneeTilt`] holds a tilt for.
+pub const TILT_SAMPLES: usize = 6;
+/// The farthest foot offset [`KneeTilt`] is found for, ahead of the rest foot towards the
+/// knee's side: this share of the foot's longest stance (a foot lands about half its stance
+/// ahead of its rest point, a little more at times)…
+pub const TILT_STANCE: f32 = 0.75;
+/// …and at most this share of its leg (a trot's or a gallop's hind foot lands about half its
+/// leg ahead of its hip); beyond it the last tilt holds.
+pub const TILT_REACH: f32 = 0.6;
+/// The tilts tried, as tangents of the angle the pole turns out (0°, 15°, 30°, 45°, 60°): the
+/// least that clears the belly is taken, the largest where none does.
+pub const TILT_TANGENTS: [f32; 5] = [0.0, 0.267_949, 0.577_350_3, 1.0, 1.732_050_8];
+
+/// A leg's knee turned out round the body as its foot reaches towards the knee's side: a
+/// hind leg's knee bends forward, and with the foot planted ahead of the hip it comes
+/// forward and up under a belly that hangs lower in front of the hip, its shin through it; a
+/// front leg's backward knee the same behind. The pole (the knee's way) turns out to the side
+/// by the tilt, a function of how far the foot is from the hip along the pole's horizontal
+/// direction. The build finds it by solving the leg over [`TILT_SAMPLES`] offsets from the
+/// rest foot (moved aside as far as it passes its neighbours) on to [`TILT_STANCE`] of its
+/// stance (at most [`TILT_REACH`] of the leg), at the foot's rest height, half its swing's
+/// lift and the whole over it, testing the skinned leg against the body mesh beyond the
+/// thigh's attachment as the clips are tested: the least of [`TILT_TANGENTS`] that clears. The tilts never fall as the offset grows and interpolate
+/// between samples, so the knee turns out smoothly as the foot comes forward; at rest and for
+/// most legs it is 0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KneeTilt {
+    /// The pole's horizontal direction, model space (zero for no tilt).
+    pub along: Vec3,
+    /// Outwards from the body, model space: `+x` for a left leg.
+    pub out: Vec3,
+    /// The rest foot's offset from the hip along `along`, metres.
+    pub from: f32,
+    /// Samples per metre of offset.
+    pub per: f32,
+    /// The tilt's tangent at each sample, never falling.
+    pub tan: [f32; TILT_SAMPLES],
+}
+
+impl KneeTilt {
+    /// No tilt.
+    pub const NONE: KneeTilt =
+        KneeTilt { along: Vec3::ZERO, out: Vec3::ZERO, from: 0.0, per: 0.0, tan: [0.0; TILT_SAMPLES] };
+
+    /// Whether the knee ever turns out.
+    #[inline]
+    #[must_use]
+    pub fn any(&self) -> bool {
+        self.tan[TILT_SAMPLES - 1] > 0.0
+    }
+
+    /// The tilt's tangent for a foot `offset` metres from its hip along `along`.
+    #[inline]
+    #[must_use]
+    pub fn tangent(&self, offset: f32) -> f32 {
+        let x = ((offset - self.from) * self.per).max(0.0);
+        let last = (TILT_SAMPLES - 1) as f32;
+        if x >= last {
+            return self.tan[TILT_SAMPLES - 1];
+        }
+        let i = x as usize;
+        let f = x - i as f32;
+        self.tan[i] + (self.tan[i + 1] - self.tan[i]) * f
+    }
+
+    /// The pole `pole` (model space) tilted out for a foot `offset` from its hip.
+    #[inline]
+    #[must_use]
+    pub fn pole(&self, pole: Vec3, offset: f32) -> Vec3 {
+        let t = self.tangent(offset);
+        if t > 0.0 { (pole + self.out * t).normalize_or(pole) } else { pole }
+    }
+}
+
 /// Every gait a layout has, slowest first, with what a tick needs to run them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GaitSet {
@@ -396,6 +470,9 @@ pub struct GaitSet {
     pub feet: Vec<Vec2>,
     /// Mean hip height, metres: the `h` of the Froude number.
     pub hip_height: f32,
+    /// How each foot's knee turns out round the belly as the foot reaches towards the knee's
+    /// side (none here: the build fits it to the body).
+    pub knee_tilts: Vec<KneeTilt>,
 }
 
 /// One moment's gait figures for a speed: which gait, Froude number, frequency.
@@ -559,6 +636,7 @@ impl GaitSet {
             passing: passing(legs),
             feet: legs.iter().map(|l| l.foot).collect(),
             hip_height,
+            knee_tilts: vec![KneeTilt::NONE; legs.len()],
         }
     }
 
@@ -828,6 +906,30 @@ pub fn planted_at(beat: Beat, rate: u8, phi: f32) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_knee_tilt_turns_the_pole_out_smoothly_as_the_foot_reaches_on() {
+        let t =
+            KneeTilt { along: Vec3::Z, out: Vec3::NEG_X, from: 0.1, per: 10.0, tan: [0.0, 0.0, 0.2, 0.6, 1.0, 1.0] };
+        assert!(t.any() && !KneeTilt::NONE.any());
+        // Behind the rest foot and at it: none; between samples: linear; beyond: the last.
+        assert_eq!(t.tangent(-1.0), 0.0);
+        assert_eq!(t.tangent(0.1), 0.0);
+        assert!((t.tangent(0.35) - 0.4).abs() < 1e-6, "{}", t.tangent(0.35));
+        assert_eq!(t.tangent(5.0), 1.0);
+        let mut last = 0.0;
+        for k in 0..200 {
+            let x = -0.2 + 0.005 * k as f32;
+            let now = t.tangent(x);
+            assert!(now >= last && now - last <= 0.4 * 0.005 * 10.0 + 1e-6, "{x}: {last} -> {now}");
+            last = now;
+        }
+        // The pole turns out (a right leg's out is -x) by the tilt's angle, and stays a unit.
+        let p = t.pole(Vec3::Z, 0.5);
+        assert!((p.length() - 1.0).abs() < 1e-6 && p.x < 0.0, "{p}");
+        assert!((p.x.abs().atan2(p.z) - 1.0f32.atan()).abs() < 1e-5, "{p}");
+        assert_eq!(t.pole(Vec3::Z, 0.0), Vec3::Z);
+    }
 
     #[test]
     fn frac_is_the_euclidean_remainder() {

@@ -256,6 +256,10 @@ pub(crate) fn solve<G: Ground + ?Sized>(
         let (pole, heading) = if leg.kind == LimbKind::HangingLeg {
             let feet = *carried_feet.get_or_insert_with(|| joints[leg.parent].rot * leg.carried.2);
             (pose.world[leg.parent].transform_vector3(leg.carried.1), feet)
+        } else if leg.knee_tilt.any() {
+            // Turned out round the belly as the foot reaches towards the knee's side.
+            let offset = (target - hip).dot(yaw.rotate(leg.knee_tilt.along));
+            (yaw.rotate(leg.knee_tilt.pole(leg.pole, offset)), inp.rot)
         } else {
             (yaw.rotate(leg.pole), inp.rot)
         };

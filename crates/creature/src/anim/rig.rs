@@ -9,6 +9,7 @@
 use glam::{Quat, Vec3};
 
 use crate::anim::animator::MAX_BEND;
+use crate::anim::gait::KneeTilt;
 use crate::creature::{Creature, LimbKind};
 use crate::rig::Transform;
 use crate::{Kind, Side};
@@ -160,6 +161,9 @@ pub struct LegRig {
     /// `SWING_UNDER_HIP` (0.4) of the leg, or more for a leg whose upper bone
     /// is the longer (see [`swing_under`]).
     pub swing_under: f32,
+    /// Legs: how far the knee turns out round the belly as the foot reaches ahead of the hip
+    /// towards the knee's side ([`crate::anim::gait::GaitSet::knee_tilts`]).
+    pub knee_tilt: KneeTilt,
 }
 
 /// How far under its hip a leg's swinging foot must stay, metres, for its knee to be able to
@@ -373,6 +377,11 @@ impl MotionRig {
                             (Vec3::ZERO, Vec3::ZERO, Quat::IDENTITY)
                         },
                         swing_under: swing_under(l.lengths[0], l.lengths[1]),
+                        knee_tilt: if l.kind == LimbKind::Leg {
+                            c.motion.gaits.knee_tilts.get(my_beat).copied().unwrap_or(KneeTilt::NONE)
+                        } else {
+                            KneeTilt::NONE
+                        },
                     });
                 }
                 LimbKind::Wing => {

@@ -9,6 +9,7 @@ use glam::Vec3;
 use super::place::Placed;
 use super::{BASE_SPEED, RUN_OVER_CRUISE};
 use crate::anim::gait::{GaitChoice, GaitSet, LegLayout};
+use crate::anim::gait::{KneeTilt, TILT_REACH, TILT_SAMPLES, TILT_STANCE, TILT_TANGENTS};
 use crate::clash::{Probe, Soup};
 use crate::creature::{Creature, LimbKind, Motion, PartKind};
 use crate::genome::{Genome, Kind};
@@ -60,10 +61,9 @@ pub(super) fn gaits(g: &Genome, placed: &Placed, body_length: f32) -> (f32, Moti
             }
             gaits = gait_set(g, limbs, skeleton, &reach, &inward);
         }
-        // A leg that crosses the belly at its stance's ends or in its swing even so (a
-        // backward knee folded up behind a front hip, a forward knee raised ahead of a hind
-        // one) takes shorter stances, as short as keeps it clear, down to the least a stance
-        // may be ([`crate::anim::gait::STANCE_SHARE`] of its step).
+        // A leg that crosses the belly at its stance's ends or in its swing even so takes
+        // shorter stances, as short as keeps it clear, down to the least a stance may be
+        // ([`crate::anim::gait::STANCE_SHARE`] of its step).
         for (i, &k) in legs.iter().enumerate() {
             let l = &limbs[k];
             if l.side != Some(crate::Side::Left) {
@@ -80,6 +80,27 @@ pub(super) fn gaits(g: &Genome, placed: &Placed, body_length: f32) -> (f32, Moti
             for (j, &m) in legs.iter().enumerate() {
                 if limbs[m].pair == l.pair {
                     gaits.stance_max[j] = lo;
+                }
+            }
+        }
+        // A knee that its foot, reaching towards the knee's side, brings into the belly (a
+        // forward knee raised ahead of a hind hip, a backward one folded up behind a front
+        // hip) turns out round it, as far as keeps it clear ([`KneeTilt`]).
+        let fit = fit.get_or_insert_with(|| LegFit::new(placed, body_length));
+        for (i, &k) in legs.iter().enumerate() {
+            let l = &limbs[k];
+            if l.side != Some(crate::Side::Left) {
+                continue;
+            }
+            let d = -gaits.passing.get(i).map_or(0.0, |p| p.out);
+            let tilt = fit.tilt(placed, k, l, d, gaits.stance_max[i], lift);
+            if !tilt.any() {
+                continue;
+            }
+            for (j, &m) in legs.iter().enumerate() {
+                if limbs[m].pair == l.pair {
+                    let mirror = |v: Vec3| if limbs[m].side == l.side { v } else { v * Vec3::new(-1.0, 1.0, 1.0) };
+                    gaits.knee_tilts[j] = KneeTilt { along: mirror(tilt.along), out: mirror(tilt.out), ..tilt };
                 }
             }
         }
@@ -593,11 +614,17 @@ impl LegFit {
     /// rest, the foot level, the mesh skinned by its weights (only its triangles that the shin
     /// or the foot moves: the rest stay in the zone). Where no corner of the body's triangles
     /// near it lies within the mesh's reach of the shin and those triangles' longest edge, it
-    /// clears without the mesh test.
+    /// clears without the mesh test. The knee keeps its rest plane: the stances are fitted
+    /// before the knee's tilt ([`LegFit::tilt`]), which then only adds to what clears.
     fn clears(&self, placed: &Placed, k: usize, l: &crate::Limb, target: Vec3) -> bool {
+        self.clears_with(placed, k, l, target, l.pole)
+    }
+
+    /// [`LegFit::clears`] with the knee's way `pole`.
+    fn clears_with(&self, placed: &Placed, k: usize, l: &crate::Limb, target: Vec3, pole: Vec3) -> bool {
         let shape = self.shape(placed, k, l);
         let (hip, knee0, foot0) = (shape.hip, shape.knee, shape.foot);
-        let (knee, tip) = crate::anim::ik::solve_soft(hip, target, l.lengths[0], l.lengths[1], l.pole, 0.97);
+        let (knee, tip) = crate::anim::ik::solve_soft(hip, target, l.lengths[0], l.lengths[1], pole, 0.97);
         // The mesh beyond the zone (the thigh's far end, the knee, the shin and the foot) lies
         // within its reach of the shin (knee to foot joint), the skin's blend at the knee a
         // little more: a body triangle that meets it there has a point within that reach and
@@ -662,6 +689,50 @@ impl LegFit {
             let (dz, dy) = (half * (2.0 * along - 1.0), up * (std::f32::consts::PI * s).sin().powi(2));
             self.clears(placed, k, l, l.tip + Vec3::new(-d, dy, dz))
         })
+    }
+
+    /// Left leg `l`'s [`KneeTilt`], its foot moved `d` in towards the middle, its longest
+    /// stance `stance`, lifting `lift` of its leg in its swings: at each of [`TILT_SAMPLES`]
+    /// offsets from the foot on along the pole's horizontal direction, up to [`TILT_STANCE`]
+    /// of the stance and [`TILT_REACH`] of the leg, with the foot on the
+    /// ground, half its swing's height over it and the whole (a foot landing far ahead under
+    /// a body that bobs and pitches in a trot stands that much nearer its hip: 408's hind
+    /// feet), the least of [`TILT_TANGENTS`] that clears ([`LegFit::clears_with`]), the
+    /// largest where none does; never less than at the offset before.
+    fn tilt(&self, placed: &Placed, k: usize, l: &crate::Limb, d: f32, stance: f32, lift: f32) -> KneeTilt {
+        let along = l.pole.with_y(0.0).normalize_or_zero();
+        let length = l.length();
+        if along == Vec3::ZERO || length <= 0.0 || stance <= 0.0 {
+            return KneeTilt::NONE;
+        }
+        let hip = Vec3::from(self.model[l.joints[0]].translation);
+        let up = (lift * length).min(crate::anim::rig::MAX_LIFT_OF_HIP * hip.y);
+        let foot = l.tip - Vec3::X * d;
+        let reach = (TILT_STANCE * stance).min(TILT_REACH * length);
+        let per = (TILT_SAMPLES - 1) as f32 / reach;
+        // A knee that clears with the foot farthest on and lifted clears nearer and lower (it
+        // comes up and on as the foot does): most legs.
+        let far = foot + along * reach + Vec3::Y * up;
+        if self.clears_with(placed, k, l, far, l.pole) {
+            return KneeTilt::NONE;
+        }
+        let mut tan = [0.0; TILT_SAMPLES];
+        let mut most = 0.0f32;
+        for (i, slot) in tan.iter_mut().enumerate() {
+            let ahead = foot + along * (i as f32 / per);
+            for h in [0.0, 0.5 * up, up] {
+                let target = ahead + Vec3::Y * h;
+                let from = TILT_TANGENTS.iter().position(|&t| t >= most).unwrap_or(0);
+                let need = TILT_TANGENTS[from..]
+                    .iter()
+                    .copied()
+                    .find(|&t| self.clears_with(placed, k, l, target, (l.pole + Vec3::X * t).normalize_or(l.pole)))
+                    .unwrap_or(TILT_TANGENTS[TILT_TANGENTS.len() - 1]);
+                most = most.max(need);
+            }
+            *slot = most;
+        }
+        KneeTilt { along, out: Vec3::X, from: (foot - hip).dot(along), per, tan }
     }
 
     /// The share of a move `d` in towards the middle that left leg `l` may make (eighths,
