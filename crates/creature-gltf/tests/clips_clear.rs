@@ -2,7 +2,7 @@
 //! and hind feet on one side pass each other (the odd pair's foot steps inside or outside
 //! the other's when their stances fill the ground between them), so that the mesh–mesh part
 //! test of `creature::clash` finds no leg crossing a neighbour's leg or foot at any sampled
-//! key of most walkers' clips.
+//! key of most walkers' clips; knees and hanging legs keep out of the belly.
 
 use creature::{Genome, Kind};
 
@@ -129,4 +129,19 @@ fn knees_that_reach_under_the_belly_turn_out_round_it() {
     }
     let bad: Vec<String> = seeds.into_iter().flat_map(legs_in_body).collect();
     assert!(bad.is_empty(), "legs in the body: {bad:?}");
+}
+
+#[test]
+fn hanging_legs_keep_a_gap_to_the_belly_through_turns_takeoffs_and_landings() {
+    // These flyers' hanging legs cleared the belly at rest with next to no gap, and a turn's
+    // bend of the neck, a climb's pitch or a landing carried the belly's skin into a knee (by
+    // up to 0.9% of the body length over the tolerance). The legs now swing out until they
+    // clear it half as thick again, and no clip of theirs has parts crossing.
+    for seed in [50, 198, 385, 471, 905] {
+        let c = creature::build(&Genome::sample(Kind::Flying, seed));
+        let glb = creature_gltf::to_glb(&c);
+        for k in creature_gltf::clear::clips_clear(&c, &glb, creature_gltf::clear::FRAMES_PER_CLIP).unwrap() {
+            assert!(k.margin >= 0.0, "flyer {seed} {}: {:?} cross by {} at {} s", k.name, k.parts, k.margin, k.time);
+        }
+    }
 }

@@ -473,8 +473,8 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
                     let (leg, free) = slot.get_or_insert_with(|| {
                         let (_, m, _) =
                             hanging_leg(asm, info, (pair, h), turned(k, 1.0) * pair_foot(h, Side::Left), Side::Left);
-                        let (at, reach) = (info.socket(h.station, Side::Left).position, h.upper + h.radius);
-                        let free = !in_body(&body, &Probe::new(&soup(&m)), at, reach, l);
+                        let free =
+                            hanging_free(asm, info, (pair, h), (turned(k, 1.0), Side::Left), HANGING_GAP, &body, l);
                         (Soup::new(soup(&m)), free)
                     });
                     if *free {
@@ -527,7 +527,6 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
     let mut placed: Vec<([Vec3; 3], f32)> = Vec::new();
     for (pair, h) in plan.legs.iter().enumerate() {
         for side in SIDES {
-            let hip = info.socket(h.station, side).position;
             let sx = if side == Side::Right { -1.0 } else { 1.0 };
             // A hanging leg whose knee, shin or foot passes through the belly swings out
             // sideways in steps of 5°, to at most 60°, until it clears it, the legs placed
@@ -536,26 +535,37 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
             // then thinner where the legs still meet).
             // Each with its hip, knee and foot; the one that clears all with its mesh, kept
             // to add as it is.
-            let mut best = None;
-            let mut apart = None;
-            let mut body_only = None;
-            for k in 0..=LEG_TURNS {
-                let (spec, mesh, bones) = hanging_leg(asm, info, (pair, h), turned(k, sx) * pair_foot(h, side), side);
-                let leg = soup(&mesh);
-                let leg = Probe::new(&leg);
-                // An insect's left leg was tested against the belly at this turn already,
-                // if its wings were tested against it there: the same leg, the same test.
-                let tested = if side == Side::Left { legs.get(pair).and_then(|t| t[k].as_ref()) } else { None };
-                let free = tested.map_or_else(|| !in_body(&body, &leg, hip, h.upper + h.radius, l), |(_, free)| *free);
-                if free {
+            // First with a gap to the belly ([`HANGING_GAP`]); where no turn keeps one, without.
+            let (mut best, mut apart, mut body_only) = (None, None, None);
+            for gap in [HANGING_GAP, 1.0] {
+                for k in 0..=LEG_TURNS {
+                    // An insect's left leg was tested against the belly at this turn already,
+                    // if its wings were tested against it there: the same leg, the same test.
+                    let tested = if side == Side::Left && gap == HANGING_GAP {
+                        legs.get(pair).and_then(|t| t[k].as_ref())
+                    } else {
+                        None
+                    };
+                    let free = tested.map_or_else(
+                        || hanging_free(asm, info, (pair, h), (turned(k, sx), side), gap, &body, l),
+                        |(_, free)| *free,
+                    );
+                    if !free {
+                        continue;
+                    }
+                    let (spec, mesh, bones) =
+                        hanging_leg(asm, info, (pair, h), turned(k, sx) * pair_foot(h, side), side);
                     body_only = body_only.or(Some((spec.clone(), bones)));
                     if clear_of_legs(&placed, bones, h.radius, l) {
                         apart = apart.or(Some((spec.clone(), bones)));
-                        if !(g.wing.buzzing() && in_wing(&wings, &leg, l)) {
+                        if !(g.wing.buzzing() && in_wing(&wings, &Probe::new(&soup(&mesh)), l)) {
                             best = Some((spec, mesh, bones));
                             break;
                         }
                     }
+                }
+                if body_only.is_some() {
+                    break;
                 }
             }
             let spine_index = info.stations[h.station].spine_index;
@@ -588,6 +598,29 @@ pub(crate) fn flying(asm: &mut Assembly, info: &BodyInfo, g: &FlyGenes) {
             placed.push(([asm.position(j[0]), asm.position(j[1]), asm.position(j[2])], radius));
         }
     }
+}
+
+/// How much thicker than it is a hanging leg is when tested against the belly: the leg keeps
+/// a gap to it, as a turn's bend of the neck and tail, a climb's pitch and a landing carry
+/// the belly's skin a little towards the legs (over 1,000 flyers' baked clips, six whose legs
+/// cleared the belly at rest crossed it in those clips, by up to 0.9% of the body length).
+const HANGING_GAP: f32 = 1.5;
+
+/// Whether hanging leg pair `h`'s leg on `side`, its foot turned by `turn`, clears the body
+/// `body` at rest, `gap` times as thick as it is ([`in_body`]).
+fn hanging_free(
+    asm: &Assembly,
+    info: &BodyInfo,
+    (pair, h): (usize, &flying::HangingPair),
+    (turn, side): (Quat, Side),
+    gap: f32,
+    body: &Soup,
+    length: f32,
+) -> bool {
+    let fat = flying::HangingPair { radius: gap * h.radius, ..*h };
+    let (_, mesh, _) = hanging_leg(asm, info, (pair, &fat), turn * pair_foot(h, side), side);
+    let hip = info.socket(h.station, side).position;
+    !in_body(body, &Probe::new(&soup(&mesh)), hip, h.upper + h.radius, length)
 }
 
 /// Steps of 5° a hanging leg may swing out to clear the belly and an insect's wings.
