@@ -402,9 +402,9 @@ pub const TILT_TANGENTS: [f32; 5] = [0.0, 0.267_949, 0.577_350_3, 1.0, 1.732_050
 /// rest foot (moved aside as far as it passes its neighbours) on to [`TILT_STANCE`] of its
 /// stance (at most [`TILT_REACH`] of the leg), at the foot's rest height, half its swing's
 /// lift and the whole over it, testing the skinned leg against the body mesh beyond the
-/// thigh's attachment as the clips are tested: the least of [`TILT_TANGENTS`] that clears. The tilts never fall as the offset grows and interpolate
-/// between samples, so the knee turns out smoothly as the foot comes forward; at rest and for
-/// most legs it is 0.
+/// thigh's attachment as the clips are tested: the least of [`TILT_TANGENTS`] that clears.
+/// The tilts never fall as the offset grows and interpolate between samples, so the knee
+/// turns out smoothly as the foot comes forward; at rest and for most legs it is 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct KneeTilt {
     /// The pole's horizontal direction, model space (zero for no tilt).

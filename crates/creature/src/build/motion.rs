@@ -8,8 +8,9 @@ use glam::Vec3;
 
 use super::place::Placed;
 use super::{BASE_SPEED, RUN_OVER_CRUISE};
-use crate::anim::gait::{GaitChoice, GaitSet, LegLayout};
-use crate::anim::gait::{KneeTilt, TILT_REACH, TILT_SAMPLES, TILT_STANCE, TILT_TANGENTS};
+use crate::anim::gait::{
+    GaitChoice, GaitSet, KneeTilt, LegLayout, TILT_REACH, TILT_SAMPLES, TILT_STANCE, TILT_TANGENTS,
+};
 use crate::clash::{Probe, Soup};
 use crate::creature::{Creature, LimbKind, Motion, PartKind};
 use crate::genome::{Genome, Kind};
@@ -694,11 +695,11 @@ impl LegFit {
     /// Left leg `l`'s [`KneeTilt`], its foot moved `d` in towards the middle, its longest
     /// stance `stance`, lifting `lift` of its leg in its swings: at each of [`TILT_SAMPLES`]
     /// offsets from the foot on along the pole's horizontal direction, up to [`TILT_STANCE`]
-    /// of the stance and [`TILT_REACH`] of the leg, with the foot on the
-    /// ground, half its swing's height over it and the whole (a foot landing far ahead under
-    /// a body that bobs and pitches in a trot stands that much nearer its hip: 408's hind
-    /// feet), the least of [`TILT_TANGENTS`] that clears ([`LegFit::clears_with`]), the
-    /// largest where none does; never less than at the offset before.
+    /// of the stance and [`TILT_REACH`] of the leg, with the foot on the ground, half its
+    /// swing's height over it and the whole (a foot landing far ahead under a body that bobs
+    /// and pitches in a trot stands that much nearer its hip: 408's hind feet), the least of
+    /// [`TILT_TANGENTS`] that clears ([`LegFit::clears_with`]), the largest where none does;
+    /// never less than at the offset before.
     fn tilt(&self, placed: &Placed, k: usize, l: &crate::Limb, d: f32, stance: f32, lift: f32) -> KneeTilt {
         let along = l.pole.with_y(0.0).normalize_or_zero();
         let length = l.length();
@@ -710,8 +711,10 @@ impl LegFit {
         let foot = l.tip - Vec3::X * d;
         let reach = (TILT_STANCE * stance).min(TILT_REACH * length);
         let per = (TILT_SAMPLES - 1) as f32 / reach;
-        // A knee that clears with the foot farthest on and lifted clears nearer and lower (it
-        // comes up and on as the foot does): most legs.
+        // A knee that clears with the foot farthest on and lifted is taken to clear nearer and
+        // lower too (it comes up and on as the foot does): most legs, which are fitted no
+        // further (the test costs; the tilt of a leg that crosses there is found at every
+        // offset and height, as some cross only with the foot on the ground or half lifted).
         let far = foot + along * reach + Vec3::Y * up;
         if self.clears_with(placed, k, l, far, l.pole) {
             return KneeTilt::NONE;
