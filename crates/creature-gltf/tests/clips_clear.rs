@@ -82,6 +82,26 @@ fn a_turns_outer_feet_keep_clear_of_their_neighbours() {
     }
 }
 
+#[test]
+fn a_turning_pairs_feet_keep_clear_of_each_other() {
+    // Turning, the body carries both planted feet of a pair sideways the same way, so that a
+    // pair stepping against each other comes together by a stance's sideways travel: in these
+    // walkers' turn clips a leg crossed its pair's toes or claws (727 by 7% of the body
+    // length). Their stances now shorten until that travel keeps within the room across
+    // between the pair's feet (`Passing::across`), and where it cannot shorten enough the
+    // feet step out for the rest (`Passing::spread`): neither turn clip has a part crossing
+    // another.
+    for seed in [389, 681, 727] {
+        let c = creature::build(&Genome::sample(Kind::Walking, seed));
+        let glb = creature_gltf::to_glb(&c);
+        let clips = creature_gltf::clear::clips_clear(&c, &glb, creature_gltf::clear::FRAMES_PER_CLIP).unwrap();
+        assert_eq!(clips.iter().filter(|k| k.name.starts_with("turn_")).count(), 2);
+        for k in clips.iter().filter(|k| k.name.starts_with("turn_")) {
+            assert!(k.margin >= 0.0, "walker {seed} {}: {:?} cross by {} at {} s", k.name, k.parts, k.margin, k.time);
+        }
+    }
+}
+
 /// Clips of walker `seed` in which a leg crosses the body beyond its attachment (the thigh
 /// may lie in the flank up to the knee; the knee and shin may not).
 fn legs_in_body(seed: u64) -> Vec<String> {

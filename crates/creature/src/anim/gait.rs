@@ -30,8 +30,9 @@
 //! - Two bounds from the feet's neighbours, which raise the frequency (shorter, quicker
 //!   steps) but leave every speed as it was: feet of a side that cannot pass each other whole
 //!   ([`Passing::whole`]) keep their stances within the ground between them, as far as the
-//!   swings keep their shortest time; and turning, every foot's stance keeps within it
-//!   ([`turning_limit`]).
+//!   swings keep their shortest time; and turning, every foot's stance keeps within it, and
+//!   the sideways part of its stance within the room across to its pair's other foot
+//!   ([`turning_limit`]), as far as the swings keep their shortest time too.
 
 use glam::{Vec2, Vec3};
 
@@ -101,6 +102,12 @@ pub const STUCK_DUTY_LEAST: f32 = 0.3;
 /// shares with a neighbour ([`Passing`]), and is all the way out when it fills all of it.
 pub const PASS_START: f32 = 0.3;
 
+/// A turning pair's sideways stance travel beyond the room across between its feet that they
+/// do not step out for, in units of the leg's length ([`Passing::spread_for`]): about what the
+/// sway of a body walking straight ahead carries its rest points sideways in a stance, far
+/// below what a turn does.
+pub const SPREAD_SLACK: f32 = 1e-3;
+
 /// How a foot passes its neighbours on its side: front and hind feet of one side meet in
 /// every gait but a pace (in a lateral walk, a trot, a gallop or a bound the front foot lifts
 /// at the back of its stance while the hind foot swings to the front of its own), and where
@@ -125,6 +132,19 @@ pub struct Passing {
     /// within [`Passing::room`] instead, as far as the legs can step that fast
     /// ([`GaitSet::cycle_in`]).
     pub whole: bool,
+    /// The ground across the body between this foot's rest point and that of the other foot
+    /// of its pair, less [`PASS_WIDTH`] times both feet's widths and how far either moves
+    /// inward at its longest stance ([`Passing::offset`] at its [`stance_limit`]), metres
+    /// ([`f32::INFINITY`] for a foot alone on its pair). Turning, the body carries both
+    /// planted feet of a pair sideways the same way, so that two feet stepping against each
+    /// other come together by up to one stance's sideways travel: that keeps within this
+    /// ([`turning_limit`]) as far as the stance may shorten, and the feet step out for the
+    /// rest ([`Passing::spread_for`]).
+    pub across: f32,
+    /// How far the foot may step out to the side, model `x`, metres, signed (+ is left,
+    /// outward): as far as its leg reaches its whole stance across, less what its move to
+    /// pass a neighbour takes ([`Passing::out`]).
+    pub spread: f32,
 }
 
 impl Passing {
@@ -139,27 +159,49 @@ impl Passing {
         let x = ((stance / self.room.max(1e-6) - PASS_START) / (1.0 - PASS_START)).clamp(0.0, 1.0);
         self.out * x * x * (3.0 - 2.0 * x)
     }
+
+    /// The sideways step out, model `x`, metres (signed as [`Passing::spread`]), for a stance
+    /// that travels `sideways` metres across the body: each foot of a pair takes half of what
+    /// the pair's sideways travels need beyond the room across ([`Passing::across`]), as far
+    /// as it may ([`Passing::spread`]); none for a sideways travel within the room, or within
+    /// [`SPREAD_SLACK`] of the leg's length `leg` more (so that walking straight ahead, the
+    /// body's sway moves no foot out).
+    #[must_use]
+    pub fn spread_for(&self, sideways: f32, leg: f32) -> f32 {
+        (0.5 * (sideways - self.across - SPREAD_SLACK * leg)).max(0.0).min(self.spread.abs()).copysign(self.spread)
+    }
 }
 
 /// A foot's longest stance travel while its rest point moves at `velocity` (model `(x, z)`,
 /// m/s), metres: its [`stance_limit`] `limit`, and once the body turns, the room to its
-/// neighbour on its side too (`room`, [`Passing::room`]), at least [`TURN_ROOM_LEAST`] of
-/// the limit. A foot passes a neighbour aside only by the part of its stance that goes along
-/// the body (the sideways part of a turn would carry a foot stepped aside into the other
-/// side's or the belly, see `legs::solve`), so the feet on a turn's outer side, whose stances
-/// a turn lengthens and turns across, would meet their neighbours: their stances shorten
-/// (the clock runs faster) instead. The bound comes in with the sideways share of the speed,
-/// fully from [`TURN_ROOM_SIDEWAYS`] of it on, so that speeding up a turn does not change the
-/// cycle by a step, and straight ahead it is not there (but for feet that cannot pass whole:
-/// [`GaitSet::cycle_in`]).
+/// neighbour on its side ([`Passing::room`]) and across to its pair's other foot
+/// ([`Passing::across`]) too, at least [`TURN_ROOM_LEAST`] of the limit. A foot passes a
+/// neighbour aside only by the part of its stance that goes along the body (the sideways part
+/// of a turn would carry a foot stepped aside into the other side's or the belly, see
+/// `legs::solve`), so the feet on a turn's outer side, whose stances a turn lengthens and
+/// turns across, would meet their neighbours: their stances shorten (the clock runs faster)
+/// instead. That bound comes in with the sideways share of the speed, fully from
+/// [`TURN_ROOM_SIDEWAYS`] of it on, so that speeding up a turn does not change the cycle by a
+/// step, and straight ahead it is not there (but for feet that cannot pass whole:
+/// [`GaitSet::cycle_in`]). The sideways part of the stance, which brings a pair's feet
+/// together (the front pair's one way, the hind pair's the other), keeps within the room
+/// across: a bound that grows without a step from nothing straight ahead too.
 #[must_use]
-pub fn turning_limit(limit: f32, room: f32, velocity: Vec2) -> f32 {
+pub fn turning_limit(limit: f32, pass: &Passing, velocity: Vec2) -> f32 {
     let u = velocity.length();
-    if !room.is_finite() || u <= 0.0 {
+    if u <= 0.0 {
         return limit;
     }
-    let sideways = (velocity.x.abs() / u / TURN_ROOM_SIDEWAYS).min(1.0);
-    limit + (room_bound(limit, room) - limit) * sideways
+    let mut l = limit;
+    if pass.room.is_finite() {
+        let sideways = (velocity.x.abs() / u / TURN_ROOM_SIDEWAYS).min(1.0);
+        l += (room_bound(limit, pass.room) - limit) * sideways;
+    }
+    let sideways = velocity.x.abs();
+    if pass.across.is_finite() && sideways > 0.0 {
+        l = l.min((pass.across * u / sideways).max(TURN_ROOM_LEAST * limit));
+    }
+    l
 }
 
 /// A stance limit `limit` kept within `room`, but no shorter than [`TURN_ROOM_LEAST`] of it.
@@ -179,7 +221,8 @@ fn room_bound(limit: f32, room: f32) -> f32 {
 /// both ways pass whole, the one that moves the feet least.
 #[must_use]
 pub fn passing(legs: &[LegLayout]) -> Vec<Passing> {
-    let mut out = vec![Passing { room: f32::INFINITY, out: 0.0, whole: true }; legs.len()];
+    let mut out =
+        vec![Passing { room: f32::INFINITY, out: 0.0, whole: true, across: f32::INFINITY, spread: 0.0 }; legs.len()];
     // How far each foot may go inward and outward.
     let can: Vec<(f32, f32)> = legs
         .iter()
@@ -258,6 +301,20 @@ pub fn passing(legs: &[LegLayout]) -> Vec<Passing> {
             out[k].out = sign * best.1[k];
             out[k].whole = best.0 >= whole;
         }
+    }
+    // The room across to each pair's other foot, less both feet's inward moves at their
+    // longest stances.
+    for (i, l) in legs.iter().enumerate() {
+        let Some(j) = legs.iter().position(|m| m.pair == l.pair && m.left != l.left) else { continue };
+        let m = &legs[j];
+        let sign = if l.left { 1.0 } else { -1.0 };
+        let inward = |k: usize, sign: f32| {
+            let f = &legs[k];
+            (-sign * out[k].offset(stance_limit(f.step, f.length, f.hip_to_foot, f.hip_height, f.drop))).max(0.0)
+        };
+        let gap = sign * (l.foot.x - m.foot.x) - inward(i, sign) - inward(j, -sign);
+        out[i].across = (gap - PASS_WIDTH * (l.width + m.width)).max(0.0);
+        out[i].spread = sign * (can[i].1 - (sign * out[i].out).max(0.0)).max(0.0);
     }
     out
 }
@@ -674,11 +731,14 @@ impl GaitSet {
     }
 
     /// The fastest speed any foot's rest point moves at for forward speed `v` and turn rate
-    /// `turn`, each foot's speed divided by its stance limit ([`turning_limit`]) and rate: the
-    /// worst foot's "stances per second needed per unit duty"; and the same for the feet that
-    /// cannot pass their neighbours whole ([`Passing::whole`]) with their stances within the
-    /// room between them ([`TURN_ROOM_LEAST`] of their limit at least), or 0 where none.
-    fn stance_load(&self, v: f32, turn: f32) -> (f32, f32) {
+    /// `turn`, each foot's speed divided by its stance limit and rate: the worst foot's
+    /// "stances per second needed per unit duty"; the same with a turn's bounds on the
+    /// stances ([`turning_limit`]; equal to the first straight ahead); and the same for the
+    /// feet that cannot pass their neighbours whole ([`Passing::whole`]) with their stances
+    /// within the room between them ([`TURN_ROOM_LEAST`] of their limit at least), or 0 where
+    /// none.
+    fn stance_load(&self, v: f32, turn: f32) -> (f32, f32, f32) {
+        let mut free = 0.0f32;
         let mut worst = 0.0f32;
         let mut stuck = 0.0f32;
         for (((p, &s), &r), pass) in self.feet.iter().zip(&self.stance_max).zip(&self.rates).zip(&self.passing) {
@@ -686,19 +746,23 @@ impl GaitSet {
             // `turn` about +y: (turn·z, v − turn·x).
             let w = Vec2::new(turn * p.y, v - turn * p.x);
             let u = w.length();
-            worst = worst.max(u / (turning_limit(s, pass.room, w).max(1e-4) * f32::from(r)));
+            free = free.max(u / (s.max(1e-4) * f32::from(r)));
+            worst = worst.max(u / (turning_limit(s, pass, w).max(1e-4) * f32::from(r)));
             if !pass.whole && pass.room.is_finite() {
                 stuck = stuck.max(u / (room_bound(s, pass.room).max(1e-4) * f32::from(r)));
             }
         }
-        (worst, stuck)
+        (free, worst, stuck)
     }
 
     /// The gait cycle at forward speed `v` and turn rate `turn`, in gait `g` (from
     /// [`GaitSet::pick`] or [`GaitSet::gait_at`]): Alexander's frequency, raised where a foot's
-    /// stance would exceed its limit (turning, also the room to its neighbour: see
-    /// [`turning_limit`]); where that makes swings shorter than the shortest swing, the duty
-    /// factor falls (to its gait's lowest) so that swings keep their time. Feet that cannot
+    /// stance would exceed its limit; where that makes swings shorter than the shortest swing,
+    /// the duty factor falls (to its gait's lowest) so that swings keep their time. Turning,
+    /// the stances keep within the room to a neighbour and across to the other foot of a pair
+    /// too ([`turning_limit`]), but only as far as every swing keeps the shortest swing's time
+    /// with the duty down to the gait's lowest: where the legs cannot step that fast (a small
+    /// many-legged walker turning on the spot), they step as fast as they can. Feet that cannot
     /// pass their neighbours whole ([`Passing::whole`]) keep their stances within the room
     /// between them too, but only as far as every swing keeps the shortest swing's time with
     /// the duty down to the gait's lowest (and at least [`STUCK_DUTY_LEAST`]): where the legs
@@ -713,13 +777,18 @@ impl GaitSet {
     fn cycle_with(&self, g: usize, v: f32, turn: f32, stuck_bound: bool) -> Cycle {
         let h = self.hip_height;
         let fr = froude(v, h);
-        let (load, stuck) = self.stance_load(v, turn);
+        let (free, turning, stuck) = self.stance_load(v, turn);
         let lo = self.gaits.get(g).map_or(0.5, |d| d.duty.0);
         let rate = f32::from(self.rates.iter().copied().max().unwrap_or(1));
         let shortest = self.shortest_swing();
         // With f = duty · load, a swing lasts (1 − duty) / (rate · duty · load): at least the
-        // shortest swing for duty ≤ 1 / (1 + shortest · rate · load).
+        // shortest swing for duty ≤ 1 / (1 + shortest · rate · load), so for load up to
+        // (1 − duty) / (duty · rate · shortest).
         let fits = |load: f32| 1.0 / (1.0 + shortest * rate * load);
+        let most = |duty: f32| (1.0 - duty) / (duty * rate * shortest);
+        // A turn's bounds step no faster than the swings allow at the lowest duty (and leave a
+        // cycle that was already too fast as it was).
+        let load = if turning > free { turning.min(most(lo)).max(free) } else { turning };
         // And at Alexander's own frequency f0, a swing lasts (1 − duty) / (rate · f0).
         let f0 = stride_frequency(fr, h);
         let fits0 = 1.0 - shortest * rate * f0;
@@ -729,7 +798,7 @@ impl GaitSet {
             // Feet that cannot pass whole step shorter only as far as their swings keep the
             // shortest swing's time with the duty down to its floor.
             let floor = lo.max(STUCK_DUTY_LEAST).min(duty);
-            load = stuck.min((1.0 - floor) / (floor * rate * shortest)).max(load);
+            load = stuck.min(most(floor)).max(load);
             duty = duty.min(fits(load)).max(floor);
         }
         // Short-legged creatures at their gait's lowest duty slow their clock below
@@ -983,6 +1052,14 @@ mod tests {
 
     const WALKER: GaitChoice = GaitChoice { hop: 0.9, bound: 0.2, lead: 0.2 };
 
+    /// Whether cycle `c` steps as fast as the legs can, or faster: the duty at its gait's
+    /// lowest and the swings as short as they may be, or shorter.
+    fn at_fastest(set: &GaitSet, c: &Cycle) -> bool {
+        let rate = f32::from(set.rates.iter().copied().max().unwrap_or(1));
+        let swing = (1.0 - c.duty) / (rate * c.frequency);
+        (c.duty - set.gaits[c.gait].duty.0).abs() < 1e-6 && swing <= (1.0 + 1e-3) * set.shortest_swing()
+    }
+
     fn phases(set: &GaitSet, g: usize) -> Vec<f32> {
         set.gaits[g].phases.clone()
     }
@@ -1153,7 +1230,7 @@ mod tests {
         // The same legs with nothing beside them on either side.
         let mut alone = set.clone();
         for p in &mut alone.passing {
-            p.room = f32::INFINITY;
+            (p.room, p.across) = (f32::INFINITY, f32::INFINITY);
         }
         for v in [0.2, 0.4, 0.8] {
             // Straight ahead the room does not count: the feet pass aside.
@@ -1161,27 +1238,120 @@ mod tests {
             for turn in [0.9, -0.9] {
                 let c = set.cycle(v, turn);
                 assert!(c.frequency > alone.cycle(v, turn).frequency, "v {v} turn {turn}: a faster clock");
-                for (p, &limit) in set.feet.iter().zip(&set.stance_max) {
+                // Every stance keeps within its bound, or else the legs step as fast as they
+                // can: the duty at its gait's lowest and every swing as short as it may be.
+                let fastest = at_fastest(&set, &c);
+                let mut held = 0;
+                for ((p, &limit), pass) in set.feet.iter().zip(&set.stance_max).zip(&set.passing) {
                     let w = Vec2::new(turn * p.y, v - turn * p.x);
                     let stance = w.length() * c.duty / c.frequency;
-                    assert!(stance <= turning_limit(limit, room, w) + 1e-5, "v {v} turn {turn}: stance {stance}");
-                    if w.x.abs() >= TURN_ROOM_SIDEWAYS * w.length() {
-                        assert!(stance <= room.max(TURN_ROOM_LEAST * limit) + 1e-5, "v {v} turn {turn}: {stance}");
-                    }
+                    let within = stance <= turning_limit(limit, pass, w) + 1e-5
+                        && (w.x.abs() < TURN_ROOM_SIDEWAYS * w.length()
+                            || stance <= room.max(TURN_ROOM_LEAST * limit) + 1e-5);
+                    assert!(within || fastest, "v {v} turn {turn}: stance {stance} ({c:?})");
+                    held += usize::from(within);
                 }
+                assert!(set.feasible(&c), "v {v} turn {turn}: {c:?}");
+                assert!(v > 0.2 || held == set.feet.len(), "v {v} turn {turn}: the legs can step that fast");
             }
         }
         // The bound comes in with the sideways share of the speed, without a step.
         let limit = set.stance_max[0];
-        assert_eq!(turning_limit(limit, room, Vec2::new(0.0, 1.0)), limit);
-        assert_eq!(turning_limit(limit, f32::INFINITY, Vec2::new(1.0, 1.0)), limit);
+        let pass = Passing { across: f32::INFINITY, ..set.passing[0] };
+        assert_eq!(turning_limit(limit, &pass, Vec2::new(0.0, 1.0)), limit);
+        let free = Passing { room: f32::INFINITY, ..pass };
+        assert_eq!(turning_limit(limit, &free, Vec2::new(1.0, 1.0)), limit);
         let mut last = limit;
         for k in 1..=100 {
-            let l = turning_limit(limit, room, Vec2::new(0.002 * k as f32, 1.0));
+            let l = turning_limit(limit, &pass, Vec2::new(0.002 * k as f32, 1.0));
             assert!(l <= last && last - l <= 0.03 * limit, "{k}: {l} after {last}");
             last = l;
         }
         assert!((last - room.max(TURN_ROOM_LEAST * limit)).abs() < 1e-6, "{last}");
+    }
+
+    #[test]
+    fn a_turning_pairs_feet_keep_the_room_across_between_them() {
+        // Two pairs 0.2 apart across and 3 apart along the body, feet 0.03 wide: 0.2 less
+        // twice 0.06 across between each pair's feet, and nothing along the body in the way.
+        let mut legs = layout(&[0.2, 0.2]);
+        for l in &mut legs {
+            l.foot.x = if l.left { 0.1 } else { -0.1 };
+            l.foot.y = if l.pair == 0 { 1.5 } else { -1.5 };
+            l.width = 0.03;
+        }
+        let set = GaitSet::for_legs(&legs, WALKER);
+        for p in &set.passing {
+            assert!((p.across - (0.2 - PASS_WIDTH * 0.06)).abs() < 1e-6, "{p:?}");
+            assert!(!p.room.is_finite() || p.room > set.stance_max[0], "{p:?}");
+        }
+        // The same legs far apart across.
+        let mut wide = set.clone();
+        for p in &mut wide.passing {
+            p.across = f32::INFINITY;
+        }
+        for v in [0.2, 0.4, 0.8] {
+            // Straight ahead nothing moves the feet sideways.
+            assert_eq!(set.cycle(v, 0.0), wide.cycle(v, 0.0), "v {v}");
+            for turn in [0.5, -0.5] {
+                let (c, free) = (set.cycle(v, turn), wide.cycle(v, turn));
+                let mut bound = false;
+                for ((p, &limit), pass) in set.feet.iter().zip(&set.stance_max).zip(&set.passing) {
+                    let w = Vec2::new(turn * p.y, v - turn * p.x);
+                    let stance = w.length() * c.duty / c.frequency;
+                    let sideways = stance * w.x.abs() / w.length();
+                    // Its sideways travel keeps within the room across, as far as its stance
+                    // may shorten and the legs step that fast.
+                    assert!(
+                        sideways <= pass.across + 1e-5
+                            || stance <= TURN_ROOM_LEAST * limit + 1e-5
+                            || at_fastest(&set, &c),
+                        "v {v} turn {turn}: sideways {sideways} of {stance}"
+                    );
+                    let free_stance = w.length() * free.duty / free.frequency;
+                    bound |= free_stance * w.x.abs() / w.length() > pass.across + 1e-5;
+                }
+                // Where the free pair would come together, the clock runs faster (unless it
+                // already ran as fast as the legs can).
+                assert!(
+                    !bound || c.frequency > free.frequency || at_fastest(&set, &free),
+                    "v {v} turn {turn}: {c:?} against {free:?}"
+                );
+                assert!(bound || c == free, "v {v} turn {turn}");
+                assert!(set.feasible(&c) || !wide.feasible(&free), "v {v} turn {turn}");
+            }
+        }
+        assert!(set.cycle(0.4, 0.5).frequency > wide.cycle(0.4, 0.5).frequency, "the bound is met");
+        // Only how it steps in a turn changes: the speeds stay.
+        assert_eq!(set.top_speed(), wide.top_speed());
+        assert_eq!(set.run_speed(), wide.run_speed());
+    }
+
+    #[test]
+    fn a_pair_steps_out_for_half_the_sideways_travel_beyond_the_room_across() {
+        let left = Passing { room: f32::INFINITY, out: 0.0, whole: true, across: 0.1, spread: 0.04 };
+        let right = Passing { spread: -0.04, ..left };
+        let leg = 0.5;
+        let slack = SPREAD_SLACK * leg;
+        for p in [left, right] {
+            // Within the room across (and its slack), the foot stays where it was.
+            for sideways in [0.0, 0.05, 0.1, 0.1 + 0.9 * slack] {
+                assert_eq!(p.spread_for(sideways, leg), 0.0, "{sideways}");
+            }
+            // Beyond it, each foot takes half of the rest, outward, as far as it may.
+            let x = p.spread_for(0.15, leg);
+            assert!((x.abs() - 0.5 * (0.05 - slack)).abs() < 1e-6 && x.signum() == p.spread.signum(), "{x}");
+            assert_eq!(p.spread_for(1.0, leg), p.spread);
+            // Smoothly: no step as the turn tightens.
+            let mut last = 0.0f32;
+            for k in 0..=400 {
+                let x = p.spread_for(0.0005 * k as f32, leg).abs();
+                assert!(x >= last && x - last <= 0.0005, "{k}: {x} after {last}");
+                last = x;
+            }
+        }
+        // A foot that cannot reach out stays.
+        assert_eq!(Passing { spread: 0.0, ..left }.spread_for(1.0, leg), 0.0);
     }
 
     #[test]

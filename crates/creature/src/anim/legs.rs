@@ -190,7 +190,11 @@ pub(crate) fn solve<G: Ground + ?Sized>(
                 let sideways = yaw.unrotate_x(velocity).abs();
                 let speed = velocity.length();
                 let stance = (speed - sideways).max(0.0) * b.duty / rate.max(1e-3);
-                let wide = inp.passing.get(leg.beat).map_or(0.0, |p| p.offset(stance));
+                // A turn's sideways part brings a pair's feet together: what the stance's
+                // shortening leaves of it beyond the room across, they step out.
+                let wide = inp.passing.get(leg.beat).map_or(0.0, |p| {
+                    p.offset(stance) + p.spread_for(sideways * b.duty / rate.max(1e-3), leg.l1 + leg.l2)
+                });
                 let input = FootInput {
                     phase,
                     duty: b.duty,
