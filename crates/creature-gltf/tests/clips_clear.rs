@@ -64,6 +64,17 @@ fn tail_tips_that_would_swing_into_a_turning_leg_keep_clear() {
     }
 }
 
+/// Walker `seed` has both turn clips, and no part crosses another in either.
+fn turns_clear(seed: u64) {
+    let c = creature::build(&Genome::sample(Kind::Walking, seed));
+    let glb = creature_gltf::to_glb(&c);
+    let clips = creature_gltf::clear::clips_clear(&c, &glb, creature_gltf::clear::FRAMES_PER_CLIP).unwrap();
+    assert_eq!(clips.iter().filter(|k| k.name.starts_with("turn_")).count(), 2);
+    for k in clips.iter().filter(|k| k.name.starts_with("turn_")) {
+        assert!(k.margin >= 0.0, "walker {seed} {}: {:?} cross by {} at {} s", k.name, k.parts, k.margin, k.time);
+    }
+}
+
 #[test]
 fn a_turns_outer_feet_keep_clear_of_their_neighbours() {
     // Turning, the outer side's feet travel farther than walking straight, and across the
@@ -72,13 +83,7 @@ fn a_turns_outer_feet_keep_clear_of_their_neighbours() {
     // Their stances now keep within the room between them (the clock runs faster), and
     // neither turn clip has a part crossing another.
     for seed in [89, 153, 395, 505, 613, 975] {
-        let c = creature::build(&Genome::sample(Kind::Walking, seed));
-        let glb = creature_gltf::to_glb(&c);
-        let clips = creature_gltf::clear::clips_clear(&c, &glb, creature_gltf::clear::FRAMES_PER_CLIP).unwrap();
-        assert_eq!(clips.iter().filter(|k| k.name.starts_with("turn_")).count(), 2);
-        for k in clips.iter().filter(|k| k.name.starts_with("turn_")) {
-            assert!(k.margin >= 0.0, "walker {seed} {}: {:?} cross by {} at {} s", k.name, k.parts, k.margin, k.time);
-        }
+        turns_clear(seed);
     }
 }
 
@@ -92,13 +97,7 @@ fn a_turning_pairs_feet_keep_clear_of_each_other() {
     // feet step out for the rest (`Passing::spread`): neither turn clip has a part crossing
     // another.
     for seed in [389, 681, 727] {
-        let c = creature::build(&Genome::sample(Kind::Walking, seed));
-        let glb = creature_gltf::to_glb(&c);
-        let clips = creature_gltf::clear::clips_clear(&c, &glb, creature_gltf::clear::FRAMES_PER_CLIP).unwrap();
-        assert_eq!(clips.iter().filter(|k| k.name.starts_with("turn_")).count(), 2);
-        for k in clips.iter().filter(|k| k.name.starts_with("turn_")) {
-            assert!(k.margin >= 0.0, "walker {seed} {}: {:?} cross by {} at {} s", k.name, k.parts, k.margin, k.time);
-        }
+        turns_clear(seed);
     }
 }
 

@@ -223,10 +223,13 @@ fn room_bound(limit: f32, room: f32) -> f32 {
 pub fn passing(legs: &[LegLayout]) -> Vec<Passing> {
     let mut out =
         vec![Passing { room: f32::INFINITY, out: 0.0, whole: true, across: f32::INFINITY, spread: 0.0 }; legs.len()];
+    let stances: Vec<f32> =
+        legs.iter().map(|l| stance_limit(l.step, l.length, l.hip_to_foot, l.hip_height, l.drop)).collect();
     // How far each foot may go inward and outward.
     let can: Vec<(f32, f32)> = legs
         .iter()
-        .map(|l| {
+        .zip(&stances)
+        .map(|(l, &stance)| {
             let sign = if l.left { 1.0 } else { -1.0 };
             let most = PASS_MOST * l.length;
             // Inward as far as the foot keeps clear of the middle (its mirror on the other side).
@@ -234,7 +237,6 @@ pub fn passing(legs: &[LegLayout]) -> Vec<Passing> {
             // Outward as far as the leg still reaches its whole stance across.
             let r = STANCE_REACH * l.length;
             let d = l.hip_to_foot;
-            let stance = stance_limit(l.step, l.length, d, l.hip_height, l.drop);
             let across = (r * r - d.y * d.y - (0.5 * stance + d.z.abs()).powi(2)).max(0.0).sqrt();
             (can_in, (across - d.x.abs()).min(most).max(0.0))
         })
@@ -308,10 +310,7 @@ pub fn passing(legs: &[LegLayout]) -> Vec<Passing> {
         let Some(j) = legs.iter().position(|m| m.pair == l.pair && m.left != l.left) else { continue };
         let m = &legs[j];
         let sign = if l.left { 1.0 } else { -1.0 };
-        let inward = |k: usize, sign: f32| {
-            let f = &legs[k];
-            (-sign * out[k].offset(stance_limit(f.step, f.length, f.hip_to_foot, f.hip_height, f.drop))).max(0.0)
-        };
+        let inward = |k: usize, sign: f32| (-sign * out[k].offset(stances[k])).max(0.0);
         let gap = sign * (l.foot.x - m.foot.x) - inward(i, sign) - inward(j, -sign);
         out[i].across = (gap - PASS_WIDTH * (l.width + m.width)).max(0.0);
         out[i].spread = sign * (can[i].1 - (sign * out[i].out).max(0.0)).max(0.0);
@@ -450,6 +449,14 @@ pub const TILT_REACH: f32 = 0.6;
 /// least that clears the belly is taken, the largest where none does.
 pub const TILT_TANGENTS: [f32; 5] = [0.0, 0.267_949, 0.577_350_3, 1.0, 1.732_050_8];
 
+/// The knee's way `pole` turned out towards `out` by the tangent `tan` (unit length; `pole`
+/// where that has none): what [`KneeTilt::pole`] gives and the build fits.
+#[inline]
+#[must_use]
+pub fn tilted(pole: Vec3, out: Vec3, tan: f32) -> Vec3 {
+    (pole + out * tan).normalize_or(pole)
+}
+
 /// A leg's knee turned out round the body as its foot reaches towards the knee's side: a
 /// hind leg's knee bends forward, and with the foot planted ahead of the hip it comes
 /// forward and up under a belly that hangs lower in front of the hip, its shin through it; a
@@ -507,7 +514,7 @@ impl KneeTilt {
     #[must_use]
     pub fn pole(&self, pole: Vec3, offset: f32) -> Vec3 {
         let t = self.tangent(offset);
-        if t > 0.0 { (pole + self.out * t).normalize_or(pole) } else { pole }
+        if t > 0.0 { tilted(pole, self.out, t) } else { pole }
     }
 }
 

@@ -9,7 +9,7 @@ use glam::Vec3;
 use super::place::Placed;
 use super::{BASE_SPEED, RUN_OVER_CRUISE};
 use crate::anim::gait::{
-    GaitChoice, GaitSet, KneeTilt, LegLayout, TILT_REACH, TILT_SAMPLES, TILT_STANCE, TILT_TANGENTS,
+    GaitChoice, GaitSet, KneeTilt, LegLayout, TILT_REACH, TILT_SAMPLES, TILT_STANCE, TILT_TANGENTS, tilted,
 };
 use crate::clash::{Probe, Soup};
 use crate::creature::{Creature, LimbKind, Motion, PartKind};
@@ -729,7 +729,7 @@ impl LegFit {
                 let need = TILT_TANGENTS[from..]
                     .iter()
                     .copied()
-                    .find(|&t| self.clears_with(placed, k, l, target, (l.pole + Vec3::X * t).normalize_or(l.pole)))
+                    .find(|&t| self.clears_with(placed, k, l, target, tilted(l.pole, Vec3::X, t)))
                     .unwrap_or(TILT_TANGENTS[TILT_TANGENTS.len() - 1]);
                 most = most.max(need);
             }
