@@ -150,6 +150,15 @@ fn knees_that_reach_under_the_belly_turn_out_round_it() {
     assert!(bad.is_empty(), "legs in the body: {bad:?}");
 }
 
+/// Every clip of flyer `seed`, read back from its file, has no parts crossing.
+fn flyer_clear(seed: u64) {
+    let c = creature::build(&Genome::sample(Kind::Flying, seed));
+    let glb = creature_gltf::to_glb(&c);
+    for k in creature_gltf::clear::clips_clear(&c, &glb, creature_gltf::clear::FRAMES_PER_CLIP).unwrap() {
+        assert!(k.margin >= 0.0, "flyer {seed} {}: {:?} cross by {} at {} s", k.name, k.parts, k.margin, k.time);
+    }
+}
+
 #[test]
 fn hanging_legs_keep_a_gap_to_the_belly_through_turns_takeoffs_and_landings() {
     // These flyers' hanging legs cleared the belly at rest with next to no gap, and a turn's
@@ -157,10 +166,22 @@ fn hanging_legs_keep_a_gap_to_the_belly_through_turns_takeoffs_and_landings() {
     // up to 0.9% of the body length over the tolerance). The legs now swing out until they
     // clear it half as thick again, and no clip of theirs has parts crossing.
     for seed in [50, 198, 385, 471, 905] {
-        let c = creature::build(&Genome::sample(Kind::Flying, seed));
-        let glb = creature_gltf::to_glb(&c);
-        for k in creature_gltf::clear::clips_clear(&c, &glb, creature_gltf::clear::FRAMES_PER_CLIP).unwrap() {
-            assert!(k.margin >= 0.0, "flyer {seed} {}: {:?} cross by {} at {} s", k.name, k.parts, k.margin, k.time);
-        }
+        flyer_clear(seed);
+    }
+}
+
+#[test]
+fn wings_keep_clear_of_the_legs_as_they_sweep_and_of_the_back_raised() {
+    // A slow wing sweeps forward and back as it beats (a hoverer's by ±0.6 rad), and swept
+    // low it met a leg that the stroke's lowest point cleared: the front leg of 3, 197 and
+    // 377 hovering in `idle`, and of 794, 849 and 904 as their wings opened or folded on the
+    // ground in `takeoff` and `land` (by up to 5% of the body length). A standing flyer's legs
+    // bent by a tenth of their length raised a splayed knee into a folding wing (720) and a
+    // hind knee into the belly (258). A raised butterfly wing turned its hind lobe down into
+    // the back (430, in every clip). The stroke now fits the legs at points either side of its
+    // lowest and the back at its highest, standing legs bend by 4%, and none of these clips
+    // has parts crossing.
+    for seed in [3, 197, 258, 377, 430, 720, 794, 849, 904] {
+        flyer_clear(seed);
     }
 }

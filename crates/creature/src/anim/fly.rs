@@ -82,8 +82,9 @@ pub struct FlyRig {
     /// build's other folds where those would put a wing through the body or the other wing.
     pub fold: (f32, f32),
     /// How far the left wing may turn down and up from its rest pose while beating,
-    /// radians, clear of the body (below) and of the other wing over the back (above): the
-    /// stroke is raised or lowered to fit, and narrowed where it cannot ([`FlyRig::lift`]).
+    /// radians, clear of the body and the hanging legs as it sweeps low (below) and of the
+    /// other wing over the back, the head and the back itself (above): the stroke is raised
+    /// or lowered to fit, and narrowed where it cannot ([`FlyRig::lift`]).
     pub room: (f32, f32),
 }
 
@@ -205,6 +206,18 @@ impl FlyRig {
     pub fn lift(&self, amp: f32) -> f32 {
         let (down, up) = self.room;
         0.0f32.max(amp - down).min(up - amp)
+    }
+
+    /// How far a flapper's stroke sweeps forward and back at `speed`, radians: standing
+    /// still ±0.6 for hoverers ([`HOVER_MASS`]) and ±0.35 for others, less in proportion as
+    /// it speeds up, none from cruise on; buzzers do not sweep.
+    #[must_use]
+    pub fn sweep_amp(&self, speed: f32) -> f32 {
+        if self.buzzing {
+            return 0.0;
+        }
+        let slow = 1.0 - (speed / self.cruise_speed).clamp(0.0, 1.0);
+        (if self.hovers() { 0.6 } else { 0.35 }) * slow
     }
 
     /// Whether it hovers in slow flight ([`HOVER_MASS`]).
@@ -385,7 +398,7 @@ pub fn tick(rig: &FlyRig, state: &mut FlyState, speed: f32, turn: f32, y: f32, d
         (amp * s + rig.lift(amp), 0.0, bob, if hover > 0.0 { 13.0 / rig.freq } else { 1.0 / rig.freq })
     } else {
         // The body rises on each down-stroke; hoverers sweep wider.
-        let sweep = if rig.hovers() { 0.6 } else { 0.35 } * slow * c;
+        let sweep = rig.sweep_amp(speed) * c;
         let glide = rig.glide_share(speed);
         if glide > 0.0 {
             // Flap-gliding: a bout of beats, then a glide as long; the beat fades out and back

@@ -25,8 +25,10 @@ pub const WING_MAX_LAG: f32 = 0.5;
 pub const WING_DEFAULT_LAG: f32 = 0.06;
 /// A standing flyer's hanging feet rest this share of their leg's length over the ground…
 pub const STAND_FOOT: f32 = 0.05;
-/// …and its body comes down this share of the leg's length further, so the legs bend.
-pub const STAND_BEND: f32 = 0.1;
+/// …and its body comes down this share of the leg's length further, so the legs bend. (At
+/// 0.1 the bend raised the knees of splayed legs into the wings of 2 flyers in 1,000 as they
+/// opened or folded on the ground, and a hind knee into the belly of another.)
+pub const STAND_BEND: f32 = 0.04;
 /// Swing height of feet at most this share of the hip's height, so a knee never folds under
 /// its foot.
 pub const MAX_LIFT_OF_HIP: f32 = 0.3;

@@ -199,7 +199,7 @@ fn fly_rig(c: &Creature) -> crate::anim::fly::FlyRig {
     if let Some(w) = wings.iter().find(|w| w.side == Some(crate::Side::Left)) {
         let test = WingTest::new(c, w);
         rig.fold = test.fold();
-        rig.fit(test.room(rig.stroke(0.0).1));
+        rig.fit(test.room(rig.stroke(0.0).1, rig.sweep_amp(0.0)));
     }
     rig
 }
@@ -213,6 +213,13 @@ fn bounds(t: &[[Vec3; 3]]) -> (Vec3, Vec3) {
 /// swept back less, or raised more over the back, in this order.
 const FOLDS: [(f32, f32); 7] =
     [(-1.35, 0.35), (-1.0, 0.1), (-1.0, 0.35), (-0.6, 0.2), (-0.3, 0.2), (-0.3, 0.0), (0.0, 0.0)];
+
+/// Points of a wing beat's lower half where a wing swept forward or back passes low over a
+/// hanging leg, as the cosine and the sine below the centre of its phase (the runtime's
+/// sweep and flap, `fly::tick`): 15°, 45° and 75° either side of the lowest, which the body's
+/// test takes. (At 30° and 60° alone, flyer 377's front leg met its wing swept forward.)
+const STROKE_LOW: [(f32, f32); 6] =
+    [(0.259, 0.966), (-0.259, 0.966), (0.707, 0.707), (-0.707, 0.707), (0.966, 0.259), (-0.966, 0.259)];
 
 /// A ball: centre and radius.
 type Ball = (Vec3, f32);
@@ -307,11 +314,12 @@ impl<'c> WingTest<'c> {
 
     /// Clear of the body (beyond the root zone) and of its side's hanging legs.
     fn clears_body(&self, wing: &Probe<'_>) -> bool {
-        !wing.crosses_beyond(&self.body, &[self.zone], self.eps, self.tolerance)
-            && self
-                .legs
-                .iter()
-                .all(|(leg, zone)| !wing.crosses_beyond(leg, &[self.zone, *zone], self.eps, self.tolerance))
+        !wing.crosses_beyond(&self.body, &[self.zone], self.eps, self.tolerance) && self.clears_legs(wing)
+    }
+
+    /// Clear of its side's hanging legs (beyond both parts' zones).
+    fn clears_legs(&self, wing: &Probe<'_>) -> bool {
+        self.legs.iter().all(|(leg, zone)| !wing.crosses_beyond(leg, &[self.zone, *zone], self.eps, self.tolerance))
     }
 
     /// Clear of its mirror: the two meet on the midline, where a point is as far from either
@@ -417,19 +425,35 @@ impl<'c> WingTest<'c> {
     }
 
     /// How far the wing may turn down from its rest pose about its flap axis before it
-    /// crosses the body or its legs, and up before it crosses its mirror or the head: for a
-    /// stroke as wide as `amp`. Down, the whole stroke where it clears (one test), else the
-    /// deepest of eighths found by halving (a wing goes only deeper into the body); up, in
-    /// eighths of as high as the stroke would go raised over that room, the steps until the
-    /// first that does not clear (a wing rooted by the midline crosses its mirror on the way
-    /// up and may clear it again once past it).
-    fn room(&self, amp: f32) -> (f32, f32) {
+    /// crosses the body or its legs, and up before it crosses its mirror, the head or the
+    /// body: for a stroke as wide as `amp` that sweeps `sweep` forward and back. Down, the
+    /// whole stroke where it clears (the body at the stroke's lowest, the legs there and at
+    /// [`STROKE_LOW`]), else the deepest of eighths found by halving (a wing goes only deeper
+    /// into the body); up, in eighths of as high as the stroke would go raised over that
+    /// room, the steps until the first that does not clear (a wing rooted by the midline
+    /// crosses its mirror on the way up and may clear it again once past it).
+    fn room(&self, amp: f32, sweep: f32) -> (f32, f32) {
         let step = |k: usize, widest: f32| widest * k as f32 / 4.0;
-        // Down: the whole stroke where it fits, else halving the interval three times.
+        // Down: the whole stroke where it fits, else halving the interval three times; then
+        // the same for the legs as the wing sweeps past them low (a stroke `a` below its
+        // centre passes each of the points of `STROKE_LOW` or above them), from that depth.
         let below = |a: f32| self.clears_body(&Probe::new(&self.turned(0.0, -a)));
-        let down = if below(amp) { amp } else { deepest_clear(0.0, amp, below) };
+        let mut down = if below(amp) { amp } else { deepest_clear(0.0, amp, below) };
+        let swept =
+            |a: f32| STROKE_LOW.iter().all(|&(c, s)| self.clears_legs(&Probe::new(&self.turned(sweep * c, -a * s))));
+        if !self.legs.is_empty() && !swept(down) {
+            down = deepest_clear(0.0, down, swept);
+        }
         let top = amp.max(2.0 * amp - down);
-        let up = (1..=8).find(|&k| !self.clears_above(&self.turned(0.0, step(k, 0.5 * top)))).map_or(8, |k| k - 1);
+        let raised = |k: usize| self.turned(0.0, step(k, 0.5 * top));
+        let up = (1..=8).find(|&k| !self.clears_above(&raised(k))).map_or(8, |k| k - 1);
+        // The body, from the highest step that clears the mirror and the head down: raised,
+        // a wing whose inner edge reaches past its root (a butterfly's hind lobe) turns that
+        // edge down into the back. Where no raised step clears it, the wing crosses the back
+        // however little it beats, and keeps its stroke.
+        let back =
+            |k: usize| !Probe::new(&raised(k)).crosses_beyond(&self.body, &[self.zone], self.eps, self.tolerance);
+        let up = (1..=up).rev().find(|&k| back(k)).unwrap_or(up);
         (down, step(up, 0.5 * top))
     }
 }
