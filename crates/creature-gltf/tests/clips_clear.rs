@@ -171,17 +171,19 @@ fn hanging_legs_keep_a_gap_to_the_belly_through_turns_takeoffs_and_landings() {
 }
 
 #[test]
-fn wings_keep_clear_of_the_legs_as_they_sweep_and_of_the_back_raised() {
+fn wings_keep_clear_of_the_legs_as_they_sweep_the_back_raised_and_a_turning_head() {
     // A slow wing sweeps forward and back as it beats (a hoverer's by ±0.6 rad), and swept
     // low it met a leg that the stroke's lowest point cleared: the front leg of 3, 197 and
     // 377 hovering in `idle`, and of 794, 849 and 904 as their wings opened or folded on the
     // ground in `takeoff` and `land` (by up to 5% of the body length). A standing flyer's legs
     // bent by a tenth of their length raised a splayed knee into a folding wing (720) and a
     // hind knee into the belly (258). A raised butterfly wing turned its hind lobe down into
-    // the back (430, in every clip). The stroke now fits the legs at points either side of its
-    // lowest and the back at its highest, standing legs bend by 4%, and none of these clips
-    // has parts crossing.
-    for seed in [3, 197, 258, 377, 430, 720, 794, 849, 904] {
+    // the back (430, in every clip). And buzzer 341's neck, bent into a turn, brought its head
+    // beside the wing's root into the wing below the top of its stroke, where alone the bend
+    // was tested. The stroke now fits the legs at points either side of its lowest and the
+    // back at its highest, standing legs bend by 4%, the neck bends only as far as keeps the
+    // head clear of the whole beat, and none of these clips has parts crossing.
+    for seed in [3, 197, 258, 341, 377, 430, 720, 794, 849, 904] {
         flyer_clear(seed);
     }
 }

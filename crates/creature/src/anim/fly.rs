@@ -102,6 +102,15 @@ pub const GLIDE_BEATS: f32 = 3.0;
 /// Wings held in a glide: raised by this much, radians (a slight dihedral).
 pub const GLIDE_DIHEDRAL: f32 = 0.08;
 
+/// Points of a wing beat either side of its lowest or its highest, where a slow stroke's
+/// sweep carries the wing forward or back past a hanging leg below or the head above: the
+/// cosine and the sine of the beat's phase from its centre (`tick`'s sweep and flap), at 15°,
+/// 45° and 75° either side. (At 30° and 60° alone, flyer 377's wing swept forward met its
+/// front leg.) The build tests them as well as the lowest and the highest
+/// (`build::motion`'s wing room, `anim::rig`'s neck bend).
+pub(crate) const STROKE_SIDES: [(f32, f32); 6] =
+    [(0.259, 0.966), (-0.259, 0.966), (0.707, 0.707), (-0.707, 0.707), (0.966, 0.259), (-0.966, 0.259)];
+
 /// The largest flap amplitude (radians) times frequency (Hz): a stroke of `±θ` at `f` turns
 /// the wing's root by up to `2πfθ·dt` a tick, which stays under 27° at 60 Hz.
 pub const MAX_AMP_FREQ: f32 = 4.5;

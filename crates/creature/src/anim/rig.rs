@@ -597,16 +597,17 @@ fn tail_bend_joints(c: &Creature, rest: &[glam::Affine3A], tail: &[usize]) -> us
 }
 
 /// How many of a flyer's neck joints (from the body out) bend into a turn: all of them, or
-/// as many as keep its head clear of the wing's up-stroke where it clears it with the neck
+/// as many as keep its head clear of the wing's beat where it clears it with the neck
 /// straight. The head (its parts, each vertex carried by its strongest joint) is bent by the
 /// largest bend ([`MAX_BEND`] at each bending joint) towards the left wing and tested
-/// against that wing at the top of its widest stroke (hovering: the top of a stroke has no
-/// sweep); the bend the other way brings the head to the right wing, the left's mirror. A
-/// neck bending into a turn would otherwise swing the head through the inner wing's
-/// up-stroke: 5 of the 23 flyers of seeds 0–999 whose baked clips crossed parts did (50 of
-/// the 1,000 bend fewer joints, 60 of the 1,677 that bent). Only the top is tested, for
-/// the build's cost: a head beside a buzzing wing's root can still meet it lower in the
-/// stroke (seed 341). Walkers and swimmers bend their whole neck.
+/// against that wing over its widest stroke (hovering), with its sweep: at the top, at the
+/// bottom and at the points either side of each ([`super::fly::STROKE_SIDES`]); the bend
+/// the other way brings the head to the right wing, the left's mirror. A neck bending into
+/// a turn would otherwise swing the head through the inner wing's up-stroke: 5 of the 23
+/// flyers of seeds 0–999 whose baked clips crossed parts did (50 of the 1,000 bend fewer
+/// joints, 60 of the 1,677 that bent), tested at the top alone; a head beside a buzzing
+/// wing's root met it lower in the stroke (seed 341). Walkers and swimmers bend their whole
+/// neck.
 fn neck_bend_joints(c: &Creature, rest: &[glam::Affine3A], neck: &[usize]) -> usize {
     let (Some(fly), Some(w)) =
         (c.motion.fly, c.limbs.iter().find(|l| l.kind == LimbKind::Wing && l.side == Some(Side::Left)))
@@ -629,10 +630,25 @@ fn neck_bend_joints(c: &Creature, rest: &[glam::Affine3A], neck: &[usize]) -> us
             (p, (p[0].min(p[1]).min(p[2]), p[0].max(p[1]).max(p[2])))
         })
         .collect();
-    // The widest stroke (hovering) rises highest.
-    let amp = fly.stroke(0.0).1;
-    let back = (r * Quat::from_rotation_z(amp + fly.lift(amp)) * r.inverse()).inverse();
-    let top = glam::Affine3A::from_rotation_translation(back, t - back * t);
+    // The widest stroke (hovering) rises highest; a slow stroke also sweeps, and swept
+    // forward it reaches for the head; a head beside a wing's root meets it lower in the
+    // stroke too (buzzer 341 in its turns). So the whole beat: its top, its bottom and the
+    // points either side of each.
+    let (amp, sweep) = (fly.stroke(0.0).1, fly.sweep_amp(0.0));
+    // (Without a sweep, the points either side are the same turn.)
+    let beat = super::fly::STROKE_SIDES
+        .iter()
+        .filter(|&&(cos, _)| sweep > 0.0 || cos > 0.0)
+        .flat_map(|&(cos, sin)| [(cos, sin), (cos, -sin)]);
+    let tops: Vec<glam::Affine3A> = [(0.0, 1.0), (0.0, -1.0)]
+        .into_iter()
+        .chain(beat)
+        .map(|(cos, sin)| {
+            let turn = Quat::from_rotation_y(-sweep * cos) * Quat::from_rotation_z(amp * sin + fly.lift(amp));
+            let back = (r * turn * r.inverse()).inverse();
+            glam::Affine3A::from_rotation_translation(back, t - back * t)
+        })
+        .collect();
     // The head's vertices at rest, each with its strongest joint (as an index into the few
     // joints that carry the head), and its triangles over them.
     let (mut points, mut carried, mut carriers, mut tris) = (Vec::new(), Vec::new(), Vec::<usize>::new(), Vec::new());
@@ -676,9 +692,18 @@ fn neck_bend_joints(c: &Creature, rest: &[glam::Affine3A], neck: &[usize]) -> us
             .collect();
         points.iter().zip(&carried).map(|(&p, &i)| maps[i].transform_point3(p)).collect()
     };
-    // Whether the head (its vertices bent) clears the wing at the top of its stroke: apart
-    // where no triangle's box of either meets the other's box.
-    let clears = |verts: &[Vec3]| {
+    // Whether the head (its vertices bent) clears the wing at the top of its stroke and
+    // either side of it: apart where no triangle's box of either meets the other's box.
+    let meets = |lo: Vec3, hi: Vec3| wing.iter().any(|(_, (l, h))| l.cmple(hi).all() && h.cmpge(lo).all());
+    let clears_at = |top: &glam::Affine3A, verts: &[Vec3], (bl, bh): (Vec3, Vec3)| {
+        // First the box of the head's box turned (it holds the turned head): most of the beat
+        // keeps the wing well away from the head.
+        let corners = (0..8)
+            .map(|k| top.transform_point3(Vec3::select(glam::BVec3::new(k & 1 != 0, k & 2 != 0, k & 4 != 0), bh, bl)));
+        let (cl, ch) = corners.fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(p), h.max(p)));
+        if !meets(cl - eps, ch + eps) {
+            return true;
+        }
         let moved: Vec<Vec3> = verts.iter().map(|&p| top.transform_point3(p)).collect();
         let (lo, hi) = moved.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
         let (lo, hi) = (lo - eps, hi + eps);
@@ -696,6 +721,10 @@ fn neck_bend_joints(c: &Creature, rest: &[glam::Affine3A], neck: &[usize]) -> us
             .filter(|p| p[0].min(p[1]).min(p[2]).cmple(wh).all() && p[0].max(p[1]).max(p[2]).cmpge(wl).all())
             .collect();
         head.is_empty() || !crate::clash::crosses_beyond(&head, &near, &[], eps, tolerance)
+    };
+    let clears = |verts: &[Vec3]| {
+        let bound = verts.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
+        tops.iter().all(|top| clears_at(top, verts, bound))
     };
     // The bend that brings the head towards the left wing (`x` grows): the other brings it
     // towards the right wing, which is the left's mirror as the bend is.

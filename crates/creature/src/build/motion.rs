@@ -214,13 +214,6 @@ fn bounds(t: &[[Vec3; 3]]) -> (Vec3, Vec3) {
 const FOLDS: [(f32, f32); 7] =
     [(-1.35, 0.35), (-1.0, 0.1), (-1.0, 0.35), (-0.6, 0.2), (-0.3, 0.2), (-0.3, 0.0), (0.0, 0.0)];
 
-/// Points of a wing beat's lower half where a wing swept forward or back passes low over a
-/// hanging leg, as the cosine and the sine below the centre of its phase (the runtime's
-/// sweep and flap, `fly::tick`): 15°, 45° and 75° either side of the lowest, which the body's
-/// test takes. (At 30° and 60° alone, flyer 377's front leg met its wing swept forward.)
-const STROKE_LOW: [(f32, f32); 6] =
-    [(0.259, 0.966), (-0.259, 0.966), (0.707, 0.707), (-0.707, 0.707), (0.966, 0.259), (-0.966, 0.259)];
-
 /// A ball: centre and radius.
 type Ball = (Vec3, f32);
 
@@ -428,7 +421,7 @@ impl<'c> WingTest<'c> {
     /// crosses the body or its legs, and up before it crosses its mirror, the head or the
     /// body: for a stroke as wide as `amp` that sweeps `sweep` forward and back. Down, the
     /// whole stroke where it clears (the body at the stroke's lowest, the legs there and at
-    /// [`STROKE_LOW`]), else the deepest of eighths found by halving (a wing goes only deeper
+    /// [`crate::anim::fly::STROKE_SIDES`] below it), else the deepest of eighths found by halving (a wing goes only deeper
     /// into the body); up, in eighths of as high as the stroke would go raised over that
     /// room, the steps until the first that does not clear (a wing rooted by the midline
     /// crosses its mirror on the way up and may clear it again once past it).
@@ -436,11 +429,14 @@ impl<'c> WingTest<'c> {
         let step = |k: usize, widest: f32| widest * k as f32 / 4.0;
         // Down: the whole stroke where it fits, else halving the interval three times; then
         // the same for the legs as the wing sweeps past them low (a stroke `a` below its
-        // centre passes each of the points of `STROKE_LOW` or above them), from that depth.
+        // centre passes each of these points or above them), from that depth.
         let below = |a: f32| self.clears_body(&Probe::new(&self.turned(0.0, -a)));
         let mut down = if below(amp) { amp } else { deepest_clear(0.0, amp, below) };
-        let swept =
-            |a: f32| STROKE_LOW.iter().all(|&(c, s)| self.clears_legs(&Probe::new(&self.turned(sweep * c, -a * s))));
+        let swept = |a: f32| {
+            crate::anim::fly::STROKE_SIDES
+                .iter()
+                .all(|&(c, s)| self.clears_legs(&Probe::new(&self.turned(sweep * c, -a * s))))
+        };
         if !self.legs.is_empty() && !swept(down) {
             down = deepest_clear(0.0, down, swept);
         }
