@@ -619,9 +619,9 @@ fn neck_bend_joints(c: &Creature, rest: &[glam::Affine3A], neck: &[usize]) -> us
         return neck.len();
     }
     let m = &c.mesh;
-    // The wing at rest with each triangle's box, and the turn that brings a point into the
-    // frame of the wing at its highest (the top of the stroke has no sweep): the head is
-    // brought into the wing's frame at rest instead of the (larger) wing into its pose.
+    // The wing at rest with each triangle's box, and the turns that bring a point into the
+    // frame of the wing at points of its beat: the head is brought into the wing's frame at
+    // rest instead of the (larger) wing into its pose.
     let (_, r, t) = rest[w.joints[0]].to_scale_rotation_translation();
     let wing: Vec<([Vec3; 3], (Vec3, Vec3))> = m.triangles[c.parts[w.part].triangles.clone()]
         .iter()
@@ -640,7 +640,7 @@ fn neck_bend_joints(c: &Creature, rest: &[glam::Affine3A], neck: &[usize]) -> us
         .iter()
         .filter(|&&(cos, _)| sweep > 0.0 || cos > 0.0)
         .flat_map(|&(cos, sin)| [(cos, sin), (cos, -sin)]);
-    let tops: Vec<glam::Affine3A> = [(0.0, 1.0), (0.0, -1.0)]
+    let poses: Vec<glam::Affine3A> = [(0.0, 1.0), (0.0, -1.0)]
         .into_iter()
         .chain(beat)
         .map(|(cos, sin)| {
@@ -692,19 +692,19 @@ fn neck_bend_joints(c: &Creature, rest: &[glam::Affine3A], neck: &[usize]) -> us
             .collect();
         points.iter().zip(&carried).map(|(&p, &i)| maps[i].transform_point3(p)).collect()
     };
-    // Whether the head (its vertices bent) clears the wing at the top of its stroke and
-    // either side of it: apart where no triangle's box of either meets the other's box.
+    // Whether the head (its vertices bent) clears the wing at a point of its beat (`pose`):
+    // apart where no triangle's box of either meets the other's box.
     let meets = |lo: Vec3, hi: Vec3| wing.iter().any(|(_, (l, h))| l.cmple(hi).all() && h.cmpge(lo).all());
-    let clears_at = |top: &glam::Affine3A, verts: &[Vec3], (bl, bh): (Vec3, Vec3)| {
+    let clears_at = |pose: &glam::Affine3A, verts: &[Vec3], (bl, bh): (Vec3, Vec3)| {
         // First the box of the head's box turned (it holds the turned head): most of the beat
         // keeps the wing well away from the head.
         let corners = (0..8)
-            .map(|k| top.transform_point3(Vec3::select(glam::BVec3::new(k & 1 != 0, k & 2 != 0, k & 4 != 0), bh, bl)));
+            .map(|k| pose.transform_point3(Vec3::select(glam::BVec3::new(k & 1 != 0, k & 2 != 0, k & 4 != 0), bh, bl)));
         let (cl, ch) = corners.fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(p), h.max(p)));
         if !meets(cl - eps, ch + eps) {
             return true;
         }
-        let moved: Vec<Vec3> = verts.iter().map(|&p| top.transform_point3(p)).collect();
+        let moved: Vec<Vec3> = verts.iter().map(|&p| pose.transform_point3(p)).collect();
         let (lo, hi) = moved.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
         let (lo, hi) = (lo - eps, hi + eps);
         let near: Vec<[Vec3; 3]> =
@@ -724,7 +724,7 @@ fn neck_bend_joints(c: &Creature, rest: &[glam::Affine3A], neck: &[usize]) -> us
     };
     let clears = |verts: &[Vec3]| {
         let bound = verts.iter().fold((Vec3::MAX, Vec3::MIN), |(l, h), p| (l.min(*p), h.max(*p)));
-        tops.iter().all(|top| clears_at(top, verts, bound))
+        poses.iter().all(|pose| clears_at(pose, verts, bound))
     };
     // The bend that brings the head towards the left wing (`x` grows): the other brings it
     // towards the right wing, which is the left's mirror as the bend is.
