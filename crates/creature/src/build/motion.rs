@@ -432,9 +432,11 @@ impl<'c> WingTest<'c> {
         // centre passes each of these points or above them), from that depth.
         let below = |a: f32| self.clears_body(&Probe::new(&self.turned(0.0, -a)));
         let mut down = if below(amp) { amp } else { deepest_clear(0.0, amp, below) };
+        // (Without a sweep, the points either side of the lowest are the same turn.)
         let swept = |a: f32| {
             crate::anim::fly::STROKE_SIDES
                 .iter()
+                .filter(|&&(c, _)| sweep > 0.0 || c > 0.0)
                 .all(|&(c, s)| self.clears_legs(&Probe::new(&self.turned(sweep * c, -a * s))))
         };
         if !self.legs.is_empty() && !swept(down) {
