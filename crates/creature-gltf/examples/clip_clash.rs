@@ -1,6 +1,8 @@
 //! Prints, per seed, each baked clip whose parts cross beyond their attachment, with the
 //! moment and the parts: `cargo run --release -p creature-gltf --example clip_clash -- flying 0 20`.
 
+use std::io::Write;
+
 use creature::{Genome, Kind};
 
 fn main() {
@@ -10,6 +12,8 @@ fn main() {
     let count: u64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(20);
     let frames: usize = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(creature_gltf::clear::FRAMES_PER_CLIP);
     let mut failing = 0;
+    // Stops quietly where the reader goes away (`| head`) instead of panicking in `println!`.
+    let mut out = std::io::stdout().lock();
     for seed in from..from + count {
         let c = creature::build(&Genome::sample(kind, seed));
         let glb = creature_gltf::to_glb(&c);
@@ -24,8 +28,10 @@ fn main() {
             .collect();
         if !bad.is_empty() {
             failing += 1;
-            println!("{kind} {seed}: {}", bad.join("; "));
+            if writeln!(out, "{kind} {seed}: {}", bad.join("; ")).is_err() {
+                return;
+            }
         }
     }
-    println!("{kind}: {failing} of {count} fail");
+    let _ = writeln!(out, "{kind}: {failing} of {count} fail");
 }
