@@ -111,6 +111,12 @@ pub const GLIDE_DIHEDRAL: f32 = 0.08;
 pub(crate) const STROKE_SIDES: [(f32, f32); 6] =
     [(0.259, 0.966), (-0.259, 0.966), (0.707, 0.707), (-0.707, 0.707), (0.966, 0.259), (-0.966, 0.259)];
 
+/// The [`STROKE_SIDES`] that are distinct turns for a stroke that sweeps `sweep`: all of
+/// them, or without a sweep one of each pair (the points either side are then the same turn).
+pub(crate) fn stroke_sides(sweep: f32) -> impl Iterator<Item = (f32, f32)> {
+    STROKE_SIDES.into_iter().filter(move |&(cos, _)| sweep > 0.0 || cos > 0.0)
+}
+
 /// The largest flap amplitude (radians) times frequency (Hz): a stroke of `±θ` at `f` turns
 /// the wing's root by up to `2πfθ·dt` a tick, which stays under 27° at 60 Hz.
 pub const MAX_AMP_FREQ: f32 = 4.5;

@@ -193,11 +193,11 @@ pub fn turning_limit(limit: f32, pass: &Passing, velocity: Vec2) -> f32 {
         return limit;
     }
     let mut l = limit;
-    if pass.room.is_finite() {
-        let sideways = (velocity.x.abs() / u / TURN_ROOM_SIDEWAYS).min(1.0);
-        l += (room_bound(limit, pass.room) - limit) * sideways;
-    }
     let sideways = velocity.x.abs();
+    if pass.room.is_finite() {
+        let share = (sideways / u / TURN_ROOM_SIDEWAYS).min(1.0);
+        l += (room_bound(limit, pass.room) - limit) * share;
+    }
     if pass.across.is_finite() && sideways > 0.0 {
         l = l.min((pass.across * u / sideways).max(TURN_ROOM_LEAST * limit));
     }

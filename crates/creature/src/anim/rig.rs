@@ -635,11 +635,7 @@ fn neck_bend_joints(c: &Creature, rest: &[glam::Affine3A], neck: &[usize]) -> us
     // stroke too (buzzer 341 in its turns). So the whole beat: its top, its bottom and the
     // points either side of each.
     let (amp, sweep) = (fly.stroke(0.0).1, fly.sweep_amp(0.0));
-    // (Without a sweep, the points either side are the same turn.)
-    let beat = super::fly::STROKE_SIDES
-        .iter()
-        .filter(|&&(cos, _)| sweep > 0.0 || cos > 0.0)
-        .flat_map(|&(cos, sin)| [(cos, sin), (cos, -sin)]);
+    let beat = super::fly::stroke_sides(sweep).flat_map(|(cos, sin)| [(cos, sin), (cos, -sin)]);
     let poses: Vec<glam::Affine3A> = [(0.0, 1.0), (0.0, -1.0)]
         .into_iter()
         .chain(beat)

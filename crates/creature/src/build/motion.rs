@@ -421,10 +421,11 @@ impl<'c> WingTest<'c> {
     /// crosses the body or its legs, and up before it crosses its mirror, the head or the
     /// body: for a stroke as wide as `amp` that sweeps `sweep` forward and back. Down, the
     /// whole stroke where it clears (the body at the stroke's lowest, the legs there and at
-    /// [`crate::anim::fly::STROKE_SIDES`] below it), else the deepest of eighths found by halving (a wing goes only deeper
-    /// into the body); up, in eighths of as high as the stroke would go raised over that
-    /// room, the steps until the first that does not clear (a wing rooted by the midline
-    /// crosses its mirror on the way up and may clear it again once past it).
+    /// [`crate::anim::fly::STROKE_SIDES`] below it), else the deepest of eighths found by
+    /// halving (a wing goes only deeper into the body); up, in eighths of as high as the
+    /// stroke would go raised over that room, the steps until the first that does not clear
+    /// (a wing rooted by the midline crosses its mirror on the way up and may clear it again
+    /// once past it).
     fn room(&self, amp: f32, sweep: f32) -> (f32, f32) {
         let step = |k: usize, widest: f32| widest * k as f32 / 4.0;
         // Down: the whole stroke where it fits, else halving the interval three times; then
@@ -432,12 +433,9 @@ impl<'c> WingTest<'c> {
         // centre passes each of these points or above them), from that depth.
         let below = |a: f32| self.clears_body(&Probe::new(&self.turned(0.0, -a)));
         let mut down = if below(amp) { amp } else { deepest_clear(0.0, amp, below) };
-        // (Without a sweep, the points either side of the lowest are the same turn.)
         let swept = |a: f32| {
-            crate::anim::fly::STROKE_SIDES
-                .iter()
-                .filter(|&&(c, _)| sweep > 0.0 || c > 0.0)
-                .all(|&(c, s)| self.clears_legs(&Probe::new(&self.turned(sweep * c, -a * s))))
+            crate::anim::fly::stroke_sides(sweep)
+                .all(|(c, s)| self.clears_legs(&Probe::new(&self.turned(sweep * c, -a * s))))
         };
         if !self.legs.is_empty() && !swept(down) {
             down = deepest_clear(0.0, down, swept);
